@@ -1,0 +1,17 @@
+// A sub-command of the eocal program: its CLI11 parser and what it runs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace eocal::apps {
+
+struct Command {
+  CLI::App* parser = nullptr;  ///< owned by the top-level CLI::App
+  std::function<int()> run;    ///< returns the exit status; runs after parsing
+};
+
+/// `eocal geolocate`.
+Command AddGeolocateCommand(CLI::App& app);
+
+}  // namespace eocal::apps

@@ -1,0 +1,72 @@
+// eocal geolocate --measurements M.csv [--calibration C.yaml] -o targets.csv
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "eocal/geo/geolocator.h"
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/geolocate_file.h"
+
+namespace eocal::apps {
+namespace {
+
+struct GeolocateOptions {
+  std::string measurements_path;
+  std::string calibration_path;  // empty: before correction
+  std::string output_path;
+  std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
+};
+
+int RunGeolocate(const GeolocateOptions& options) {
+  io::CalibrationFile calibration;  // all zero: before correction
+  if (!options.calibration_path.empty()) {
+    calibration = io::ReadCalibrationFile(options.calibration_path);
+  }
+  if (!options.lever_arm_m.empty()) {
+    calibration.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
+                                       options.lever_arm_m[2]};
+  }
+  const geo::Geolocator geolocator(calibration.parameters_rad, calibration.lever_arm_in_body_m);
+  const io::GeolocateFileSummary summary =
+      io::GeolocateFile(options.measurements_path, options.output_path, geolocator);
+  std::cout << "geolocated " << summary.rows << " sightings "
+            << (options.calibration_path.empty()
+                    ? std::string("before correction (no calibration)")
+                    : "with the " + calibration.method + " calibration " +
+                          options.calibration_path)
+            << " -> " << options.output_path << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command AddGeolocateCommand(CLI::App& app) {
+  auto options = std::make_shared<GeolocateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "geolocate",
+      "Geo-locate the target of every sighting, with or without a calibration.\n"
+      "Writes every input column, in input order, then target_lat_deg, target_lon_deg,\n"
+      "target_height_m (WGS-84 degrees and ellipsoidal metres); rows in input order.");
+  sub->add_option("--measurements", options->measurements_path,
+                  "measurements CSV (INTERFACE.md: lat_deg, lon_deg, height_m, roll_deg, "
+                  "pitch_deg, yaw_deg, gimbal_azimuth_deg, gimbal_pitch_deg, range_m)")
+      ->required();
+  sub->add_option("--calibration", options->calibration_path,
+                  "calibration YAML (format eocal-calibration/1); without it, targets are "
+                  "geo-located before correction (all five errors zero)");
+  sub->add_option("-o,--output", options->output_path,
+                  "output CSV, written atomically; must not be the input")
+      ->required();
+  sub->add_option("--lever-arm-m", options->lever_arm_m,
+                  "x,y,z: body-frame offset in metres from the POS reference point to the "
+                  "gimbal's centre of rotation (overrides the calibration's; default 0,0,0)")
+      ->expected(3)
+      ->delimiter(',');
+  return {sub, [options] { return RunGeolocate(*options); }};
+}
+
+}  // namespace eocal::apps

@@ -1,0 +1,60 @@
+// eocal: calibration of an airborne electro-optical platform's installation
+// errors. main only dispatches to the sub-commands and maps errors to exit
+// statuses: 0 success, 1 the work could not be done, 2 bad usage or input.
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "command.h"
+#include "eocal/calib/ceres_logging.h"
+#include "eocal/geo/input_error.h"
+#include "eocal/version.h"
+
+namespace {
+
+constexpr int kExitWorkFailed = 1;
+constexpr int kExitBadInput = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  eocal::calib::InitSolverLogging(argv[0]);
+
+  CLI::App app(
+      "eocal calibrates the installation errors of an airborne electro-optical platform\n"
+      "(POS yaw, pitch, roll; gimbal azimuth, pitch) from sightings of surveyed control\n"
+      "points, and geo-locates targets with the calibration applied.",
+      "eocal");
+  app.set_version_flag("--version", std::string(eocal::kVersion));
+  app.require_subcommand(1);
+  std::vector<eocal::apps::Command> commands;
+  commands.push_back(eocal::apps::AddGeolocateCommand(app));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "eocal: error: " << e.what() << " (see eocal --help)\n";
+    return kExitBadInput;
+  }
+
+  try {
+    for (const eocal::apps::Command& command : commands) {
+      if (command.parser->parsed()) return command.run();
+    }
+  } catch (const eocal::InputError& e) {
+    std::cerr << "eocal: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "eocal: failed: " << e.what() << "\n";
+    return kExitWorkFailed;
+  }
+  return kExitBadInput;  // unreachable: require_subcommand(1)
+}

@@ -1,0 +1,140 @@
+// The geo-location model: the one implementation of the rotation chain.
+//
+// Frames (the paper's section 2.2):
+//   V  imaging: line of sight along +Zv
+//   B  aircraft body (ARINC): X nose, Y right wing, Z down
+//   P  navigation: north-east-down (NED) at the platform
+//   G  Earth-centred Earth-fixed (ECEF), WGS-84
+//
+// Rotations, named target_from_source:
+//   body_from_view = Rz(beta) * Ry(alpha)                    paper eq. (3)
+//   ned_from_body  = Rz(psi) * Ry(theta) * Rx(phi)           paper eq. (4)
+//   ecef_from_ned  = Rz(L) * Ry(-B - pi/2)                   paper eq. (5)
+//
+// The five installation errors enter as exact rotations (their first-order
+// forms are the paper's equations (11) and (12)):
+//   ned_from_body' = Rz(d_psi) * Ry(d_theta) * Rx(d_phi) * ned_from_body
+//   body_from_view' = Rz(d_beta) * Ry(d_alpha) * body_from_view
+//
+// and the target is (paper eqs. (6)-(8), (13), with an optional lever arm)
+//   target_in_ecef = platform_in_ecef
+//                  + ecef_from_ned * ned_from_body' * (lever_arm_in_body
+//                                     + body_from_view' * [0, 0, range]^T)
+//
+// where platform_in_ecef is the POS reference point and lever_arm_in_body the
+// body-frame offset from it to the gimbal's centre of rotation (zero unless
+// configured). "Before correction" means all five errors are zero.
+//
+// Everything here is a template over the scalar type T (double or a
+// ceres::Jet) so that the estimators differentiate this very code. The WGS-84
+// position of the platform is an input: it comes from GeographicLib
+// (wgs84.h), which is not templated.
+#pragma once
+
+#include <cmath>
+
+#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/rotation.h"
+#include "eocal/geo/sighting.h"
+
+namespace eocal::geo {
+
+/// body_from_view = Rz(beta) * Ry(alpha): the gimbal's encoder angles
+/// (azimuth beta, pitch alpha, radians), paper eq. (3).
+template <typename T>
+Matrix3<T> BodyFromView(const T& azimuth_rad, const T& pitch_rad) {
+  return RotZ(azimuth_rad) * RotY(pitch_rad);
+}
+
+/// The line of sight (+Zv) in the body frame: body_from_view * [0 0 1]^T =
+/// [cos(beta) sin(alpha), sin(beta) sin(alpha), cos(alpha)]^T, a unit vector.
+template <typename T>
+Vector3<T> ViewAxisInBody(const T& azimuth_rad, const T& pitch_rad) {
+  using std::cos;
+  using std::sin;
+  const T sin_pitch = sin(pitch_rad);
+  return {cos(azimuth_rad) * sin_pitch, sin(azimuth_rad) * sin_pitch, cos(pitch_rad)};
+}
+
+/// ned_from_body = Rz(yaw) * Ry(pitch) * Rx(roll): the POS attitude (radians),
+/// paper eq. (4).
+template <typename T>
+Matrix3<T> NedFromBody(const T& roll_rad, const T& pitch_rad, const T& yaw_rad) {
+  return RotZ(yaw_rad) * RotY(pitch_rad) * RotX(roll_rad);
+}
+
+/// ecef_from_ned = Rz(L) * Ry(-B - pi/2) at geodetic latitude B and longitude
+/// L (radians), paper eq. (5), written out:
+///   [-sin B cos L, -sin L, -cos B cos L]
+///   [-sin B sin L,  cos L, -cos B sin L]
+///   [ cos B,        0,     -sin B      ]
+template <typename T>
+Matrix3<T> EcefFromNed(const T& lat_rad, const T& lon_rad) {
+  using std::cos;
+  using std::sin;
+  const T sb = sin(lat_rad), cb = cos(lat_rad);
+  const T sl = sin(lon_rad), cl = cos(lon_rad);
+  Matrix3<T> r;
+  r << -sb * cl, -sl, -cb * cl,  //
+      -sb * sl, cl, -cb * sl,    //
+      cb, T(0), -sb;
+  return r;
+}
+
+/// The installation errors as the two rotations they are.
+template <typename T>
+struct Misalignment {
+  /// Rz(d_psi) * Ry(d_theta) * Rx(d_phi): multiplies ned_from_body on the left.
+  Matrix3<T> pos = Matrix3<T>::Identity();
+  /// Rz(d_beta) * Ry(d_alpha): multiplies body_from_view on the left.
+  Matrix3<T> gimbal = Matrix3<T>::Identity();
+};
+
+/// The rotations of the five installation errors `errors_rad` (radians, five
+/// values in Parameter order: pos_yaw, pos_pitch, pos_roll, gimbal_azimuth,
+/// gimbal_pitch).
+template <typename T>
+Misalignment<T> MisalignmentFrom(const T* errors_rad) {
+  Misalignment<T> m;
+  m.pos = RotZ(errors_rad[kPosYaw]) * RotY(errors_rad[kPosPitch]) * RotX(errors_rad[kPosRoll]);
+  m.gimbal = RotZ(errors_rad[kGimbalAzimuth]) * RotY(errors_rad[kGimbalPitch]);
+  return m;
+}
+
+/// The corrected ned_from_body' = misalignment.pos * ned_from_body.
+template <typename T>
+Matrix3<T> CorrectedNedFromBody(const SightingT<T>& s, const Misalignment<T>& misalignment) {
+  return misalignment.pos * NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);
+}
+
+/// The vector from the POS reference point to the target in NED (metres):
+/// ned_from_body' * (lever_arm_in_body + body_from_view' * [0 0 range]^T).
+template <typename T>
+Vector3<T> TargetOffsetInNed(const SightingT<T>& s, const Misalignment<T>& misalignment,
+                             const Vector3<T>& lever_arm_in_body_m) {
+  const Vector3<T> view_axis_in_body =
+      misalignment.gimbal * ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad);
+  return CorrectedNedFromBody(s, misalignment) *
+         (lever_arm_in_body_m + s.range_m * view_axis_in_body);
+}
+
+/// The target in ECEF (metres): the whole chain. `platform_in_ecef_m` is the
+/// POS reference point at (s.lat_rad, s.lon_rad, s.height_m), from
+/// geo::EcefFromGeodetic.
+template <typename T>
+Vector3<T> TargetInEcef(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m,
+                        const Misalignment<T>& misalignment,
+                        const Vector3<T>& lever_arm_in_body_m) {
+  return platform_in_ecef_m + EcefFromNed(s.lat_rad, s.lon_rad) *
+                                  TargetOffsetInNed(s, misalignment, lever_arm_in_body_m);
+}
+
+/// As above, with the five installation errors given as angles (radians, in
+/// Parameter order) -- the form a Ceres residual calls.
+template <typename T>
+Vector3<T> TargetInEcef(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m,
+                        const T* errors_rad, const Vector3<T>& lever_arm_in_body_m) {
+  return TargetInEcef(s, platform_in_ecef_m, MisalignmentFrom(errors_rad), lever_arm_in_body_m);
+}
+
+}  // namespace eocal::geo

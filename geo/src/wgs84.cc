@@ -1,0 +1,45 @@
+#include "eocal/geo/wgs84.h"
+
+#include <GeographicLib/Geocentric.hpp>
+#include <numbers>
+#include <vector>
+
+namespace eocal::geo {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+}  // namespace
+
+Eigen::Vector3d EcefFromGeodetic(const Geodetic& g) {
+  Eigen::Vector3d ecef;
+  GeographicLib::Geocentric::WGS84().Forward(g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad,
+                                             g.height_m, ecef.x(), ecef.y(), ecef.z());
+  return ecef;
+}
+
+Geodetic GeodeticFromEcef(const Eigen::Vector3d& ecef_m) {
+  double lat_deg, lon_deg, h;
+  GeographicLib::Geocentric::WGS84().Reverse(ecef_m.x(), ecef_m.y(), ecef_m.z(), lat_deg,
+                                             lon_deg, h);
+  return {lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h};
+}
+
+EnuFrame::EnuFrame(const Geodetic& origin) {
+  std::vector<double> rotation(9);  // row-major, ENU -> ECEF
+  GeographicLib::Geocentric::WGS84().Forward(
+      origin.lat_rad * kDegPerRad, origin.lon_rad * kDegPerRad, origin.height_m,
+      origin_in_ecef_m_.x(), origin_in_ecef_m_.y(), origin_in_ecef_m_.z(), rotation);
+  ecef_from_enu_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
+}
+
+Eigen::Vector3d EnuFrame::EnuFromEcef(const Eigen::Vector3d& ecef_m) const {
+  return ecef_from_enu_.transpose() * (ecef_m - origin_in_ecef_m_);
+}
+
+Eigen::Vector3d EnuFrame::EcefFromEnu(const Eigen::Vector3d& enu_m) const {
+  return origin_in_ecef_m_ + ecef_from_enu_ * enu_m;
+}
+
+}  // namespace eocal::geo

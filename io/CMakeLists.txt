@@ -1,0 +1,17 @@
+# eocal::io -- files: CSV and YAML readers and writers, atomic output. Depends on eocal::geo.
+add_library(eocal_io
+  src/atomic_file.cc
+  src/calibration_file.cc
+  src/control_points.cc
+  src/csv_reader.cc
+  src/geolocate_file.cc
+  src/measurements.cc
+  src/number.cc
+  src/text.cc
+  src/yaml_reader.cc)
+add_library(eocal::io ALIAS eocal_io)
+target_include_directories(eocal_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(eocal_io
+  PUBLIC eocal::geo yaml-cpp
+  PRIVATE eocal_warnings)

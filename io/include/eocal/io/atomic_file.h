@@ -1,0 +1,49 @@
+// Outputs are written whole or not at all.
+//
+// Every output goes to a temporary file in the destination's folder, is
+// flushed to disk, and is renamed over the destination only when complete:
+// a crash, a full disk or an error half-way leaves the previous file (or no
+// file) in place, never a truncated one.
+#pragma once
+
+#include <cstdio>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+namespace eocal::io {
+
+class AtomicOutputFile {
+ public:
+  /// Creates the temporary file beside `path`. Throws InputError when the
+  /// folder does not exist or cannot be written.
+  explicit AtomicOutputFile(std::string path);
+  /// Removes the temporary file unless Commit() succeeded.
+  ~AtomicOutputFile();
+  AtomicOutputFile(const AtomicOutputFile&) = delete;
+  AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
+
+  /// Appends `text`. Throws std::runtime_error on a write error.
+  void Write(std::string_view text);
+
+  /// Flushes, syncs and renames the file into place. Throws
+  /// std::runtime_error on failure, leaving the destination untouched.
+  void Commit();
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string temp_path_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+/// Writes `contents` to `path` atomically.
+void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+/// Throws InputError when `output` names the same file as any of `inputs`
+/// (through any path, link or symbolic link): an input is never overwritten.
+void RefuseOutputOverInput(const std::string& output, std::initializer_list<std::string> inputs);
+
+}  // namespace eocal::io

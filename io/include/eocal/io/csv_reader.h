@@ -1,0 +1,84 @@
+// A streaming CSV reader that knows the file, line and column of every value.
+//
+// The format of INTERFACE.md section 2: UTF-8, comma-separated, one header
+// row, lines starting with '#' are comments, blank lines are ignored, column
+// order is free. A field may be quoted ("a, b" and "say ""hi""") but may not
+// span lines. A UTF-8 byte-order mark and CRLF line ends are accepted. Memory
+// is one line and a fixed read buffer, whatever the file's size.
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace eocal::io {
+
+class CsvReader {
+ public:
+  /// Opens `path` read-only and reads its header row. Throws InputError when
+  /// the file cannot be opened, holds no header row, or names a column twice.
+  explicit CsvReader(std::string path);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// The column names, in file order.
+  const std::vector<std::string>& columns() const { return columns_; }
+  /// The header line as written (without its line end).
+  const std::string& header_text() const { return header_text_; }
+
+  /// Index of column `name`, if the header has it.
+  std::optional<int> FindColumn(std::string_view name) const;
+  /// Index of column `name`; throws InputError naming the header line if absent.
+  int RequireColumn(std::string_view name) const;
+
+  /// Moves to the next data row, skipping comments and blank lines. Returns
+  /// false at the end of the file. Throws InputError for a row whose field
+  /// count differs from the header's or whose quoting is broken.
+  bool Next();
+
+  /// 1-based line number of the current row (or of the header before Next()).
+  std::size_t line_number() const { return line_number_; }
+  /// The current row as written, without its line end.
+  std::string_view row_text() const { return line_; }
+  /// Field `column` of the current row (unquoted, blanks kept).
+  std::string_view field(int column) const { return fields_[column]; }
+
+  /// The current row's field `column` as a finite double. Throws InputError
+  /// when it is empty, is not a number, or is NaN or infinite.
+  double Number(int column) const;
+  /// As Number(), but an empty field gives nullopt.
+  std::optional<double> OptionalNumber(int column) const;
+
+  /// Throws InputError "path:line:col: column 'name' value 'v': problem" for
+  /// field `column` of the current row.
+  [[noreturn]] void Fail(int column, std::string_view problem) const;
+  /// Throws InputError "path:line: problem" for the current line.
+  [[noreturn]] void FailLine(std::string_view problem) const;
+
+ private:
+  bool ReadLine();  // next physical line into line_; false at end of file
+  void Split();     // line_ -> fields_, field_starts_
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t buffer_begin_ = 0, buffer_end_ = 0;
+  bool at_eof_ = false;
+
+  std::string line_;
+  std::size_t line_number_ = 0;
+  std::string header_text_;
+  std::size_t header_line_number_ = 0;
+  std::vector<std::string> columns_;
+  std::vector<std::string_view> fields_;
+  std::vector<std::size_t> field_starts_;  // byte offset of each field in line_
+  std::string unquoted_;                   // storage for quoted fields
+};
+
+}  // namespace eocal::io

@@ -1,0 +1,69 @@
+// The measurements file (INTERFACE.md section 2): one laser-ranged sighting per row.
+//
+// Columns (order free, unknown ones kept for pass-through):
+//   target_id                      control point sighted (may be empty)
+//   lat_deg, lon_deg, height_m     platform position from the POS (WGS-84)
+//   roll_deg, pitch_deg, yaw_deg   platform attitude from the POS
+//   gimbal_azimuth_deg, gimbal_pitch_deg   encoder angles
+//   range_m                        laser range, > 0
+//   time_s, route                  optional
+// Degrees are converted to radians here, once.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eocal/geo/sighting.h"
+#include "eocal/io/csv_reader.h"
+
+namespace eocal::io {
+
+/// One row of a measurements file.
+struct Measurement {
+  geo::Sighting sighting;        ///< the nine measured quantities, radians and metres
+  std::string target_id;         ///< empty when unknown or when the column is absent
+  std::optional<double> time_s;  ///< when the file has a time_s value for the row
+  std::string route;             ///< empty when the file has no route value
+  std::size_t line = 0;          ///< the row's line in the file, from 1
+};
+
+/// What a measurements reader insists on.
+struct MeasurementReaderOptions {
+  /// Require a `target_id` column (calibration needs it; geolocation does not).
+  bool require_target_id = false;
+};
+
+/// Reads a measurements file a row at a time; memory does not grow with it.
+class MeasurementReader {
+ public:
+  /// Opens `path` and checks its header. Throws InputError on a missing
+  /// required column.
+  explicit MeasurementReader(std::string path, MeasurementReaderOptions options = {});
+
+  /// Reads the next row into `m`; false at the end of the file. Throws
+  /// InputError naming the line, column and value of anything unusable: an
+  /// empty or unparsable number, NaN or Inf, latitude outside [-90, 90],
+  /// longitude outside [-180, 360), range <= 0.
+  bool Next(Measurement& m);
+
+  /// The underlying CSV reader: the header and the current row's raw text.
+  const CsvReader& csv() const { return csv_; }
+
+ private:
+  CsvReader csv_;
+  std::optional<int> target_id_, time_s_, route_;
+  int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
+};
+
+/// Writes `rows` as a measurements file, atomically: columns target_id,
+/// time_s, route, then the nine measured quantities in degrees and metres,
+/// each number in its shortest exact form.
+void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows);
+
+/// Reads a whole measurements file.
+std::vector<Measurement> ReadMeasurements(const std::string& path,
+                                          MeasurementReaderOptions options = {});
+
+}  // namespace eocal::io

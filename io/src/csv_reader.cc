@@ -1,0 +1,219 @@
+#include "eocal/io/csv_reader.h"
+
+#include <cerrno>
+#include <cstring>
+
+#include "eocal/geo/input_error.h"
+#include "eocal/io/number.h"
+#include "eocal/io/text.h"
+
+namespace eocal::io {
+namespace {
+
+constexpr std::size_t kBufferBytes = 1 << 20;
+
+bool IsCommentOrBlank(std::string_view line) {
+  const std::string_view t = TrimBlanks(line);
+  return t.empty() || t.front() == '#';
+}
+
+// Column as a text editor counts it: characters, not bytes, from 1.
+std::size_t TextColumn(std::string_view line, std::size_t byte_offset) {
+  std::size_t column = 1;
+  for (std::size_t i = 0; i < byte_offset && i < line.size(); ++i) {
+    if ((static_cast<unsigned char>(line[i]) & 0xC0) != 0x80) ++column;
+  }
+  return column;
+}
+
+// A value quoted for a one-line message, shortened if it is long.
+std::string Quoted(std::string_view value) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string s = "'";
+  s.append(value.substr(0, kMaxShown));
+  if (value.size() > kMaxShown) s.append("...");
+  s.append("'");
+  return s;
+}
+
+}  // namespace
+
+CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+  file_ = std::fopen(path_.c_str(), "rb");
+  if (file_ == nullptr) {
+    throw InputError(path_ + ": cannot open for reading: " + std::strerror(errno));
+  }
+  buffer_ = std::make_unique<char[]>(kBufferBytes);
+  bool found_header = false;
+  while (ReadLine()) {
+    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.erase(0, 3);
+    if (IsCommentOrBlank(line_)) continue;
+    found_header = true;
+    break;
+  }
+  if (!found_header) {
+    throw InputError(path_ + ":" + std::to_string(line_number_ == 0 ? 1 : line_number_) +
+                     ": empty file: expected a header row naming the columns");
+  }
+  header_text_ = line_;
+  header_line_number_ = line_number_;
+  Split();
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    std::string name(TrimBlanks(fields_[i]));
+    for (std::size_t j = 0; j < columns_.size(); ++j) {
+      if (columns_[j] == name) {
+        throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
+                         std::to_string(TextColumn(line_, field_starts_[i])) + ": column " +
+                         Quoted(name) + " appears twice in the header");
+      }
+    }
+    columns_.push_back(std::move(name));
+  }
+}
+
+CsvReader::~CsvReader() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+std::optional<int> CsvReader::FindColumn(std::string_view name) const {
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i] == name) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+int CsvReader::RequireColumn(std::string_view name) const {
+  if (const auto i = FindColumn(name)) return *i;
+  throw InputError(path_ + ":" + std::to_string(header_line_number_) +
+                   ":1: missing column '" + std::string(name) + "' in the header row");
+}
+
+bool CsvReader::ReadLine() {
+  line_.clear();
+  bool got_any = false;
+  for (;;) {
+    if (buffer_begin_ == buffer_end_) {
+      if (at_eof_) break;
+      buffer_begin_ = 0;
+      buffer_end_ = std::fread(buffer_.get(), 1, kBufferBytes, file_);
+      if (buffer_end_ == 0) {
+        if (std::ferror(file_)) {
+          throw InputError(path_ + ":" + std::to_string(line_number_ + 1) +
+                           ": read error: " + std::strerror(errno));
+        }
+        at_eof_ = true;
+        break;
+      }
+    }
+    const char* begin = buffer_.get() + buffer_begin_;
+    const std::size_t available = buffer_end_ - buffer_begin_;
+    const void* newline = std::memchr(begin, '\n', available);
+    got_any = true;
+    if (newline != nullptr) {
+      const std::size_t n = static_cast<const char*>(newline) - begin;
+      line_.append(begin, n);
+      buffer_begin_ += n + 1;
+      break;
+    }
+    line_.append(begin, available);
+    buffer_begin_ = buffer_end_;
+  }
+  if (!got_any) return false;
+  if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+  ++line_number_;
+  return true;
+}
+
+void CsvReader::Split() {
+  fields_.clear();
+  field_starts_.clear();
+  unquoted_.clear();
+  // Quoted fields are unescaped into unquoted_; reserve so that views into it
+  // stay valid while it grows.
+  unquoted_.reserve(line_.size());
+  const std::string_view line = line_;
+  std::size_t i = 0;
+  for (;;) {
+    field_starts_.push_back(i);
+    std::size_t j = i;
+    while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
+    if (j < line.size() && line[j] == '"') {
+      const std::size_t begin = unquoted_.size();
+      std::size_t k = j + 1;
+      bool closed = false;
+      while (k < line.size()) {
+        if (line[k] == '"') {
+          if (k + 1 < line.size() && line[k + 1] == '"') {
+            unquoted_.push_back('"');
+            k += 2;
+            continue;
+          }
+          closed = true;
+          ++k;
+          break;
+        }
+        unquoted_.push_back(line[k++]);
+      }
+      if (!closed) {
+        throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
+                         std::to_string(TextColumn(line, j)) +
+                         ": unclosed quote (a quoted field may not span lines)");
+      }
+      while (k < line.size() && (line[k] == ' ' || line[k] == '\t')) ++k;
+      if (k < line.size() && line[k] != ',') {
+        throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
+                         std::to_string(TextColumn(line, k)) +
+                         ": text after the closing quote of a field");
+      }
+      fields_.emplace_back(unquoted_.data() + begin, unquoted_.size() - begin);
+      if (k >= line.size()) break;
+      i = k + 1;
+    } else {
+      const std::size_t comma = line.find(',', i);
+      if (comma == std::string_view::npos) {
+        fields_.push_back(line.substr(i));
+        break;
+      }
+      fields_.push_back(line.substr(i, comma - i));
+      i = comma + 1;
+    }
+  }
+}
+
+bool CsvReader::Next() {
+  while (ReadLine()) {
+    if (IsCommentOrBlank(line_)) continue;
+    Split();
+    if (fields_.size() != columns_.size()) {
+      FailLine("row has " + std::to_string(fields_.size()) + " fields but the header has " +
+               std::to_string(columns_.size()));
+    }
+    return true;
+  }
+  return false;
+}
+
+double CsvReader::Number(int column) const {
+  if (TrimBlanks(fields_[column]).empty()) Fail(column, "a number is required");
+  const std::optional<double> value = ParseFiniteDouble(fields_[column]);
+  if (!value) Fail(column, "not a finite number");
+  return *value;
+}
+
+std::optional<double> CsvReader::OptionalNumber(int column) const {
+  if (TrimBlanks(fields_[column]).empty()) return std::nullopt;
+  return Number(column);
+}
+
+void CsvReader::Fail(int column, std::string_view problem) const {
+  throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
+                   std::to_string(TextColumn(line_, field_starts_[column])) + ": column '" +
+                   columns_[column] + "' value " + Quoted(fields_[column]) + ": " +
+                   std::string(problem));
+}
+
+void CsvReader::FailLine(std::string_view problem) const {
+  throw InputError(path_ + ":" + std::to_string(line_number_) + ": " + std::string(problem));
+}
+
+}  // namespace eocal::io

@@ -1,0 +1,120 @@
+#include "eocal/io/yaml_reader.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "eocal/geo/input_error.h"
+#include "eocal/io/number.h"
+
+namespace eocal::io {
+namespace {
+
+std::string Location(const std::string& path, const YAML::Mark& mark) {
+  if (mark.is_null()) return path;
+  return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+std::string ShortValue(const YAML::Node& node) {
+  if (!node.IsScalar()) {
+    return node.IsMap() ? "a mapping" : node.IsSequence() ? "a list" : "nothing";
+  }
+  constexpr std::size_t kMaxShown = 40;
+  const std::string& value = node.Scalar();
+  std::string s(1, '\'');
+  s.append(value, 0, kMaxShown);
+  if (value.size() > kMaxShown) s.append("...");
+  s.push_back('\'');
+  return s;
+}
+
+}  // namespace
+
+YamlFile::YamlFile(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path_, ec)) {
+    throw InputError(path_ + ": is a folder, not a file");
+  }
+  std::ifstream in(path_, std::ios::binary);  // read-only, never opened for writing
+  if (!in) throw InputError(path_ + ": cannot open for reading: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    root_ = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw InputError(Location(path_, e.mark) + ": not valid YAML: " + e.msg);
+  }
+  if (!root_.IsDefined() || root_.IsNull()) {
+    throw InputError(path_ + ":1:1: empty file: expected a YAML mapping with a 'format' key");
+  }
+  if (!root_.IsMap()) Fail(root_, "expected a YAML mapping with a 'format' key at the top");
+}
+
+void YamlFile::RequireFormat(std::string_view expected) const {
+  const YAML::Node format = root_["format"];
+  if (!format) {
+    Fail(root_, "missing key 'format' (expected 'format: " + std::string(expected) + "')");
+  }
+  if (!format.IsScalar()) Fail(format, "key 'format' must be a string");
+  const std::string value = format.Scalar();
+  if (value == expected) return;
+  const std::string_view kind = expected.substr(0, expected.find('/'));
+  if (value.starts_with(std::string(kind) + "/")) {
+    Fail(format, "key 'format' value '" + value + "': unknown format version; this eocal reads '" +
+                     std::string(expected) + "'");
+  }
+  Fail(format, "key 'format' value '" + value + "': not a " + std::string(kind) +
+                   " file (expected '" + std::string(expected) + "')");
+}
+
+YAML::Node YamlFile::Require(const YAML::Node& map, std::string_view key) const {
+  YAML::Node value = map[std::string(key)];
+  if (!value) Fail(map, "missing key '" + std::string(key) + "'");
+  return value;
+}
+
+const YAML::Node& YamlFile::RequireMap(const YAML::Node& node, std::string_view what) const {
+  if (!node.IsMap()) Fail(node, std::string(what) + ": expected a mapping, found " + ShortValue(node));
+  return node;
+}
+
+const YAML::Node& YamlFile::RequireSequence(const YAML::Node& node, std::string_view what) const {
+  if (!node.IsSequence()) Fail(node, std::string(what) + ": expected a list, found " + ShortValue(node));
+  return node;
+}
+
+double YamlFile::Number(const YAML::Node& node, std::string_view what) const {
+  if (node.IsScalar()) {
+    if (const auto value = ParseFiniteDouble(node.Scalar())) return *value;
+  }
+  Fail(node, std::string(what) + ": expected a finite number, found " + ShortValue(node));
+}
+
+std::string YamlFile::String(const YAML::Node& node, std::string_view what) const {
+  if (!node.IsScalar()) Fail(node, std::string(what) + ": expected a string, found " + ShortValue(node));
+  return node.Scalar();
+}
+
+std::vector<double> YamlFile::Numbers(const YAML::Node& node, std::size_t n,
+                                      std::string_view what) const {
+  RequireSequence(node, what);
+  if (node.size() != n) {
+    Fail(node, std::string(what) + ": expected " + std::to_string(n) + " numbers, found " +
+                   std::to_string(node.size()));
+  }
+  std::vector<double> values;
+  for (const YAML::Node& item : node) values.push_back(Number(item, what));
+  return values;
+}
+
+void YamlFile::Fail(const YAML::Node& node, std::string_view problem) const {
+  throw InputError(Where(node) + ": " + std::string(problem));
+}
+
+std::string YamlFile::Where(const YAML::Node& node) const {
+  return Location(path_, node.Mark());
+}
+
+}  // namespace eocal::io

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs, with apt, exactly the Debian 12 packages eocal builds and tests with.
+# Idempotent: packages already present are left alone, and apt-get update runs
+# only when something is missing.
+set -euo pipefail
+
+packages=(
+  build-essential       # g++ 12, make
+  cmake                 # >= 3.25 on Debian 12
+  ninja-build           # the build tool the presets use
+  pkg-config
+  libeigen3-dev         # linear algebra
+  libceres-dev          # nonlinear least squares (pulls glog, gflags, SuiteSparse)
+  libgeographiclib-dev  # WGS-84 geodetic <-> ECEF, local east-north-up frames
+  libyaml-cpp-dev       # calibration, noise and scenario files
+  libcli11-dev          # the command line
+  nlohmann-json3-dev    # JSON outputs
+  libgtest-dev libgmock-dev  # unit tests
+  libbenchmark-dev      # benchmarks in tests/bench/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  echo "install-deps: installing ${missing[*]}" >&2
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

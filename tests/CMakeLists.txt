@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# eocal_add_test(NAME module/name_test SOURCES ... LIBS ...): one GoogleTest
+# executable, its cases registered with ctest as module/name_test.Case.
+function(eocal_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  string(REPLACE "/" "_" target ${T_NAME})
+  add_executable(${target} ${T_SOURCES})
+  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main eocal_warnings)
+  target_compile_definitions(${target} PRIVATE
+    EOCAL_BINARY="$<TARGET_FILE:eocal>"
+    EOCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EOCAL_MAKE_EXAMPLE_FLIGHT="$<TARGET_FILE:make_example_flight>")
+  gtest_discover_tests(${target} TEST_PREFIX "${T_NAME}." DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(geo)
+add_subdirectory(io)
+add_subdirectory(apps)
+if(EOCAL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,98 @@
+// The model compiles for ceres::Jet, its values agree with double, and its
+// automatic derivatives agree with finite differences.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "eocal/geo/model.h"
+#include "eocal/geo/pointing.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::geo {
+
+using Jet5 = ceres::Jet<double, kNumParameters>;
+
+// Explicit instantiation: every templated path of the model must compile for Jets.
+template struct SightingT<Jet5>;
+template struct Misalignment<Jet5>;
+template Matrix3<Jet5> RotX<Jet5>(const Jet5&);
+template Matrix3<Jet5> RotY<Jet5>(const Jet5&);
+template Matrix3<Jet5> RotZ<Jet5>(const Jet5&);
+template Matrix3<Jet5> BodyFromView<Jet5>(const Jet5&, const Jet5&);
+template Vector3<Jet5> ViewAxisInBody<Jet5>(const Jet5&, const Jet5&);
+template Matrix3<Jet5> NedFromBody<Jet5>(const Jet5&, const Jet5&, const Jet5&);
+template Matrix3<Jet5> EcefFromNed<Jet5>(const Jet5&, const Jet5&);
+template Misalignment<Jet5> MisalignmentFrom<Jet5>(const Jet5*);
+template Matrix3<Jet5> CorrectedNedFromBody<Jet5>(const SightingT<Jet5>&, const Misalignment<Jet5>&);
+template Vector3<Jet5> TargetOffsetInNed<Jet5>(const SightingT<Jet5>&, const Misalignment<Jet5>&,
+                                               const Vector3<Jet5>&);
+template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
+                                          const Misalignment<Jet5>&, const Vector3<Jet5>&);
+template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
+                                          const Jet5*, const Vector3<Jet5>&);
+template GimbalReading<Jet5> PointAt<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
+                                           const Vector3<Jet5>&, const Misalignment<Jet5>&,
+                                           const Vector3<Jet5>&);
+
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180;
+
+Sighting ObliqueSighting() {
+  Sighting s;
+  s.lat_rad = 44.96 * kRad;
+  s.lon_rad = 124.52 * kRad;
+  s.height_m = 3155;
+  s.roll_rad = 4 * kRad;
+  s.pitch_rad = 1.5 * kRad;
+  s.yaw_rad = 93 * kRad;
+  s.gimbal_azimuth_rad = 131 * kRad;
+  s.gimbal_pitch_rad = 48 * kRad;
+  s.range_m = 4321;
+  return s;
+}
+
+TEST(ModelJet, ValuesAgreeWithDoubleTo1e12) {
+  const Sighting s = ObliqueSighting();
+  const Eigen::Vector3d p = EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+  const Eigen::Vector3d lever(0.3, -0.2, 0.1);
+  InstallationErrors e;
+  e << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 0.097 * kRad;
+
+  Jet5 e_jet[kNumParameters];
+  for (int k = 0; k < kNumParameters; ++k) e_jet[k] = Jet5(e[k], k);
+  const Vector3<Jet5> t_jet =
+      TargetInEcef(s.Cast<Jet5>(), p.cast<Jet5>().eval(), e_jet, lever.cast<Jet5>().eval());
+  const Eigen::Vector3d t = TargetInEcef(s, p, e.data(), lever);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(t_jet[i].a, t[i], 1e-12 * t.norm());
+}
+
+TEST(ModelJet, DerivativesWithRespectToTheErrorsMatchCentralDifferences) {
+  const Sighting s = ObliqueSighting();
+  const Eigen::Vector3d p = EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+  const Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  InstallationErrors e;
+  e << 0.3 * kRad, -0.05 * kRad, 0.2 * kRad, -0.2 * kRad, 0.1 * kRad;
+  Jet5 e_jet[kNumParameters];
+  for (int k = 0; k < kNumParameters; ++k) e_jet[k] = Jet5(e[k], k);
+  const Vector3<Jet5> t_jet =
+      TargetInEcef(s.Cast<Jet5>(), p.cast<Jet5>().eval(), e_jet, lever.cast<Jet5>().eval());
+
+  // Step h: truncation ~ range h^2 ~ 4e-11 m, rounding ~ 1e-9 m / h ~ 0.01 m/rad.
+  constexpr double kStep = 1e-7, kTolerance_m_per_rad = 0.05;
+  for (int k = 0; k < kNumParameters; ++k) {
+    InstallationErrors plus = e, minus = e;
+    plus[k] += kStep;
+    minus[k] -= kStep;
+    const Eigen::Vector3d numeric =
+        (TargetInEcef(s, p, plus.data(), lever) - TargetInEcef(s, p, minus.data(), lever)) /
+        (2 * kStep);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(t_jet[i].v[k], numeric[i], kTolerance_m_per_rad) << "d/d " << kParameters[k].key;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eocal::geo

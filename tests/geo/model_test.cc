@@ -1,0 +1,193 @@
+// The model of INTERFACE.md section 1, checked against geometry a person can
+// work out by hand.
+#include "eocal/geo/model.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include "eocal/geo/geolocator.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::geo {
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180;
+constexpr double kPositionTolerance_m = 1e-6;
+
+// Level flight heading north at 3155 m over north-east China.
+Sighting LevelNorthbound(double gimbal_azimuth_deg, double gimbal_pitch_deg, double range_m) {
+  Sighting s;
+  s.lat_rad = 44.95 * kRad;
+  s.lon_rad = 124.58 * kRad;
+  s.height_m = 3155;
+  s.gimbal_azimuth_rad = gimbal_azimuth_deg * kRad;
+  s.gimbal_pitch_rad = gimbal_pitch_deg * kRad;
+  s.range_m = range_m;
+  return s;
+}
+
+Geodetic PlatformOf(const Sighting& s) { return {s.lat_rad, s.lon_rad, s.height_m}; }
+
+// The target's east, north, up (metres) from the platform.
+Eigen::Vector3d EnuOffset(const Sighting& s, const InstallationErrors& errors = InstallationErrors::Zero(),
+                          const Eigen::Vector3d& lever = Eigen::Vector3d::Zero()) {
+  return EnuFrame(PlatformOf(s)).EnuFromEcef(Geolocator(errors, lever).LocateInEcef(s));
+}
+
+TEST(EcefFromNed, EqualsRzOfLongitudeTimesRyOfMinusLatitudeMinusHalfPi) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> lat(-std::numbers::pi / 2, std::numbers::pi / 2);
+  std::uniform_real_distribution<double> lon(-std::numbers::pi, 2 * std::numbers::pi);
+  for (int i = 0; i < 100; ++i) {
+    const double b = lat(rng), l = lon(rng);
+    const Matrix3<double> expected = RotZ(l) * RotY(-b - std::numbers::pi / 2);
+    EXPECT_TRUE(EcefFromNed(b, l).isApprox(expected, 1e-14)) << "B " << b << " L " << l;
+  }
+}
+
+TEST(EcefFromNed, AtEquatorAndPrimeMeridianNorthIsZEastIsYDownIsMinusX) {
+  const Matrix3<double> m = EcefFromNed(0.0, 0.0);
+  EXPECT_TRUE(m.col(0).isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(m.col(1).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(m.col(2).isApprox(-Eigen::Vector3d::UnitX()));
+}
+
+TEST(ViewAxisInBody, IsThirdColumnOfBodyFromView) {
+  for (const double beta : {-2.0, 0.0, 0.7, 3.1}) {
+    for (const double alpha : {0.0, 0.4, 1.5707963267948966, 2.5}) {
+      EXPECT_TRUE(ViewAxisInBody(beta, alpha).isApprox(BodyFromView(beta, alpha).col(2), 1e-15));
+    }
+  }
+}
+
+TEST(Model, NadirSightingInLevelFlightLandsStraightBelowAtRangeMetresDown) {
+  const Sighting s = LevelNorthbound(0, 0, 3000);
+  const Geodetic target = Geolocator().Locate(s);
+  EXPECT_NEAR(target.lat_rad, s.lat_rad, 1e-12);
+  EXPECT_NEAR(target.lon_rad, s.lon_rad, 1e-12);
+  EXPECT_NEAR(target.height_m, s.height_m - 3000, kPositionTolerance_m);
+}
+
+TEST(Model, ForwardSightingAtZeroYawLandsNorthAtTheSameHeightToFirstOrder) {
+  const double range_m = 3000;
+  const Sighting s = LevelNorthbound(0, 90, range_m);
+  const Geodetic target = Geolocator().Locate(s);
+  EXPECT_GT(target.lat_rad, s.lat_rad);
+  EXPECT_NEAR(target.lon_rad, s.lon_rad, 1e-12);
+  // The level line of sight leaves the curved ellipsoid: the height grows by
+  // range^2 / (2 rho), second order, rho >= 6335 km (the smallest radius).
+  const double second_order_m = range_m * range_m / (2 * 6335e3);
+  EXPECT_GT(target.height_m - s.height_m, 0.0);
+  EXPECT_LE(target.height_m - s.height_m, second_order_m);
+  const Eigen::Vector3d enu = EnuOffset(s);
+  EXPECT_NEAR(enu.x(), 0, kPositionTolerance_m);
+  EXPECT_NEAR(enu.y(), range_m, kPositionTolerance_m);
+  EXPECT_NEAR(enu.z(), 0, kPositionTolerance_m);
+}
+
+TEST(Model, RightAzimuthLooksEastAndRollRightTiltsTheNadirWest) {
+  // beta = +90 (right wing) at heading north looks east.
+  EXPECT_TRUE(EnuOffset(LevelNorthbound(90, 90, 1000)).isApprox(Eigen::Vector3d(1000, 0, 0), 1e-9));
+  // Right wing down by 10 deg: the body's down axis leans west.
+  Sighting s = LevelNorthbound(0, 0, 1000);
+  s.roll_rad = 10 * kRad;
+  const Eigen::Vector3d enu = EnuOffset(s);
+  EXPECT_NEAR(enu.x(), -1000 * std::sin(10 * kRad), kPositionTolerance_m);
+  EXPECT_NEAR(enu.y(), 0, kPositionTolerance_m);
+}
+
+// Each installation error, for a geometry where its effect is plain: the
+// target moves by range * sin(error) in the expected direction.
+struct ErrorCase {
+  Parameter parameter;
+  double gimbal_pitch_deg;  // 0 = nadir, 90 = forward
+  Eigen::Vector3d unit_shift_enu;
+};
+
+class InstallationErrorEffect : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(InstallationErrorEffect, MovesTheTargetTheExpectedWay) {
+  const ErrorCase c = GetParam();
+  constexpr double kRange_m = 3000, kError = 0.5 * kRad;
+  const Sighting s = LevelNorthbound(0, c.gimbal_pitch_deg, kRange_m);
+  InstallationErrors errors = InstallationErrors::Zero();
+  errors[c.parameter] = kError;
+  const Eigen::Vector3d shift = EnuOffset(s, errors) - EnuOffset(s);
+  const Eigen::Vector3d expected = kRange_m * std::sin(kError) * c.unit_shift_enu;
+  // The rest of the shift is second order: range * (1 - cos(error)).
+  const double second_order_m = kRange_m * (1 - std::cos(kError)) + kPositionTolerance_m;
+  EXPECT_NEAR(shift.x(), expected.x(), second_order_m) << kParameters[c.parameter].key;
+  EXPECT_NEAR(shift.y(), expected.y(), second_order_m) << kParameters[c.parameter].key;
+  EXPECT_NEAR(shift.z(), expected.z(), second_order_m) << kParameters[c.parameter].key;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FiveErrors, InstallationErrorEffect,
+    ::testing::Values(
+        // POS yaw turns a forward line of sight to the east (clockwise seen from above).
+        ErrorCase{kPosYaw, 90, Eigen::Vector3d(1, 0, 0)},
+        // POS pitch tips the nadir forward: north.
+        ErrorCase{kPosPitch, 0, Eigen::Vector3d(0, 1, 0)},
+        // POS roll rolls the right wing down: the nadir leans west.
+        ErrorCase{kPosRoll, 0, Eigen::Vector3d(-1, 0, 0)},
+        // Gimbal azimuth turns a forward line of sight to the right: east.
+        ErrorCase{kGimbalAzimuth, 90, Eigen::Vector3d(1, 0, 0)},
+        // Gimbal pitch tips the nadir toward the nose: north.
+        ErrorCase{kGimbalPitch, 0, Eigen::Vector3d(0, 1, 0)}),
+    [](const auto& info) { return std::string(kParameters[info.param.parameter].key); });
+
+TEST(Model, YawAndAzimuthErrorsDoNotMoveANadirSighting) {
+  const Sighting s = LevelNorthbound(0, 0, 3000);
+  for (const Parameter p : {kPosYaw, kGimbalAzimuth}) {
+    InstallationErrors errors = InstallationErrors::Zero();
+    errors[p] = 0.5 * kRad;
+    EXPECT_LT((EnuOffset(s, errors) - EnuOffset(s)).norm(), kPositionTolerance_m);
+  }
+}
+
+TEST(Model, LeverArmShiftsTheTargetByTheBodyOffset) {
+  // Level, heading north: body x = north, y = east, z = down.
+  const Sighting s = LevelNorthbound(0, 0, 3000);
+  const Eigen::Vector3d lever(2.0, -1.0, 0.5);
+  const Eigen::Vector3d shift = EnuOffset(s, InstallationErrors::Zero(), lever) - EnuOffset(s);
+  EXPECT_TRUE(shift.isApprox(Eigen::Vector3d(-1.0, 2.0, -0.5), 1e-9)) << shift.transpose();
+}
+
+TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatrices) {
+  // INTERFACE.md: T = P + M_gp * Rz(dpsi)Ry(dtheta)Rx(dphi) M_pb * (lever +
+  // Rz(dbeta)Ry(dalpha) M_bv [0 0 R]^T), every matrix from RotX/RotY/RotZ.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> small(-0.05, 0.05);
+  for (int i = 0; i < 50; ++i) {
+    Sighting s;
+    s.lat_rad = angle(rng) / 2;
+    s.lon_rad = angle(rng);
+    s.height_m = 5000 * (1 + small(rng));
+    s.roll_rad = angle(rng) / 6;
+    s.pitch_rad = angle(rng) / 6;
+    s.yaw_rad = angle(rng);
+    s.gimbal_azimuth_rad = angle(rng);
+    s.gimbal_pitch_rad = angle(rng) / 2;
+    s.range_m = 4000;
+    InstallationErrors e;
+    for (int k = 0; k < kNumParameters; ++k) e[k] = small(rng);
+    const Eigen::Vector3d lever(small(rng), small(rng), small(rng));
+
+    const Eigen::Vector3d p = EcefFromGeodetic(PlatformOf(s));
+    const Matrix3<double> m_gp = RotZ(s.lon_rad) * RotY(-s.lat_rad - std::numbers::pi / 2);
+    const Matrix3<double> m_pb = RotZ(e[kPosYaw]) * RotY(e[kPosPitch]) * RotX(e[kPosRoll]) *
+                                 RotZ(s.yaw_rad) * RotY(s.pitch_rad) * RotX(s.roll_rad);
+    const Matrix3<double> m_bv = RotZ(e[kGimbalAzimuth]) * RotY(e[kGimbalPitch]) *
+                                 RotZ(s.gimbal_azimuth_rad) * RotY(s.gimbal_pitch_rad);
+    const Eigen::Vector3d expected =
+        p + m_gp * m_pb * (lever + m_bv * Eigen::Vector3d(0, 0, s.range_m));
+    EXPECT_LT((TargetInEcef(s, p, e.data(), lever) - expected).norm(), 1e-8);
+    EXPECT_LT((Geolocator(e, lever).LocateInEcef(s) - expected).norm(), 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace eocal::geo
