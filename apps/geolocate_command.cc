@@ -8,7 +8,9 @@
 
 #include "command.h"
 #include "eocal/geo/geolocator.h"
+#include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
+#include "eocal/io/control_points.h"
 #include "eocal/io/geolocate_file.h"
 
 namespace eocal::apps {
@@ -17,6 +19,7 @@ namespace {
 struct GeolocateOptions {
   std::string measurements_path;
   std::string calibration_path;  // empty: before correction
+  std::string control_points_path;  // empty: no error columns
   std::string output_path;
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
 };
@@ -30,15 +33,30 @@ int RunGeolocate(const GeolocateOptions& options) {
     calibration.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
                                        options.lever_arm_m[2]};
   }
+  std::vector<io::ControlPoint> control_points;
+  if (!options.control_points_path.empty()) {
+    io::RefuseOutputOverInput(options.output_path, {options.control_points_path});
+    control_points = io::ReadControlPoints(options.control_points_path);
+  }
   const geo::Geolocator geolocator(calibration.parameters_rad, calibration.lever_arm_in_body_m);
-  const io::GeolocateFileSummary summary =
-      io::GeolocateFile(options.measurements_path, options.output_path, geolocator);
+  const io::GeolocateFileSummary summary = io::GeolocateFile(
+      options.measurements_path, options.output_path, geolocator, control_points);
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")
                     : "with the " + calibration.method + " calibration " +
                           options.calibration_path)
             << " -> " << options.output_path << "\n";
+  if (!control_points.empty()) {
+    std::cout << summary.rows_with_control_point
+              << " sightings have error columns (target minus control point, metres ENU)\n";
+    if (summary.rows_with_unknown_target > 0) {
+      std::cout << "warning: " << summary.rows_with_unknown_target
+                << " sightings name a target_id not in " << options.control_points_path
+                << " (first: '" << summary.first_unknown_target
+                << "'); their error columns are empty\n";
+    }
+  }
   return 0;
 }
 
@@ -58,6 +76,9 @@ Command AddGeolocateCommand(CLI::App& app) {
   sub->add_option("--calibration", options->calibration_path,
                   "calibration YAML (format eocal-calibration/1); without it, targets are "
                   "geo-located before correction (all five errors zero)");
+  sub->add_option("--control-points", options->control_points_path,
+                  "control-points CSV: adds error_east_m, error_north_m, error_up_m (target "
+                  "minus the row's control point, metres, in its east-north-up frame)");
   sub->add_option("-o,--output", options->output_path,
                   "output CSV, written atomically; must not be the input")
       ->required();

@@ -7,12 +7,12 @@ function(eocal_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   string(REPLACE "/" "_" target ${T_NAME})
   add_executable(${target} ${T_SOURCES})
-  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main eocal_warnings)
+  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest GTest::gtest_main eocal_warnings)
   target_compile_definitions(${target} PRIVATE
     EOCAL_BINARY="$<TARGET_FILE:eocal>"
     EOCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EOCAL_MAKE_EXAMPLE_FLIGHT="$<TARGET_FILE:make_example_flight>")
-  gtest_discover_tests(${target} TEST_PREFIX "${T_NAME}." DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} TEST_PREFIX "${T_NAME}." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
 add_subdirectory(geo)

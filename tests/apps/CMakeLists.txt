@@ -1,0 +1,8 @@
+eocal_add_test(NAME apps/cli_test SOURCES cli_test.cc LIBS eocal::io)
+eocal_add_test(NAME apps/geolocate_e2e_test SOURCES geolocate_e2e_test.cc LIBS eocal::io)
+eocal_add_test(NAME apps/bad_input_test SOURCES bad_input_test.cc LIBS eocal::io)
+eocal_add_test(NAME apps/examples_test SOURCES examples_test.cc LIBS eocal::io)
+foreach(t cli geolocate_e2e bad_input examples)
+  target_include_directories(apps_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  add_dependencies(apps_${t}_test eocal make_example_flight)
+endforeach()

@@ -4,8 +4,10 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "eocal/geo/geolocator.h"
+#include "eocal/io/control_points.h"
 
 namespace eocal::io {
 
@@ -13,8 +15,19 @@ namespace eocal::io {
 inline constexpr const char* kTargetColumns[] = {"target_lat_deg", "target_lon_deg",
                                                  "target_height_m"};
 
+/// The columns appended, after kTargetColumns, when control points are given:
+/// the target minus the control point its row names, in metres, in the
+/// control point's local east-north-up frame.
+inline constexpr const char* kErrorColumns[] = {"error_east_m", "error_north_m", "error_up_m"};
+
 struct GeolocateFileSummary {
   std::size_t rows = 0;  ///< data rows read and written
+  /// Rows with an error vector (their target_id names a given control point).
+  std::size_t rows_with_control_point = 0;
+  /// Rows whose non-empty target_id names no given control point (their error
+  /// columns are left empty), and the first such id.
+  std::size_t rows_with_unknown_target = 0;
+  std::string first_unknown_target;
 };
 
 /// Streams `measurements_path` through `geolocator` into `output_path`:
@@ -22,10 +35,13 @@ struct GeolocateFileSummary {
 /// target_lon_deg, target_height_m (shortest exact decimal form). Row order
 /// is the input's; comment and blank lines are not copied. Memory is one row
 /// and fixed buffers. The output is written atomically; an output path that
-/// names the input is refused. Throws InputError for bad input, including an
-/// input that already has one of the target columns.
+/// names the input is refused. When `control_points` is not empty the
+/// kErrorColumns follow, for rows whose target_id names one of them. Throws
+/// InputError for bad input, including an input that already has one of the
+/// appended columns.
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
-                                   const geo::Geolocator& geolocator);
+                                   const geo::Geolocator& geolocator,
+                                   const std::vector<ControlPoint>& control_points = {});
 
 }  // namespace eocal::io

@@ -1,0 +1,139 @@
+// Every kind of bad input: exit status 2 and one line on standard error that
+// names the file, the line and column, and the offending value.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadFile;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kHeader =
+    "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+    "gimbal_pitch_deg,range_m\n";
+const std::string kGoodRow = "P1,44.95,124.58,3155,1,2,90,45,30,5000\n";
+const std::string kGoodCalibration =
+    "format: eocal-calibration/1\nmethod: linear\nparameters_deg:\n  pos_yaw: 0.2\n"
+    "  pos_pitch: 0\n  pos_roll: 0\n  gimbal_azimuth: 0\n  gimbal_pitch: 0\n";
+
+struct Case {
+  const char* name;
+  std::string measurements = kHeader + kGoodRow;
+  std::string control_points;  // "" = not passed
+  std::string calibration;     // "" = not passed
+  std::string expected;        // in the message, after "m.csv" etc.
+};
+
+class BadInput : public ::testing::TestWithParam<Case> {};
+
+TEST_P(BadInput, ExitsTwoWithOneLineNamingWhereAndWhat) {
+  const Case& c = GetParam();
+  TempDir dir;
+  std::vector<std::string> args = {"geolocate", "--measurements", dir.Write("m.csv", c.measurements),
+                                   "-o", dir / "t.csv"};
+  if (!c.control_points.empty()) {
+    args.insert(args.end(), {"--control-points", dir.Write("g.csv", c.control_points)});
+  }
+  if (!c.calibration.empty()) {
+    args.insert(args.end(), {"--calibration", dir.Write("c.yaml", c.calibration)});
+  }
+  const auto r = RunEocal(args);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, ::testing::StartsWith("eocal: error: " + dir.path() + "/"));
+  EXPECT_THAT(r.err, HasSubstr(c.expected));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv")) << "no output on bad input";
+}
+
+Case Measurements(const char* name, const std::string& row, const std::string& expected) {
+  Case c{name};
+  c.measurements = kHeader + kGoodRow + row;
+  c.expected = "m.csv" + expected;
+  return c;
+}
+
+Case ControlPoints(const char* name, const std::string& text, const std::string& expected) {
+  Case c{name};
+  c.control_points = text;
+  c.expected = "g.csv" + expected;
+  return c;
+}
+
+Case Calibration(const char* name, const std::string& text, const std::string& expected) {
+  Case c{name};
+  c.calibration = text;
+  c.expected = "c.yaml" + expected;
+  return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Geolocate, BadInput,
+    ::testing::Values(
+        Measurements("UnparsableNumber", "P1,44.95,124.58,3155,1,2,north,45,30,5000\n",
+                     ":3:26: column 'yaw_deg' value 'north': not a finite number"),
+        Measurements("EmptyNumber", "P1,44.95,124.58,3155,1,2,90,45,,5000\n",
+                     ":3:32: column 'gimbal_pitch_deg' value '': a number is required"),
+        Measurements("NaN", "P1,NaN,124.58,3155,1,2,90,45,30,5000\n",
+                     ":3:4: column 'lat_deg' value 'NaN': not a finite number"),
+        Measurements("Inf", "P1,44.95,124.58,-inf,1,2,90,45,30,5000\n",
+                     ":3:17: column 'height_m' value '-inf': not a finite number"),
+        Measurements("LatitudeOutOfRange", "P1,-90.01,124.58,3155,1,2,90,45,30,5000\n",
+                     ":3:4: column 'lat_deg' value '-90.01': latitude outside [-90, 90] degrees"),
+        Measurements("LongitudeOutOfRange", "P1,44.95,360.5,3155,1,2,90,45,30,5000\n",
+                     ":3:10: column 'lon_deg' value '360.5': longitude outside [-180, 360)"),
+        Measurements("RangeNotPositive", "P1,44.95,124.58,3155,1,2,90,45,30,0\n",
+                     ":3:35: column 'range_m' value '0': range must be > 0 metres"),
+        Measurements("WrongFieldCount", "P1,44.95,124.58\n",
+                     ":3: row has 3 fields but the header has 10"),
+        Case{"MissingColumn", "lat_deg,lon_deg\n1,2\n", "", "",
+             "m.csv:1:1: missing column 'height_m' in the header row"},
+        Case{"EmptyFile", "", "", "", "m.csv:1: empty file"},
+        ControlPoints("DuplicateControlPointId",
+                      "id,lat_deg,lon_deg,height_m\nP1,44.9,124.5,155\nP1,44.9,124.5,156\n",
+                      ":3:1: column 'id' value 'P1': duplicate id, first defined on line 2"),
+        Calibration("CalibrationWithoutFormat", "method: linear\n",
+                    ":1:1: missing key 'format'"),
+        Calibration("CalibrationOfUnknownVersion", "format: eocal-calibration/9\n",
+                    ":1:9: key 'format' value 'eocal-calibration/9': unknown format version"),
+        Calibration("CalibrationValueOfWrongType",
+                    kGoodCalibration.substr(0, kGoodCalibration.find("  pos_pitch")) +
+                        "  pos_pitch: {deg: 1}\n",
+                    ":5:14: key 'parameters_deg.pos_pitch': expected a finite number, found a "
+                    "mapping"),
+        Calibration("CalibrationEmpty", " \n", ":1:1: empty file")),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(BadInputFiles, MissingInputFileIsNamed) {
+  TempDir dir;
+  const auto r = RunEocal({"geolocate", "--measurements", dir / "absent.csv", "-o", dir / "t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_EQ(r.err, "eocal: error: " + (dir / "absent.csv") +
+                       ": cannot open for reading: No such file or directory\n");
+}
+
+TEST(BadInputFiles, OutputThatNamesTheInputIsRefusedAndTheInputIsUntouched) {
+  TempDir dir;
+  const std::string m = dir.Write("m.csv", kHeader + kGoodRow);
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", m});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("would overwrite the input"));
+  EXPECT_EQ(ReadFile(m), kHeader + kGoodRow);
+}
+
+TEST(BadInputFiles, OutputInAMissingFolderIsRefused) {
+  TempDir dir;
+  const std::string m = dir.Write("m.csv", kHeader + kGoodRow);
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "no/such/t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot create output in folder"));
+}
+
+}  // namespace
+}  // namespace eocal

@@ -1,0 +1,130 @@
+// eocal geolocate on the bundled example flight, end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <map>
+
+#include "eocal/io/csv_reader.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kMeasurements = kExamples + "/measurements.csv";
+const std::string kControlPoints = kExamples + "/control_points.csv";
+const std::string kTruth = kExamples + "/calibration_truth.yaml";
+
+// Mean of the east, north, up errors of one flight line's sightings, and the
+// standard error of that mean (sample std / sqrt(n)), from the output.
+struct ErrorStats {
+  std::size_t n = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d standard_error = Eigen::Vector3d::Zero();
+};
+
+std::map<std::string, ErrorStats> ErrorsByRoute(const std::string& targets_csv) {
+  io::CsvReader csv(targets_csv);
+  const int id = csv.RequireColumn("route");
+  const int e[3] = {csv.RequireColumn("error_east_m"), csv.RequireColumn("error_north_m"),
+                    csv.RequireColumn("error_up_m")};
+  std::map<std::string, std::vector<Eigen::Vector3d>> errors;
+  while (csv.Next()) {
+    errors[std::string(csv.field(id))].emplace_back(csv.Number(e[0]), csv.Number(e[1]),
+                                                    csv.Number(e[2]));
+  }
+  std::map<std::string, ErrorStats> stats;
+  for (const auto& [target, list] : errors) {
+    ErrorStats& s = stats[target];
+    s.n = list.size();
+    for (const Eigen::Vector3d& v : list) s.mean += v / s.n;
+    Eigen::Vector3d var = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& v : list) var += (v - s.mean).cwiseAbs2() / (s.n - 1);
+    s.standard_error = (var / s.n).cwiseSqrt();
+  }
+  return stats;
+}
+
+TEST(GeolocateEndToEnd, WritesOneTargetPerSightingWithoutACalibration) {
+  TempDir dir;
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, HasSubstr("geolocated 160 sightings before correction"));
+  EXPECT_THAT(r.out, HasSubstr(dir / "t.csv"));
+  io::CsvReader in(kMeasurements), out(dir / "t.csv");
+  EXPECT_EQ(out.header_text(),
+            in.header_text() + ",target_lat_deg,target_lon_deg,target_height_m");
+  while (in.Next()) {
+    ASSERT_TRUE(out.Next());
+    EXPECT_THAT(std::string(out.row_text()), ::testing::StartsWith(std::string(in.row_text()) + ","));
+  }
+  EXPECT_FALSE(out.Next());
+}
+
+TEST(GeolocateEndToEnd, TheTrueCalibrationRemovesTheBiasThatIsThereWithoutIt) {
+  // The example was made with known installation errors and the paper's
+  // noise. The errors bias each flight line's mean error one way (lines on
+  // opposite sides of a point the opposite way, so it shows per line, not
+  // per point). Test it as a chi-square: the sum over lines and axes of
+  // (mean / standard error)^2 has 12 degrees of freedom when only noise is
+  // left; its 99.9 % point is 32.91.
+  constexpr double kChiSquare999For12Dof = 32.91;
+  TempDir dir;
+  const auto before = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                                kControlPoints, "-o", dir / "before.csv"});
+  ASSERT_EQ(before.exit_status, 0) << before.err;
+  const auto after = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                               kControlPoints, "--calibration", kTruth, "-o", dir / "after.csv"});
+  ASSERT_EQ(after.exit_status, 0) << after.err;
+  EXPECT_THAT(after.out, HasSubstr("160 sightings have error columns"));
+
+  auto chi_square = [](const std::map<std::string, ErrorStats>& stats) {
+    double sum = 0;
+    for (const auto& [route, s] : stats) {
+      EXPECT_EQ(s.n, 40u) << route;
+      sum += s.mean.cwiseQuotient(s.standard_error).squaredNorm();
+    }
+    return sum;
+  };
+  const auto stats_after = ErrorsByRoute(dir / "after.csv");
+  ASSERT_EQ(stats_after.size(), 4u);
+  EXPECT_LT(chi_square(stats_after), kChiSquare999For12Dof) << "bias left after correction";
+  EXPECT_GT(chi_square(ErrorsByRoute(dir / "before.csv")), 3 * kChiSquare999For12Dof)
+      << "the uncorrected example should be plainly biased";
+}
+
+TEST(GeolocateEndToEnd, LeverArmFlagShiftsEveryTarget) {
+  TempDir dir;
+  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.csv"})
+                .exit_status,
+            0);
+  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "--lever-arm-m", "0,0,-10", "-o", dir / "b.csv"})
+                .exit_status,
+            0);
+  // 10 m up the body z axis (up, for a nearly level aircraft): the error's up
+  // component grows by about 10 m.
+  const auto a = ErrorsByRoute(dir / "a.csv"), b = ErrorsByRoute(dir / "b.csv");
+  for (const auto& [target, s] : a) EXPECT_NEAR(b.at(target).mean.z() - s.mean.z(), 10.0, 0.1);
+}
+
+TEST(GeolocateEndToEnd, UnknownTargetIdsAreReportedNotDropped) {
+  TempDir dir;
+  const std::string cp = dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n");
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points", cp,
+                           "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("80 sightings have error columns"));
+  EXPECT_THAT(r.out, HasSubstr("warning: 80 sightings name a target_id not in"));
+}
+
+}  // namespace
+}  // namespace eocal

@@ -1,0 +1,82 @@
+#include "eocal/io/atomic_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+
+#include "testing/input_error.h"
+#include "testing/temp_dir.h"
+
+namespace eocal::io {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::InputErrorOf;
+using testing::ReadFile;
+using testing::TempDir;
+
+std::size_t FilesIn(const std::string& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(AtomicOutputFile, NothingAppearsUntilCommitAndNothingIsLeftIfNeverCommitted) {
+  TempDir dir;
+  const std::string p = dir / "out.csv";
+  {
+    AtomicOutputFile out(p);
+    out.Write("half a file");
+    EXPECT_FALSE(std::filesystem::exists(p));
+  }  // abandoned: e.g. an error half-way
+  EXPECT_FALSE(std::filesystem::exists(p));
+  EXPECT_EQ(FilesIn(dir.path()), 0u);
+}
+
+TEST(AtomicOutputFile, AbandonedRewriteLeavesThePreviousFileIntact) {
+  TempDir dir;
+  const std::string p = dir.Write("out.csv", "previous\n");
+  {
+    AtomicOutputFile out(p);
+    out.Write("new but unfinished");
+  }
+  EXPECT_EQ(ReadFile(p), "previous\n");
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
+}
+
+TEST(AtomicOutputFile, CommitReplacesTheFileWithAnOrdinaryReadableOne) {
+  TempDir dir;
+  const std::string p = dir.Write("out.csv", "previous\n");
+  WriteFileAtomically(p, "new\n");
+  EXPECT_EQ(ReadFile(p), "new\n");
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
+  struct stat st;
+  ASSERT_EQ(stat(p.c_str(), &st), 0);
+  EXPECT_TRUE(st.st_mode & S_IRGRP) << "mkstemp's 0600 must not leak into outputs";
+}
+
+TEST(AtomicOutputFile, MissingFolderIsAnInputError) {
+  EXPECT_THAT(InputErrorOf([] { AtomicOutputFile f("/nonexistent-folder/out.csv"); }),
+              HasSubstr("/nonexistent-folder/out.csv: cannot create output in folder"));
+}
+
+TEST(RefuseOutputOverInput, RefusesTheSameFileThroughAnyPath) {
+  TempDir dir;
+  const std::string input = dir.Write("m.csv", "x\n");
+  std::filesystem::create_symlink(input, dir / "link.csv");
+  for (const std::string& output :
+       {input, dir.path() + "/./m.csv", dir.path() + "/../" +
+                                            std::filesystem::path(dir.path()).filename().string() +
+                                            "/m.csv",
+        dir / "link.csv"}) {
+    EXPECT_THAT(InputErrorOf([&] { RefuseOutputOverInput(output, {input}); }),
+                HasSubstr("would overwrite the input"))
+        << output;
+  }
+  EXPECT_EQ(InputErrorOf([&] { RefuseOutputOverInput(dir / "other.csv", {input}); }), "");
+}
+
+}  // namespace
+}  // namespace eocal::io

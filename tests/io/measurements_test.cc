@@ -1,0 +1,134 @@
+#include "eocal/io/measurements.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "testing/input_error.h"
+#include "testing/temp_dir.h"
+
+namespace eocal::io {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::InputErrorOf;
+using testing::TempDir;
+
+constexpr double kRad = std::numbers::pi / 180;
+const std::string kHeader =
+    "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+    "gimbal_pitch_deg,range_m\n";
+const std::string kGoodRow = "P3,44.95,124.58,3155,1,2,90,45,30,5000\n";
+
+TEST(Measurements, ReadsDegreesAsRadiansAndOptionalColumns) {
+  TempDir dir;
+  const std::string p = dir.Write(
+      "m.csv",
+      "# a flight\n"
+      "range_m,route,gimbal_pitch_deg,gimbal_azimuth_deg,yaw_deg,pitch_deg,roll_deg,height_m,"
+      "lon_deg,lat_deg,time_s,target_id,extra\n"
+      "5000,L1,30,45,90,2,1,3155,124.58,44.95,12.5, P3 ,x\n"
+      "4000,,30,45,90,2,1,3155,-10,-44.95,,,y\n");
+  const std::vector<Measurement> rows = ReadMeasurements(p);
+  ASSERT_EQ(rows.size(), 2u);
+  const geo::Sighting& s = rows[0].sighting;
+  EXPECT_DOUBLE_EQ(s.lat_rad, 44.95 * kRad);
+  EXPECT_DOUBLE_EQ(s.lon_rad, 124.58 * kRad);
+  EXPECT_EQ(s.height_m, 3155);
+  EXPECT_DOUBLE_EQ(s.roll_rad, 1 * kRad);
+  EXPECT_DOUBLE_EQ(s.pitch_rad, 2 * kRad);
+  EXPECT_DOUBLE_EQ(s.yaw_rad, 90 * kRad);
+  EXPECT_DOUBLE_EQ(s.gimbal_azimuth_rad, 45 * kRad);
+  EXPECT_DOUBLE_EQ(s.gimbal_pitch_rad, 30 * kRad);
+  EXPECT_EQ(s.range_m, 5000);
+  EXPECT_EQ(rows[0].target_id, "P3");
+  EXPECT_EQ(rows[0].route, "L1");
+  EXPECT_EQ(rows[0].time_s, 12.5);
+  EXPECT_EQ(rows[0].line, 3u);
+  EXPECT_EQ(rows[1].target_id, "");
+  EXPECT_FALSE(rows[1].time_s.has_value());
+  EXPECT_EQ(rows[1].line, 4u);
+}
+
+TEST(Measurements, WriteThenReadGivesTheSameRows) {
+  TempDir dir;
+  Measurement m;
+  m.sighting = {0.78, 2.17, 3155.5, 0.01, -0.02, 1.6, -2.9, 0.8, 5432.1};
+  m.target_id = "P,1";  // needs quoting
+  m.route = "L1";
+  m.time_s = 3.25;
+  WriteMeasurements(dir / "m.csv", {m, m});
+  const std::vector<Measurement> back = ReadMeasurements(dir / "m.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].target_id, "P,1");
+  EXPECT_EQ(back[0].time_s, 3.25);
+  // Degrees written in shortest exact form: one rounding each way at most.
+  EXPECT_DOUBLE_EQ(back[1].sighting.lat_rad, m.sighting.lat_rad);
+  EXPECT_DOUBLE_EQ(back[1].sighting.gimbal_azimuth_rad, m.sighting.gimbal_azimuth_rad);
+  EXPECT_EQ(back[1].sighting.range_m, m.sighting.range_m);
+}
+
+TEST(Measurements, MissingColumnIsNamed) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", "lat_deg,lon_deg\n");
+  EXPECT_EQ(InputErrorOf([&] { ReadMeasurements(p); }),
+            p + ":1:1: missing column 'height_m' in the header row");
+}
+
+TEST(Measurements, TargetIdColumnIsRequiredOnlyWhenAskedFor) {
+  TempDir dir;
+  const std::string header_without_id = kHeader.substr(kHeader.find(',') + 1);
+  const std::string p = dir.Write("m.csv", header_without_id + "44.95,124.58,3155,1,2,90,45,30,5000\n");
+  EXPECT_EQ(ReadMeasurements(p).size(), 1u);
+  EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(p, {.require_target_id = true}); }),
+              HasSubstr("missing column 'target_id'"));
+}
+
+struct BadValue {
+  const char* name;
+  std::string row;  // replaces the good row
+  std::string expected;  // ":line:column: column 'name' value 'v': problem"
+};
+
+class MeasurementsBadValue : public ::testing::TestWithParam<BadValue> {};
+
+TEST_P(MeasurementsBadValue, IsRefusedNamingLineColumnAndValue) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", kHeader + kGoodRow + GetParam().row);
+  EXPECT_EQ(InputErrorOf([&] { ReadMeasurements(p); }), p + GetParam().expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryRule, MeasurementsBadValue,
+    ::testing::Values(
+        BadValue{"EmptyNumber", "P3,44.95,124.58,,1,2,90,45,30,5000\n",
+                 ":3:17: column 'height_m' value '': a number is required"},
+        BadValue{"Unparsable", "P3,44.95,124.58,3155,1,2,east,45,30,5000\n",
+                 ":3:26: column 'yaw_deg' value 'east': not a finite number"},
+        BadValue{"NaN", "P3,44.95,124.58,3155,nan,2,90,45,30,5000\n",
+                 ":3:22: column 'roll_deg' value 'nan': not a finite number"},
+        BadValue{"Inf", "P3,44.95,124.58,3155,1,2,90,45,30,inf\n",
+                 ":3:35: column 'range_m' value 'inf': not a finite number"},
+        BadValue{"LatitudeAbove90", "P3,90.5,124.58,3155,1,2,90,45,30,5000\n",
+                 ":3:4: column 'lat_deg' value '90.5': latitude outside [-90, 90] degrees"},
+        BadValue{"LatitudeBelowMinus90", "P3,-91,124.58,3155,1,2,90,45,30,5000\n",
+                 ":3:4: column 'lat_deg' value '-91': latitude outside [-90, 90] degrees"},
+        BadValue{"Longitude360", "P3,44.95,360,3155,1,2,90,45,30,5000\n",
+                 ":3:10: column 'lon_deg' value '360': longitude outside [-180, 360) degrees"},
+        BadValue{"LongitudeBelowMinus180", "P3,44.95,-180.5,3155,1,2,90,45,30,5000\n",
+                 ":3:10: column 'lon_deg' value '-180.5': longitude outside [-180, 360) degrees"},
+        BadValue{"RangeZero", "P3,44.95,124.58,3155,1,2,90,45,30,0\n",
+                 ":3:35: column 'range_m' value '0': range must be > 0 metres"},
+        BadValue{"RangeNegative", "P3,44.95,124.58,3155,1,2,90,45,30,-3\n",
+                 ":3:35: column 'range_m' value '-3': range must be > 0 metres"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Measurements, LongitudeEdgesOfTheRangeAreAccepted) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", kHeader + "P,0,-180,0,0,0,0,0,0,1\nP,0,359.999,0,0,0,0,0,0,1\n");
+  EXPECT_EQ(ReadMeasurements(p).size(), 2u);
+}
+
+}  // namespace
+}  // namespace eocal::io
