@@ -18,7 +18,7 @@ namespace {
 
 struct GeolocateOptions {
   std::string measurements_path;
-  std::string calibration_path;  // empty: before correction
+  std::string calibration_path;     // empty: before correction
   std::string control_points_path;  // empty: no error columns
   std::string output_path;
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
@@ -39,13 +39,12 @@ int RunGeolocate(const GeolocateOptions& options) {
     control_points = io::ReadControlPoints(options.control_points_path);
   }
   const geo::Geolocator geolocator(calibration.parameters_rad, calibration.lever_arm_in_body_m);
-  const io::GeolocateFileSummary summary = io::GeolocateFile(
-      options.measurements_path, options.output_path, geolocator, control_points);
+  const io::GeolocateFileSummary summary =
+      io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points);
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")
-                    : "with the " + calibration.method + " calibration " +
-                          options.calibration_path)
+                    : "with the " + calibration.method + " calibration " + options.calibration_path)
             << " -> " << options.output_path << "\n";
   if (!control_points.empty()) {
     std::cout << summary.rows_with_control_point

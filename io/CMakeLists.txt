@@ -13,5 +13,5 @@ add_library(eocal::io ALIAS eocal_io)
 target_include_directories(eocal_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(eocal_io
-  PUBLIC eocal::geo yaml-cpp
+  PUBLIC eocal::geo yaml-cpp Threads::Threads
   PRIVATE eocal_warnings)

@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> gauss(0.0, 1.0);
     const Noise noise;
-    const eocal::geo::Misalignment<double> misalignment = eocal::geo::MisalignmentFrom(truth.data());
+    const eocal::geo::Misalignment<double> misalignment =
+        eocal::geo::MisalignmentFrom(truth.data());
 
     std::vector<eocal::io::Measurement> rows;
     double time_s = 0;
@@ -125,8 +126,8 @@ int main(int argc, char** argv) {
         s.gimbal_pitch_rad += noise.gimbal_pitch_deg * kRad * gauss(rng);
         s.range_m += noise.range_m * gauss(rng);
         // Angles as the instruments print them: yaw in [0, 360), azimuth in (-180, 180].
-        s.yaw_rad = std::remainder(s.yaw_rad - std::numbers::pi, 2 * std::numbers::pi) +
-                    std::numbers::pi;
+        s.yaw_rad =
+            std::remainder(s.yaw_rad - std::numbers::pi, 2 * std::numbers::pi) + std::numbers::pi;
         rows.push_back(m);
       }
       time_s += length_m / kSpeed_mps + 120.0;  // two minutes to turn onto the next line

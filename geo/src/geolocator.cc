@@ -13,8 +13,6 @@ Eigen::Vector3d Geolocator::LocateInEcef(const Sighting& s) const {
   return TargetInEcef(s, platform, misalignment_, lever_arm_in_body_m_);
 }
 
-Geodetic Geolocator::Locate(const Sighting& s) const {
-  return GeodeticFromEcef(LocateInEcef(s));
-}
+Geodetic Geolocator::Locate(const Sighting& s) const { return GeodeticFromEcef(LocateInEcef(s)); }
 
 }  // namespace eocal::geo

@@ -1,16 +1,11 @@
 #include "eocal/geo/wgs84.h"
 
 #include <GeographicLib/Geocentric.hpp>
-#include <numbers>
 #include <vector>
 
+#include "eocal/geo/units.h"
+
 namespace eocal::geo {
-namespace {
-
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-
-}  // namespace
 
 Eigen::Vector3d EcefFromGeodetic(const Geodetic& g) {
   Eigen::Vector3d ecef;
@@ -21,8 +16,8 @@ Eigen::Vector3d EcefFromGeodetic(const Geodetic& g) {
 
 Geodetic GeodeticFromEcef(const Eigen::Vector3d& ecef_m) {
   double lat_deg, lon_deg, h;
-  GeographicLib::Geocentric::WGS84().Reverse(ecef_m.x(), ecef_m.y(), ecef_m.z(), lat_deg,
-                                             lon_deg, h);
+  GeographicLib::Geocentric::WGS84().Reverse(ecef_m.x(), ecef_m.y(), ecef_m.z(), lat_deg, lon_deg,
+                                             h);
   return {lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h};
 }
 

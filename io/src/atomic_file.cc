@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -52,8 +53,9 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
     unlink(temp_path_.c_str());
     throw std::runtime_error(path_ + ": cannot open output: " + std::strerror(error));
   }
-  static constexpr std::size_t kBufferBytes = 1 << 20;
-  std::setvbuf(file_, nullptr, _IOFBF, kBufferBytes);
+  // glibc ignores the size unless it is given the buffer.
+  buffer_ = std::make_unique<char[]>(kBufferBytes);
+  std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferBytes);
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -79,8 +81,8 @@ void AtomicOutputFile::Commit() {
     throw std::runtime_error(path_ + ": write failed: " + std::strerror(flushed ? errno : error));
   }
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error(path_ + ": cannot move the finished output into place: " +
-                             std::strerror(errno));
+    throw std::runtime_error(
+        path_ + ": cannot move the finished output into place: " + std::strerror(errno));
   }
   committed_ = true;
 }

@@ -1,17 +1,18 @@
 #include "eocal/io/calibration_file.h"
 
 #include <cmath>
-#include <numbers>
 
+#include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/number.h"
 #include "eocal/io/yaml_reader.h"
 
 namespace eocal::io {
-namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+using geo::kDegPerRad;
+using geo::kRadPerDeg;
+
+namespace {
 
 geo::InstallationErrors ReadAngles(const YamlFile& file, const YAML::Node& node,
                                    std::string_view key) {
@@ -19,9 +20,8 @@ geo::InstallationErrors ReadAngles(const YamlFile& file, const YAML::Node& node,
   geo::InstallationErrors rad;
   for (const geo::ParameterInfo& p : geo::kParameters) {
     const YAML::Node value = file.Require(node, p.key);
-    rad[p.index] =
-        file.Number(value, "key '" + std::string(key) + "." + std::string(p.key) + "'") *
-        kRadPerDeg;
+    rad[p.index] = file.Number(value, "key '" + std::string(key) + "." + std::string(p.key) + "'") *
+                   kRadPerDeg;
   }
   return rad;
 }
@@ -56,15 +56,16 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
     c.std_rad = ReadAngles(file, std_deg, "std_deg");
     for (int i = 0; i < geo::kNumParameters; ++i) {
       if ((*c.std_rad)[i] < 0) {
-        file.Fail(std_deg[std::string(geo::kParameters[i].key)], "a standard deviation must be >= 0");
+        file.Fail(std_deg[std::string(geo::kParameters[i].key)],
+                  "a standard deviation must be >= 0");
       }
     }
   }
   if (const YAML::Node correlation = root["correlation"]) {
     file.RequireSequence(correlation, "key 'correlation'");
     if (correlation.size() != geo::kNumParameters) {
-      file.Fail(correlation, "key 'correlation': expected 5 rows, found " +
-                                 std::to_string(correlation.size()));
+      file.Fail(correlation,
+                "key 'correlation': expected 5 rows, found " + std::to_string(correlation.size()));
     }
     c.correlation.emplace();
     for (int i = 0; i < geo::kNumParameters; ++i) {

@@ -1,20 +1,18 @@
 #include "eocal/io/control_points.h"
 
-#include <numbers>
 #include <string_view>
 #include <unordered_map>
 
+#include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/csv_reader.h"
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
 
 namespace eocal::io {
-namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-
-}  // namespace
+using geo::kDegPerRad;
+using geo::kRadPerDeg;
 
 std::vector<ControlPoint> ReadControlPoints(const std::string& path) {
   CsvReader csv(path);
@@ -56,7 +54,6 @@ std::vector<ControlPoint> ReadControlPoints(const std::string& path) {
 namespace eocal::io {
 
 void WriteControlPoints(const std::string& path, const std::vector<ControlPoint>& points) {
-  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
   AtomicOutputFile out(path);
   out.Write("id,lat_deg,lon_deg,height_m,sigma_m\n");
   std::string row;

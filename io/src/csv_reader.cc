@@ -46,7 +46,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
   buffer_ = std::make_unique<char[]>(kBufferBytes);
   bool found_header = false;
   while (ReadLine()) {
-    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.erase(0, 3);
+    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.remove_prefix(3);
     if (IsCommentOrBlank(line_)) continue;
     found_header = true;
     break;
@@ -55,7 +55,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
     throw InputError(path_ + ":" + std::to_string(line_number_ == 0 ? 1 : line_number_) +
                      ": empty file: expected a header row naming the columns");
   }
-  header_text_ = line_;
+  header_text_ = std::string(line_);
   header_line_number_ = line_number_;
   Split();
   for (std::size_t i = 0; i < fields_.size(); ++i) {
@@ -84,12 +84,24 @@ std::optional<int> CsvReader::FindColumn(std::string_view name) const {
 
 int CsvReader::RequireColumn(std::string_view name) const {
   if (const auto i = FindColumn(name)) return *i;
-  throw InputError(path_ + ":" + std::to_string(header_line_number_) +
-                   ":1: missing column '" + std::string(name) + "' in the header row");
+  throw InputError(path_ + ":" + std::to_string(header_line_number_) + ":1: missing column '" +
+                   std::string(name) + "' in the header row");
 }
 
 bool CsvReader::ReadLine() {
-  line_.clear();
+  // Fast path: the whole line is in the buffer; line_ views it in place.
+  if (buffer_begin_ < buffer_end_) {
+    const char* begin = buffer_.get() + buffer_begin_;
+    const std::size_t available = buffer_end_ - buffer_begin_;
+    if (const void* newline = std::memchr(begin, '\n', available)) {
+      const std::size_t n = static_cast<const char*>(newline) - begin;
+      buffer_begin_ += n + 1;
+      return FinishLine(std::string_view(begin, n));
+    }
+  }
+  // Slow path: the line crosses the end of the buffer (or the file ends
+  // without a line end). Gather it in spill_.
+  spill_.clear();
   bool got_any = false;
   for (;;) {
     if (buffer_begin_ == buffer_end_) {
@@ -111,15 +123,20 @@ bool CsvReader::ReadLine() {
     got_any = true;
     if (newline != nullptr) {
       const std::size_t n = static_cast<const char*>(newline) - begin;
-      line_.append(begin, n);
+      spill_.append(begin, n);
       buffer_begin_ += n + 1;
       break;
     }
-    line_.append(begin, available);
+    spill_.append(begin, available);
     buffer_begin_ = buffer_end_;
   }
   if (!got_any) return false;
-  if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+  return FinishLine(spill_);
+}
+
+bool CsvReader::FinishLine(std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  line_ = line;
   ++line_number_;
   return true;
 }

@@ -1,17 +1,113 @@
 #include "eocal/io/geolocate_file.h"
 
-#include <numbers>
+#include <future>
 #include <unordered_map>
 
 #include "eocal/geo/input_error.h"
+#include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
 
 namespace eocal::io {
+
+using geo::kDegPerRad;
+using geo::kRadPerDeg;
+
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// Rows travel in batches through two threads: one reads and parses a batch
+// while the other geo-locates, formats and writes the batch before (the two
+// halves cost about the same; tests/bench/README.md has the figures). Two
+// batches of this many rows are all the memory the job needs, whatever the
+// file's size.
+constexpr std::size_t kRowsPerBatch = 8192;
+
+struct RowBatch {
+  std::string text;               // the rows as written, back to back
+  std::vector<std::size_t> ends;  // end of each row in text
+  std::vector<geo::Sighting> sightings;
+  std::vector<std::string> target_ids;
+
+  void Clear() {
+    text.clear();
+    ends.clear();
+    sightings.clear();
+    target_ids.clear();
+  }
+  std::size_t size() const { return ends.size(); }
+};
+
+// Reads and parses up to kRowsPerBatch rows into `batch`.
+void ReadBatch(MeasurementReader& reader, bool keep_target_ids, RowBatch& batch) {
+  batch.Clear();
+  Measurement m;
+  while (batch.size() < kRowsPerBatch && reader.Next(m)) {
+    batch.text.append(reader.csv().row_text());
+    batch.ends.push_back(batch.text.size());
+    batch.sightings.push_back(m.sighting);
+    if (keep_target_ids) batch.target_ids.push_back(m.target_id);
+  }
+}
+
+class BatchWriter {
+ public:
+  BatchWriter(const geo::Geolocator& geolocator, const std::vector<ControlPoint>& control_points,
+              AtomicOutputFile& out, GeolocateFileSummary& summary)
+      : geolocator_(geolocator),
+        with_errors_(!control_points.empty()),
+        out_(out),
+        summary_(summary) {
+    for (const ControlPoint& p : control_points) frames_.emplace(p.id, geo::EnuFrame(p.position));
+  }
+
+  // Geo-locates and writes every row of `batch`, in order.
+  void Write(const RowBatch& batch) {
+    text_.clear();
+    std::size_t begin = 0;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const Eigen::Vector3d target_in_ecef = geolocator_.LocateInEcef(batch.sightings[i]);
+      const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
+      text_.append(batch.text, begin, batch.ends[i] - begin);
+      begin = batch.ends[i];
+      text_.push_back(',');
+      AppendDouble(target.lat_rad * kDegPerRad, text_);
+      text_.push_back(',');
+      AppendDouble(target.lon_rad * kDegPerRad, text_);
+      text_.push_back(',');
+      AppendDouble(target.height_m, text_);
+      if (with_errors_) AppendError(batch.target_ids[i], target_in_ecef);
+      text_.push_back('\n');
+    }
+    out_.Write(text_);
+    summary_.rows += batch.size();
+  }
+
+ private:
+  void AppendError(const std::string& target_id, const Eigen::Vector3d& target_in_ecef) {
+    const auto frame = frames_.find(target_id);
+    if (frame == frames_.end()) {
+      text_.append(",,,");
+      if (!target_id.empty() && summary_.rows_with_unknown_target++ == 0) {
+        summary_.first_unknown_target = target_id;
+      }
+      return;
+    }
+    const Eigen::Vector3d error_enu = frame->second.EnuFromEcef(target_in_ecef);
+    for (int axis = 0; axis < 3; ++axis) {
+      text_.push_back(',');
+      AppendDouble(error_enu[axis], text_);
+    }
+    ++summary_.rows_with_control_point;
+  }
+
+  const geo::Geolocator& geolocator_;
+  const bool with_errors_;
+  std::unordered_map<std::string, geo::EnuFrame> frames_;
+  AtomicOutputFile& out_;
+  GeolocateFileSummary& summary_;
+  std::string text_;
+};
 
 }  // namespace
 
@@ -31,47 +127,27 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                        "' column; geolocate appends it, so it must not be an input column");
     }
   }
-  // Each control point's ENU frame, built once.
-  std::unordered_map<std::string, geo::EnuFrame> frames;
-  for (const ControlPoint& p : control_points) frames.emplace(p.id, geo::EnuFrame(p.position));
-
-  AtomicOutputFile out(output_path);
-  std::string text = reader.csv().header_text();
-  for (const char* column : appended) text.append(",").append(column);
-  text.push_back('\n');
-  out.Write(text);
 
   GeolocateFileSummary summary;
-  Measurement m;
-  while (reader.Next(m)) {
-    const Eigen::Vector3d target_in_ecef = geolocator.LocateInEcef(m.sighting);
-    const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
-    text.assign(reader.csv().row_text());
-    text.push_back(',');
-    AppendDouble(target.lat_rad * kDegPerRad, text);
-    text.push_back(',');
-    AppendDouble(target.lon_rad * kDegPerRad, text);
-    text.push_back(',');
-    AppendDouble(target.height_m, text);
-    if (!control_points.empty()) {
-      const auto frame = frames.find(m.target_id);
-      if (frame != frames.end()) {
-        const Eigen::Vector3d error_enu = frame->second.EnuFromEcef(target_in_ecef);
-        for (int i = 0; i < 3; ++i) {
-          text.push_back(',');
-          AppendDouble(error_enu[i], text);
-        }
-        ++summary.rows_with_control_point;
-      } else {
-        text.append(",,,");
-        if (!m.target_id.empty() && summary.rows_with_unknown_target++ == 0) {
-          summary.first_unknown_target = m.target_id;
-        }
-      }
-    }
-    text.push_back('\n');
-    out.Write(text);
-    ++summary.rows;
+  AtomicOutputFile out(output_path);
+  std::string header = reader.csv().header_text();
+  for (const char* column : appended) header.append(",").append(column);
+  header.push_back('\n');
+  out.Write(header);
+
+  BatchWriter writer(geolocator, control_points, out, summary);
+  RowBatch batches[2];
+  int next = 0;
+  // Destroyed first: if reading throws, the writer thread finishes before
+  // the batches, the writer and the output file go away.
+  std::future<void> writing;
+  for (;;) {
+    ReadBatch(reader, !control_points.empty(), batches[next]);
+    if (writing.valid()) writing.get();  // rethrows the writer's error, if any
+    if (batches[next].size() == 0) break;
+    writing =
+        std::async(std::launch::async, [&writer, &batch = batches[next]] { writer.Write(batch); });
+    next ^= 1;
   }
   out.Commit();
   return summary;

@@ -1,17 +1,14 @@
 #include "eocal/io/measurements.h"
 
-#include <numbers>
-
+#include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
 
 namespace eocal::io {
-namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-
-}  // namespace
+using geo::kDegPerRad;
+using geo::kRadPerDeg;
 
 MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options)
     : csv_(std::move(path)),
@@ -76,7 +73,6 @@ std::vector<Measurement> ReadMeasurements(const std::string& path,
 namespace eocal::io {
 
 void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows) {
-  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
   AtomicOutputFile out(path);
   out.Write(
       "target_id,time_s,route,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"

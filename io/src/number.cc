@@ -1,14 +1,13 @@
 #include "eocal/io/number.h"
-#include "eocal/io/text.h"
 
 #include <charconv>
 #include <cmath>
 #include <system_error>
 
-namespace eocal::io {
-namespace {
+#include "eocal/io/text.h"
 
-}  // namespace
+namespace eocal::io {
+namespace {}  // namespace
 
 std::optional<double> ParseFiniteDouble(std::string_view text) {
   text = TrimBlanks(text);

@@ -76,12 +76,14 @@ YAML::Node YamlFile::Require(const YAML::Node& map, std::string_view key) const 
 }
 
 const YAML::Node& YamlFile::RequireMap(const YAML::Node& node, std::string_view what) const {
-  if (!node.IsMap()) Fail(node, std::string(what) + ": expected a mapping, found " + ShortValue(node));
+  if (!node.IsMap())
+    Fail(node, std::string(what) + ": expected a mapping, found " + ShortValue(node));
   return node;
 }
 
 const YAML::Node& YamlFile::RequireSequence(const YAML::Node& node, std::string_view what) const {
-  if (!node.IsSequence()) Fail(node, std::string(what) + ": expected a list, found " + ShortValue(node));
+  if (!node.IsSequence())
+    Fail(node, std::string(what) + ": expected a list, found " + ShortValue(node));
   return node;
 }
 
@@ -93,7 +95,8 @@ double YamlFile::Number(const YAML::Node& node, std::string_view what) const {
 }
 
 std::string YamlFile::String(const YAML::Node& node, std::string_view what) const {
-  if (!node.IsScalar()) Fail(node, std::string(what) + ": expected a string, found " + ShortValue(node));
+  if (!node.IsScalar())
+    Fail(node, std::string(what) + ": expected a string, found " + ShortValue(node));
   return node.Scalar();
 }
 
@@ -113,8 +116,6 @@ void YamlFile::Fail(const YAML::Node& node, std::string_view problem) const {
   throw InputError(Where(node) + ": " + std::string(problem));
 }
 
-std::string YamlFile::Where(const YAML::Node& node) const {
-  return Location(path_, node.Mark());
-}
+std::string YamlFile::Where(const YAML::Node& node) const { return Location(path_, node.Mark()); }
 
 }  // namespace eocal::io

@@ -24,7 +24,7 @@ const std::string kGoodCalibration =
     "  pos_pitch: 0\n  pos_roll: 0\n  gimbal_azimuth: 0\n  gimbal_pitch: 0\n";
 
 struct Case {
-  const char* name;
+  const char* name = "";
   std::string measurements = kHeader + kGoodRow;
   std::string control_points;  // "" = not passed
   std::string calibration;     // "" = not passed
@@ -36,8 +36,8 @@ class BadInput : public ::testing::TestWithParam<Case> {};
 TEST_P(BadInput, ExitsTwoWithOneLineNamingWhereAndWhat) {
   const Case& c = GetParam();
   TempDir dir;
-  std::vector<std::string> args = {"geolocate", "--measurements", dir.Write("m.csv", c.measurements),
-                                   "-o", dir / "t.csv"};
+  std::vector<std::string> args = {"geolocate", "--measurements",
+                                   dir.Write("m.csv", c.measurements), "-o", dir / "t.csv"};
   if (!c.control_points.empty()) {
     args.insert(args.end(), {"--control-points", dir.Write("g.csv", c.control_points)});
   }
@@ -53,21 +53,24 @@ TEST_P(BadInput, ExitsTwoWithOneLineNamingWhereAndWhat) {
 }
 
 Case Measurements(const char* name, const std::string& row, const std::string& expected) {
-  Case c{name};
+  Case c;
+  c.name = name;
   c.measurements = kHeader + kGoodRow + row;
   c.expected = "m.csv" + expected;
   return c;
 }
 
 Case ControlPoints(const char* name, const std::string& text, const std::string& expected) {
-  Case c{name};
+  Case c;
+  c.name = name;
   c.control_points = text;
   c.expected = "g.csv" + expected;
   return c;
 }
 
 Case Calibration(const char* name, const std::string& text, const std::string& expected) {
-  Case c{name};
+  Case c;
+  c.name = name;
   c.calibration = text;
   c.expected = "c.yaml" + expected;
   return c;
@@ -98,8 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
         ControlPoints("DuplicateControlPointId",
                       "id,lat_deg,lon_deg,height_m\nP1,44.9,124.5,155\nP1,44.9,124.5,156\n",
                       ":3:1: column 'id' value 'P1': duplicate id, first defined on line 2"),
-        Calibration("CalibrationWithoutFormat", "method: linear\n",
-                    ":1:1: missing key 'format'"),
+        Calibration("CalibrationWithoutFormat", "method: linear\n", ":1:1: missing key 'format'"),
         Calibration("CalibrationOfUnknownVersion", "format: eocal-calibration/9\n",
                     ":1:9: key 'format' value 'eocal-calibration/9': unknown format version"),
         Calibration("CalibrationValueOfWrongType",

@@ -33,7 +33,10 @@ TEST(Cli, VersionPrintsTheProjectVersion) {
 
 TEST(Cli, UsageErrorsExitTwoWithOneLineOnStandardError) {
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{}, {"fly"}, {"geolocate"}, {"geolocate", "--measurements", "m.csv"},
+       {std::vector<std::string>{},
+        {"fly"},
+        {"geolocate"},
+        {"geolocate", "--measurements", "m.csv"},
         {"geolocate", "--measurements", "m.csv", "-o", "t.csv", "--frobnicate"},
         {"geolocate", "--measurements", "m.csv", "-o", "t.csv", "--lever-arm-m", "1,2"}}) {
     const auto r = RunEocal(args);

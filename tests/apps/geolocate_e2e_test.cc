@@ -59,11 +59,11 @@ TEST(GeolocateEndToEnd, WritesOneTargetPerSightingWithoutACalibration) {
   EXPECT_THAT(r.out, HasSubstr("geolocated 160 sightings before correction"));
   EXPECT_THAT(r.out, HasSubstr(dir / "t.csv"));
   io::CsvReader in(kMeasurements), out(dir / "t.csv");
-  EXPECT_EQ(out.header_text(),
-            in.header_text() + ",target_lat_deg,target_lon_deg,target_height_m");
+  EXPECT_EQ(out.header_text(), in.header_text() + ",target_lat_deg,target_lon_deg,target_height_m");
   while (in.Next()) {
     ASSERT_TRUE(out.Next());
-    EXPECT_THAT(std::string(out.row_text()), ::testing::StartsWith(std::string(in.row_text()) + ","));
+    EXPECT_THAT(std::string(out.row_text()),
+                ::testing::StartsWith(std::string(in.row_text()) + ","));
   }
   EXPECT_FALSE(out.Next());
 }
@@ -118,9 +118,10 @@ TEST(GeolocateEndToEnd, LeverArmFlagShiftsEveryTarget) {
 
 TEST(GeolocateEndToEnd, UnknownTargetIdsAreReportedNotDropped) {
   TempDir dir;
-  const std::string cp = dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n");
-  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points", cp,
-                           "-o", dir / "t.csv"});
+  const std::string cp =
+      dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n");
+  const auto r = RunEocal(
+      {"geolocate", "--measurements", kMeasurements, "--control-points", cp, "-o", dir / "t.csv"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("80 sightings have error columns"));
   EXPECT_THAT(r.out, HasSubstr("warning: 80 sightings name a target_id not in"));

@@ -1,0 +1,10 @@
+# Benchmarks: built by default, never run by ctest. See README.md for the
+# figures and the commands that produced them.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_model bench_model.cc)
+target_link_libraries(bench_model PRIVATE eocal::geo benchmark::benchmark_main eocal_warnings)
+
+# Writes a measurements file of N synthetic rows for the file-to-file timing.
+add_executable(make_bench_measurements make_bench_measurements.cc)
+target_link_libraries(make_bench_measurements PRIVATE eocal::geo eocal::io eocal_warnings)

@@ -24,13 +24,14 @@ template Vector3<Jet5> ViewAxisInBody<Jet5>(const Jet5&, const Jet5&);
 template Matrix3<Jet5> NedFromBody<Jet5>(const Jet5&, const Jet5&, const Jet5&);
 template Matrix3<Jet5> EcefFromNed<Jet5>(const Jet5&, const Jet5&);
 template Misalignment<Jet5> MisalignmentFrom<Jet5>(const Jet5*);
-template Matrix3<Jet5> CorrectedNedFromBody<Jet5>(const SightingT<Jet5>&, const Misalignment<Jet5>&);
+template Matrix3<Jet5> CorrectedNedFromBody<Jet5>(const SightingT<Jet5>&,
+                                                  const Misalignment<Jet5>&);
 template Vector3<Jet5> TargetOffsetInNed<Jet5>(const SightingT<Jet5>&, const Misalignment<Jet5>&,
                                                const Vector3<Jet5>&);
 template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
                                           const Misalignment<Jet5>&, const Vector3<Jet5>&);
-template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
-                                          const Jet5*, const Vector3<Jet5>&);
+template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&, const Jet5*,
+                                          const Vector3<Jet5>&);
 template GimbalReading<Jet5> PointAt<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
                                            const Vector3<Jet5>&, const Misalignment<Jet5>&,
                                            const Vector3<Jet5>&);

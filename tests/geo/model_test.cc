@@ -31,7 +31,8 @@ Sighting LevelNorthbound(double gimbal_azimuth_deg, double gimbal_pitch_deg, dou
 Geodetic PlatformOf(const Sighting& s) { return {s.lat_rad, s.lon_rad, s.height_m}; }
 
 // The target's east, north, up (metres) from the platform.
-Eigen::Vector3d EnuOffset(const Sighting& s, const InstallationErrors& errors = InstallationErrors::Zero(),
+Eigen::Vector3d EnuOffset(const Sighting& s,
+                          const InstallationErrors& errors = InstallationErrors::Zero(),
                           const Eigen::Vector3d& lever = Eigen::Vector3d::Zero()) {
   return EnuFrame(PlatformOf(s)).EnuFromEcef(Geolocator(errors, lever).LocateInEcef(s));
 }

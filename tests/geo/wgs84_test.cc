@@ -1,9 +1,9 @@
 #include "eocal/geo/wgs84.h"
 
-#include <GeographicLib/Constants.hpp>
-#include <GeographicLib/LocalCartesian.hpp>
 #include <gtest/gtest.h>
 
+#include <GeographicLib/Constants.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
 #include <numbers>
 
 #include "eocal/geo/model.h"
@@ -26,9 +26,9 @@ TEST(Wgs84, EllipsoidIsExactlyWgs84) {
 
 TEST(Wgs84, GeodeticEcefRoundTripsAtPolesAntimeridianAndAltitude) {
   const Geodetic cases[] = {
-      {90 * kRad, 0, 0},                // north pole
-      {-90 * kRad, 37 * kRad, 1500},    // south pole, arbitrary longitude
-      {0, 180 * kRad, 0},               // antimeridian on the equator
+      {90 * kRad, 0, 0},                       // north pole
+      {-90 * kRad, 37 * kRad, 1500},           // south pole, arbitrary longitude
+      {0, 180 * kRad, 0},                      // antimeridian on the equator
       {-33.9 * kRad, -179.999999 * kRad, 10},  // just west of the antimeridian
       {12.5 * kRad, 179.999999 * kRad, 10},    // just east of it
       {44.95 * kRad, 124.58 * kRad, 20000},    // 20 km up
@@ -63,8 +63,8 @@ TEST(Wgs84, EnuFrameAgreesWithGeographicLibLocalCartesian) {
 TEST(Wgs84, NedAxesOfTheModelAreGeographicLibsEnuAxes) {
   // eq. (5)'s ecef_from_ned must be the ellipsoid's local frame: north =
   // ENU y, east = ENU x, down = -ENU z.
-  for (const Geodetic& g : {Geodetic{0.3, -2.0, 0}, Geodetic{-1.2, 3.0, 5000},
-                            Geodetic{89.9 * kRad, 10 * kRad, 0}}) {
+  for (const Geodetic& g :
+       {Geodetic{0.3, -2.0, 0}, Geodetic{-1.2, 3.0, 5000}, Geodetic{89.9 * kRad, 10 * kRad, 0}}) {
     const Eigen::Matrix3d ecef_from_enu = EnuFrame(g).ecef_from_enu();
     const Eigen::Matrix3d ecef_from_ned = EcefFromNed(g.lat_rad, g.lon_rad);
     EXPECT_TRUE(ecef_from_ned.col(0).isApprox(ecef_from_enu.col(1), 1e-14));

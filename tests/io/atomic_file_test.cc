@@ -67,9 +67,8 @@ TEST(RefuseOutputOverInput, RefusesTheSameFileThroughAnyPath) {
   const std::string input = dir.Write("m.csv", "x\n");
   std::filesystem::create_symlink(input, dir / "link.csv");
   for (const std::string& output :
-       {input, dir.path() + "/./m.csv", dir.path() + "/../" +
-                                            std::filesystem::path(dir.path()).filename().string() +
-                                            "/m.csv",
+       {input, dir.path() + "/./m.csv",
+        dir.path() + "/../" + std::filesystem::path(dir.path()).filename().string() + "/m.csv",
         dir / "link.csv"}) {
     EXPECT_THAT(InputErrorOf([&] { RefuseOutputOverInput(output, {input}); }),
                 HasSubstr("would overwrite the input"))

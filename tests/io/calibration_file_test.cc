@@ -113,7 +113,8 @@ const std::string kParams =
 INSTANTIATE_TEST_SUITE_P(
     EveryRule, CalibrationFileBad,
     ::testing::Values(
-        BadCalibration{"Empty", "", ":1:1: empty file: expected a YAML mapping with a 'format' key"},
+        BadCalibration{"Empty", "",
+                       ":1:1: empty file: expected a YAML mapping with a 'format' key"},
         BadCalibration{"NoFormatKey", "method: linear\n" + kParams,
                        ":1:1: missing key 'format' (expected 'format: eocal-calibration/1')"},
         BadCalibration{"UnknownVersion", "# comment\nformat: eocal-calibration/2\n",

@@ -106,7 +106,8 @@ TEST(CsvReader, EmptyFileAndCommentOnlyFileAreErrors) {
 TEST(CsvReader, DuplicateColumnNameIsAnError) {
   TempDir dir;
   const std::string p = dir.Write("a.csv", "a,b,a\n");
-  EXPECT_EQ(InputErrorOf([&] { CsvReader c(p); }), p + ":1:5: column 'a' appears twice in the header");
+  EXPECT_EQ(InputErrorOf([&] { CsvReader c(p); }),
+            p + ":1:5: column 'a' appears twice in the header");
 }
 
 TEST(CsvReader, MissingFileIsAnErrorNamingIt) {

@@ -70,9 +70,10 @@ TEST(GeolocateFile, BadRowHalfWayLeavesNoOutputAndThePreviousOneIntact) {
 
 TEST(GeolocateFile, RefusesAnInputThatAlreadyHasTargetColumns) {
   TempDir dir;
-  const std::string in = dir.Write("m.csv", "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"
-                                            "gimbal_azimuth_deg,gimbal_pitch_deg,range_m,"
-                                            "target_lat_deg\n");
+  const std::string in = dir.Write("m.csv",
+                                   "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"
+                                   "gimbal_azimuth_deg,gimbal_pitch_deg,range_m,"
+                                   "target_lat_deg\n");
   EXPECT_THAT(InputErrorOf([&] { GeolocateFile(in, dir / "t.csv", geo::Geolocator()); }),
               HasSubstr("already has a 'target_lat_deg' column"));
 }

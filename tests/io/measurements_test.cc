@@ -79,7 +79,8 @@ TEST(Measurements, MissingColumnIsNamed) {
 TEST(Measurements, TargetIdColumnIsRequiredOnlyWhenAskedFor) {
   TempDir dir;
   const std::string header_without_id = kHeader.substr(kHeader.find(',') + 1);
-  const std::string p = dir.Write("m.csv", header_without_id + "44.95,124.58,3155,1,2,90,45,30,5000\n");
+  const std::string p =
+      dir.Write("m.csv", header_without_id + "44.95,124.58,3155,1,2,90,45,30,5000\n");
   EXPECT_EQ(ReadMeasurements(p).size(), 1u);
   EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(p, {.require_target_id = true}); }),
               HasSubstr("missing column 'target_id'"));
@@ -87,7 +88,7 @@ TEST(Measurements, TargetIdColumnIsRequiredOnlyWhenAskedFor) {
 
 struct BadValue {
   const char* name;
-  std::string row;  // replaces the good row
+  std::string row;       // replaces the good row
   std::string expected;  // ":line:column: column 'name' value 'v': problem"
 };
 
@@ -126,7 +127,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Measurements, LongitudeEdgesOfTheRangeAreAccepted) {
   TempDir dir;
-  const std::string p = dir.Write("m.csv", kHeader + "P,0,-180,0,0,0,0,0,0,1\nP,0,359.999,0,0,0,0,0,0,1\n");
+  const std::string p =
+      dir.Write("m.csv", kHeader + "P,0,-180,0,0,0,0,0,0,1\nP,0,359.999,0,0,0,0,0,0,1\n");
   EXPECT_EQ(ReadMeasurements(p).size(), 2u);
 }
 

@@ -15,11 +15,11 @@ namespace eocal::geo {
 /// Index of each installation error in a parameter vector. The order is the
 /// order of `parameters_deg` in the calibration file.
 enum Parameter : int {
-  kPosYaw = 0,        ///< d_psi: POS installation about the yaw (Z) axis
-  kPosPitch = 1,      ///< d_theta: POS installation about the pitch (Y) axis
-  kPosRoll = 2,       ///< d_phi: POS installation about the roll (X) axis
-  kGimbalAzimuth = 3, ///< d_beta: payload installation about the azimuth axis
-  kGimbalPitch = 4,   ///< d_alpha: payload installation about the pitch axis
+  kPosYaw = 0,         ///< d_psi: POS installation about the yaw (Z) axis
+  kPosPitch = 1,       ///< d_theta: POS installation about the pitch (Y) axis
+  kPosRoll = 2,        ///< d_phi: POS installation about the roll (X) axis
+  kGimbalAzimuth = 3,  ///< d_beta: payload installation about the azimuth axis
+  kGimbalPitch = 4,    ///< d_alpha: payload installation about the pitch axis
 };
 
 inline constexpr int kNumParameters = 5;

@@ -39,7 +39,7 @@ Matrix3<T> RotY(const T& t) {
   using std::sin;
   const T c = cos(t), s = sin(t);
   Matrix3<T> r;
-  r << c, T(0), s,     //
+  r << c, T(0), s,       //
       T(0), T(1), T(0),  //
       -s, T(0), c;
   return r;

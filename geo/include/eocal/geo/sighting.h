@@ -23,8 +23,9 @@ struct SightingT {
   /// The same sighting in another scalar type (double -> ceres::Jet, say).
   template <typename U>
   SightingT<U> Cast() const {
-    return {U(lat_rad),  U(lon_rad), U(height_m),          U(roll_rad),        U(pitch_rad),
-            U(yaw_rad), U(gimbal_azimuth_rad), U(gimbal_pitch_rad), U(range_m)};
+    return {U(lat_rad),   U(lon_rad), U(height_m),           U(roll_rad),
+            U(pitch_rad), U(yaw_rad), U(gimbal_azimuth_rad), U(gimbal_pitch_rad),
+            U(range_m)};
   }
 };
 

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <initializer_list>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,8 @@ class AtomicOutputFile {
  private:
   std::string path_;
   std::string temp_path_;
+  static constexpr std::size_t kBufferBytes = 1 << 20;
+  std::unique_ptr<char[]> buffer_;  // outlives file_: declared before it
   std::FILE* file_ = nullptr;
   bool committed_ = false;
 };

@@ -31,9 +31,9 @@ inline constexpr std::string_view kCalibrationFormat = "eocal-calibration/1";
 
 /// A sighting that a robust solve set aside.
 struct CalibrationOutlier {
-  std::size_t line = 0;    ///< line in the measurements file, from 1
-  std::string target_id;   ///< the control point it was meant to sight
-  double residual_m = 0;   ///< length of its 3-D residual (metres)
+  std::size_t line = 0;   ///< line in the measurements file, from 1
+  std::string target_id;  ///< the control point it was meant to sight
+  double residual_m = 0;  ///< length of its 3-D residual (metres)
 };
 
 /// The contents of a calibration file that eocal acts on.

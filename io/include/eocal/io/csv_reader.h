@@ -63,7 +63,8 @@ class CsvReader {
 
  private:
   bool ReadLine();  // next physical line into line_; false at end of file
-  void Split();     // line_ -> fields_, field_starts_
+  bool FinishLine(std::string_view line);
+  void Split();  // line_ -> fields_, field_starts_
 
   std::string path_;
   std::FILE* file_ = nullptr;
@@ -71,7 +72,8 @@ class CsvReader {
   std::size_t buffer_begin_ = 0, buffer_end_ = 0;
   bool at_eof_ = false;
 
-  std::string line_;
+  std::string_view line_;  // into buffer_ or spill_; valid until the next ReadLine
+  std::string spill_;      // a line that crosses the end of buffer_
   std::size_t line_number_ = 0;
   std::string header_text_;
   std::size_t header_line_number_ = 0;

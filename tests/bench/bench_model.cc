@@ -1,0 +1,100 @@
+// The model alone: sightings per second per core.
+//
+//   build/tests/bench/bench_model
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "eocal/geo/geolocator.h"
+#include "eocal/geo/model.h"
+#include "eocal/geo/wgs84.h"
+
+namespace {
+
+using eocal::geo::Sighting;
+constexpr double kRad = std::numbers::pi / 180;
+
+std::vector<Sighting> MakeSightings(std::size_t n) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Sighting> s(n);
+  for (Sighting& x : s) {
+    x = {(44.95 + 0.05 * u(rng)) * kRad,
+         (124.58 + 0.07 * u(rng)) * kRad,
+         3155 + 500 * u(rng),
+         2 * kRad * u(rng),
+         2 * kRad * u(rng),
+         180 * kRad * u(rng),
+         180 * kRad * u(rng),
+         (45 + 30 * u(rng)) * kRad,
+         5000 + 1000 * u(rng)};
+  }
+  return s;
+}
+
+eocal::geo::InstallationErrors PaperErrors() {
+  eocal::geo::InstallationErrors e;
+  e << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 0.097 * kRad;
+  return e;
+}
+
+constexpr std::size_t kBatch = 4096;
+
+// Geodetic sighting in, target in ECEF out: GeographicLib's forward
+// conversion of the platform, then the rotation chain.
+void BM_ModelToEcef(benchmark::State& state) {
+  const std::vector<Sighting> sightings = MakeSightings(kBatch);
+  const eocal::geo::Geolocator geolocator(PaperErrors());
+  for (auto _ : state) {
+    for (const Sighting& s : sightings) benchmark::DoNotOptimize(geolocator.LocateInEcef(s));
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+BENCHMARK(BM_ModelToEcef);
+
+// As above, then back to geodetic coordinates: what `eocal geolocate` computes.
+void BM_ModelToGeodetic(benchmark::State& state) {
+  const std::vector<Sighting> sightings = MakeSightings(kBatch);
+  const eocal::geo::Geolocator geolocator(PaperErrors());
+  for (auto _ : state) {
+    for (const Sighting& s : sightings) benchmark::DoNotOptimize(geolocator.Locate(s));
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+BENCHMARK(BM_ModelToGeodetic);
+
+// The rotation chain alone, with the errors as angles (the rotations rebuilt
+// for every sighting, as a Ceres residual does) and the platform in ECEF given.
+void BM_ChainWithErrorAngles(benchmark::State& state) {
+  const std::vector<Sighting> sightings = MakeSightings(kBatch);
+  std::vector<Eigen::Vector3d> platforms;
+  for (const Sighting& s : sightings) {
+    platforms.push_back(eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
+  }
+  const eocal::geo::InstallationErrors e = PaperErrors();
+  const Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kBatch; ++i) {
+      benchmark::DoNotOptimize(
+          eocal::geo::TargetInEcef(sightings[i], platforms[i], e.data(), lever));
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+BENCHMARK(BM_ChainWithErrorAngles);
+
+// GeographicLib's forward conversion alone, for scale.
+void BM_GeographicLibForward(benchmark::State& state) {
+  const std::vector<Sighting> sightings = MakeSightings(kBatch);
+  for (auto _ : state) {
+    for (const Sighting& s : sightings) {
+      benchmark::DoNotOptimize(eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+BENCHMARK(BM_GeographicLibForward);
+
+}  // namespace
