@@ -2,7 +2,14 @@
 # The estimators arrive with the calibration issue; for now the module holds
 # the Ceres set-up that every program using it shares.
 add_library(eocal_calib
-  src/ceres_logging.cc)
+  src/calibrate.cc
+  src/ceres_logging.cc
+  src/linear_estimator.cc
+  src/noise_model.cc
+  src/nonlinear_estimator.cc
+  src/observability.cc
+  src/simulation.cc
+  src/validation.cc)
 add_library(eocal::calib ALIAS eocal_calib)
 target_include_directories(eocal_calib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -17,6 +17,7 @@ endfunction()
 
 add_subdirectory(geo)
 add_subdirectory(io)
+add_subdirectory(calib)
 add_subdirectory(apps)
 if(EOCAL_BUILD_BENCHMARKS)
   add_subdirectory(bench)

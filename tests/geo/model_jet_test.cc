@@ -26,8 +26,18 @@ template Matrix3<Jet5> EcefFromNed<Jet5>(const Jet5&, const Jet5&);
 template Misalignment<Jet5> MisalignmentFrom<Jet5>(const Jet5*);
 template Matrix3<Jet5> CorrectedNedFromBody<Jet5>(const SightingT<Jet5>&,
                                                   const Misalignment<Jet5>&);
-template Vector3<Jet5> TargetOffsetInNed<Jet5>(const SightingT<Jet5>&, const Misalignment<Jet5>&,
-                                               const Vector3<Jet5>&);
+template struct SightingGeometry<Jet5>;
+template SightingGeometry<Jet5> GeometryOf<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&);
+template Vector3<Jet5> TargetOffsetInNed<Jet5, Jet5>(const SightingGeometry<Jet5>&,
+                                                     const Misalignment<Jet5>&,
+                                                     const Vector3<Jet5>&);
+// Mixed: double measurements, Jet errors (what the Ceres residual uses).
+template Vector3<Jet5> TargetOffsetInNed<Jet5, double>(const SightingGeometry<double>&,
+                                                       const Misalignment<Jet5>&,
+                                                       const Vector3<double>&);
+template Vector3<Jet5> TargetInEcef<Jet5, double>(const SightingGeometry<double>&,
+                                                  const Misalignment<Jet5>&,
+                                                  const Vector3<double>&);
 template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&,
                                           const Misalignment<Jet5>&, const Vector3<Jet5>&);
 template Vector3<Jet5> TargetInEcef<Jet5>(const SightingT<Jet5>&, const Vector3<Jet5>&, const Jet5*,
@@ -92,6 +102,21 @@ TEST(ModelJet, DerivativesWithRespectToTheErrorsMatchCentralDifferences) {
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(t_jet[i].v[k], numeric[i], kTolerance_m_per_rad) << "d/d " << kParameters[k].key;
     }
+  }
+}
+
+TEST(ModelJet, MixedDoubleGeometryAndJetErrorsGiveTheSameDerivatives) {
+  const Sighting s = ObliqueSighting();
+  const Eigen::Vector3d p = EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+  const Eigen::Vector3d lever(0.3, -0.2, 0.1);
+  Jet5 e_jet[kNumParameters];
+  for (int k = 0; k < kNumParameters; ++k) e_jet[k] = Jet5(0.1 * kRad * (k - 2), k);
+  const Vector3<Jet5> all_jet =
+      TargetInEcef(s.Cast<Jet5>(), p.cast<Jet5>().eval(), e_jet, lever.cast<Jet5>().eval());
+  const Vector3<Jet5> mixed = TargetInEcef(GeometryOf(s, p), MisalignmentFrom(e_jet), lever);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(mixed[i].a, all_jet[i].a, 1e-12 * p.norm());
+    for (int k = 0; k < kNumParameters; ++k) EXPECT_NEAR(mixed[i].v[k], all_jet[i].v[k], 1e-6);
   }
 }
 

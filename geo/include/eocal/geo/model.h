@@ -107,30 +107,60 @@ Matrix3<T> CorrectedNedFromBody(const SightingT<T>& s, const Misalignment<T>& mi
   return misalignment.pos * NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);
 }
 
-/// The vector from the POS reference point to the target in NED (metres):
-/// ned_from_body' * (lever_arm_in_body + body_from_view' * [0 0 range]^T).
+/// What a sighting's measurements fix before any installation error is
+/// applied: the platform, its NED axes, the POS attitude, the line of sight
+/// in the body frame and the range. Computing it once per sighting lets an
+/// estimator vary only the misalignment (see TargetInEcef below).
 template <typename T>
-Vector3<T> TargetOffsetInNed(const SightingT<T>& s, const Misalignment<T>& misalignment,
-                             const Vector3<T>& lever_arm_in_body_m) {
-  const Vector3<T> view_axis_in_body =
-      misalignment.gimbal * ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad);
-  return CorrectedNedFromBody(s, misalignment) *
-         (lever_arm_in_body_m + s.range_m * view_axis_in_body);
+struct SightingGeometry {
+  Vector3<T> platform_in_ecef_m;  ///< POS reference point
+  Matrix3<T> ecef_from_ned;       ///< eq. (5) at the platform
+  Matrix3<T> ned_from_body;       ///< eq. (4), as the POS reports it
+  Vector3<T> view_axis_in_body;   ///< eq. (3)'s third column, as the encoders report it
+  T range_m;
+};
+
+/// The geometry of sighting `s`, whose POS reference point is
+/// `platform_in_ecef_m` (from geo::EcefFromGeodetic).
+template <typename T>
+SightingGeometry<T> GeometryOf(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m) {
+  return {platform_in_ecef_m, EcefFromNed(s.lat_rad, s.lon_rad),
+          NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad),
+          ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad), s.range_m};
 }
 
-/// The target in ECEF (metres): the whole chain. `platform_in_ecef_m` is the
-/// POS reference point at (s.lat_rad, s.lon_rad, s.height_m), from
-/// geo::EcefFromGeodetic.
+/// The vector from the POS reference point to the target in NED (metres):
+///   misalignment.pos * ned_from_body * (lever_arm + range * misalignment.gimbal * view_axis)
+/// The geometry's scalar U may differ from the misalignment's T (double
+/// measurements, Jet errors: what a Ceres residual needs); the result is T.
+template <typename T, typename U>
+Vector3<T> TargetOffsetInNed(const SightingGeometry<U>& g, const Misalignment<T>& misalignment,
+                             const Vector3<U>& lever_arm_in_body_m) {
+  const Vector3<T> view_axis_in_body = misalignment.gimbal * g.view_axis_in_body;
+  const Vector3<T> offset_in_body = lever_arm_in_body_m + view_axis_in_body * g.range_m;
+  return misalignment.pos * (g.ned_from_body * offset_in_body);
+}
+
+/// THE CHAIN: the target in ECEF (metres),
+///   platform_in_ecef + ecef_from_ned * TargetOffsetInNed(...).
+template <typename T, typename U>
+Vector3<T> TargetInEcef(const SightingGeometry<U>& g, const Misalignment<T>& misalignment,
+                        const Vector3<U>& lever_arm_in_body_m) {
+  const Vector3<T> offset_in_ned = TargetOffsetInNed(g, misalignment, lever_arm_in_body_m);
+  return g.ecef_from_ned * offset_in_ned + g.platform_in_ecef_m;
+}
+
+/// The target in ECEF (metres) of sighting `s`, whose POS reference point is
+/// `platform_in_ecef_m` (from geo::EcefFromGeodetic).
 template <typename T>
 Vector3<T> TargetInEcef(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m,
                         const Misalignment<T>& misalignment,
                         const Vector3<T>& lever_arm_in_body_m) {
-  return platform_in_ecef_m + EcefFromNed(s.lat_rad, s.lon_rad) *
-                                  TargetOffsetInNed(s, misalignment, lever_arm_in_body_m);
+  return TargetInEcef(GeometryOf(s, platform_in_ecef_m), misalignment, lever_arm_in_body_m);
 }
 
 /// As above, with the five installation errors given as angles (radians, in
-/// Parameter order) -- the form a Ceres residual calls.
+/// Parameter order).
 template <typename T>
 Vector3<T> TargetInEcef(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m,
                         const T* errors_rad, const Vector3<T>& lever_arm_in_body_m) {

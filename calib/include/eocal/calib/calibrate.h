@@ -1,0 +1,81 @@
+// The whole calibration: split the sightings into solve and held-out sets,
+// check the geometry, solve linearly and nonlinearly, analyse what is
+// determined, cross-check, and validate before and after correction.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "eocal/calib/linear_estimator.h"
+#include "eocal/calib/nonlinear_estimator.h"
+#include "eocal/calib/observability.h"
+#include "eocal/calib/validation.h"
+
+namespace eocal::calib {
+
+/// The work could not be done: geometry that determines nothing, or a
+/// solver that failed (exit status 1). The message says why and what to do.
+class CalibrationError : public std::runtime_error {
+ public:
+  explicit CalibrationError(const std::string& message) : std::runtime_error(message) {}
+};
+
+enum class Method { kLinear, kNonlinear, kBoth };
+
+/// "linear", "nonlinear", "both".
+const char* MethodName(Method method);
+
+struct CalibrateOptions {
+  /// Which estimates to compute. kNonlinear and kBoth both solve linearly
+  /// first (the seed); kBoth also reports the linear estimate.
+  Method method = Method::kBoth;
+  /// Input noise of the sightings (default: the paper's Table 1).
+  SightingNoise noise;
+  /// Routes held out of the solve and used only to validate.
+  std::vector<std::string> holdout_routes;
+  /// The linear and nonlinear estimates are cross-checked: a difference of
+  /// more than this many (nonlinear) standard deviations in any angle warns.
+  double cross_check_sigmas = 3;
+  /// The variance factor warns when outside 1 +/- this many standard
+  /// deviations of its chi-square distribution (sqrt(2 / dof)); 3.29 is the
+  /// two-sided 99.9 % point.
+  double variance_factor_sigmas = 3.29;
+  LinearOptions linear;
+  NonlinearOptions nonlinear;
+  ObservabilityOptions observability;
+};
+
+/// An estimate and how geo-location fares with it.
+struct EstimateReport {
+  geo::InstallationErrors errors_rad = geo::InstallationErrors::Zero();
+  Matrix5d covariance_rad2 = Matrix5d::Zero();
+  ValidationStatistics fit_after;      ///< on the solve set
+  ValidationStatistics holdout_after;  ///< on the held-out routes (n = 0 if none)
+};
+
+struct CalibrationResult {
+  std::vector<std::size_t> solve_set;    ///< indices into problem.observations
+  std::vector<std::size_t> holdout_set;
+  LinearSummary linear_summary;          ///< always computed (the seed)
+  std::optional<NonlinearSummary> nonlinear_summary;
+  std::optional<EstimateReport> linear;     ///< when the method asks for it
+  std::optional<EstimateReport> nonlinear;  ///< when the method asks for it
+  ValidationStatistics fit_before, holdout_before;
+  Observability observability;
+  std::vector<std::string> warnings;
+
+  /// The estimate the calibration file carries: the nonlinear one unless
+  /// only the linear one was asked for.
+  const EstimateReport& chosen() const { return nonlinear ? *nonlinear : *linear; }
+  const char* chosen_method() const { return nonlinear ? "nonlinear" : "linear"; }
+};
+
+/// Calibrates from `problem`. Throws CalibrationError when the solve set
+/// cannot determine the errors (fewer than 3 sightings, or fewer than 3
+/// distinct platform poses) or the solver fails, and eocal::InputError when
+/// a held-out route has no sighting.
+CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options);
+
+}  // namespace eocal::calib

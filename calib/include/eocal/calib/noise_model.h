@@ -1,0 +1,35 @@
+// The random errors of the nine measured quantities, and what they do to a
+// geo-located target.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sighting.h"
+#include "eocal/geo/sighting_noise.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::calib {
+
+using geo::SightingNoise;
+
+/// The 3x3 covariance (m^2) of a sighting's geo-located target in the
+/// east-north-up frame `frame`, propagated to first order from `noise`
+/// through the model (with `errors_rad` applied), plus `extra_sigma_m`^2 on
+/// each axis (the control point's survey uncertainty). The platform
+/// position's derivatives come from GeographicLib (the radii of curvature
+/// and the local axes); the rest is the model, differentiated by Jets.
+Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
+                                      const geo::InstallationErrors& errors_rad,
+                                      const Eigen::Vector3d& lever_arm_in_body_m,
+                                      const SightingNoise& noise, double extra_sigma_m = 0);
+
+/// The 3 x 9 Jacobian of the target's east-north-up position in `frame`
+/// (metres) with respect to the nine measurements (SightingT order, radians
+/// and metres).
+Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
+                                                const geo::EnuFrame& frame,
+                                                const geo::InstallationErrors& errors_rad,
+                                                const Eigen::Vector3d& lever_arm_in_body_m);
+
+}  // namespace eocal::calib

@@ -1,0 +1,36 @@
+// The statistics of the paper's tables 2 and 6: how far the geo-located
+// targets fall from the control points, before and after correction.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "eocal/calib/problem.h"
+#include "eocal/geo/installation_errors.h"
+
+namespace eocal::calib {
+
+struct AxisStatistics {
+  double lon_deg = 0;  ///< longitude error (target - control point), degrees
+  double lat_deg = 0;  ///< latitude error, degrees
+  double alt_m = 0;    ///< difference of ellipsoidal heights, metres
+};
+
+struct ValidationStatistics {
+  std::size_t n = 0;  ///< sightings used
+  /// Root-mean-square of the 3-D error (metres), the 3-D error being the
+  /// target minus the control point in the point's east-north-up frame.
+  double rms_m = 0;
+  /// Length of the mean 3-D error vector (metres).
+  double mean_m = 0;
+  AxisStatistics sigma;  ///< population standard deviations
+  AxisStatistics mean;
+};
+
+/// The statistics over `observations` (indices into problem.observations)
+/// geo-located with `errors_rad` (zero: before correction).
+ValidationStatistics Validate(const CalibrationProblem& problem,
+                              const std::vector<std::size_t>& observations,
+                              const geo::InstallationErrors& errors_rad);
+
+}  // namespace eocal::calib

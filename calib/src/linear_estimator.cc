@@ -1,0 +1,94 @@
+#include "eocal/calib/linear_estimator.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "eocal/geo/model.h"
+
+namespace eocal::calib {
+
+LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
+                             const Eigen::Vector3d& target_in_ecef_m,
+                             const Eigen::Vector3d& lever_arm_in_body_m) {
+  const Eigen::Matrix3d ecef_from_ned = geo::EcefFromNed(s.lat_rad, s.lon_rad);
+  const Eigen::Matrix3d a = geo::NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);        // eq. 17
+  const Eigen::Vector3d m =
+      s.range_m * geo::ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad);        // eq. 16
+  const Eigen::Vector3d n = ecef_from_ned.transpose() * (target_in_ecef_m - platform_in_ecef_m);  // eq. 15
+  const Eigen::Vector3d v = a * (lever_arm_in_body_m + m);
+
+  LinearBlock block;
+  block.x.col(geo::kPosYaw) << -v.y(), v.x(), 0;
+  block.x.col(geo::kPosPitch) << v.z(), 0, -v.x();
+  block.x.col(geo::kPosRoll) << 0, -v.z(), v.y();
+  block.x.col(geo::kGimbalAzimuth) = a * Eigen::Vector3d(-m.y(), m.x(), 0);
+  block.x.col(geo::kGimbalPitch) = a * Eigen::Vector3d(m.z(), 0, -m.x());
+  block.y = n - v;  // eq. 21
+  return block;
+}
+
+LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
+                             const LinearOptions& options) {
+  constexpr int kP = geo::kNumParameters;
+  const std::size_t n = problem.observations.size();
+  Eigen::MatrixXd x(3 * n, kP);
+  Eigen::VectorXd y(3 * n);
+  std::vector<Eigen::Vector3d> targets_in_ecef;
+  for (const ControlPoint& p : problem.control_points) {
+    targets_in_ecef.push_back(geo::EcefFromGeodetic(p.position));
+  }
+  std::vector<Eigen::Vector3d> platforms(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Observation& o = problem.observations[i];
+    platforms[i] =
+        geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+    const LinearBlock block = PaperLinearBlock(o.sighting, platforms[i],
+                                               targets_in_ecef[o.control_point],
+                                               problem.lever_arm_in_body_m);
+    x.middleRows<3>(3 * i) = block.x;
+    y.segment<3>(3 * i) = block.y;
+  }
+
+  // X = Q R; the least-squares solution solves R d = Q^T y, through an SVD
+  // of R so that a rank-deficient X gives the minimum-norm solution.
+  LinearSummary summary;
+  if (n == 0) return summary;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(x);
+  const Matrix5d r = qr.matrixQR().topRows<kP>().triangularView<Eigen::Upper>();
+  const Vector5d qty = (qr.householderQ().transpose() * y).head<kP>();
+  const Eigen::JacobiSVD<Matrix5d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  summary.singular_values = svd.singularValues();
+  Vector5d inverse_singular = Vector5d::Zero();
+  for (int k = 0; k < kP; ++k) {
+    if (summary.singular_values[k] > options.rank_tolerance * summary.singular_values[0]) {
+      inverse_singular[k] = 1 / summary.singular_values[k];
+      ++summary.rank;
+    }
+  }
+  const Eigen::Matrix<double, kP, kP>& v = svd.matrixV();
+  summary.errors_rad = v * inverse_singular.asDiagonal() * svd.matrixU().transpose() * qty;
+  summary.rms_residual_m = std::sqrt((y - x * summary.errors_rad).squaredNorm() / (3.0 * n));
+
+  // Sandwich: d = G X^T y with G = (X^T X)^+ = V S^-2 V^T; Cov(d) = G (sum
+  // X_i^T S_i X_i) G, S_i the covariance of y_i (the target's, in NED at the
+  // platform).
+  const Matrix5d g = v * inverse_singular.cwiseAbs2().asDiagonal() * v.transpose();
+  Matrix5d meat = Matrix5d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Observation& o = problem.observations[i];
+    const ControlPoint& p = problem.control_points[o.control_point];
+    const geo::EnuFrame frame(p.position);
+    const Eigen::Matrix3d cov_enu =
+        TargetCovarianceInEnu(o.sighting, frame, geo::InstallationErrors::Zero(),
+                              problem.lever_arm_in_body_m, noise, p.sigma_m);
+    const Eigen::Matrix3d ned_from_enu =
+        geo::EcefFromNed(o.sighting.lat_rad, o.sighting.lon_rad).transpose() *
+        frame.ecef_from_enu();
+    const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
+    meat.noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
+  }
+  summary.covariance_rad2 = g * meat * g;
+  return summary;
+}
+
+}  // namespace eocal::calib

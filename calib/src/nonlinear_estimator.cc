@@ -1,0 +1,144 @@
+#include "eocal/calib/nonlinear_estimator.h"
+
+#include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
+
+#include <Eigen/Cholesky>
+#include <memory>
+
+#include "eocal/calib/control_point_residual.h"
+
+namespace eocal::calib {
+
+const char* LossName(Loss loss) {
+  switch (loss) {
+    case Loss::kNone:
+      return "none";
+    case Loss::kHuber:
+      return "huber";
+    case Loss::kCauchy:
+      return "cauchy";
+  }
+  return "?";
+}
+
+namespace {
+
+ceres::LossFunction* MakeLoss(const NonlinearOptions& options) {
+  switch (options.loss) {
+    case Loss::kNone:
+      return nullptr;
+    case Loss::kHuber:
+      return new ceres::HuberLoss(options.loss_scale);
+    case Loss::kCauchy:
+      return new ceres::CauchyLoss(options.loss_scale);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const SightingNoise& noise,
+                                   const geo::InstallationErrors& seed_rad,
+                                   const NonlinearOptions& options) {
+  const std::size_t n = problem.observations.size();
+  std::vector<geo::EnuFrame> frames;
+  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+
+  NonlinearSummary summary;
+  summary.errors_rad = seed_rad;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;  // evaluated again after the solve
+  std::vector<Eigen::Matrix3d> covariance_factors;          // L with S = L L^T, per sighting
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  for (const Observation& o : problem.observations) {
+    const ControlPoint& p = problem.control_points[o.control_point];
+    const geo::EnuFrame& frame = frames[o.control_point];
+    const Eigen::Matrix3d covariance = TargetCovarianceInEnu(
+        o.sighting, frame, seed_rad, problem.lever_arm_in_body_m, noise, p.sigma_m);
+    const Eigen::Vector3d platform =
+        geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariance).matrixL();
+    covariance_factors.push_back(l);
+    // W = L^-1: then W^T W = (L L^T)^-1 = S^-1.
+    const Eigen::Matrix3d sqrt_information = l.triangularView<Eigen::Lower>().solve(
+        Eigen::Matrix3d::Identity());
+    costs.emplace_back(ControlPointResidual::Create(
+        geo::GeometryOf(o.sighting, platform), frame.ecef_from_enu().transpose(),
+        frame.origin_in_ecef_m(), sqrt_information, problem.lever_arm_in_body_m));
+    ceres_problem.AddResidualBlock(costs.back().get(), MakeLoss(options),
+                                   summary.errors_rad.data());
+  }
+
+  std::unique_ptr<ceres::CostFunction> prior;
+  if (options.prior_std_rad > 0) {
+    const ceres::Matrix a = ceres::Matrix::Identity(geo::kNumParameters, geo::kNumParameters) /
+                            options.prior_std_rad;
+    prior = std::make_unique<ceres::NormalPrior>(a, ceres::Vector::Zero(geo::kNumParameters));
+    ceres_problem.AddResidualBlock(prior.get(), nullptr, summary.errors_rad.data());
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.num_threads = options.num_threads;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  // Steps below 1e-8 of the angles' size (~1e-10 rad) change nothing a user
+  // can see; stopping there also ends the slow drift along a direction the
+  // data does not determine.
+  solver_options.function_tolerance = 1e-10;
+  solver_options.gradient_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(solver_options, &ceres_problem, &solver_summary);
+  summary.solver_report = solver_summary.BriefReport();
+  summary.iterations = static_cast<int>(solver_summary.iterations.size());
+  summary.usable = solver_summary.IsSolutionUsable();
+  summary.converged = summary.usable && solver_summary.termination_type == ceres::CONVERGENCE;
+
+  // Residuals, outliers, the variance factor and the Fisher information at
+  // the solution, without the loss.
+  summary.residual_enu_m.resize(n);
+  summary.whitened_squared.resize(n);
+  double kept_chi_square = 0;
+  std::size_t kept = 0;
+  const double* parameters[] = {summary.errors_rad.data()};
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d r;
+    Eigen::Matrix<double, 3, geo::kNumParameters, Eigen::RowMajor> j;
+    double* jacobians[] = {j.data()};
+    costs[i]->Evaluate(parameters, r.data(), jacobians);
+    // r = W e  =>  e = W^-1 r = L r.
+    summary.residual_enu_m[i] = covariance_factors[i] * r;
+    summary.whitened_squared[i] = r.squaredNorm();
+    if (summary.whitened_squared[i] > options.outlier_chi_square) {
+      summary.outliers.push_back({i, summary.whitened_squared[i], summary.residual_enu_m[i].norm()});
+      continue;
+    }
+    kept_chi_square += summary.whitened_squared[i];
+    ++kept;
+    summary.information.noalias() += j.transpose() * j;
+  }
+  if (3 * kept > geo::kNumParameters) {
+    summary.degrees_of_freedom = 3 * kept - geo::kNumParameters;
+    summary.variance_factor = kept_chi_square / summary.degrees_of_freedom;
+  }
+
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.null_space_rank = -1;
+  covariance_options.min_reciprocal_condition_number = options.null_space_tolerance;
+  covariance_options.num_threads = options.num_threads;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks = {
+      {summary.errors_rad.data(), summary.errors_rad.data()}};
+  if (solver_summary.IsSolutionUsable() && covariance.Compute(blocks, &ceres_problem)) {
+    summary.covariance_computed = covariance.GetCovarianceBlock(
+        summary.errors_rad.data(), summary.errors_rad.data(), summary.covariance_rad2.data());
+  }
+  return summary;
+}
+
+}  // namespace eocal::calib

@@ -1,0 +1,32 @@
+#include "eocal/calib/simulation.h"
+
+#include "eocal/geo/pointing.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::calib {
+
+geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& target_in_ecef_m,
+                         const geo::InstallationErrors& truth_rad,
+                         const Eigen::Vector3d& lever_arm_in_body_m) {
+  const Eigen::Vector3d platform =
+      geo::EcefFromGeodetic({pose.lat_rad, pose.lon_rad, pose.height_m});
+  const geo::GimbalReading<double> reading =
+      geo::PointAt(pose, platform, target_in_ecef_m, geo::MisalignmentFrom(truth_rad.data()),
+                   lever_arm_in_body_m);
+  geo::Sighting s = pose;
+  s.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
+  s.gimbal_pitch_rad = reading.gimbal_pitch_rad;
+  s.range_m = reading.range_m;
+  return s;
+}
+
+void AddNoise(const geo::SightingNoise& noise, std::mt19937_64& rng, geo::Sighting& s) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const Eigen::Matrix<double, 9, 1> sigma = noise.AsVector();
+  double* const fields[9] = {&s.lat_rad,  &s.lon_rad,  &s.height_m,
+                             &s.roll_rad, &s.pitch_rad, &s.yaw_rad,
+                             &s.gimbal_azimuth_rad, &s.gimbal_pitch_rad, &s.range_m};
+  for (int i = 0; i < 9; ++i) *fields[i] += sigma[i] * gauss(rng);
+}
+
+}  // namespace eocal::calib

@@ -1,0 +1,49 @@
+#include "eocal/calib/validation.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "eocal/geo/geolocator.h"
+#include "eocal/geo/units.h"
+
+namespace eocal::calib {
+
+ValidationStatistics Validate(const CalibrationProblem& problem,
+                              const std::vector<std::size_t>& observations,
+                              const geo::InstallationErrors& errors_rad) {
+  const geo::Geolocator geolocator(errors_rad, problem.lever_arm_in_body_m);
+  std::vector<geo::EnuFrame> frames;
+  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+
+  ValidationStatistics stats;
+  stats.n = observations.size();
+  if (stats.n == 0) return stats;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  Eigen::Vector3d enu_sum = Eigen::Vector3d::Zero();
+  double enu_sum_sq = 0;
+  for (const std::size_t i : observations) {
+    const Observation& o = problem.observations[i];
+    const ControlPoint& p = problem.control_points[o.control_point];
+    const Eigen::Vector3d target_in_ecef = geolocator.LocateInEcef(o.sighting);
+    const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
+    const Eigen::Vector3d d(
+        std::remainder(target.lon_rad - p.position.lon_rad, 2 * std::numbers::pi) * geo::kDegPerRad,
+        (target.lat_rad - p.position.lat_rad) * geo::kDegPerRad,
+        target.height_m - p.position.height_m);
+    sum += d;
+    sum_sq += d.cwiseAbs2();
+    const Eigen::Vector3d enu = frames[o.control_point].EnuFromEcef(target_in_ecef);
+    enu_sum += enu;
+    enu_sum_sq += enu.squaredNorm();
+  }
+  const double n = static_cast<double>(stats.n);
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d sigma = (sum_sq / n - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  stats.mean = {mean[0], mean[1], mean[2]};
+  stats.sigma = {sigma[0], sigma[1], sigma[2]};
+  stats.rms_m = std::sqrt(enu_sum_sq / n);
+  stats.mean_m = (enu_sum / n).norm();
+  return stats;
+}
+
+}  // namespace eocal::calib

@@ -1,0 +1,175 @@
+#include "eocal/calib/calibrate.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "calib/synthetic.h"
+#include "eocal/geo/input_error.h"
+
+namespace eocal::calib {
+namespace {
+
+using ::testing::HasSubstr;
+using geo::kRadPerDeg;
+
+constexpr double kSigmas = 3;  // "within 3 sigma"
+
+void ExpectWithinSigmas(const EstimateReport& r, const geo::InstallationErrors& truth,
+                        const char* what) {
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    const double sigma = std::sqrt(r.covariance_rad2(p.index, p.index));
+    EXPECT_GT(sigma, 0) << what << " " << p.key;
+    EXPECT_LT(std::abs(r.errors_rad[p.index] - truth[p.index]), kSigmas * sigma)
+        << what << " " << p.key << ": estimate " << r.errors_rad[p.index] / kRadPerDeg
+        << " deg, truth " << truth[p.index] / kRadPerDeg << " deg, sigma " << sigma / kRadPerDeg;
+  }
+}
+
+class Calibrate : public ::testing::Test {
+ protected:
+  ControlPoint cp_ = testing::PaperSimulationPoint();
+  geo::EnuFrame frame_{cp_.position};
+  geo::InstallationErrors truth_ = testing::PaperTable1Errors();
+  geo::SightingNoise noise_;
+};
+
+TEST_F(Calibrate, WellPosedFlightRecoversTheErrorsWithinThreeSigmaBothWays) {
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 17);
+  const CalibrationResult r = calib::Calibrate(problem, {});
+  ASSERT_TRUE(r.linear && r.nonlinear);
+  ExpectWithinSigmas(*r.linear, truth_, "linear");
+  ExpectWithinSigmas(*r.nonlinear, truth_, "nonlinear");
+  // Even with 30 degree banks, yaw about the vertical and azimuth about the
+  // body's z axis differ only through the tilt, so that pair is the one
+  // weakly separated (as the paper's section 4 found); nothing else warns.
+  for (const std::string& w : r.warnings) {
+    EXPECT_THAT(w, HasSubstr("pos_yaw and gimbal_azimuth"));
+  }
+  EXPECT_LT(r.nonlinear->fit_after.rms_m, r.fit_before.rms_m);
+}
+
+TEST_F(Calibrate, ReportedSigmaMatchesTheSpreadOverFiftyNoiseDraws) {
+  // The sample std of 50 draws has a relative standard error of
+  // 1/sqrt(2 * 49) = 10 %: 30 % is three of those.
+  constexpr int kDraws = 50;
+  constexpr double kTolerance = 0.30;
+  const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 20);
+  std::vector<geo::InstallationErrors> linear, nonlinear;
+  Vector5d reported_linear = Vector5d::Zero(), reported_nonlinear = Vector5d::Zero();
+  for (int draw = 0; draw < kDraws; ++draw) {
+    const CalibrationResult r =
+        calib::Calibrate(testing::MakeProblem(cp_, poses, truth_, noise_, 1000 + draw), {});
+    linear.push_back(r.linear->errors_rad);
+    nonlinear.push_back(r.nonlinear->errors_rad);
+    reported_linear += r.linear->covariance_rad2.diagonal().cwiseSqrt() / kDraws;
+    reported_nonlinear += r.nonlinear->covariance_rad2.diagonal().cwiseSqrt() / kDraws;
+  }
+  auto spread = [&](const std::vector<geo::InstallationErrors>& xs) {
+    Vector5d mean = Vector5d::Zero(), var = Vector5d::Zero();
+    for (const auto& x : xs) mean += x / kDraws;
+    for (const auto& x : xs) var += (x - mean).cwiseAbs2() / (kDraws - 1);
+    return Vector5d(var.cwiseSqrt());
+  };
+  const Vector5d spread_linear = spread(linear), spread_nonlinear = spread(nonlinear);
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    EXPECT_NEAR(reported_nonlinear[p.index] / spread_nonlinear[p.index], 1.0, kTolerance)
+        << "nonlinear " << p.key;
+    EXPECT_NEAR(reported_linear[p.index] / spread_linear[p.index], 1.0, kTolerance)
+        << "linear " << p.key;
+  }
+}
+
+TEST_F(Calibrate, ThreeDegreeErrorsBiasTheLinearEstimateAndTheCrossCheckSaysSo) {
+  geo::InstallationErrors big;
+  big << 3 * kRadPerDeg, -3 * kRadPerDeg, 3 * kRadPerDeg, -3 * kRadPerDeg, 3 * kRadPerDeg;
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), big, noise_, 23);
+  const CalibrationResult r = calib::Calibrate(problem, {});
+  ExpectWithinSigmas(*r.nonlinear, big, "nonlinear");
+  double worst_linear_sigmas = 0;
+  for (int k = 0; k < geo::kNumParameters; ++k) {
+    const double sigma = std::sqrt(r.nonlinear->covariance_rad2(k, k));
+    worst_linear_sigmas =
+        std::max(worst_linear_sigmas, std::abs(r.linear->errors_rad[k] - big[k]) / sigma);
+  }
+  EXPECT_GT(worst_linear_sigmas, 10.0) << "the small-angle model should be visibly biased";
+  EXPECT_THAT(r.warnings, ::testing::Contains(HasSubstr(
+                              "the linear and nonlinear estimates differ by more than 3 sigma")));
+}
+
+TEST_F(Calibrate, LevelFlightOnOneHeadingNamesEveryPoorlyDeterminedPair) {
+  // Level on heading north, the exact model leaves two directions free:
+  // pos_yaw and gimbal_azimuth both turn the line of sight about the
+  // vertical (only their sum shows), and a POS pitch error is a rotation
+  // about the body's pitch axis, as is the gimbal's pitch error (only
+  // pos_pitch + gimbal_pitch shows). pos_roll is determined.
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::LevelOneHeadingPoses(frame_), truth_, noise_, 31);
+  const CalibrationResult r = calib::Calibrate(problem, {});
+  const auto& weak = r.observability.weak_directions;
+  ASSERT_EQ(weak.size(), 2u);
+  auto warning_naming = [&](const std::string& a, const std::string& b) {
+    return std::count_if(r.warnings.begin(), r.warnings.end(), [&](const std::string& w) {
+      return w.find(a) != std::string::npos && w.find(b) != std::string::npos;
+    });
+  };
+  EXPECT_GE(warning_naming("pos_yaw", "gimbal_azimuth"), 1);
+  EXPECT_GE(warning_naming("pos_pitch", "gimbal_pitch"), 1);
+  // Each weak direction's determined combination is the sum of its pair, and
+  // it is right within 3 sigma.
+  int sums_checked = 0;
+  for (const WeakDirection& w : weak) {
+    ASSERT_EQ(w.involved.size(), 2u);
+    ASSERT_EQ(w.determined.size(), 1u);
+    const Combination& c = w.determined[0];
+    EXPECT_NEAR(std::abs(c.coefficients[w.involved[0]]), 1.0, 0.05);
+    EXPECT_NEAR(c.coefficients[w.involved[0]], c.coefficients[w.involved[1]], 0.05) << "a sum";
+    EXPECT_LT(std::abs(c.value_rad - c.coefficients.dot(truth_)), kSigmas * c.std_rad)
+        << c.Describe();
+    ++sums_checked;
+  }
+  EXPECT_EQ(sums_checked, 2);
+  // The one parameter in no weak direction is determined on its own.
+  const double roll_sigma = std::sqrt(r.nonlinear->covariance_rad2(geo::kPosRoll, geo::kPosRoll));
+  EXPECT_LT(std::abs(r.nonlinear->errors_rad[geo::kPosRoll] - truth_[geo::kPosRoll]),
+            kSigmas * roll_sigma);
+}
+
+TEST_F(Calibrate, SightingsFromOnePoseAreRefusedWithAdviceOnWhatToFly) {
+  const geo::Sighting pose = testing::PoseAt(frame_, 2000, 0, 3000, 0, 0, 0);
+  geo::SightingNoise no_noise;
+  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, std::vector<geo::Sighting>(40, pose), truth_, no_noise, 1);
+  try {
+    calib::Calibrate(problem, {});
+    FAIL() << "expected CalibrationError";
+  } catch (const CalibrationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("40 sightings from 1 distinct platform poses"));
+    EXPECT_THAT(e.what(), HasSubstr("45, 135, 225 and 315 degrees"));
+  }
+  CalibrationProblem two = problem;
+  two.observations.resize(2);
+  EXPECT_THROW(calib::Calibrate(two, {}), CalibrationError);
+}
+
+TEST_F(Calibrate, HeldOutRoutesAreNotSolvedFromAndAnUnknownRouteIsBadInput) {
+  CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 41);
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    problem.observations[i].route = i % 5 == 0 ? "V1" : "S1";
+  }
+  CalibrateOptions options;
+  options.holdout_routes = {"V1"};
+  const CalibrationResult r = calib::Calibrate(problem, options);
+  EXPECT_EQ(r.holdout_set.size(), (problem.observations.size() + 4) / 5);
+  EXPECT_EQ(r.solve_set.size() + r.holdout_set.size(), problem.observations.size());
+  EXPECT_EQ(r.nonlinear->holdout_after.n, r.holdout_set.size());
+  EXPECT_LT(r.nonlinear->holdout_after.mean_m, r.holdout_before.mean_m);
+  options.holdout_routes = {"V9"};
+  EXPECT_THROW(calib::Calibrate(problem, options), InputError);
+}
+
+}  // namespace
+}  // namespace eocal::calib

@@ -1,0 +1,91 @@
+#include "eocal/calib/linear_estimator.h"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "calib/synthetic.h"
+#include "eocal/geo/model.h"
+
+namespace eocal::calib {
+namespace {
+
+using geo::kRadPerDeg;
+using Jet5 = ceres::Jet<double, geo::kNumParameters>;
+
+// The exact model's Jacobian of the target offset in NED with respect to
+// the five errors at zero error, by automatic differentiation of the one model.
+Eigen::Matrix<double, 3, 5> ExactJacobianAtZero(const geo::Sighting& s,
+                                                const Eigen::Vector3d& lever) {
+  const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+  Jet5 zero[geo::kNumParameters];
+  for (int k = 0; k < geo::kNumParameters; ++k) zero[k] = Jet5(0.0, k);
+  const geo::Vector3<Jet5> offset =
+      geo::TargetOffsetInNed(geo::GeometryOf(s, p), geo::MisalignmentFrom(zero), lever);
+  Eigen::Matrix<double, 3, 5> j;
+  for (int i = 0; i < 3; ++i) j.row(i) = offset[i].v.transpose();
+  return j;
+}
+
+TEST(PaperLinearBlock, XEqualsTheExactModelsJacobianAtZeroError) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  constexpr double kRelativeTolerance = 1e-9;
+  for (int trial = 0; trial < 200; ++trial) {
+    geo::Sighting s;
+    s.lat_rad = 80 * kRadPerDeg * u(rng);
+    s.lon_rad = 180 * kRadPerDeg * u(rng);
+    s.height_m = 3000 + 2000 * u(rng);
+    s.roll_rad = 30 * kRadPerDeg * u(rng);
+    s.pitch_rad = 10 * kRadPerDeg * u(rng);
+    s.yaw_rad = 180 * kRadPerDeg * u(rng);
+    s.gimbal_azimuth_rad = 180 * kRadPerDeg * u(rng);
+    s.gimbal_pitch_rad = 90 * kRadPerDeg * (1 + u(rng));
+    s.range_m = 6000 + 3000 * u(rng);
+    const Eigen::Vector3d lever(0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
+    const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+    const LinearBlock block = PaperLinearBlock(s, p, p, lever);
+    const Eigen::Matrix<double, 3, 5> exact = ExactJacobianAtZero(s, lever);
+    EXPECT_LE((block.x - exact).norm(), kRelativeTolerance * exact.norm()) << "trial " << trial;
+  }
+}
+
+TEST(PaperLinearBlock, YIsTheMisfitOfTheUncorrectedModel) {
+  // With the control point exactly where the uncorrected model puts the
+  // target, y = 0; displaced by D metres north, y = (D, 0, 0).
+  geo::Sighting s;
+  s.lat_rad = 45 * kRadPerDeg;
+  s.lon_rad = 125 * kRadPerDeg;
+  s.height_m = 3000;
+  s.gimbal_pitch_rad = 40 * kRadPerDeg;
+  s.gimbal_azimuth_rad = 70 * kRadPerDeg;
+  s.range_m = 4000;
+  const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d t = geo::TargetInEcef(s, p, geo::InstallationErrors::Zero().eval().data(), zero);
+  EXPECT_LT(PaperLinearBlock(s, p, t, zero).y.norm(), 1e-6);
+  const Eigen::Vector3d north_in_ecef = geo::EcefFromNed(s.lat_rad, s.lon_rad).col(0);
+  EXPECT_TRUE(PaperLinearBlock(s, p, t + 12.0 * north_in_ecef, zero)
+                  .y.isApprox(Eigen::Vector3d(12, 0, 0), 1e-9));
+}
+
+TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {
+  const ControlPoint cp = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(cp.position);
+  const geo::InstallationErrors truth = testing::PaperTable1Errors();
+  geo::SightingNoise no_noise;
+  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp, testing::WellPosedPoses(frame), truth, no_noise, 1);
+  const LinearSummary linear = EstimateLinear(problem, geo::SightingNoise());
+  EXPECT_EQ(linear.rank, 5);
+  // Dropped second-order terms are ~ |d|^2 ~ (0.3 deg)^2 = 2.7e-5 rad
+  // (0.0016 deg) relative to the first-order ones.
+  for (int k = 0; k < geo::kNumParameters; ++k) {
+    EXPECT_NEAR(linear.errors_rad[k], truth[k], 0.005 * kRadPerDeg) << geo::kParameters[k].key;
+  }
+}
+
+}  // namespace
+}  // namespace eocal::calib

@@ -1,0 +1,102 @@
+// Outliers: how each kind moves each estimator (calib/README.md summarises).
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "calib/synthetic.h"
+#include "eocal/calib/calibrate.h"
+
+namespace eocal::calib {
+namespace {
+
+using geo::kRadPerDeg;
+
+class Robust : public ::testing::Test {
+ protected:
+  ControlPoint cp_ = testing::PaperSimulationPoint();
+  geo::EnuFrame frame_{cp_.position};
+  geo::InstallationErrors truth_ = testing::PaperTable1Errors();
+  geo::SightingNoise noise_;
+
+  static CalibrateOptions WithLoss(Loss loss) {
+    CalibrateOptions o;
+    o.method = Method::kBoth;
+    o.nonlinear.loss = loss;
+    return o;
+  }
+
+  // Largest |estimate - truth| / sigma over the five angles.
+  double WorstSigmas(const EstimateReport& r) const {
+    double worst = 0;
+    for (int k = 0; k < geo::kNumParameters; ++k) {
+      worst = std::max(worst, std::abs(r.errors_rad[k] - truth_[k]) /
+                                  std::sqrt(r.covariance_rad2(k, k)));
+    }
+    return worst;
+  }
+
+  static std::set<std::size_t> Listed(const CalibrationResult& r) {
+    std::set<std::size_t> listed;
+    for (const Outlier& o : r.nonlinear_summary->outliers) listed.insert(o.observation);
+    return listed;
+  }
+};
+
+TEST_F(Robust, ShortLaserRangesAreListedAndHuberStaysWithinThreeSigma) {
+  // 10 % of the ranges 200-800 m short: the laser hit something nearer.
+  CalibrationProblem p = testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 51);
+  std::mt19937_64 rng(52);
+  std::uniform_real_distribution<double> shortfall(200, 800);
+  std::set<std::size_t> corrupted;
+  for (std::size_t i = 0; i < p.observations.size(); i += 10) {
+    p.observations[i].sighting.range_m -= shortfall(rng);
+    corrupted.insert(i);
+  }
+  const CalibrationResult huber = calib::Calibrate(p, WithLoss(Loss::kHuber));
+  EXPECT_LT(WorstSigmas(*huber.nonlinear), 3.0);
+  const std::set<std::size_t> listed = Listed(huber);
+  std::size_t found = 0;
+  for (const std::size_t i : corrupted) found += listed.count(i);
+  EXPECT_GE(found, 0.9 * corrupted.size());
+  const CalibrationResult plain = calib::Calibrate(p, WithLoss(Loss::kNone));
+  RecordProperty("plain_worst_sigmas", std::to_string(WorstSigmas(*plain.nonlinear)));
+  RecordProperty("linear_worst_sigmas", std::to_string(WorstSigmas(*plain.linear)));
+  RecordProperty("huber_worst_sigmas", std::to_string(WorstSigmas(*huber.nonlinear)));
+}
+
+TEST_F(Robust, SightingsOfAWrongPointAreListedAndRobustLossesStayWithinThreeSigma) {
+  // 5 % of the sightings aimed at a point 80 m from the control point (the
+  // tracker locked onto something else).
+  const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 40);
+  CalibrationProblem p = testing::MakeProblem(cp_, poses, truth_, noise_, 61);
+  std::mt19937_64 rng(62);
+  std::uniform_real_distribution<double> bearing(0, 2 * std::numbers::pi);
+  std::set<std::size_t> corrupted;
+  for (std::size_t i = 0; i < p.observations.size(); i += 20) {
+    const double b = bearing(rng);
+    const Eigen::Vector3d wrong = frame_.EcefFromEnu({80 * std::sin(b), 80 * std::cos(b), 0});
+    p.observations[i].sighting = SightingOf(poses[i], wrong, truth_);
+    std::mt19937_64 noise_rng(i);
+    AddNoise(noise_, noise_rng, p.observations[i].sighting);
+    corrupted.insert(i);
+  }
+  const std::size_t clean = p.observations.size() - corrupted.size();
+  for (const Loss loss : {Loss::kHuber, Loss::kCauchy}) {
+    const CalibrationResult r = calib::Calibrate(p, WithLoss(loss));
+    EXPECT_LT(WorstSigmas(*r.nonlinear), 3.0) << LossName(loss);
+    const std::set<std::size_t> listed = Listed(r);
+    std::size_t found = 0, false_alarms = 0;
+    for (const std::size_t i : listed) (corrupted.count(i) ? found : false_alarms)++;
+    EXPECT_GE(found, 0.8 * corrupted.size()) << LossName(loss);
+    EXPECT_LE(false_alarms, 0.02 * clean) << LossName(loss);
+    RecordProperty(std::string(LossName(loss)) + "_worst_sigmas",
+                   std::to_string(WorstSigmas(*r.nonlinear)));
+  }
+  const CalibrationResult plain = calib::Calibrate(p, WithLoss(Loss::kNone));
+  RecordProperty("plain_worst_sigmas", std::to_string(WorstSigmas(*plain.nonlinear)));
+  RecordProperty("linear_worst_sigmas", std::to_string(WorstSigmas(*plain.linear)));
+}
+
+}  // namespace
+}  // namespace eocal::calib
