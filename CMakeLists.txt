@@ -23,6 +23,8 @@ find_package(Ceres REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)       # SHA-256 of the inputs
+find_package(nlohmann_json 3 REQUIRED)
 # Debian ships GeographicLib with a Find module, not a config package.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)

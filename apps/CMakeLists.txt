@@ -1,5 +1,10 @@
 # The eocal program: one file per sub-command; main only dispatches.
 add_executable(eocal
   main.cc
-  geolocate_command.cc)
-target_link_libraries(eocal PRIVATE eocal::geo eocal::io eocal::calib CLI11::CLI11 eocal_warnings)
+  calibrate_command.cc
+  calibration_inputs.cc
+  geolocate_command.cc
+  statistics_output.cc
+  validate_command.cc)
+target_link_libraries(eocal PRIVATE
+  eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json eocal_warnings)

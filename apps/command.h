@@ -11,7 +11,11 @@ struct Command {
   std::function<int()> run;    ///< returns the exit status; runs after parsing
 };
 
+/// `eocal calibrate`.
+Command AddCalibrateCommand(CLI::App& app);
 /// `eocal geolocate`.
 Command AddGeolocateCommand(CLI::App& app);
+/// `eocal validate`.
+Command AddValidateCommand(CLI::App& app);
 
 }  // namespace eocal::apps

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "command.h"
+#include "eocal/calib/calibrate.h"
 #include "eocal/calib/ceres_logging.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/version.h"
@@ -30,7 +31,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(eocal::kVersion));
   app.require_subcommand(1);
   std::vector<eocal::apps::Command> commands;
+  commands.push_back(eocal::apps::AddCalibrateCommand(app));
   commands.push_back(eocal::apps::AddGeolocateCommand(app));
+  commands.push_back(eocal::apps::AddValidateCommand(app));
 
   try {
     app.parse(argc, argv);
@@ -52,6 +55,9 @@ int main(int argc, char** argv) {
   } catch (const eocal::InputError& e) {
     std::cerr << "eocal: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const eocal::calib::CalibrationError& e) {
+    std::cerr << "eocal: cannot calibrate: " << e.what() << "\n";
+    return kExitWorkFailed;
   } catch (const std::exception& e) {
     std::cerr << "eocal: failed: " << e.what() << "\n";
     return kExitWorkFailed;

@@ -3,9 +3,11 @@ add_library(eocal_io
   src/atomic_file.cc
   src/calibration_file.cc
   src/control_points.cc
+  src/file_digest.cc
   src/csv_reader.cc
   src/geolocate_file.cc
   src/measurements.cc
+  src/noise_file.cc
   src/number.cc
   src/text.cc
   src/yaml_reader.cc)
@@ -14,4 +16,5 @@ target_include_directories(eocal_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(eocal_io
   PUBLIC eocal::geo yaml-cpp Threads::Threads
+  PRIVATE OpenSSL::Crypto
   PRIVATE eocal_warnings)

@@ -15,6 +15,7 @@ packages=(
   libyaml-cpp-dev       # calibration, noise and scenario files
   libcli11-dev          # the command line
   nlohmann-json3-dev    # JSON outputs
+  libssl-dev            # SHA-256 of the inputs (OpenSSL libcrypto)
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev      # benchmarks in tests/bench/
 )

@@ -88,6 +88,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNo
     meat.noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
   }
   summary.covariance_rad2 = g * meat * g;
+  summary.covariance_rad2 = (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
   return summary;
 }
 

@@ -137,6 +137,8 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const Sigh
   if (solver_summary.IsSolutionUsable() && covariance.Compute(blocks, &ceres_problem)) {
     summary.covariance_computed = covariance.GetCovarianceBlock(
         summary.errors_rad.data(), summary.errors_rad.data(), summary.covariance_rad2.data());
+    // Symmetric to the last bit, so that the correlations written are too.
+    summary.covariance_rad2 = (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
   }
   return summary;
 }

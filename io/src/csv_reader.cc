@@ -222,6 +222,10 @@ std::optional<double> CsvReader::OptionalNumber(int column) const {
   return Number(column);
 }
 
+std::size_t CsvReader::TextColumnOf(int column) const {
+  return TextColumn(line_, field_starts_[column]);
+}
+
 void CsvReader::Fail(int column, std::string_view problem) const {
   throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
                    std::to_string(TextColumn(line_, field_starts_[column])) + ": column '" +

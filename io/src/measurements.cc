@@ -56,6 +56,7 @@ bool MeasurementReader::Next(Measurement& m) {
   m.time_s = time_s_ ? csv_.OptionalNumber(*time_s_) : std::nullopt;
   m.route.assign(route_ ? TrimBlanks(csv_.field(*route_)) : std::string_view());
   m.line = csv_.line_number();
+  m.target_id_column = target_id_ ? csv_.TextColumnOf(*target_id_) : 0;
   return true;
 }
 

@@ -66,16 +66,14 @@ TEST_F(Robust, ShortLaserRangesAreListedAndHuberStaysWithinThreeSigma) {
 }
 
 TEST_F(Robust, SightingsOfAWrongPointAreListedAndRobustLossesStayWithinThreeSigma) {
-  // 5 % of the sightings aimed at a point 80 m from the control point (the
-  // tracker locked onto something else).
+  // 5 % of the sightings aimed at one point 80 m from the control point (the
+  // tracker locked onto something else there: a hut, a tree).
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 40);
   CalibrationProblem p = testing::MakeProblem(cp_, poses, truth_, noise_, 61);
-  std::mt19937_64 rng(62);
-  std::uniform_real_distribution<double> bearing(0, 2 * std::numbers::pi);
+  const double b = 40 * kRadPerDeg;
+  const Eigen::Vector3d wrong = frame_.EcefFromEnu({80 * std::sin(b), 80 * std::cos(b), 0});
   std::set<std::size_t> corrupted;
   for (std::size_t i = 0; i < p.observations.size(); i += 20) {
-    const double b = bearing(rng);
-    const Eigen::Vector3d wrong = frame_.EcefFromEnu({80 * std::sin(b), 80 * std::cos(b), 0});
     p.observations[i].sighting = SightingOf(poses[i], wrong, truth_);
     std::mt19937_64 noise_rng(i);
     AddNoise(noise_, noise_rng, p.observations[i].sighting);

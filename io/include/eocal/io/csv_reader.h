@@ -55,6 +55,10 @@ class CsvReader {
   /// As Number(), but an empty field gives nullopt.
   std::optional<double> OptionalNumber(int column) const;
 
+  /// The column (from 1, as a text editor counts) where field `column` of the
+  /// current row starts.
+  std::size_t TextColumnOf(int column) const;
+
   /// Throws InputError "path:line:col: column 'name' value 'v': problem" for
   /// field `column` of the current row.
   [[noreturn]] void Fail(int column, std::string_view problem) const;

@@ -27,6 +27,7 @@ struct Measurement {
   std::optional<double> time_s;  ///< when the file has a time_s value for the row
   std::string route;             ///< empty when the file has no route value
   std::size_t line = 0;          ///< the row's line in the file, from 1
+  std::size_t target_id_column = 0;  ///< where target_id starts on that line, from 1 (0: no column)
 };
 
 /// What a measurements reader insists on.

@@ -1,0 +1,231 @@
+// eocal calibrate --measurements M.csv --control-points G.csv -o calibration.yaml
+//                 [--method linear|nonlinear|both] [--loss none|huber|cauchy]
+//                 [--holdout-routes L4,L5] [--noise noise.yaml]
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "calibration_inputs.h"
+#include "command.h"
+#include "eocal/calib/calibrate.h"
+#include "eocal/io/atomic_file.h"
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/file_digest.h"
+#include "eocal/io/noise_file.h"
+#include "eocal/io/number.h"
+#include "eocal/version.h"
+#include "statistics_output.h"
+
+namespace eocal::apps {
+namespace {
+
+struct CalibrateCommandOptions {
+  std::string measurements_path, control_points_path, output_path, noise_path;
+  calib::Method method = calib::Method::kBoth;
+  calib::Loss loss = calib::Loss::kHuber;
+  double loss_scale = calib::NonlinearOptions().loss_scale;
+  std::vector<std::string> holdout_routes;
+  std::vector<double> lever_arm_m;
+};
+
+YAML::Node AnglesDeg(const geo::InstallationErrors& rad) {
+  YAML::Node node;
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    node[std::string(p.key)] = io::FormatDouble(rad[p.index] * geo::kDegPerRad);
+  }
+  return node;
+}
+
+geo::InstallationErrors StdRad(const calib::Matrix5d& covariance) {
+  return covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+YAML::Node EstimateYaml(const calib::EstimateReport& r, bool with_holdout) {
+  YAML::Node node;
+  node["parameters_deg"] = AnglesDeg(r.errors_rad);
+  node["std_deg"] = AnglesDeg(StdRad(r.covariance_rad2));
+  node["fit_after"] = StatisticsYaml(r.fit_after);
+  if (with_holdout) node["holdout_after"] = StatisticsYaml(r.holdout_after);
+  return node;
+}
+
+YAML::Node InputYaml(const std::string& path, std::size_t rows) {
+  YAML::Node node;
+  node["path"] = path;
+  node["rows"] = rows;
+  node["sha256"] = io::Sha256OfFile(path);
+  return node;
+}
+
+std::string Deg(double rad, const char* format = "%9.4f") {
+  char text[32];
+  std::snprintf(text, sizeof text, format, rad * geo::kDegPerRad);
+  return text;
+}
+
+void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r,
+                  const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
+  std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
+  if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
+  std::cout << " (" << in.problem.control_points.size() << " control points)\n\n";
+  std::cout << "  parameter        ";
+  if (r.linear) std::cout << "  linear (deg) +/- 1 sigma ";
+  if (r.nonlinear) std::cout << "  nonlinear (deg) +/- 1 sigma";
+  std::cout << "\n";
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    char key[24];
+    std::snprintf(key, sizeof key, "  %-16s ", std::string(p.key).c_str());
+    std::cout << key;
+    for (const auto* e : {r.linear ? &*r.linear : nullptr, r.nonlinear ? &*r.nonlinear : nullptr}) {
+      if (e == nullptr) continue;
+      std::cout << "  " << Deg(e->errors_rad[p.index]) << " +/- "
+                << Deg(std::sqrt(std::max(0.0, e->covariance_rad2(p.index, p.index))), "%-9.4f")
+                << "  ";
+    }
+    std::cout << "\n";
+  }
+  if (r.nonlinear) {
+    std::printf("\n  variance factor %.3f (%zu degrees of freedom); loss %s, scale %.2f\n",
+                r.nonlinear_summary->variance_factor, r.nonlinear_summary->degrees_of_freedom,
+                calib::LossName(options.loss), options.loss_scale);
+    std::fflush(stdout);
+  }
+  const calib::EstimateReport& chosen = r.chosen();
+  std::cout << "\nfit on the solve set, " << r.chosen_method() << " estimate:\n"
+            << StatisticsTable(r.fit_before, chosen.fit_after);
+  if (!r.holdout_set.empty()) {
+    std::cout << "\nheld-out routes";
+    for (const std::string& route : options.holdout_routes) std::cout << " " << route;
+    std::cout << ", " << r.chosen_method() << " estimate:\n"
+              << StatisticsTable(r.holdout_before, chosen.holdout_after);
+  }
+  std::cout << "\noutliers: " << file.outliers.size() << "\n";
+  for (std::size_t i = 0; i < file.outliers.size() && i < 10; ++i) {
+    std::printf("  line %zu, %s, residual %.1f m\n", file.outliers[i].line,
+                file.outliers[i].target_id.c_str(), file.outliers[i].residual_m);
+  }
+  if (file.outliers.size() > 10) std::cout << "  ... (all are in the calibration file)\n";
+  std::fflush(stdout);
+  std::cout << "warnings: " << file.warnings.size() << "\n";
+  for (const std::string& w : file.warnings) std::cout << "  - " << w << "\n";
+  std::cout << "\ncalibration written to " << options.output_path << "\n";
+}
+
+int RunCalibrate(const CalibrateCommandOptions& options) {
+  io::RefuseOutputOverInput(options.output_path, {options.measurements_path,
+                                                  options.control_points_path, options.noise_path});
+  CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path);
+  if (!options.lever_arm_m.empty()) {
+    in.problem.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
+                                      options.lever_arm_m[2]};
+  }
+  calib::CalibrateOptions calibrate;
+  calibrate.method = options.method;
+  calibrate.holdout_routes = options.holdout_routes;
+  calibrate.nonlinear.loss = options.loss;
+  calibrate.nonlinear.loss_scale = options.loss_scale;
+  if (!options.noise_path.empty()) calibrate.noise = io::ReadNoiseFile(options.noise_path);
+  const calib::CalibrationResult r = calib::Calibrate(in.problem, calibrate);
+
+  io::CalibrationFile file;
+  const calib::EstimateReport& chosen = r.chosen();
+  file.method = r.chosen_method();
+  file.parameters_rad = chosen.errors_rad;
+  file.std_rad = StdRad(chosen.covariance_rad2);
+  file.correlation = calib::CorrelationOf(chosen.covariance_rad2);
+  file.lever_arm_in_body_m = in.problem.lever_arm_in_body_m;
+  file.warnings = r.warnings;
+  if (in.rows_without_target > 0) {
+    file.warnings.push_back(std::to_string(in.rows_without_target) +
+                            " sightings have no target_id and were not used");
+  }
+  for (const calib::Outlier& o : r.nonlinear_summary->outliers) {
+    const calib::Observation& obs = in.problem.observations[o.observation];
+    file.outliers.push_back({obs.line, in.problem.control_points[obs.control_point].id, o.residual_m});
+  }
+
+  YAML::Node extra;
+  extra["method_requested"] = calib::MethodName(options.method);
+  if (r.linear && r.nonlinear) extra["linear"] = EstimateYaml(*r.linear, !r.holdout_set.empty());
+  if (r.nonlinear) {
+    extra["variance_factor"] = io::FormatDouble(r.nonlinear_summary->variance_factor);
+    extra["degrees_of_freedom"] = r.nonlinear_summary->degrees_of_freedom;
+    extra["solver"] = r.nonlinear_summary->solver_report;
+  }
+  extra["condition_number"] = io::FormatDouble(r.observability.condition_number);
+  extra["fit"]["n"] = r.solve_set.size();
+  extra["fit"]["before"] = StatisticsYaml(r.fit_before);
+  extra["fit"]["after"] = StatisticsYaml(chosen.fit_after);
+  if (!r.holdout_set.empty()) {
+    for (const std::string& route : options.holdout_routes) extra["holdout"]["routes"].push_back(route);
+    extra["holdout"]["before"] = StatisticsYaml(r.holdout_before);
+    extra["holdout"]["after"] = StatisticsYaml(chosen.holdout_after);
+  }
+  extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows);
+  extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows);
+  if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0);
+  extra["noise"] = YAML::Load(io::NoiseYamlMap(calibrate.noise));
+  extra["options"]["method"] = calib::MethodName(options.method);
+  extra["options"]["loss"] = calib::LossName(options.loss);
+  extra["options"]["loss_scale"] = io::FormatDouble(options.loss_scale);
+  extra["options"]["holdout_routes"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const std::string& route : options.holdout_routes) extra["options"]["holdout_routes"].push_back(route);
+  extra["eocal_version"] = std::string(kVersion);
+  io::WriteCalibrationFile(options.output_path, file, extra);
+  PrintSummary(in, r, file, options);
+  return 0;
+}
+
+}  // namespace
+
+Command AddCalibrateCommand(CLI::App& app) {
+  auto options = std::make_shared<CalibrateCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate",
+      "Estimate the five installation angles (POS yaw, pitch, roll; gimbal azimuth, pitch)\n"
+      "from sightings of surveyed control points: the paper's linear estimate and a Ceres\n"
+      "nonlinear refinement, with std, correlations, observability warnings and outliers.");
+  sub->add_option("--measurements", options->measurements_path,
+                  "measurements CSV; target_id names the control point of each sighting")
+      ->required();
+  sub->add_option("--control-points", options->control_points_path, "control-points CSV")
+      ->required();
+  sub->add_option("-o,--output", options->output_path, "calibration YAML to write (atomically)")
+      ->required();
+  const std::map<std::string, calib::Method> methods = {
+      {"linear", calib::Method::kLinear},
+      {"nonlinear", calib::Method::kNonlinear},
+      {"both", calib::Method::kBoth}};
+  sub->add_option("--method", options->method,
+                  "linear (the paper's), nonlinear (Ceres, exact rotations) or both; with both "
+                  "the file carries the nonlinear estimate and the linear one under 'linear'")
+      ->transform(CLI::CheckedTransformer(methods))
+      ->default_str("both");
+  const std::map<std::string, calib::Loss> losses = {
+      {"none", calib::Loss::kNone}, {"huber", calib::Loss::kHuber}, {"cauchy", calib::Loss::kCauchy}};
+  sub->add_option("--loss", options->loss, "robust loss of the nonlinear solve: none, huber or cauchy")
+      ->transform(CLI::CheckedTransformer(losses))
+      ->default_str("huber");
+  sub->add_option("--loss-scale", options->loss_scale,
+                  "robust loss scale, on the whitened residual's norm (standard deviations)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--holdout-routes", options->holdout_routes,
+                  "routes (the route column) to leave out of the solve and validate on, e.g. L4,L5")
+      ->delimiter(',');
+  sub->add_option("--noise", options->noise_path,
+                  "noise YAML (format eocal-noise/1): the input sigmas; default the paper's Table 1");
+  sub->add_option("--lever-arm-m", options->lever_arm_m,
+                  "x,y,z: body-frame offset in metres from the POS reference point to the "
+                  "gimbal's centre of rotation (default 0,0,0); written to the calibration")
+      ->expected(3)
+      ->delimiter(',');
+  return {sub, [options] { return RunCalibrate(*options); }};
+}
+
+}  // namespace eocal::apps

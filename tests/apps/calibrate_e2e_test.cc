@@ -1,0 +1,170 @@
+// eocal calibrate and eocal validate on the bundled example flight.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/csv_reader.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadFile;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kMeasurements = kExamples + "/measurements.csv";
+const std::string kControlPoints = kExamples + "/control_points.csv";
+
+// Only the rows of `route` (header and comments kept).
+std::string RowsOfRoute(const std::string& path, const std::string& route) {
+  io::CsvReader csv(path);
+  const int column = csv.RequireColumn("route");
+  std::string text = csv.header_text() + "\n";
+  while (csv.Next()) {
+    if (csv.field(column) == route) text += std::string(csv.row_text()) + "\n";
+  }
+  return text;
+}
+
+void ExpectSameStatistics(const YAML::Node& yaml, const nlohmann::json& json) {
+  constexpr double kRelative = 1e-12;  // same sums, printed exactly
+  EXPECT_EQ(yaml["n"].as<std::size_t>(), json["n"].get<std::size_t>());
+  for (const char* key : {"rms_m", "mean_m"}) {
+    EXPECT_NEAR(yaml[key].as<double>(), json[key].get<double>(), kRelative * json[key].get<double>()) << key;
+  }
+  for (const char* group : {"sigma", "mean"}) {
+    for (const char* axis : {"lon_deg", "lat_deg", "alt_m"}) {
+      const double expected = json[group][axis].get<double>();
+      EXPECT_NEAR(yaml[group][axis].as<double>(), expected, kRelative * std::abs(expected) + 1e-18)
+          << group << "." << axis;
+    }
+  }
+}
+
+TEST(CalibrateEndToEnd, HeldOutFiguresEqualWhatValidatePrintsForTheSameData) {
+  TempDir dir;
+  const auto c = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                           kControlPoints, "--holdout-routes", "L4", "-o", dir / "cal.yaml"});
+  ASSERT_EQ(c.exit_status, 0) << c.err;
+  EXPECT_EQ(c.err, "");
+  EXPECT_THAT(c.out, HasSubstr("120 sightings solved, 40 held out"));
+  EXPECT_THAT(c.out, HasSubstr("variance factor"));
+  EXPECT_THAT(c.out, HasSubstr("calibration written to " + (dir / "cal.yaml")));
+
+  const std::string held_out = dir.Write("l4.csv", RowsOfRoute(kMeasurements, "L4"));
+  const auto v = RunEocal({"validate", "--measurements", held_out, "--control-points",
+                           kControlPoints, "--calibration", dir / "cal.yaml", "--json",
+                           dir / "stats.json"});
+  ASSERT_EQ(v.exit_status, 0) << v.err;
+  EXPECT_THAT(v.out, HasSubstr("(40 sightings)"));
+  const nlohmann::json stats = nlohmann::json::parse(ReadFile(dir / "stats.json"));
+  const YAML::Node calibration = YAML::LoadFile(dir / "cal.yaml");
+  ExpectSameStatistics(calibration["holdout"]["before"], stats["before"]);
+  ExpectSameStatistics(calibration["holdout"]["after"], stats["after"]);
+  EXPECT_LT(stats["after"]["mean_m"].get<double>(), stats["before"]["mean_m"].get<double>());
+}
+
+TEST(CalibrateEndToEnd, WritesAFileThatGeolocateAndTheReaderAccept) {
+  TempDir dir;
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "cal.yaml"})
+                .exit_status,
+            0);
+  const io::CalibrationFile file = io::ReadCalibrationFile(dir / "cal.yaml");
+  EXPECT_EQ(file.method, "nonlinear");
+  ASSERT_TRUE(file.std_rad && file.correlation);
+  EXPECT_EQ(*file.correlation, file.correlation->transpose());
+  // The example's flight (level lines, four headings) separates pos_yaw and
+  // gimbal_azimuth only weakly, and the file says so in the contract's terms.
+  EXPECT_THAT(file.warnings, ::testing::Contains(::testing::AllOf(HasSubstr("pos_yaw"),
+                                                                  HasSubstr("gimbal_azimuth"))));
+  const YAML::Node yaml = YAML::LoadFile(dir / "cal.yaml");
+  EXPECT_EQ(yaml["inputs"]["measurements"]["rows"].as<int>(), 160);
+  EXPECT_EQ(yaml["inputs"]["measurements"]["sha256"].as<std::string>().size(), 64u);
+  EXPECT_TRUE(yaml["linear"]["parameters_deg"]["pos_pitch"]);
+  EXPECT_TRUE(yaml["eocal_version"]);
+  const auto g = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
+                           dir / "cal.yaml", "-o", dir / "t.csv"});
+  EXPECT_EQ(g.exit_status, 0) << g.err;
+}
+
+TEST(CalibrateEndToEnd, GeometryThatDeterminesNothingIsExitOneWithAdvice) {
+  TempDir dir;
+  const std::string m = dir.Write(
+      "m.csv",
+      "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+      "gimbal_pitch_deg,range_m\n"
+      "P1,44.975,124.58,3155,0,0,90,90,45,4200\n"
+      "P1,44.975,124.58,3155,0,0,90,90,45,4200\n"
+      "P1,44.975,124.58,3155,0,0,90,90,45,4200\n");
+  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints,
+                           "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_THAT(r.err, HasSubstr("eocal: cannot calibrate: the solve set has 3 sightings from 1"));
+  EXPECT_THAT(r.err, HasSubstr("45, 135, 225 and 315 degrees"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "cal.yaml"));
+}
+
+TEST(CalibrateEndToEnd, BadInputsAreExitTwoNamingWhere) {
+  TempDir dir;
+  const std::string m = dir.Write(
+      "m.csv",
+      "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+      "gimbal_pitch_deg,range_m,target_id\n"
+      "44.975,124.58,3155,0,0,90,90,45,4200,P7\n");
+  auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints, "-o",
+                     dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr(m + ":2:38: column 'target_id' value 'P7': no control point"));
+
+  const std::string noise = dir.Write("noise.yaml", "format: eocal-noise/1\nnoise: {lat_deg: 1}\n");
+  r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                "--noise", noise, "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr(noise + ":2:8: missing key 'lon_deg'"));
+
+  r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                "--holdout-routes", "L9", "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("no sighting has route 'L9'"));
+
+  r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                "--method", "quadratic", "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                "-o", kMeasurements});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("would overwrite the input"));
+}
+
+TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
+  TempDir dir;
+  const std::string noise = dir.Write(
+      "noise.yaml",
+      "format: eocal-noise/1\n"
+      "noise: {lat_deg: 0.0002, lon_deg: 0.00024, height_m: 20, roll_deg: 0.04, pitch_deg: 0.04,\n"
+      "        yaw_deg: 0.1, gimbal_azimuth_deg: 0.054, gimbal_pitch_deg: 0.054, range_m: 10}\n");
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.yaml"})
+                .exit_status,
+            0);
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "--noise", noise, "-o", dir / "b.yaml"})
+                .exit_status,
+            0);
+  const io::CalibrationFile a = io::ReadCalibrationFile(dir / "a.yaml");
+  const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
+  // Every sigma doubled: the covariance scales by 4, the std by 2, and the
+  // variance factor by 1/4 (the data did not change), which warns.
+  EXPECT_NEAR((*b.std_rad)[geo::kPosPitch] / (*a.std_rad)[geo::kPosPitch], 2.0, 0.02);
+  EXPECT_THAT(b.warnings, ::testing::Contains(HasSubstr("variance factor")));
+}
+
+}  // namespace
+}  // namespace eocal
