@@ -83,11 +83,15 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
         "different poses, and many more to be determined well: " + kWhatToFly);
   }
 
-  const CalibrationProblem solve = Subset(problem, result.solve_set);
+  // The solve set is a copy only when routes are held out.
+  const CalibrationProblem held_out_removed =
+      result.holdout_set.empty() ? CalibrationProblem{} : Subset(problem, result.solve_set);
+  const CalibrationProblem& solve = result.holdout_set.empty() ? problem : held_out_removed;
   result.fit_before = Validate(problem, result.solve_set, geo::InstallationErrors::Zero());
   result.holdout_before = Validate(problem, result.holdout_set, geo::InstallationErrors::Zero());
 
-  result.linear_summary = EstimateLinear(solve, options.noise, options.linear);
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(solve, options.noise);
+  result.linear_summary = EstimateLinear(solve, covariances, options.linear);
   if (result.linear_summary.rank == 0) {
     throw CalibrationError("the sightings determine none of the installation angles: " +
                            std::string(kWhatToFly));
@@ -109,7 +113,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     nonlinear_options.max_iterations = 0;
   }
   NonlinearSummary nonlinear =
-      EstimateNonlinear(solve, options.noise, result.linear_summary.errors_rad, nonlinear_options);
+      EstimateNonlinear(solve, covariances, result.linear_summary.errors_rad, nonlinear_options);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
   if (options.method != Method::kLinear) {
     if (!nonlinear.usable) {
@@ -133,16 +137,15 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   result.observability =
       AnalyseObservability(nonlinear.information, chosen.errors_rad, options.observability);
   result.warnings = result.observability.warnings;
-  if (!std::isfinite(result.observability.condition_number) ||
-      result.observability.eigenvalues[0] <
-          options.nonlinear.null_space_tolerance * result.observability.eigenvalues[4]) {
+  if (nonlinear.rank_deficient) {
     result.warnings.push_back(
-        "the information matrix is rank-deficient: the covariance is its pseudo-inverse "
-        "(SVD, directions below " + Format("%.0e", options.nonlinear.null_space_tolerance) +
-        " of the largest eigenvalue dropped), so std_deg does not include the undetermined "
-        "directions named above");
+        "the information matrix is singular to within " +
+        Format("%.0e", options.nonlinear.null_space_tolerance) +
+        " of its largest eigenvalue: along the directions named above the data determine "
+        "nothing, and std_deg there reflects only the nonlinear solve's " +
+        Format("%.0f", options.nonlinear.prior_std_rad * geo::kDegPerRad) +
+        " deg prior (the linear std there is meaningless)");
   }
-
   if (result.nonlinear) {
     const double f = nonlinear.variance_factor;
     const double dof = static_cast<double>(nonlinear.degrees_of_freedom);

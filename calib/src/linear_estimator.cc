@@ -29,21 +29,25 @@ LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& plat
 
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
                              const LinearOptions& options) {
+  return EstimateLinear(problem, SightingCovariances(problem, noise), options);
+}
+
+LinearSummary EstimateLinear(const CalibrationProblem& problem,
+                             const std::vector<Eigen::Matrix3d>& covariances,
+                             const LinearOptions& options) {
   constexpr int kP = geo::kNumParameters;
   const std::size_t n = problem.observations.size();
   Eigen::MatrixXd x(3 * n, kP);
   Eigen::VectorXd y(3 * n);
-  std::vector<Eigen::Vector3d> targets_in_ecef;
-  for (const ControlPoint& p : problem.control_points) {
-    targets_in_ecef.push_back(geo::EcefFromGeodetic(p.position));
-  }
+  std::vector<geo::EnuFrame> frames;
+  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
   std::vector<Eigen::Vector3d> platforms(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Observation& o = problem.observations[i];
     platforms[i] =
         geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
     const LinearBlock block = PaperLinearBlock(o.sighting, platforms[i],
-                                               targets_in_ecef[o.control_point],
+                                               frames[o.control_point].origin_in_ecef_m(),
                                                problem.lever_arm_in_body_m);
     x.middleRows<3>(3 * i) = block.x;
     y.segment<3>(3 * i) = block.y;
@@ -76,14 +80,10 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNo
   Matrix5d meat = Matrix5d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     const Observation& o = problem.observations[i];
-    const ControlPoint& p = problem.control_points[o.control_point];
-    const geo::EnuFrame frame(p.position);
-    const Eigen::Matrix3d cov_enu =
-        TargetCovarianceInEnu(o.sighting, frame, geo::InstallationErrors::Zero(),
-                              problem.lever_arm_in_body_m, noise, p.sigma_m);
+    const Eigen::Matrix3d& cov_enu = covariances[i];
     const Eigen::Matrix3d ned_from_enu =
         geo::EcefFromNed(o.sighting.lat_rad, o.sighting.lon_rad).transpose() *
-        frame.ecef_from_enu();
+        frames[o.control_point].ecef_from_enu();
     const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
     meat.noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
   }

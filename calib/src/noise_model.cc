@@ -59,4 +59,18 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
          extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
 }
 
+std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
+                                                 const SightingNoise& noise) {
+  std::vector<geo::EnuFrame> frames;
+  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+  std::vector<Eigen::Matrix3d> covariances;
+  covariances.reserve(problem.observations.size());
+  for (const Observation& o : problem.observations) {
+    covariances.push_back(TargetCovarianceInEnu(
+        o.sighting, frames[o.control_point], geo::InstallationErrors::Zero(),
+        problem.lever_arm_in_body_m, noise, problem.control_points[o.control_point].sigma_m));
+  }
+  return covariances;
+}
+
 }  // namespace eocal::calib

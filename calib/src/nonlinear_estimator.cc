@@ -4,6 +4,7 @@
 #include <ceres/normal_prior.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <memory>
 
 #include "eocal/calib/control_point_residual.h"
@@ -38,7 +39,8 @@ ceres::LossFunction* MakeLoss(const NonlinearOptions& options) {
 
 }  // namespace
 
-NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const SightingNoise& noise,
+NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
+                                   const std::vector<Eigen::Matrix3d>& covariances,
                                    const geo::InstallationErrors& seed_rad,
                                    const NonlinearOptions& options) {
   const std::size_t n = problem.observations.size();
@@ -51,12 +53,13 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const Sigh
   std::vector<Eigen::Matrix3d> covariance_factors;          // L with S = L L^T, per sighting
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem ceres_problem(problem_options);
-  for (const Observation& o : problem.observations) {
-    const ControlPoint& p = problem.control_points[o.control_point];
+  const std::unique_ptr<ceres::LossFunction> loss(MakeLoss(options));  // one for every sighting
+  for (std::size_t i = 0; i < n; ++i) {
+    const Observation& o = problem.observations[i];
     const geo::EnuFrame& frame = frames[o.control_point];
-    const Eigen::Matrix3d covariance = TargetCovarianceInEnu(
-        o.sighting, frame, seed_rad, problem.lever_arm_in_body_m, noise, p.sigma_m);
+    const Eigen::Matrix3d& covariance = covariances[i];
     const Eigen::Vector3d platform =
         geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
     const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariance).matrixL();
@@ -67,8 +70,7 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const Sigh
     costs.emplace_back(ControlPointResidual::Create(
         geo::GeometryOf(o.sighting, platform), frame.ecef_from_enu().transpose(),
         frame.origin_in_ecef_m(), sqrt_information, problem.lever_arm_in_body_m));
-    ceres_problem.AddResidualBlock(costs.back().get(), MakeLoss(options),
-                                   summary.errors_rad.data());
+    ceres_problem.AddResidualBlock(costs.back().get(), loss.get(), summary.errors_rad.data());
   }
 
   std::unique_ptr<ceres::CostFunction> prior;
@@ -80,7 +82,9 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const Sigh
   }
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  // Five parameters: the 5 x 5 normal equations are the cheap and, with all
+  // angles in radians, well-scaled way to solve each step.
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
@@ -126,19 +130,50 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const Sigh
     summary.variance_factor = kept_chi_square / summary.degrees_of_freedom;
   }
 
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.null_space_rank = -1;
-  covariance_options.min_reciprocal_condition_number = options.null_space_tolerance;
-  covariance_options.num_threads = options.num_threads;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks = {
-      {summary.errors_rad.data(), summary.errors_rad.data()}};
-  if (solver_summary.IsSolutionUsable() && covariance.Compute(blocks, &ceres_problem)) {
-    summary.covariance_computed = covariance.GetCovarianceBlock(
-        summary.errors_rad.data(), summary.errors_rad.data(), summary.covariance_rad2.data());
-    // Symmetric to the last bit, so that the correlations written are too.
-    summary.covariance_rad2 = (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
+  // The covariance is (J^T J)^-1 for the problem's Jacobian as Ceres
+  // evaluates it at the solution (loss corrections and the prior included).
+  // ceres::Covariance on the full problem would factor the 3N x 5 Jacobian
+  // (SuiteSparse QR: a third of the run time at 10^5 sightings); instead it
+  // is given the 5 x 5 square root R (R^T R = J^T J) as one NormalPrior block,
+  // whose covariance is the same matrix, and always uses DENSE_SVD with
+  // null_space_rank -1, so a rank-deficient problem gets the documented
+  // pseudo-inverse.
+  const Eigen::SelfAdjointEigenSolver<Matrix5d> data_eigen(summary.information);
+  summary.rank_deficient = !(data_eigen.eigenvalues()[0] >
+                             options.null_space_tolerance * data_eigen.eigenvalues()[4]);
+  if (solver_summary.IsSolutionUsable()) {
+    ceres::CRSMatrix jacobian;
+    ceres_problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr,
+                           &jacobian);
+    Matrix5d jtj = Matrix5d::Zero();
+    for (int row = 0; row < jacobian.num_rows; ++row) {
+      for (int a = jacobian.rows[row]; a < jacobian.rows[row + 1]; ++a) {
+        for (int b = jacobian.rows[row]; b < jacobian.rows[row + 1]; ++b) {
+          jtj(jacobian.cols[a], jacobian.cols[b]) += jacobian.values[a] * jacobian.values[b];
+        }
+      }
+    }
+    const Eigen::SelfAdjointEigenSolver<Matrix5d> eigen(jtj);
+    const Matrix5d sqrt_information = eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+                                      eigen.eigenvectors().transpose();
+    ceres::Problem::Options square_root_options;
+    ceres::Problem square_root(square_root_options);
+    geo::InstallationErrors at = summary.errors_rad;
+    square_root.AddResidualBlock(new ceres::NormalPrior(sqrt_information, summary.errors_rad),
+                                 nullptr, at.data());
+    ceres::Covariance::Options covariance_options;
+    covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = -1;
+    covariance_options.min_reciprocal_condition_number = options.null_space_tolerance;
+    ceres::Covariance covariance(covariance_options);
+    const std::vector<std::pair<const double*, const double*>> blocks = {{at.data(), at.data()}};
+    if (covariance.Compute(blocks, &square_root)) {
+      summary.covariance_computed =
+          covariance.GetCovarianceBlock(at.data(), at.data(), summary.covariance_rad2.data());
+      // Symmetric to the last bit, so that the correlations written are too.
+      summary.covariance_rad2 =
+          (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
+    }
   }
   return summary;
 }

@@ -8,3 +8,6 @@ target_link_libraries(bench_model PRIVATE eocal::geo benchmark::benchmark_main e
 # Writes a measurements file of N synthetic rows for the file-to-file timing.
 add_executable(make_bench_measurements make_bench_measurements.cc)
 target_link_libraries(make_bench_measurements PRIVATE eocal::geo eocal::io eocal_warnings)
+
+add_executable(bench_calibrate bench_calibrate.cc)
+target_link_libraries(bench_calibrate PRIVATE eocal::calib benchmark::benchmark_main eocal_warnings)

@@ -19,6 +19,8 @@ template struct Misalignment<Jet5>;
 template Matrix3<Jet5> RotX<Jet5>(const Jet5&);
 template Matrix3<Jet5> RotY<Jet5>(const Jet5&);
 template Matrix3<Jet5> RotZ<Jet5>(const Jet5&);
+template Matrix3<Jet5> RotZYX<Jet5>(const Jet5&, const Jet5&, const Jet5&);
+template Matrix3<Jet5> RotZY<Jet5>(const Jet5&, const Jet5&);
 template Matrix3<Jet5> BodyFromView<Jet5>(const Jet5&, const Jet5&);
 template Vector3<Jet5> ViewAxisInBody<Jet5>(const Jet5&, const Jet5&);
 template Matrix3<Jet5> NedFromBody<Jet5>(const Jet5&, const Jet5&, const Jet5&);

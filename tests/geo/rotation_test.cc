@@ -1,5 +1,7 @@
 #include "eocal/geo/rotation.h"
 
+#include "eocal/geo/model.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -62,6 +64,17 @@ TEST(Rotation, ZeroAngleIsIdentityAndInverseIsTranspose) {
     ExpectMatrixNear(RotY(-t), RotY(t).transpose());
     ExpectMatrixNear(RotZ(-t), RotZ(t).transpose());
     EXPECT_NEAR(RotZ(t).determinant(), 1.0, kTolerance);
+  }
+}
+
+TEST(Rotation, MultipliedOutProductsEqualTheProductsOfElementaryRotations) {
+  for (const double z : {-2.9, -0.3, 0.0, 1.1}) {
+    for (const double y : {-1.2, 0.0, 0.4}) {
+      for (const double x : {-0.8, 0.0, 2.5}) {
+        ExpectMatrixNear(RotZYX(z, y, x), RotZ(z) * RotY(y) * RotX(x));
+      }
+      ExpectMatrixNear(RotZY(z, y), RotZ(z) * RotY(y));
+    }
   }
 }
 

@@ -66,7 +66,14 @@ struct LinearSummary {
   double rms_residual_m = 0;           ///< of y - X d, per component
 };
 
-/// The paper's estimate from every observation of `problem`.
+/// The paper's estimate from every observation of `problem`; `covariances`
+/// are the observations' target covariances (SightingCovariances), used
+/// only for the precision of the estimate.
+LinearSummary EstimateLinear(const CalibrationProblem& problem,
+                             const std::vector<Eigen::Matrix3d>& covariances,
+                             const LinearOptions& options = {});
+
+/// As above, propagating `noise` for the covariances.
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
                              const LinearOptions& options = {});
 

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
+
+#include "eocal/calib/problem.h"
 
 #include "eocal/geo/installation_errors.h"
 #include "eocal/geo/sighting.h"
@@ -31,5 +34,12 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::InstallationErrors& errors_rad,
                                                 const Eigen::Vector3d& lever_arm_in_body_m);
+
+/// Each observation's target covariance (m^2) in its control point's
+/// east-north-up frame, propagated at zero installation error: the errors
+/// are milliradians, which change the propagation by parts in a thousand
+/// (and a few percent at 3 degrees), so both estimators share it.
+std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
+                                                 const SightingNoise& noise);
 
 }  // namespace eocal::calib

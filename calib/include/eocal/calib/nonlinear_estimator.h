@@ -36,9 +36,10 @@ struct NonlinearOptions {
   /// freedom, so about 1 clean sighting in 1000 is listed by chance.
   double outlier_chi_square = 16.266;
   /// The covariance treats directions of the information matrix whose
-  /// eigenvalue is below this fraction of the largest as its null space
-  /// (ceres::Covariance, DENSE_SVD, null_space_rank -1): their variance is
-  /// not determined and the warnings say so.
+  /// eigenvalue is below this fraction of the largest as its null space: when
+  /// there are any, ceres::Covariance uses DENSE_SVD with null_space_rank -1
+  /// (their variance is not determined, and the warnings say so); otherwise
+  /// SPARSE_QR.
   double null_space_tolerance = 1e-12;
   /// A zero-mean normal prior on each angle with this standard deviation
   /// (ceres::NormalPrior). Installation errors are a few milliradians
@@ -65,6 +66,9 @@ struct NonlinearSummary {
   /// Covariance of errors_rad (rad^2), from ceres::Covariance at the solution.
   Matrix5d covariance_rad2 = Matrix5d::Zero();
   bool covariance_computed = false;
+  /// The information's smallest eigenvalue is below null_space_tolerance of
+  /// its largest: the covariance is the SVD pseudo-inverse.
+  bool rank_deficient = false;
   /// Whitened information sum J_i^T J_i over the sightings kept (1/rad^2),
   /// without the loss: the Fisher information of this geometry and noise.
   Matrix5d information = Matrix5d::Zero();
@@ -83,9 +87,10 @@ struct NonlinearSummary {
   std::string solver_report;  ///< Ceres' brief report
 };
 
-/// Solves from `seed_rad` (the linear estimate). The whitening covariance of
-/// each sighting is propagated at the seed.
-NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem, const SightingNoise& noise,
+/// Solves from `seed_rad` (the linear estimate), whitening each residual by
+/// its observation's covariance (SightingCovariances).
+NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
+                                   const std::vector<Eigen::Matrix3d>& covariances,
                                    const geo::InstallationErrors& seed_rad,
                                    const NonlinearOptions& options = {});
 

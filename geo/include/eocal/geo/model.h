@@ -39,12 +39,6 @@
 
 namespace eocal::geo {
 
-/// body_from_view = Rz(beta) * Ry(alpha): the gimbal's encoder angles
-/// (azimuth beta, pitch alpha, radians), paper eq. (3).
-template <typename T>
-Matrix3<T> BodyFromView(const T& azimuth_rad, const T& pitch_rad) {
-  return RotZ(azimuth_rad) * RotY(pitch_rad);
-}
 
 /// The line of sight (+Zv) in the body frame: body_from_view * [0 0 1]^T =
 /// [cos(beta) sin(alpha), sin(beta) sin(alpha), cos(alpha)]^T, a unit vector.
@@ -56,11 +50,52 @@ Vector3<T> ViewAxisInBody(const T& azimuth_rad, const T& pitch_rad) {
   return {cos(azimuth_rad) * sin_pitch, sin(azimuth_rad) * sin_pitch, cos(pitch_rad)};
 }
 
+/// Rz(z) * Ry(y) * Rx(x), multiplied out (the product of three RotX/RotY/RotZ
+/// costs four times the arithmetic, which matters for Jets):
+///   [cz cy, cz sy sx - sz cx, cz sy cx + sz sx]
+///   [sz cy, sz sy sx + cz cx, sz sy cx - cz sx]
+///   [-sy,   cy sx,            cy cx           ]
+template <typename T>
+Matrix3<T> RotZYX(const T& z, const T& y, const T& x) {
+  using std::cos;
+  using std::sin;
+  const T cz = cos(z), sz = sin(z), cy = cos(y), sy = sin(y), cx = cos(x), sx = sin(x);
+  const T sy_sx = sy * sx, sy_cx = sy * cx;
+  Matrix3<T> r;
+  r << cz * cy, cz * sy_sx - sz * cx, cz * sy_cx + sz * sx,  //
+      sz * cy, sz * sy_sx + cz * cx, sz * sy_cx - cz * sx,   //
+      -sy, cy * sx, cy * cx;
+  return r;
+}
+
+/// Rz(z) * Ry(y), multiplied out:
+///   [cz cy, -sz, cz sy]
+///   [sz cy,  cz, sz sy]
+///   [-sy,    0,  cy   ]
+template <typename T>
+Matrix3<T> RotZY(const T& z, const T& y) {
+  using std::cos;
+  using std::sin;
+  const T cz = cos(z), sz = sin(z), cy = cos(y), sy = sin(y);
+  Matrix3<T> r;
+  r << cz * cy, -sz, cz * sy,  //
+      sz * cy, cz, sz * sy,    //
+      -sy, T(0), cy;
+  return r;
+}
+
+/// body_from_view = Rz(beta) * Ry(alpha): the gimbal's encoder angles
+/// (azimuth beta, pitch alpha, radians), paper eq. (3).
+template <typename T>
+Matrix3<T> BodyFromView(const T& azimuth_rad, const T& pitch_rad) {
+  return RotZY(azimuth_rad, pitch_rad);
+}
+
 /// ned_from_body = Rz(yaw) * Ry(pitch) * Rx(roll): the POS attitude (radians),
 /// paper eq. (4).
 template <typename T>
 Matrix3<T> NedFromBody(const T& roll_rad, const T& pitch_rad, const T& yaw_rad) {
-  return RotZ(yaw_rad) * RotY(pitch_rad) * RotX(roll_rad);
+  return RotZYX(yaw_rad, pitch_rad, roll_rad);
 }
 
 /// ecef_from_ned = Rz(L) * Ry(-B - pi/2) at geodetic latitude B and longitude
@@ -96,8 +131,8 @@ struct Misalignment {
 template <typename T>
 Misalignment<T> MisalignmentFrom(const T* errors_rad) {
   Misalignment<T> m;
-  m.pos = RotZ(errors_rad[kPosYaw]) * RotY(errors_rad[kPosPitch]) * RotX(errors_rad[kPosRoll]);
-  m.gimbal = RotZ(errors_rad[kGimbalAzimuth]) * RotY(errors_rad[kGimbalPitch]);
+  m.pos = RotZYX(errors_rad[kPosYaw], errors_rad[kPosPitch], errors_rad[kPosRoll]);
+  m.gimbal = RotZY(errors_rad[kGimbalAzimuth], errors_rad[kGimbalPitch]);
   return m;
 }
 

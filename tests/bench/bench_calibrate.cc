@@ -1,0 +1,78 @@
+// Calibration speed: both methods plus covariance and observability, as
+// `eocal calibrate` runs them (calib::Calibrate), for 10^2 to 10^6 sightings.
+//
+//   build/tests/bench/bench_calibrate
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "eocal/calib/calibrate.h"
+#include "eocal/calib/simulation.h"
+#include "eocal/geo/units.h"
+#include "eocal/geo/wgs84.h"
+
+namespace {
+
+using eocal::geo::kRadPerDeg;
+
+// The paper's flight-experiment shape: lines north and south of a point at
+// 3 km, plus banked turns, n sightings in all.
+eocal::calib::CalibrationProblem PaperLikeProblem(std::size_t n) {
+  eocal::calib::CalibrationProblem p;
+  p.control_points = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
+  const eocal::geo::EnuFrame frame(p.control_points[0].position);
+  eocal::geo::InstallationErrors truth;
+  truth << 0.206 * kRadPerDeg, -0.198 * kRadPerDeg, -0.098 * kRadPerDeg, 0.061 * kRadPerDeg,
+      0.097 * kRadPerDeg;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const eocal::geo::SightingNoise noise;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int kind = static_cast<int>(i % 3);
+    const double along = 5000 * u(rng);
+    Eigen::Vector3d enu;
+    double yaw_deg, roll_deg;
+    if (kind == 0) {
+      enu = {along, 2500, 3000}, yaw_deg = 90, roll_deg = u(rng);
+    } else if (kind == 1) {
+      enu = {along, -2500, 3000}, yaw_deg = 270, roll_deg = u(rng);
+    } else {
+      const double t = std::numbers::pi * u(rng);
+      enu = {3000 * std::sin(t), 3000 * std::cos(t), 3000}, yaw_deg = t / kRadPerDeg + 90,
+      roll_deg = 25;
+    }
+    const eocal::geo::Geodetic g = eocal::geo::GeodeticFromEcef(frame.EcefFromEnu(enu));
+    eocal::geo::Sighting pose;
+    pose.lat_rad = g.lat_rad, pose.lon_rad = g.lon_rad, pose.height_m = g.height_m;
+    pose.roll_rad = roll_deg * kRadPerDeg, pose.pitch_rad = 1.5 * kRadPerDeg;
+    pose.yaw_rad = yaw_deg * kRadPerDeg;
+    eocal::calib::Observation o;
+    o.sighting = eocal::calib::SightingOf(pose, frame.origin_in_ecef_m(), truth);
+    eocal::calib::AddNoise(noise, rng, o.sighting);
+    o.control_point = 0;
+    p.observations.push_back(o);
+  }
+  return p;
+}
+
+void BM_CalibrateBoth(benchmark::State& state) {
+  const eocal::calib::CalibrationProblem problem =
+      PaperLikeProblem(static_cast<std::size_t>(state.range(0)));
+  const eocal::calib::CalibrateOptions options;  // both methods, huber, covariance
+  for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::Calibrate(problem, options));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_CalibrateBoth)
+    ->Arg(100)
+    ->Arg(260)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
+
+}  // namespace
