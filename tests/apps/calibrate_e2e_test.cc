@@ -166,5 +166,23 @@ TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
   EXPECT_THAT(b.warnings, ::testing::Contains(HasSubstr("variance factor")));
 }
 
+TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
+  TempDir dir;
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.yaml"})
+                .exit_status,
+            0);
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "--noise",
+                      std::string(EOCAL_SOURCE_DIR) + "/examples/noise_table1.yaml", "-o",
+                      dir / "b.yaml"})
+                .exit_status,
+            0);
+  const io::CalibrationFile a = io::ReadCalibrationFile(dir / "a.yaml");
+  const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
+  EXPECT_EQ(a.parameters_rad, b.parameters_rad);
+  EXPECT_EQ(*a.std_rad, *b.std_rad);
+}
+
 }  // namespace
 }  // namespace eocal
