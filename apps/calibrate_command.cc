@@ -62,6 +62,33 @@ YAML::Node InputYaml(const std::string& path, std::size_t rows) {
   return node;
 }
 
+YAML::Node CombinationYaml(const calib::Combination& c) {
+  YAML::Node node;
+  node["combination"] = c.Describe();
+  node["value_deg"] = io::FormatDouble(c.value_rad * geo::kDegPerRad);
+  node["std_deg"] = io::FormatDouble(c.std_rad * geo::kDegPerRad);
+  return node;
+}
+
+// The weak directions and what they leave determined, for the file.
+YAML::Node ObservabilityYaml(const calib::Observability& o) {
+  YAML::Node node;
+  node["condition_number"] = io::FormatDouble(o.condition_number);
+  node["weak_directions"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const calib::WeakDirection& w : o.weak_directions) {
+    YAML::Node direction;
+    for (const geo::ParameterInfo& p : geo::kParameters) {
+      direction["direction"][std::string(p.key)] = io::FormatDouble(w.direction[p.index]);
+    }
+    direction["std_deg"] =
+        std::isinf(w.std_rad) ? std::string(".inf") : io::FormatDouble(w.std_rad * geo::kDegPerRad);
+    direction["determined"] = YAML::Node(YAML::NodeType::Sequence);
+    for (const calib::Combination& c : w.determined) direction["determined"].push_back(CombinationYaml(c));
+    node["weak_directions"].push_back(direction);
+  }
+  return node;
+}
+
 std::string Deg(double rad, const char* format = "%9.4f") {
   char text[32];
   std::snprintf(text, sizeof text, format, rad * geo::kDegPerRad);
@@ -158,13 +185,21 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     extra["solver"] = r.nonlinear_summary->solver_report;
   }
   extra["condition_number"] = io::FormatDouble(r.observability.condition_number);
+  extra["observability"] = ObservabilityYaml(r.observability);
+  // Fit and held-out statistics: before, after with the chosen estimate, and
+  // after with each estimate computed, side by side.
   extra["fit"]["n"] = r.solve_set.size();
   extra["fit"]["before"] = StatisticsYaml(r.fit_before);
   extra["fit"]["after"] = StatisticsYaml(chosen.fit_after);
+  if (r.linear) extra["fit"]["linear"] = StatisticsYaml(r.linear->fit_after);
+  if (r.nonlinear) extra["fit"]["nonlinear"] = StatisticsYaml(r.nonlinear->fit_after);
   if (!r.holdout_set.empty()) {
     for (const std::string& route : options.holdout_routes) extra["holdout"]["routes"].push_back(route);
+    extra["holdout"]["n"] = r.holdout_set.size();
     extra["holdout"]["before"] = StatisticsYaml(r.holdout_before);
     extra["holdout"]["after"] = StatisticsYaml(chosen.holdout_after);
+    if (r.linear) extra["holdout"]["linear"] = StatisticsYaml(r.linear->holdout_after);
+    if (r.nonlinear) extra["holdout"]["nonlinear"] = StatisticsYaml(r.nonlinear->holdout_after);
   }
   extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows);
   extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows);
