@@ -4,6 +4,9 @@ add_executable(eocal
   calibrate_command.cc
   calibration_inputs.cc
   geolocate_command.cc
+  montecarlo_command.cc
+  plan_command.cc
+  simulate_command.cc
   statistics_output.cc
   validate_command.cc)
 target_link_libraries(eocal PRIVATE

@@ -17,5 +17,11 @@ Command AddCalibrateCommand(CLI::App& app);
 Command AddGeolocateCommand(CLI::App& app);
 /// `eocal validate`.
 Command AddValidateCommand(CLI::App& app);
+/// `eocal simulate`.
+Command AddSimulateCommand(CLI::App& app);
+/// `eocal montecarlo`.
+Command AddMonteCarloCommand(CLI::App& app);
+/// `eocal plan`.
+Command AddPlanCommand(CLI::App& app);
 
 }  // namespace eocal::apps

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   commands.push_back(eocal::apps::AddCalibrateCommand(app));
   commands.push_back(eocal::apps::AddGeolocateCommand(app));
   commands.push_back(eocal::apps::AddValidateCommand(app));
+  commands.push_back(eocal::apps::AddSimulateCommand(app));
+  commands.push_back(eocal::apps::AddMonteCarloCommand(app));
+  commands.push_back(eocal::apps::AddPlanCommand(app));
 
   try {
     app.parse(argc, argv);

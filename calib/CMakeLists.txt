@@ -6,6 +6,10 @@ add_library(eocal_calib
   src/ceres_logging.cc
   src/linear_estimator.cc
   src/noise_model.cc
+  src/fisher_information.cc
+  src/flight_plan.cc
+  src/flight_simulation.cc
+  src/monte_carlo.cc
   src/nonlinear_estimator.cc
   src/observability.cc
   src/simulation.cc

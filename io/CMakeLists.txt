@@ -9,7 +9,9 @@ add_library(eocal_io
   src/measurements.cc
   src/noise_file.cc
   src/number.cc
+  src/scenario_file.cc
   src/text.cc
+  src/truth_file.cc
   src/yaml_reader.cc)
 add_library(eocal::io ALIAS eocal_io)
 target_include_directories(eocal_io PUBLIC

@@ -76,6 +76,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   // Sandwich: d = G X^T y with G = (X^T X)^+ = V S^-2 V^T; Cov(d) = G (sum
   // X_i^T S_i X_i) G, S_i the covariance of y_i (the target's, in NED at the
   // platform).
+  if (covariances.empty()) return summary;  // the estimate only
   const Matrix5d g = v * inverse_singular.cwiseAbs2().asDiagonal() * v.transpose();
   Matrix5d meat = Matrix5d::Zero();
   for (std::size_t i = 0; i < n; ++i) {

@@ -111,7 +111,8 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   const double* parameters[] = {summary.errors_rad.data()};
   for (std::size_t i = 0; i < n; ++i) {
     Eigen::Vector3d r;
-    Eigen::Matrix<double, 3, geo::kNumParameters, Eigen::RowMajor> j;
+    Eigen::Matrix<double, 3, geo::kNumParameters, Eigen::RowMajor> j =
+        Eigen::Matrix<double, 3, geo::kNumParameters, Eigen::RowMajor>::Zero();
     double* jacobians[] = {j.data()};
     costs[i]->Evaluate(parameters, r.data(), jacobians);
     // r = W e  =>  e = W^-1 r = L r.
@@ -141,7 +142,7 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   const Eigen::SelfAdjointEigenSolver<Matrix5d> data_eigen(summary.information);
   summary.rank_deficient = !(data_eigen.eigenvalues()[0] >
                              options.null_space_tolerance * data_eigen.eigenvalues()[4]);
-  if (solver_summary.IsSolutionUsable()) {
+  if (solver_summary.IsSolutionUsable() && options.compute_covariance) {
     ceres::CRSMatrix jacobian;
     ceres_problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr,
                            &jacobian);

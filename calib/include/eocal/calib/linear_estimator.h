@@ -68,7 +68,7 @@ struct LinearSummary {
 
 /// The paper's estimate from every observation of `problem`; `covariances`
 /// are the observations' target covariances (SightingCovariances), used
-/// only for the precision of the estimate.
+/// only for the precision of the estimate (empty: covariance_rad2 stays zero).
 LinearSummary EstimateLinear(const CalibrationProblem& problem,
                              const std::vector<Eigen::Matrix3d>& covariances,
                              const LinearOptions& options = {});

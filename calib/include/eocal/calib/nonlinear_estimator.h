@@ -52,6 +52,9 @@ struct NonlinearOptions {
   int max_iterations = 50;
   /// Threads for the residual and Jacobian evaluations.
   int num_threads = 1;
+  /// Compute the covariance (a Monte Carlo study, which measures the
+  /// scatter instead, turns it off).
+  bool compute_covariance = true;
 };
 
 /// A sighting the robust solve set aside.

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "eocal/geo/sighting_noise.h"
+#include "eocal/io/yaml_reader.h"
 
 namespace eocal::io {
 
@@ -22,6 +23,10 @@ inline constexpr std::string_view kNoiseFormat = "eocal-noise/1";
 /// Reads a noise file. Throws InputError naming the line and column of a
 /// missing key, a bad value or a wrong format.
 geo::SightingNoise ReadNoiseFile(const std::string& path);
+
+/// The nine sigmas of the map `node` in `file` (keys and rules as above).
+geo::SightingNoise ReadNoiseMap(const YamlFile& file, const YAML::Node& node,
+                                std::string_view where);
 
 /// `noise` in file units, as a YAML flow map keyed by the column names.
 std::string NoiseYamlMap(const geo::SightingNoise& noise);

@@ -1,0 +1,156 @@
+// eocal montecarlo SCENARIO.yaml --trials N [--seed N] [--json summary.json]
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "command.h"
+#include "eocal/calib/monte_carlo.h"
+#include "eocal/io/atomic_file.h"
+#include "eocal/io/scenario_file.h"
+#include "statistics_output.h"
+
+namespace eocal::apps {
+namespace {
+
+struct MonteCarloCommandOptions {
+  std::string scenario_path, json_path;
+  int trials = 100;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;
+};
+
+nlohmann::json Degrees(const calib::Vector5d& rad) {
+  nlohmann::json j;
+  for (const geo::ParameterInfo& p : geo::kParameters) j[std::string(p.key)] = rad[p.index] * geo::kDegPerRad;
+  return j;
+}
+
+nlohmann::json EstimatorJson(const calib::EstimatorStatistics& s) {
+  return {{"rmse_deg", Degrees(s.rmse_rad)},
+          {"bias_deg", Degrees(s.bias_rad)},
+          {"std_deg", Degrees(s.std_rad)},
+          {"failures", s.failures}};
+}
+
+void PrintEstimator(const char* name, const calib::EstimatorStatistics& s,
+                    const calib::MonteCarloSummary& m, const geo::Scenario& scenario) {
+  std::printf("\n  %s%s\n", name,
+              s.failures ? (" (" + std::to_string(s.failures) + " failed trials left out)").c_str() : "");
+  std::printf("  %-16s %10s %10s %10s %10s %11s %9s\n", "parameter", "truth", "bias", "std", "RMSE",
+              "sqrt(CRLB)", "RMSE/CRLB");
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    const int i = p.index;
+    std::printf("  %-16s %10.4f %10.4f %10.4f %10.4f %11.4f %9.2f\n", std::string(p.key).c_str(),
+                scenario.truth_rad[i] * geo::kDegPerRad, s.bias_rad[i] * geo::kDegPerRad,
+                s.std_rad[i] * geo::kDegPerRad, s.rmse_rad[i] * geo::kDegPerRad,
+                m.crlb_std_rad[i] * geo::kDegPerRad,
+                m.crlb_std_rad[i] > 0 ? s.rmse_rad[i] / m.crlb_std_rad[i] : 0.0);
+  }
+}
+
+int RunMonteCarlo(const MonteCarloCommandOptions& options) {
+  if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.scenario_path});
+  const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
+  calib::MonteCarloOptions mc;
+  mc.trials = options.trials;
+  mc.seed = options.seed.value_or(scenario.seed);
+  mc.threads = options.threads;
+  if (isatty(STDERR_FILENO)) {
+    mc.progress = [](int done, int total) {
+      constexpr int kWidth = 40;
+      const int filled = total > 0 ? kWidth * done / total : kWidth;
+      std::fprintf(stderr, "\r  [%s%s] %d/%d trials", std::string(filled, '#').c_str(),
+                   std::string(kWidth - filled, ' ').c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+  }
+  const calib::MonteCarloSummary m = calib::RunMonteCarlo(scenario, mc);
+
+  std::printf("Monte Carlo of %s: %d trials (seed %llu), %zu sightings to solve, %zu to validate",
+              options.scenario_path.c_str(), m.trials, static_cast<unsigned long long>(mc.seed),
+              m.solve_sightings, m.validate_sightings);
+  if (m.dropped_by_gimbal_limits) std::printf(", %zu past the gimbal limits", m.dropped_by_gimbal_limits);
+  std::printf("\nangles in degrees; sqrt(CRLB): the Cramer-Rao bound for this geometry and noise\n");
+  PrintEstimator("linear (the paper's)", m.linear, m, scenario);
+  PrintEstimator("nonlinear (no loss)", m.nonlinear, m, scenario);
+  PrintEstimator("nonlinear (huber)", m.nonlinear_huber, m, scenario);
+  std::printf("\ngeo-location on the %s, averaged over the trials, nonlinear (huber):\n",
+              m.statistics_on_validation_routes ? "validation routes" : "solve routes (no validation route)");
+  std::fflush(stdout);
+  std::cout << StatisticsTable(m.before, m.after_nonlinear_huber);
+  std::printf("  after, linear estimate: RMS %.2f m, |mean| %.2f m\n", m.after_linear.rms_m,
+              m.after_linear.mean_m);
+  std::printf("\nconvergence (linear estimate, RMSE in degrees) as sightings are added in time order\n");
+  std::printf("  %9s", "sightings");
+  for (const geo::ParameterInfo& p : geo::kParameters) std::printf(" %14s", std::string(p.key).c_str());
+  std::printf("\n");
+  for (std::size_t k = 0; k < m.convergence_sightings.size(); ++k) {
+    std::printf("  %9zu", m.convergence_sightings[k]);
+    for (int i = 0; i < geo::kNumParameters; ++i) {
+      std::printf(" %14.4f", m.convergence_rmse_rad[k][i] * geo::kDegPerRad);
+    }
+    std::printf("\n");
+  }
+  std::fflush(stdout);
+
+  if (!options.json_path.empty()) {
+    nlohmann::json json;
+    json["trials"] = m.trials;
+    json["seed"] = mc.seed;
+    json["solve_sightings"] = m.solve_sightings;
+    json["validate_sightings"] = m.validate_sightings;
+    json["dropped_by_gimbal_limits"] = m.dropped_by_gimbal_limits;
+    json["truth_deg"] = Degrees(scenario.truth_rad);
+    json["crlb_std_deg"] = Degrees(m.crlb_std_rad);
+    json["estimators"]["linear"] = EstimatorJson(m.linear);
+    json["estimators"]["nonlinear"] = EstimatorJson(m.nonlinear);
+    json["estimators"]["nonlinear_huber"] = EstimatorJson(m.nonlinear_huber);
+    json["validation"]["on_validation_routes"] = m.statistics_on_validation_routes;
+    json["validation"]["before"] = StatisticsJson(m.before);
+    json["validation"]["after_linear"] = StatisticsJson(m.after_linear);
+    json["validation"]["after_nonlinear"] = StatisticsJson(m.after_nonlinear);
+    json["validation"]["after_nonlinear_huber"] = StatisticsJson(m.after_nonlinear_huber);
+    json["convergence"]["sightings"] = m.convergence_sightings;
+    for (const geo::ParameterInfo& p : geo::kParameters) {
+      nlohmann::json series = nlohmann::json::array();
+      for (const auto& r : m.convergence_rmse_rad) series.push_back(r[p.index] * geo::kDegPerRad);
+      json["convergence"]["linear_rmse_deg"][std::string(p.key)] = series;
+    }
+    io::WriteFileAtomically(options.json_path, json.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command AddMonteCarloCommand(CLI::App& app) {
+  auto options = std::make_shared<MonteCarloCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "montecarlo",
+      "Fly a scenario many times with fresh noise and compare each estimator (linear,\n"
+      "nonlinear, nonlinear with huber) with the truth and the Cramer-Rao bound.");
+  sub->add_option("scenario", options->scenario_path, "scenario YAML (format eocal-scenario/1)")
+      ->required();
+  sub->add_option("--trials", options->trials, "number of noisy flights")
+      ->required()
+      ->check(CLI::Range(1, 10000000));
+  sub->add_option("--seed", options->seed,
+                  "seed (default: the scenario's); trial t uses (seed, t), whatever the threads");
+  sub->add_option("--threads", options->threads, "worker threads (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--json", options->json_path,
+                  "also write the summary as JSON: trials, crlb_std_deg, estimators.{linear, "
+                  "nonlinear, nonlinear_huber}.{rmse_deg, bias_deg, std_deg}, validation, "
+                  "convergence");
+  return {sub, [options] { return RunMonteCarlo(*options); }};
+}
+
+}  // namespace eocal::apps

@@ -1,0 +1,93 @@
+// eocal plan SCENARIO.yaml [--json plan.json]
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "command.h"
+#include "eocal/calib/flight_plan.h"
+#include "eocal/io/atomic_file.h"
+#include "eocal/io/scenario_file.h"
+
+namespace eocal::apps {
+namespace {
+
+struct PlanOptions {
+  std::string scenario_path, json_path;
+  std::optional<std::uint64_t> seed;
+};
+
+int RunPlan(const PlanOptions& options) {
+  if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.scenario_path});
+  const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
+  const calib::PlanSummary plan =
+      calib::PlanFlight(scenario, options.seed.value_or(scenario.seed));
+
+  std::printf("plan of %s: %zu sightings to solve, %zu to validate", options.scenario_path.c_str(),
+              plan.solve_sightings, plan.validate_sightings);
+  if (plan.dropped_by_gimbal_limits) std::printf(", %zu past the gimbal limits", plan.dropped_by_gimbal_limits);
+  std::printf("\n\n  predicted 1-sigma (Cramer-Rao bound), degrees\n");
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    std::printf("  %-16s %9.4f deg\n", std::string(p.key).c_str(),
+                plan.predicted_std_rad[p.index] * geo::kDegPerRad);
+  }
+  std::printf("\n  correlation\n  %-16s", "");
+  for (const geo::ParameterInfo& p : geo::kParameters) std::printf(" %8.8s", std::string(p.key).c_str());
+  std::printf("\n");
+  for (int i = 0; i < geo::kNumParameters; ++i) {
+    std::printf("  %-16s", std::string(geo::kParameters[i].key).c_str());
+    for (int j = 0; j < geo::kNumParameters; ++j) std::printf(" %8.3f", plan.correlation(i, j));
+    std::printf("\n");
+  }
+  std::printf("\n  condition number %.3g\n", plan.observability.condition_number);
+  std::printf("warnings: %zu\n", plan.observability.warnings.size());
+  for (const std::string& w : plan.observability.warnings) std::printf("  - %s\n", w.c_str());
+  for (const std::string& h : plan.hints) std::printf("  hint: %s\n", h.c_str());
+  std::fflush(stdout);
+
+  if (!options.json_path.empty()) {
+    nlohmann::json json;
+    for (const geo::ParameterInfo& p : geo::kParameters) {
+      json["predicted_std_deg"][std::string(p.key)] = plan.predicted_std_rad[p.index] * geo::kDegPerRad;
+    }
+    json["correlation"] = nlohmann::json::array();
+    for (int i = 0; i < geo::kNumParameters; ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int j = 0; j < geo::kNumParameters; ++j) row.push_back(plan.correlation(i, j));
+      json["correlation"].push_back(row);
+    }
+    json["warnings"] = plan.observability.warnings;
+    json["hints"] = plan.hints;
+    json["condition_number"] = std::isfinite(plan.observability.condition_number)
+                                   ? nlohmann::json(plan.observability.condition_number)
+                                   : nlohmann::json(nullptr);
+    json["solve_sightings"] = plan.solve_sightings;
+    json["validate_sightings"] = plan.validate_sightings;
+    json["dropped_by_gimbal_limits"] = plan.dropped_by_gimbal_limits;
+    io::WriteFileAtomically(options.json_path, json.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command AddPlanCommand(CLI::App& app) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "plan",
+      "Predict, from the Fisher information alone, how well a scenario's solve routes will\n"
+      "determine the five angles: 1-sigma (degrees), correlations, poorly separated pairs,\n"
+      "and what to add to the plan.");
+  sub->add_option("scenario", options->scenario_path, "scenario YAML (format eocal-scenario/1)")
+      ->required();
+  sub->add_option("--json", options->json_path,
+                  "also write predicted_std_deg, correlation, warnings and hints as JSON");
+  sub->add_option("--seed", options->seed, "seed of the attitude's random part (default: the scenario's)");
+  return {sub, [options] { return RunPlan(*options); }};
+}
+
+}  // namespace eocal::apps

@@ -1,0 +1,42 @@
+// Flying a scenario: the sightings a platform with known installation errors
+// makes along the scenario's lines and orbits, then the sensors' noise.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "eocal/calib/problem.h"
+#include "eocal/geo/scenario.h"
+
+namespace eocal::calib {
+
+/// The noise-free flight: every sighting the gimbal could make, as the
+/// sensors would read it without noise (the attitude's slowly varying part
+/// included: it is part of the geometry).
+struct SimulatedFlight {
+  CalibrationProblem problem;          ///< observations in time order
+  std::vector<bool> for_validation;    ///< per observation: on a validation route
+  std::size_t dropped_by_gimbal_limits = 0;
+};
+
+/// Flies `scenario`; `seed` draws the attitude's random part. Observations
+/// are numbered line = index + 2, as in the measurements file simulate
+/// writes.
+SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed);
+
+/// One noisy copy of a flight: the scenario's noise on every measurement
+/// and its outlier model on the ranges.
+struct NoisyFlight {
+  CalibrationProblem problem;
+  std::vector<std::size_t> outliers;  ///< observations whose range was shortened
+};
+
+NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenario& scenario,
+                                std::mt19937_64& rng);
+
+/// The indices of the solve (false) or validation (true) observations.
+std::vector<std::size_t> ObservationsFor(const SimulatedFlight& flight, bool validation);
+
+}  // namespace eocal::calib

@@ -1,0 +1,100 @@
+// A simulated calibration flight: what `eocal simulate`, `montecarlo` and
+// `plan` are given (read from YAML by io/scenario_file.h). Data only, in
+// eocal's internal units (radians, metres, seconds).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sighting_noise.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::geo {
+
+/// A surveyed point the flight sights.
+struct ScenarioPoint {
+  std::string id;
+  Geodetic position;
+  double sigma_m = 0;  ///< 1-sigma survey uncertainty per axis (m)
+};
+
+/// An angle the POS reports: a mean plus a slowly varying random part, a
+/// first-order Gauss-Markov process (stationary standard deviation sigma,
+/// correlation time tau: successive values at dt apart correlate by
+/// exp(-dt / tau)).
+struct RandomAngle {
+  double mean_rad = 0;
+  double sigma_rad = 0;
+  double correlation_s = 30;
+};
+
+/// The attitude the POS reports along a segment: yaw is the track plus the
+/// crab angle.
+struct AttitudeModel {
+  RandomAngle crab, roll, pitch;
+};
+
+/// How sightings are spaced along a segment: exactly one of these is > 0.
+struct Spacing {
+  double every_m = 0;
+  double every_s = 0;
+  int count = 0;
+};
+
+/// One flight line or orbit, sighting one control point.
+struct Segment {
+  enum class Kind { kLine, kOrbit };
+  enum class Direction { kForward, kBackward, kBoth };  ///< lines
+  std::string route;       ///< route label written to the measurements
+  bool validate = false;   ///< a validation route (else: for solving)
+  std::string target;      ///< control point id
+  Kind kind = Kind::kLine;
+  Geodetic start, end;     ///< line waypoints (heights ignored)
+  Direction direction = Direction::kForward;
+  Geodetic centre;         ///< orbit centre (height ignored)
+  double radius_m = 0;     ///< orbit radius
+  bool clockwise = true;   ///< orbit direction, seen from above
+  double turns = 1;        ///< orbit length in turns
+  double height_m = 0;     ///< ellipsoidal height flown (m)
+  Spacing spacing;
+  AttitudeModel attitude;
+  bool roll_given = false;  ///< orbit roll mean given (else: the coordinated-turn bank)
+};
+
+/// What the gimbal can reach; sightings past it are dropped and counted.
+struct GimbalLimits {
+  double pitch_min_rad = 0;
+  double pitch_max_rad = std::numbers::pi;
+  double azimuth_min_rad = -std::numbers::pi;
+  double azimuth_max_rad = std::numbers::pi;
+};
+
+/// A fraction of the laser ranges replaced by a nearer return (something
+/// between the platform and the point): the range is shortened by a
+/// uniform draw in [shortfall_min_m, shortfall_max_m].
+struct OutlierModel {
+  double fraction = 0;
+  double shortfall_min_m = 200;
+  double shortfall_max_m = 800;
+};
+
+struct Scenario {
+  std::string name;
+  std::uint64_t seed = 1;  ///< default seed (the command line may override it)
+  std::vector<ScenarioPoint> control_points;
+  InstallationErrors truth_rad = InstallationErrors::Zero();
+  SightingNoise noise;     ///< default: the paper's Table 1
+  Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
+  double speed_mps = 50;   ///< ground speed along every segment
+  double turn_s = 120;     ///< time between the end of a segment and the start of the next
+  GimbalLimits gimbal_limits;
+  OutlierModel outliers;
+  std::vector<Segment> segments;
+};
+
+}  // namespace eocal::geo

@@ -1,0 +1,28 @@
+// The simulation truth (`truth.yaml`, written by `eocal simulate`):
+//
+//   format: eocal-truth/1
+//   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }
+//   noise: { lat_deg, ... range_m }      # the input sigmas used, keyed by column name
+//   ... what else the simulation knows (scenario, seed, routes, drops, outliers)
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <string_view>
+
+#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sighting_noise.h"
+
+namespace eocal::io {
+
+inline constexpr std::string_view kTruthFormat = "eocal-truth/1";
+
+/// Writes the truth file atomically; the keys of the map `extra` follow.
+void WriteTruthFile(const std::string& path, const geo::InstallationErrors& truth_rad,
+                    const geo::SightingNoise& noise, const YAML::Node& extra);
+
+/// The true errors of a truth file (radians). Throws InputError as the other readers.
+geo::InstallationErrors ReadTruthFile(const std::string& path);
+
+}  // namespace eocal::io
