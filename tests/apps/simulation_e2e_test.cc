@@ -1,0 +1,138 @@
+// eocal simulate, montecarlo and plan, end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/truth_file.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadFile;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const char* kFiles[] = {"measurements.csv", "control_points.csv", "truth.yaml"};
+
+TEST(SimulateEndToEnd, TheSameSeedGivesIdenticalFilesAndAnotherSeedDoesNot) {
+  TempDir dir;
+  for (const char* run : {"a", "b"}) {
+    const auto r = RunEocal({"simulate", kExamples + "paper_flight.yaml", "-o", dir / run, "--seed", "7"});
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+  ASSERT_EQ(RunEocal({"simulate", kExamples + "paper_flight.yaml", "-o", dir / "c", "--seed", "8"}).exit_status, 0);
+  for (const char* f : kFiles) {
+    const std::string a = ReadFile(dir / "a/" + f);
+    ASSERT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, ReadFile(dir / "b/" + f)) << f;
+  }
+  EXPECT_NE(ReadFile(dir / "a/measurements.csv"), ReadFile(dir / "c/measurements.csv"));
+}
+
+TEST(SimulateEndToEnd, CalibratingASimulatedFlightRecoversTheTruthWithinThreeSigma) {
+  TempDir dir;
+  const auto s = RunEocal({"simulate", kExamples + "paper_simulation.yaml", "-o", dir.path()});
+  ASSERT_EQ(s.exit_status, 0) << s.err;
+  EXPECT_THAT(s.out, HasSubstr("simulated 512 sightings"));
+  const auto c = RunEocal({"calibrate", "--measurements", dir / "measurements.csv", "--control-points",
+                           dir / "control_points.csv", "--holdout-routes", "VN,VS,VE,VW,VOR,VOL",
+                           "-o", dir / "cal.yaml"});
+  ASSERT_EQ(c.exit_status, 0) << c.err;
+  EXPECT_THAT(c.out, HasSubstr("256 sightings solved, 256 held out"));
+  const geo::InstallationErrors truth = io::ReadTruthFile(dir / "truth.yaml");
+  for (const char* method : {"nonlinear", "linear"}) {
+    const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
+    const YAML::Node yaml = YAML::LoadFile(dir / "cal.yaml");
+    for (const geo::ParameterInfo& p : geo::kParameters) {
+      const double estimate = std::string(method) == "nonlinear"
+                                  ? cal.parameters_rad[p.index]
+                                  : yaml["linear"]["parameters_deg"][std::string(p.key)].as<double>() *
+                                        geo::kRadPerDeg;
+      const double sigma = std::string(method) == "nonlinear"
+                               ? (*cal.std_rad)[p.index]
+                               : yaml["linear"]["std_deg"][std::string(p.key)].as<double>() *
+                                     geo::kRadPerDeg;
+      EXPECT_LT(std::abs(estimate - truth[p.index]), 3 * sigma) << method << " " << p.key;
+    }
+  }
+}
+
+TEST(SimulateEndToEnd, OutlierModelRangesAreListedByTheRobustCalibration) {
+  TempDir dir;
+  std::string scenario = ReadFile(kExamples + "paper_simulation.yaml");
+  scenario += "outliers: { fraction: 0.1, shortfall_min_m: 200, shortfall_max_m: 800 }\n";
+  const std::string path = dir.Write("s.yaml", scenario);
+  const auto s = RunEocal({"simulate", path, "-o", dir / "sim"});
+  ASSERT_EQ(s.exit_status, 0) << s.err;
+  EXPECT_THAT(s.out, HasSubstr("ranges were replaced by a nearer return"));
+  const auto c = RunEocal({"calibrate", "--measurements", dir / "sim/measurements.csv",
+                           "--control-points", dir / "sim/control_points.csv", "-o", dir / "cal.yaml"});
+  ASSERT_EQ(c.exit_status, 0) << c.err;
+  const YAML::Node truth = YAML::LoadFile(dir / "sim/truth.yaml");
+  std::set<std::size_t> injected;
+  for (const YAML::Node& line : truth["outliers"]["lines"]) injected.insert(line.as<std::size_t>());
+  ASSERT_GT(injected.size(), 20u);
+  std::size_t found = 0;
+  for (const io::CalibrationOutlier& o : io::ReadCalibrationFile(dir / "cal.yaml").outliers) {
+    found += injected.count(o.line);
+  }
+  EXPECT_GE(found, 0.9 * injected.size());
+}
+
+TEST(MonteCarloEndToEnd, JsonHoldsTheContractsKeys) {
+  TempDir dir;
+  const auto r = RunEocal({"montecarlo", kExamples + "paper_simulation.yaml", "--trials", "20",
+                           "--json", dir / "mc.json"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "no progress bar when standard error is not a terminal";
+  EXPECT_THAT(r.out, HasSubstr("sqrt(CRLB)"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "mc.json"));
+  EXPECT_EQ(j["trials"], 20);
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    const std::string key(p.key);
+    EXPECT_GT(j["crlb_std_deg"][key].get<double>(), 0) << key;
+    for (const char* estimator : {"linear", "nonlinear", "nonlinear_huber"}) {
+      for (const char* stat : {"rmse_deg", "bias_deg", "std_deg"}) {
+        EXPECT_TRUE(j["estimators"][estimator][stat][key].is_number()) << estimator << stat << key;
+      }
+    }
+  }
+}
+
+TEST(PlanEndToEnd, JsonHoldsPredictedStdCorrelationAndWarnings) {
+  TempDir dir;
+  const auto r = RunEocal({"plan", kExamples + "paper_flight.yaml", "--json", dir / "plan.json"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("hint:"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "plan.json"));
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    EXPECT_GT(j["predicted_std_deg"][std::string(p.key)].get<double>(), 0);
+  }
+  ASSERT_EQ(j["correlation"].size(), 5u);
+  EXPECT_EQ(j["correlation"][0].size(), 5u);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), HasSubstr("pos_yaw and gimbal_azimuth"));
+}
+
+TEST(SimulationEndToEnd, ABadScenarioIsExitTwoNamingWhere) {
+  TempDir dir;
+  const std::string path = dir.Write("s.yaml", "format: eocal-scenario/1\nname: [x\n");
+  for (const char* command : {"simulate", "plan", "montecarlo"}) {
+    std::vector<std::string> args = {command, path};
+    if (std::string(command) == "simulate") args.insert(args.end(), {"-o", dir / "out"});
+    if (std::string(command) == "montecarlo") args.insert(args.end(), {"--trials", "2"});
+    const auto r = RunEocal(args);
+    EXPECT_EQ(r.exit_status, 2) << command;
+    EXPECT_THAT(r.err, HasSubstr(path + ":3:1: not valid YAML")) << command;
+  }
+}
+
+}  // namespace
+}  // namespace eocal
