@@ -10,4 +10,5 @@ add_executable(make_bench_measurements make_bench_measurements.cc)
 target_link_libraries(make_bench_measurements PRIVATE eocal::geo eocal::io eocal_warnings)
 
 add_executable(bench_calibrate bench_calibrate.cc)
-target_link_libraries(bench_calibrate PRIVATE eocal::calib benchmark::benchmark_main eocal_warnings)
+target_link_libraries(bench_calibrate PRIVATE eocal::calib eocal::io benchmark::benchmark_main eocal_warnings)
+target_compile_definitions(bench_calibrate PRIVATE EOCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

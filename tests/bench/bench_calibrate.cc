@@ -76,3 +76,19 @@ BENCHMARK(BM_CalibrateBoth)
     ->Complexity(benchmark::oN);
 
 }  // namespace
+
+// `eocal plan` without the process around it: fly the scenario noise-free,
+// propagate the noise, sum the Fisher information, analyse it.
+#include "eocal/calib/flight_plan.h"
+#include "eocal/io/scenario_file.h"
+
+namespace {
+
+void BM_PlanPaperFlight(benchmark::State& state) {
+  const eocal::geo::Scenario scenario =
+      eocal::io::ReadScenarioFile(std::string(EOCAL_SOURCE_DIR) + "/examples/paper_flight.yaml");
+  for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::PlanFlight(scenario, scenario.seed));
+}
+BENCHMARK(BM_PlanPaperFlight)->Unit(benchmark::kMillisecond);
+
+}  // namespace
