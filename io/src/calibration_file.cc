@@ -14,18 +14,6 @@ using geo::kRadPerDeg;
 
 namespace {
 
-geo::InstallationErrors ReadAngles(const YamlFile& file, const YAML::Node& node,
-                                   std::string_view key) {
-  file.RequireMap(node, "key '" + std::string(key) + "'");
-  geo::InstallationErrors rad;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    const YAML::Node value = file.Require(node, p.key);
-    rad[p.index] = file.Number(value, "key '" + std::string(key) + "." + std::string(p.key) + "'") *
-                   kRadPerDeg;
-  }
-  return rad;
-}
-
 // Numbers are written in the shortest form that reads back exactly.
 YAML::Emitter& EmitNumber(YAML::Emitter& out, double x) { return out << FormatDouble(x); }
 
@@ -51,9 +39,9 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
   if (c.method != "linear" && c.method != "nonlinear") {
     file.Fail(method, "key 'method' value '" + c.method + "': expected 'linear' or 'nonlinear'");
   }
-  c.parameters_rad = ReadAngles(file, file.Require(root, "parameters_deg"), "parameters_deg");
+  c.parameters_rad = file.InstallationErrorsDeg(file.Require(root, "parameters_deg"), "parameters_deg");
   if (const YAML::Node std_deg = root["std_deg"]) {
-    c.std_rad = ReadAngles(file, std_deg, "std_deg");
+    c.std_rad = file.InstallationErrorsDeg(std_deg, "std_deg");
     for (int i = 0; i < geo::kNumParameters; ++i) {
       if ((*c.std_rad)[i] < 0) {
         file.Fail(std_deg[std::string(geo::kParameters[i].key)],

@@ -27,7 +27,7 @@ class ScenarioReader {
     }
     if (const YAML::Node n = root["speed_mps"]) s.speed_mps = Positive(n, "speed_mps");
     if (const YAML::Node n = root["turn_s"]) s.turn_s = NonNegative(n, "turn_s");
-    s.truth_rad = Angles(file_.Require(root, "truth_deg"), "truth_deg");
+    s.truth_rad = file_.InstallationErrorsDeg(file_.Require(root, "truth_deg"), "truth_deg");
     if (const YAML::Node n = root["noise"]) s.noise = ReadNoiseMap(file_, n, "noise");
     if (const YAML::Node n = root["lever_arm_m"]) {
       const std::vector<double> xyz = file_.Numbers(n, 3, "key 'lever_arm_m'");
@@ -58,16 +58,6 @@ class ScenarioReader {
     const double v = file_.Number(n, "key '" + key + "'");
     if (v < 0) file_.Fail(n, "key '" + key + "': must be >= 0");
     return v;
-  }
-
-  geo::InstallationErrors Angles(const YAML::Node& node, const std::string& key) {
-    file_.RequireMap(node, "key '" + key + "'");
-    geo::InstallationErrors rad;
-    for (const geo::ParameterInfo& p : geo::kParameters) {
-      rad[p.index] = file_.Number(file_.Require(node, p.key), "key '" + key + "." + std::string(p.key) + "'") *
-                     kRadPerDeg;
-    }
-    return rad;
   }
 
   // [lat_deg, lon_deg] with the measurements' ranges.

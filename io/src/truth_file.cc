@@ -30,15 +30,7 @@ void WriteTruthFile(const std::string& path, const geo::InstallationErrors& trut
 geo::InstallationErrors ReadTruthFile(const std::string& path) {
   const YamlFile file(path);
   file.RequireFormat(kTruthFormat);
-  const YAML::Node angles = file.Require(file.root(), "parameters_deg");
-  file.RequireMap(angles, "key 'parameters_deg'");
-  geo::InstallationErrors rad;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    rad[p.index] = file.Number(file.Require(angles, p.key),
-                               "key 'parameters_deg." + std::string(p.key) + "'") *
-                   geo::kRadPerDeg;
-  }
-  return rad;
+  return file.InstallationErrorsDeg(file.Require(file.root(), "parameters_deg"), "parameters_deg");
 }
 
 }  // namespace eocal::io

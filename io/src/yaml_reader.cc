@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "eocal/geo/input_error.h"
+#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/units.h"
 #include "eocal/io/number.h"
 
 namespace eocal::io {
@@ -110,6 +112,18 @@ std::vector<double> YamlFile::Numbers(const YAML::Node& node, std::size_t n,
   std::vector<double> values;
   for (const YAML::Node& item : node) values.push_back(Number(item, what));
   return values;
+}
+
+Eigen::Matrix<double, 5, 1> YamlFile::InstallationErrorsDeg(const YAML::Node& node,
+                                                            std::string_view key) const {
+  const std::string name(key);
+  RequireMap(node, "key '" + name + "'");
+  geo::InstallationErrors rad;
+  for (const geo::ParameterInfo& p : geo::kParameters) {
+    rad[p.index] =
+        Number(Require(node, p.key), "key '" + name + "." + std::string(p.key) + "'") * geo::kRadPerDeg;
+  }
+  return rad;
 }
 
 void YamlFile::Fail(const YAML::Node& node, std::string_view problem) const {

@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +41,12 @@ class YamlFile {
   std::string String(const YAML::Node& node, std::string_view what) const;
   /// `node` as a sequence of exactly `n` finite numbers.
   std::vector<double> Numbers(const YAML::Node& node, std::size_t n, std::string_view what) const;
+
+  /// The mapping `node` of the five installation errors, keyed as
+  /// parameters_deg (all five required), in degrees; returned in radians.
+  /// `key` names it in messages.
+  Eigen::Matrix<double, 5, 1> InstallationErrorsDeg(const YAML::Node& node,
+                                                    std::string_view key) const;
 
   /// Throws InputError "path:line:col: problem" at `node`.
   [[noreturn]] void Fail(const YAML::Node& node, std::string_view problem) const;
