@@ -16,6 +16,8 @@
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/file_digest.h"
+#include "eocal/io/geojson_writer.h"
+#include "eocal/geo/geolocator.h"
 #include "eocal/io/noise_file.h"
 #include "eocal/io/number.h"
 #include "eocal/version.h"
@@ -25,7 +27,7 @@ namespace eocal::apps {
 namespace {
 
 struct CalibrateCommandOptions {
-  std::string measurements_path, control_points_path, output_path, noise_path;
+  std::string measurements_path, control_points_path, output_path, noise_path, geojson_path;
   calib::Method method = calib::Method::kBoth;
   calib::Loss loss = calib::Loss::kHuber;
   double loss_scale = calib::NonlinearOptions().loss_scale;
@@ -143,9 +145,46 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
   std::cout << "\ncalibration written to " << options.output_path << "\n";
 }
 
+// The control points and every sighting's target before and after
+// correction, for a map.
+void WriteMap(const std::string& path, const CalibrationInputs& in,
+              const calib::CalibrationResult& r) {
+  io::GeoJsonWriter map(path);
+  for (const calib::ControlPoint& p : in.problem.control_points) {
+    map.AddPoint(p.position, {{"kind", "control_point"}, {"id", p.id}, {"sigma_m", p.sigma_m}});
+  }
+  std::vector<geo::EnuFrame> frames;
+  for (const calib::ControlPoint& p : in.problem.control_points) frames.emplace_back(p.position);
+  std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out);
+  for (const std::size_t i : r.holdout_set) held_out[i] = true;
+  for (const calib::Outlier& o : r.nonlinear_summary->outliers) outlier[o.observation] = true;
+  const geo::Geolocator before(geo::InstallationErrors::Zero(), in.problem.lever_arm_in_body_m);
+  const geo::Geolocator after(r.chosen().errors_rad, in.problem.lever_arm_in_body_m);
+  for (const auto& [kind, geolocator] : {std::pair{"target_before", &before},
+                                         std::pair{"target_after", &after}}) {
+    for (std::size_t i = 0; i < in.problem.observations.size(); ++i) {
+      const calib::Observation& o = in.problem.observations[i];
+      const Eigen::Vector3d t = geolocator->LocateInEcef(o.sighting);
+      nlohmann::json properties = {
+          {"kind", kind},
+          {"row", o.line},
+          {"target_id", in.problem.control_points[o.control_point].id},
+          {"error_m", frames[o.control_point].EnuFromEcef(t).norm()},
+          {"set", held_out[i] ? "holdout" : "solve"},
+          {"outlier", outlier[i]}};
+      if (!o.route.empty()) properties["route"] = o.route;
+      map.AddPoint(geo::GeodeticFromEcef(t), properties);
+    }
+  }
+  map.Commit();
+}
+
 int RunCalibrate(const CalibrateCommandOptions& options) {
-  io::RefuseOutputOverInput(options.output_path, {options.measurements_path,
-                                                  options.control_points_path, options.noise_path});
+  for (const std::string& output : {options.output_path, options.geojson_path}) {
+    if (output.empty()) continue;
+    io::RefuseOutputOverInput(output, {options.measurements_path, options.control_points_path,
+                                       options.noise_path});
+  }
   CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path);
   if (!options.lever_arm_m.empty()) {
     in.problem.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
@@ -212,7 +251,12 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   for (const std::string& route : options.holdout_routes) extra["options"]["holdout_routes"].push_back(route);
   extra["eocal_version"] = std::string(kVersion);
   io::WriteCalibrationFile(options.output_path, file, extra);
+  if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
   PrintSummary(in, r, file, options);
+  if (!options.geojson_path.empty()) {
+    std::cout << "map of the control points and targets written to " << options.geojson_path
+              << " (GeoJSON)\n";
+  }
   return 0;
 }
 
@@ -255,6 +299,10 @@ Command AddCalibrateCommand(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--noise", options->noise_path,
                   "noise YAML (format eocal-noise/1): the input sigmas; default the paper's Table 1");
+  sub->add_option("--geojson", options->geojson_path,
+                  "also write a GeoJSON map: the control points and every sighting's target "
+                  "before and after correction (kind, row, target_id, route, error_m, set, "
+                  "outlier)");
   sub->add_option("--lever-arm-m", options->lever_arm_m,
                   "x,y,z: body-frame offset in metres from the POS reference point to the "
                   "gimbal's centre of rotation (default 0,0,0); written to the calibration")

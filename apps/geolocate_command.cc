@@ -21,6 +21,7 @@ struct GeolocateOptions {
   std::string calibration_path;     // empty: before correction
   std::string control_points_path;  // empty: no error columns
   std::string output_path;
+  std::string geojson_path;  // empty: no map export
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
 };
 
@@ -36,11 +37,15 @@ int RunGeolocate(const GeolocateOptions& options) {
   std::vector<io::ControlPoint> control_points;
   if (!options.control_points_path.empty()) {
     io::RefuseOutputOverInput(options.output_path, {options.control_points_path});
+    if (!options.geojson_path.empty()) {
+      io::RefuseOutputOverInput(options.geojson_path, {options.control_points_path});
+    }
     control_points = io::ReadControlPoints(options.control_points_path);
   }
   const geo::Geolocator geolocator(calibration.parameters_rad, calibration.lever_arm_in_body_m);
   const io::GeolocateFileSummary summary =
-      io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points);
+      io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
+                        options.geojson_path);
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")
@@ -55,6 +60,9 @@ int RunGeolocate(const GeolocateOptions& options) {
                 << " (first: '" << summary.first_unknown_target
                 << "'); their error columns are empty\n";
     }
+  }
+  if (!options.geojson_path.empty()) {
+    std::cout << "map of the targets written to " << options.geojson_path << " (GeoJSON)\n";
   }
   return 0;
 }
@@ -81,6 +89,9 @@ Command AddGeolocateCommand(CLI::App& app) {
   sub->add_option("-o,--output", options->output_path,
                   "output CSV, written atomically; must not be the input")
       ->required();
+  sub->add_option("--geojson", options->geojson_path,
+                  "also write the targets as RFC 7946 GeoJSON points (row, target_id, route, "
+                  "error_m when a control point is known), for QGIS");
   sub->add_option("--lever-arm-m", options->lever_arm_m,
                   "x,y,z: body-frame offset in metres from the POS reference point to the "
                   "gimbal's centre of rotation (overrides the calibration's; default 0,0,0)")

@@ -4,6 +4,7 @@ add_library(eocal_io
   src/calibration_file.cc
   src/control_points.cc
   src/file_digest.cc
+  src/geojson_writer.cc
   src/csv_reader.cc
   src/geolocate_file.cc
   src/measurements.cc
@@ -17,6 +18,6 @@ add_library(eocal::io ALIAS eocal_io)
 target_include_directories(eocal_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(eocal_io
-  PUBLIC eocal::geo yaml-cpp Threads::Threads
+  PUBLIC eocal::geo yaml-cpp Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto
   PRIVATE eocal_warnings)

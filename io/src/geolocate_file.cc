@@ -1,11 +1,13 @@
 #include "eocal/io/geolocate_file.h"
 
 #include <future>
+#include <optional>
 #include <unordered_map>
 
 #include "eocal/geo/input_error.h"
 #include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
+#include "eocal/io/geojson_writer.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
 
@@ -28,35 +30,45 @@ struct RowBatch {
   std::vector<std::size_t> ends;  // end of each row in text
   std::vector<geo::Sighting> sightings;
   std::vector<std::string> target_ids;
+  std::vector<std::string> routes;   // only for GeoJSON
+  std::vector<std::size_t> lines;    // only for GeoJSON
 
   void Clear() {
     text.clear();
     ends.clear();
     sightings.clear();
     target_ids.clear();
+    routes.clear();
+    lines.clear();
   }
   std::size_t size() const { return ends.size(); }
 };
 
 // Reads and parses up to kRowsPerBatch rows into `batch`.
-void ReadBatch(MeasurementReader& reader, bool keep_target_ids, RowBatch& batch) {
+void ReadBatch(MeasurementReader& reader, bool keep_target_ids, bool keep_labels,
+               RowBatch& batch) {
   batch.Clear();
   Measurement m;
   while (batch.size() < kRowsPerBatch && reader.Next(m)) {
     batch.text.append(reader.csv().row_text());
     batch.ends.push_back(batch.text.size());
     batch.sightings.push_back(m.sighting);
-    if (keep_target_ids) batch.target_ids.push_back(m.target_id);
+    if (keep_target_ids || keep_labels) batch.target_ids.push_back(m.target_id);
+    if (keep_labels) {
+      batch.routes.push_back(m.route);
+      batch.lines.push_back(m.line);
+    }
   }
 }
 
 class BatchWriter {
  public:
   BatchWriter(const geo::Geolocator& geolocator, const std::vector<ControlPoint>& control_points,
-              AtomicOutputFile& out, GeolocateFileSummary& summary)
+              AtomicOutputFile& out, GeoJsonWriter* geojson, GeolocateFileSummary& summary)
       : geolocator_(geolocator),
         with_errors_(!control_points.empty()),
         out_(out),
+        geojson_(geojson),
         summary_(summary) {
     for (const ControlPoint& p : control_points) frames_.emplace(p.id, geo::EnuFrame(p.position));
   }
@@ -76,22 +88,31 @@ class BatchWriter {
       AppendDouble(target.lon_rad * kDegPerRad, text_);
       text_.push_back(',');
       AppendDouble(target.height_m, text_);
-      if (with_errors_) AppendError(batch.target_ids[i], target_in_ecef);
+      const double error_m =
+          with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef) : -1.0;
       text_.push_back('\n');
+      if (geojson_ != nullptr) {
+        nlohmann::json properties = {{"row", batch.lines[i]}};
+        if (!batch.target_ids[i].empty()) properties["target_id"] = batch.target_ids[i];
+        if (!batch.routes[i].empty()) properties["route"] = batch.routes[i];
+        if (error_m >= 0) properties["error_m"] = error_m;
+        geojson_->AddPoint(target, properties);
+      }
     }
     out_.Write(text_);
     summary_.rows += batch.size();
   }
 
  private:
-  void AppendError(const std::string& target_id, const Eigen::Vector3d& target_in_ecef) {
+  // Appends the error columns; returns the 3-D error (m), or -1 if unknown.
+  double AppendError(const std::string& target_id, const Eigen::Vector3d& target_in_ecef) {
     const auto frame = frames_.find(target_id);
     if (frame == frames_.end()) {
       text_.append(",,,");
       if (!target_id.empty() && summary_.rows_with_unknown_target++ == 0) {
         summary_.first_unknown_target = target_id;
       }
-      return;
+      return -1;
     }
     const Eigen::Vector3d error_enu = frame->second.EnuFromEcef(target_in_ecef);
     for (int axis = 0; axis < 3; ++axis) {
@@ -99,12 +120,14 @@ class BatchWriter {
       AppendDouble(error_enu[axis], text_);
     }
     ++summary_.rows_with_control_point;
+    return error_enu.norm();
   }
 
   const geo::Geolocator& geolocator_;
   const bool with_errors_;
   std::unordered_map<std::string, geo::EnuFrame> frames_;
   AtomicOutputFile& out_;
+  GeoJsonWriter* geojson_;
   GeolocateFileSummary& summary_;
   std::string text_;
 };
@@ -114,8 +137,10 @@ class BatchWriter {
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
                                    const geo::Geolocator& geolocator,
-                                   const std::vector<ControlPoint>& control_points) {
+                                   const std::vector<ControlPoint>& control_points,
+                                   const std::string& geojson_path) {
   RefuseOutputOverInput(output_path, {measurements_path});
+  if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
   MeasurementReader reader(measurements_path);
   std::vector<const char*> appended(std::begin(kTargetColumns), std::end(kTargetColumns));
   if (!control_points.empty()) {
@@ -135,14 +160,16 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
   header.push_back('\n');
   out.Write(header);
 
-  BatchWriter writer(geolocator, control_points, out, summary);
+  std::optional<GeoJsonWriter> geojson;
+  if (!geojson_path.empty()) geojson.emplace(geojson_path);
+  BatchWriter writer(geolocator, control_points, out, geojson ? &*geojson : nullptr, summary);
   RowBatch batches[2];
   int next = 0;
   // Destroyed first: if reading throws, the writer thread finishes before
   // the batches, the writer and the output file go away.
   std::future<void> writing;
   for (;;) {
-    ReadBatch(reader, !control_points.empty(), batches[next]);
+    ReadBatch(reader, !control_points.empty(), geojson.has_value(), batches[next]);
     if (writing.valid()) writing.get();  // rethrows the writer's error, if any
     if (batches[next].size() == 0) break;
     writing =
@@ -150,6 +177,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
     next ^= 1;
   }
   out.Commit();
+  if (geojson) geojson->Commit();
   return summary;
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "eocal/io/calibration_file.h"
@@ -164,6 +165,33 @@ TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
   // variance factor by 1/4 (the data did not change), which warns.
   EXPECT_NEAR((*b.std_rad)[geo::kPosPitch] / (*a.std_rad)[geo::kPosPitch], 2.0, 0.02);
   EXPECT_THAT(b.warnings, ::testing::Contains(HasSubstr("variance factor")));
+}
+
+TEST(CalibrateEndToEnd, GeoJsonMapsTheControlPointsAndTheTargetsBeforeAndAfter) {
+  TempDir dir;
+  const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                           kControlPoints, "--holdout-routes", "L4", "-o", dir / "cal.yaml",
+                           "--geojson", dir / "map.geojson"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json map = nlohmann::json::parse(ReadFile(dir / "map.geojson"));
+  ASSERT_EQ(map["features"].size(), 2u + 2 * 160);
+  std::map<std::string, int> kinds;
+  double before_m = 0, after_m = 0;
+  int holdout = 0;
+  for (const nlohmann::json& f : map["features"]) {
+    const std::string kind = f["properties"]["kind"];
+    ++kinds[kind];
+    if (kind == "target_before") before_m += f["properties"]["error_m"].get<double>();
+    if (kind == "target_after") {
+      after_m += f["properties"]["error_m"].get<double>();
+      holdout += f["properties"]["set"] == "holdout";
+    }
+  }
+  EXPECT_EQ(kinds["control_point"], 2);
+  EXPECT_EQ(kinds["target_before"], 160);
+  EXPECT_EQ(kinds["target_after"], 160);
+  EXPECT_EQ(holdout, 40);
+  EXPECT_LT(after_m, before_m);
 }
 
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
@@ -125,6 +126,41 @@ TEST(GeolocateEndToEnd, UnknownTargetIdsAreReportedNotDropped) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("80 sightings have error columns"));
   EXPECT_THAT(r.out, HasSubstr("warning: 80 sightings name a target_id not in"));
+}
+
+TEST(GeolocateEndToEnd, GeoJsonHasOnePointPerSightingWithItsError) {
+  TempDir dir;
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                           kControlPoints, "-o", dir / "t.csv", "--geojson", dir / "t.geojson"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json map = nlohmann::json::parse(testing::ReadFile(dir / "t.geojson"));
+  EXPECT_EQ(map["type"], "FeatureCollection");
+  ASSERT_EQ(map["features"].size(), 160u);
+  io::CsvReader csv(dir / "t.csv");
+  const int e = csv.RequireColumn("error_east_m"), n = csv.RequireColumn("error_north_m"),
+            u = csv.RequireColumn("error_up_m"), lat = csv.RequireColumn("target_lat_deg"),
+            lon = csv.RequireColumn("target_lon_deg");
+  for (const nlohmann::json& f : map["features"]) {
+    ASSERT_TRUE(csv.Next());
+    EXPECT_EQ(f["type"], "Feature");
+    EXPECT_EQ(f["geometry"]["type"], "Point");
+    // RFC 7946: longitude, latitude, height.
+    EXPECT_DOUBLE_EQ(f["geometry"]["coordinates"][0].get<double>(), csv.Number(lon));
+    EXPECT_DOUBLE_EQ(f["geometry"]["coordinates"][1].get<double>(), csv.Number(lat));
+    EXPECT_EQ(f["properties"]["row"].get<std::size_t>(), csv.line_number());
+    const double error =
+        std::sqrt(csv.Number(e) * csv.Number(e) + csv.Number(n) * csv.Number(n) + csv.Number(u) * csv.Number(u));
+    EXPECT_NEAR(f["properties"]["error_m"].get<double>(), error, 1e-9 * (1 + error));
+    EXPECT_TRUE(f["properties"].contains("route"));
+  }
+}
+
+TEST(GeolocateEndToEnd, GeoJsonOverTheInputIsRefused) {
+  TempDir dir;
+  const std::string copy = dir.Write("m.csv", testing::ReadFile(kMeasurements));
+  const auto r = RunEocal({"geolocate", "--measurements", copy, "-o", dir / "t.csv", "--geojson", copy});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_EQ(testing::ReadFile(copy), testing::ReadFile(kMeasurements));
 }
 
 }  // namespace

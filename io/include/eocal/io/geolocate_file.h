@@ -39,9 +39,15 @@ struct GeolocateFileSummary {
 /// kErrorColumns follow, for rows whose target_id names one of them. Throws
 /// InputError for bad input, including an input that already has one of the
 /// appended columns.
+///
+/// When `geojson_path` is not empty, the targets are also written there as
+/// GeoJSON points with properties row (the line), target_id and route (when
+/// the file has them) and error_m (the 3-D error, when a control point is
+/// known).
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
                                    const geo::Geolocator& geolocator,
-                                   const std::vector<ControlPoint>& control_points = {});
+                                   const std::vector<ControlPoint>& control_points = {},
+                                   const std::string& geojson_path = "");
 
 }  // namespace eocal::io
