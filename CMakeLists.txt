@@ -25,15 +25,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)       # SHA-256 of the inputs
 find_package(nlohmann_json 3 REQUIRED)
-# Debian ships GeographicLib with a Find module, not a config package.
-list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
-find_package(GeographicLib REQUIRED)
-if(NOT TARGET GeographicLib::GeographicLib)
-  add_library(GeographicLib::GeographicLib UNKNOWN IMPORTED)
-  set_target_properties(GeographicLib::GeographicLib PROPERTIES
-    IMPORTED_LOCATION "${GeographicLib_LIBRARIES}"
-    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}")
-endif()
+include(cmake/eocalGeographicLib.cmake)
+include(GNUInstallDirs)
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/eocal/version.h @ONLY)
 
@@ -43,6 +36,23 @@ add_subdirectory(io)
 add_subdirectory(calib)
 add_subdirectory(apps)
 add_subdirectory(examples/tools)
+
+# --- Install: the program, the three libraries, their headers, a CMake package ---
+install(TARGETS eocal_geo eocal_io eocal_calib EXPORT eocalTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS eocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY geo/include/ io/include/ calib/include/ ${CMAKE_BINARY_DIR}/generated/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+include(CMakePackageConfigHelpers)
+set(EOCAL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/eocal)
+install(EXPORT eocalTargets NAMESPACE eocal:: DESTINATION ${EOCAL_CMAKE_DIR})
+configure_package_config_file(cmake/eocalConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/eocalConfig.cmake INSTALL_DESTINATION ${EOCAL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/eocalConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/eocalConfig.cmake ${CMAKE_BINARY_DIR}/eocalConfigVersion.cmake
+  cmake/eocalGeographicLib.cmake DESTINATION ${EOCAL_CMAKE_DIR})
 
 if(EOCAL_BUILD_TESTS)
   enable_testing()

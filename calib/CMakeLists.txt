@@ -15,8 +15,10 @@ add_library(eocal_calib
   src/simulation.cc
   src/validation.cc)
 add_library(eocal::calib ALIAS eocal_calib)
+set_target_properties(eocal_calib PROPERTIES EXPORT_NAME calib)
 target_include_directories(eocal_calib PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eocal_calib
   PUBLIC eocal::geo Ceres::ceres
-  PRIVATE eocal_warnings)
+  PRIVATE $<BUILD_INTERFACE:eocal_warnings>)

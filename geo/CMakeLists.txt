@@ -3,9 +3,11 @@ add_library(eocal_geo
   src/geolocator.cc
   src/wgs84.cc)
 add_library(eocal::geo ALIAS eocal_geo)
+set_target_properties(eocal_geo PROPERTIES EXPORT_NAME geo)
 target_include_directories(eocal_geo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 target_link_libraries(eocal_geo
   PUBLIC Eigen3::Eigen GeographicLib::GeographicLib
-  PRIVATE eocal_warnings)
+  PRIVATE $<BUILD_INTERFACE:eocal_warnings>)

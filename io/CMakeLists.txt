@@ -15,9 +15,10 @@ add_library(eocal_io
   src/truth_file.cc
   src/yaml_reader.cc)
 add_library(eocal::io ALIAS eocal_io)
+set_target_properties(eocal_io PROPERTIES EXPORT_NAME io)
 target_include_directories(eocal_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eocal_io
   PUBLIC eocal::geo yaml-cpp Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto
-  PRIVATE eocal_warnings)
+  PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:eocal_warnings>)

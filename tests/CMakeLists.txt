@@ -22,3 +22,8 @@ add_subdirectory(apps)
 if(EOCAL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The installed package, used by another project (examples/library_use).
+add_test(NAME install/library_use
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/library_use_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install/library_use PROPERTIES TIMEOUT 300)
