@@ -6,6 +6,11 @@ add_executable(eocal
   geolocate_command.cc
   montecarlo_command.cc
   plan_command.cc
+  report/calibration_report.cc
+  report/gnuplot_chart.cc
+  report/html_page.cc
+  report/monte_carlo_report.cc
+  report_command.cc
   simulate_command.cc
   statistics_output.cc
   validate_command.cc)

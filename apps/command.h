@@ -23,5 +23,7 @@ Command AddSimulateCommand(CLI::App& app);
 Command AddMonteCarloCommand(CLI::App& app);
 /// `eocal plan`.
 Command AddPlanCommand(CLI::App& app);
+/// `eocal report`.
+Command AddReportCommand(CLI::App& app);
 
 }  // namespace eocal::apps

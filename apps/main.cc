@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   commands.push_back(eocal::apps::AddSimulateCommand(app));
   commands.push_back(eocal::apps::AddMonteCarloCommand(app));
   commands.push_back(eocal::apps::AddPlanCommand(app));
+  commands.push_back(eocal::apps::AddReportCommand(app));
 
   try {
     app.parse(argc, argv);

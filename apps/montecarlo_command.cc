@@ -14,13 +14,14 @@
 #include "eocal/calib/monte_carlo.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/scenario_file.h"
+#include "report/monte_carlo_report.h"
 #include "statistics_output.h"
 
 namespace eocal::apps {
 namespace {
 
 struct MonteCarloCommandOptions {
-  std::string scenario_path, json_path;
+  std::string scenario_path, json_path, report_path;
   int trials = 100;
   std::optional<std::uint64_t> seed;
   int threads = 0;
@@ -56,7 +57,9 @@ void PrintEstimator(const char* name, const calib::EstimatorStatistics& s,
 }
 
 int RunMonteCarlo(const MonteCarloCommandOptions& options) {
-  if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.scenario_path});
+  for (const std::string& output : {options.json_path, options.report_path}) {
+    if (!output.empty()) io::RefuseOutputOverInput(output, {options.scenario_path});
+  }
   const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
   calib::MonteCarloOptions mc;
   mc.trials = options.trials;
@@ -126,6 +129,10 @@ int RunMonteCarlo(const MonteCarloCommandOptions& options) {
     }
     io::WriteFileAtomically(options.json_path, json.dump(2) + "\n");
   }
+  if (!options.report_path.empty()) {
+    io::WriteFileAtomically(options.report_path, MonteCarloReportHtml(options.scenario_path, scenario, m));
+    std::printf("report written to %s\n", options.report_path.c_str());
+  }
   return 0;
 }
 
@@ -150,6 +157,9 @@ Command AddMonteCarloCommand(CLI::App& app) {
                   "also write the summary as JSON: trials, crlb_std_deg, estimators.{linear, "
                   "nonlinear, nonlinear_huber}.{rmse_deg, bias_deg, std_deg}, validation, "
                   "convergence");
+  sub->add_option("--report", options->report_path,
+                  "also write an HTML page of the study: each estimate's distribution against the truth "
+                  "and the Cramer-Rao bound, the estimators' table, validation, convergence");
   return {sub, [options] { return RunMonteCarlo(*options); }};
 }
 

@@ -36,5 +36,10 @@ echo "== geo-locate every sighting with the calibration =="
   --control-points "$out/paper_flight/control_points.csv" --calibration "$out/calibration.yaml" \
   -o "$out/targets.csv"
 echo
+echo "== the report =="
+"$eocal" report --measurements "$out/paper_flight/measurements.csv" \
+  --control-points "$out/paper_flight/control_points.csv" --holdout-routes L4,L5 \
+  -o "$out/report.html"
+echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
-echo "         $out/validation_L4_L5.json, $out/targets.csv"
+echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser)"

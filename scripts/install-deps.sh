@@ -18,6 +18,8 @@ packages=(
   libssl-dev            # SHA-256 of the inputs (OpenSSL libcrypto)
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev      # benchmarks in tests/bench/
+  gnuplot-nox           # the reports' charts (SVG)
+  chromium              # the reports' test: rendered headless, as a person would see them
 )
 
 missing=()

@@ -27,3 +27,9 @@ endif()
 add_test(NAME install/library_use
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/library_use_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install/library_use PROPERTIES TIMEOUT 300)
+
+# The reports, rendered in headless Chromium (screenshots in build/report/).
+add_test(NAME report/headless_chromium
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/headless_chromium_test.sh
+          $<TARGET_FILE:eocal> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/report)
+set_tests_properties(report/headless_chromium PROPERTIES TIMEOUT 600)

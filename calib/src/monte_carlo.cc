@@ -173,6 +173,9 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
     Accumulate(r.after_nonlinear, w, summary.after_nonlinear);
     Accumulate(r.after_huber, w, summary.after_nonlinear_huber);
   }
+  summary.linear_estimates = linear;
+  summary.nonlinear_estimates = nonlinear;
+  summary.huber_estimates = huber;
   summary.linear = Statistics(linear, scenario.truth_rad, 0);
   summary.nonlinear = Statistics(nonlinear, scenario.truth_rad, nonlinear_failures);
   summary.nonlinear_huber = Statistics(huber, scenario.truth_rad, huber_failures);

@@ -44,6 +44,8 @@ struct MonteCarloSummary {
   /// none), each figure averaged over the trials.
   ValidationStatistics before, after_linear, after_nonlinear, after_nonlinear_huber;
   bool statistics_on_validation_routes = true;
+  /// Every trial's estimates, in trial order (for the report's histograms).
+  std::vector<geo::InstallationErrors> linear_estimates, nonlinear_estimates, huber_estimates;
   /// Convergence: solve sightings used, and the linear estimate's RMSE there.
   std::vector<std::size_t> convergence_sightings;
   std::vector<Vector5d> convergence_rmse_rad;

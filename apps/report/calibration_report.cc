@@ -1,0 +1,338 @@
+#include "calibration_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "eocal/calib/noise_model.h"
+#include "eocal/geo/geolocator.h"
+#include "eocal/io/file_digest.h"
+#include "eocal/version.h"
+#include "gnuplot_chart.h"
+#include "html_page.h"
+
+namespace eocal::apps {
+namespace {
+
+constexpr int kWidth = 760;
+
+std::string Fixed(double x, int digits) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*f", digits, x);
+  return text;
+}
+
+std::string Key(int i) { return std::string(geo::kParameters[i].key); }
+
+// The observations of `set` in time order (time_s, then line).
+std::vector<std::size_t> InTimeOrder(const calib::CalibrationProblem& p, std::vector<std::size_t> set) {
+  std::stable_sort(set.begin(), set.end(), [&](std::size_t a, std::size_t b) {
+    const calib::Observation &x = p.observations[a], &y = p.observations[b];
+    return x.time_s != y.time_s ? x.time_s < y.time_s : x.line < y.line;
+  });
+  return set;
+}
+
+calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
+                                 std::size_t n) {
+  calib::CalibrationProblem out;
+  out.control_points = p.control_points;
+  out.lever_arm_in_body_m = p.lever_arm_in_body_m;
+  for (std::size_t k = 0; k < n && k < set.size(); ++k) out.observations.push_back(p.observations[set[k]]);
+  return out;
+}
+
+std::string CorrelationChart(const calib::Matrix5d& c) {
+  std::ostringstream s;
+  s << "$corr << EOD\n";
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) s << c(i, j) << (j < 4 ? " " : "\n");
+  }
+  s << "EOD\nset view map\nset size ratio -1\nunset key\nset cbrange [-1:1]\n"
+    << "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\n"
+    << "set xrange [-0.5:4.5]\nset yrange [4.5:-0.5]\nset xtics (";
+  for (int i = 0; i < 5; ++i) s << (i ? ", " : "") << "'" << Key(i) << "' " << i;
+  s << ") rotate by 25 right\nset ytics (";
+  for (int i = 0; i < 5; ++i) s << (i ? ", " : "") << "'" << Key(i) << "' " << i;
+  s << ")\nset title 'correlation of the estimate'\n"
+    << "plot $corr matrix with image pixels, $corr matrix using 1:2:(sprintf('%.2f', $3)) with labels\n";
+  return RenderSvg(s.str(), 520, 440);
+}
+
+struct Convergence {
+  std::vector<std::size_t> sightings;
+  std::vector<geo::InstallationErrors> linear, nonlinear;
+};
+
+Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
+                               const calib::CalibrateOptions& options) {
+  Convergence c;
+  const std::vector<std::size_t> ordered = InTimeOrder(p, solve);
+  constexpr int kPoints = 12;
+  for (int k = 1; k <= kPoints; ++k) {
+    const std::size_t n = ordered.size() * k / kPoints;
+    if (n < 6) continue;
+    const calib::CalibrationProblem prefix = Subset(p, ordered, n);
+    const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(prefix, options.noise);
+    const calib::LinearSummary linear = calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{});
+    calib::NonlinearOptions nonlinear_options = options.nonlinear;
+    nonlinear_options.compute_covariance = false;
+    const calib::NonlinearSummary nonlinear =
+        calib::EstimateNonlinear(prefix, covariances, linear.errors_rad, nonlinear_options);
+    c.sightings.push_back(n);
+    c.linear.push_back(linear.errors_rad);
+    c.nonlinear.push_back(nonlinear.errors_rad);
+  }
+  return c;
+}
+
+std::string ConvergenceChart(const Convergence& c) {
+  std::ostringstream s;
+  s << "$c << EOD\n";
+  for (std::size_t k = 0; k < c.sightings.size(); ++k) {
+    s << c.sightings[k];
+    for (int i = 0; i < 5; ++i) s << " " << c.linear[k][i] * geo::kDegPerRad;
+    for (int i = 0; i < 5; ++i) s << " " << c.nonlinear[k][i] * geo::kDegPerRad;
+    s << "\n";
+  }
+  s << "EOD\nset multiplot layout 3,2 title 'estimates as sightings are added in time order (deg)'\n"
+    << "set key top right font ',9'\nset grid\n";
+  for (int i = 0; i < 5; ++i) {
+    s << "set title '" << Key(i) << "'\nset xlabel 'sightings'\n"
+      << "plot $c using 1:" << 2 + i << " with linespoints pt 7 ps 0.5 lc '#888888' title 'linear', "
+      << "$c using 1:" << 7 + i << " with linespoints pt 7 ps 0.5 lc '#1f77b4' title 'nonlinear'\n";
+  }
+  s << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, 820);
+}
+
+// Per observation: ENU error before and after.
+struct Errors {
+  std::vector<Eigen::Vector3d> before, after;
+};
+
+Errors ComputeErrors(const calib::CalibrationProblem& p, const geo::InstallationErrors& after_rad) {
+  Errors e;
+  std::vector<geo::EnuFrame> frames;
+  for (const calib::ControlPoint& cp : p.control_points) frames.emplace_back(cp.position);
+  const geo::Geolocator before(geo::InstallationErrors::Zero(), p.lever_arm_in_body_m);
+  const geo::Geolocator after(after_rad, p.lever_arm_in_body_m);
+  for (const calib::Observation& o : p.observations) {
+    e.before.push_back(frames[o.control_point].EnuFromEcef(before.LocateInEcef(o.sighting)));
+    e.after.push_back(frames[o.control_point].EnuFromEcef(after.LocateInEcef(o.sighting)));
+  }
+  return e;
+}
+
+std::string BoxPlotChart(const std::vector<std::pair<std::string, std::vector<std::size_t>>>& groups,
+                         const Errors& e) {
+  std::ostringstream s;
+  int block = 0;
+  for (const auto& [label, set] : groups) {
+    for (const auto* side : {&e.before, &e.after}) {
+      s << "$g" << block++ << " << EOD\n";
+      for (const std::size_t i : set) s << (*side)[i].x() << " " << (*side)[i].y() << " " << (*side)[i].z() << "\n";
+      s << "EOD\n";
+    }
+  }
+  const int boxes = block;
+  s << "set multiplot layout 1,3 title 'errors before (grey) and after (blue) correction, by set (m)'\n"
+    << "set style data boxplot\nset style fill solid 0.35\nset style boxplot outliers pointtype 7\n"
+    << "set pointsize 0.3\nunset key\nset grid y\nset xrange [0.3:" << boxes + 0.7 << "]\nset xtics (";
+  for (int b = 0; b < static_cast<int>(groups.size()); ++b) {
+    s << (b ? ", " : "") << "'" << groups[b].first << "' " << 2 * b + 1.5;
+  }
+  s << ") rotate by 30 right font ',9'\n";
+  const char* titles[3] = {"longitude (m east)", "latitude (m north)", "altitude (m up)"};
+  for (int axis = 0; axis < 3; ++axis) {
+    s << "set title '" << titles[axis] << "'\nplot ";
+    for (int b = 0; b < boxes; ++b) {
+      s << (b ? ", " : "") << "$g" << b << " using (" << b + 1 << "):" << axis + 1 << " lc '"
+        << (b % 2 ? "#1f77b4" : "#999999") << "'";
+    }
+    s << "\n";
+  }
+  s << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, 380);
+}
+
+std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
+  std::ostringstream s;
+  const int n = static_cast<int>(std::min<std::size_t>(p.control_points.size(), 4));
+  for (int c = 0; c < n; ++c) {
+    s << "$b" << c << " << EOD\n";
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      if (p.observations[i].control_point == c) s << e.before[i].x() << " " << e.before[i].y() << "\n";
+    }
+    s << "EOD\n$a" << c << " << EOD\n";
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      if (p.observations[i].control_point == c) s << e.after[i].x() << " " << e.after[i].y() << "\n";
+    }
+    s << "EOD\n";
+  }
+  s << "set multiplot layout " << (n > 2 ? 2 : 1) << "," << (n > 1 ? 2 : 1)
+    << " title 'geo-located points around each control point (m east, m north)'\n"
+    << "set size ratio -1\nset grid\nset key top left font ',9'\n";
+  for (int c = 0; c < n; ++c) {
+    s << "set title '" << p.control_points[c].id << "'\n"
+      << "plot $b" << c << " using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'before', "
+      << "$a" << c << " using 1:2 with points pt 7 ps 0.35 lc '#1f77b4' title 'after', "
+      << "'+' using (0):(0) every ::0::0 with points pt 1 ps 2.5 lw 2 lc 'black' title 'control point'\n";
+  }
+  s << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, n > 2 ? 760 : 420);
+}
+
+std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
+                          const calib::NonlinearSummary& nl) {
+  std::vector<bool> outlier(solve.size(), false);
+  std::map<std::size_t, std::size_t> position;
+  for (std::size_t k = 0; k < solve.size(); ++k) position[solve[k]] = k;
+  for (const calib::Outlier& o : nl.outliers) {
+    if (position.count(o.observation)) outlier[position[o.observation]] = true;
+  }
+  std::ostringstream s;
+  s << "$r << EOD\n";
+  for (std::size_t k = 0; k < solve.size(); ++k) {
+    const geo::Sighting& x = p.observations[solve[k]].sighting;
+    s << x.gimbal_azimuth_rad * geo::kDegPerRad << " " << x.gimbal_pitch_rad * geo::kDegPerRad << " "
+      << x.range_m << " " << std::sqrt(nl.whitened_squared[k]) << " " << (outlier[k] ? 1 : 0) << "\n";
+  }
+  s << "EOD\nset multiplot layout 1,3 title 'whitened residual norm (standard deviations), outliers in red'\n"
+    << "unset key\nset grid\nset yrange [0:*]\n";
+  const char* xlabels[3] = {"gimbal azimuth (deg)", "gimbal pitch (deg)", "range (m)"};
+  for (int c = 0; c < 3; ++c) {
+    s << "set xlabel '" << xlabels[c] << "'\n"
+      << "plot $r using " << c + 1 << ":($5 == 0 ? $4 : NaN) with points pt 7 ps 0.35 lc '#1f77b4', "
+      << "$r using " << c + 1 << ":($5 == 1 ? $4 : NaN) with points pt 7 ps 0.6 lc '#d62728', "
+      << "4.03 with lines dt 2 lc 'black'\n";  // sqrt(16.266): the outlier threshold
+  }
+  s << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, 330);
+}
+
+std::vector<std::string> StatisticsRow(const std::string& label, const calib::ValidationStatistics& s) {
+  return {label,
+          std::to_string(s.n),
+          Fixed(s.sigma.lon_deg, 7),
+          Fixed(s.mean.lon_deg, 7),
+          Fixed(s.sigma.lat_deg, 7),
+          Fixed(s.mean.lat_deg, 7),
+          Fixed(s.sigma.alt_m, 2),
+          Fixed(s.mean.alt_m, 2),
+          Fixed(s.rms_m, 2),
+          Fixed(s.mean_m, 2)};
+}
+
+}  // namespace
+
+std::string CalibrationReportHtml(const CalibrationReportInput& in) {
+  const calib::CalibrationProblem& p = in.inputs->problem;
+  const calib::CalibrationResult& r = *in.result;
+  const bool from_file = in.calibration != nullptr;
+  const geo::InstallationErrors after_rad = from_file ? in.calibration->parameters_rad : r.chosen().errors_rad;
+
+  HtmlPage page("eocal calibration report");
+  page.Paragraph("Measurements <code>" + Escape(in.inputs->measurements_path) + "</code>, control points <code>" +
+                 Escape(in.inputs->control_points_path) + "</code>: " + std::to_string(r.solve_set.size()) +
+                 " sightings solved" +
+                 (r.holdout_set.empty() ? std::string() : ", " + std::to_string(r.holdout_set.size()) + " held out") +
+                 ". " +
+                 (from_file ? "Corrected with <code>" + Escape(in.calibration_path) + "</code>."
+                            : std::string("Corrected with the ") + r.chosen_method() + " estimate."));
+  std::vector<std::string> warnings = from_file ? in.calibration->warnings : r.warnings;
+  page.Warnings(warnings);
+
+  page.Heading("Estimates (degrees, 1-sigma)");
+  std::vector<std::vector<std::string>> rows = {{"parameter"}};
+  std::vector<std::pair<std::string, std::pair<geo::InstallationErrors, geo::InstallationErrors>>> columns;
+  auto std_of = [](const calib::Matrix5d& c) { return geo::InstallationErrors(c.diagonal().cwiseMax(0.0).cwiseSqrt()); };
+  if (from_file) {
+    columns.push_back({"file (" + in.calibration->method + ")",
+                       {in.calibration->parameters_rad,
+                        in.calibration->std_rad.value_or(geo::InstallationErrors::Zero())}});
+  }
+  if (r.linear) columns.push_back({"linear (the paper's)", {r.linear->errors_rad, std_of(r.linear->covariance_rad2)}});
+  if (r.nonlinear) columns.push_back({"nonlinear", {r.nonlinear->errors_rad, std_of(r.nonlinear->covariance_rad2)}});
+  for (const auto& c : columns) rows[0].push_back(Escape(c.first));
+  for (int i = 0; i < 5; ++i) {
+    std::vector<std::string> row = {"<code>" + Key(i) + "</code>"};
+    for (const auto& c : columns) {
+      row.push_back(Fixed(c.second.first[i] * geo::kDegPerRad, 4) + " &plusmn; " +
+                    Fixed(c.second.second[i] * geo::kDegPerRad, 4));
+    }
+    rows.push_back(row);
+  }
+  page.Table(rows);
+  if (r.nonlinear_summary) {
+    page.Paragraph("Variance factor " + Fixed(r.nonlinear_summary->variance_factor, 3) + " (" +
+                   std::to_string(r.nonlinear_summary->degrees_of_freedom) +
+                   " degrees of freedom; about 1 when the noise model fits). Condition number of the information " +
+                   Fixed(r.observability.condition_number, 0) + ". Outliers: " +
+                   std::to_string(r.nonlinear_summary->outliers.size()) + ".");
+  }
+  const calib::Matrix5d correlation =
+      from_file && in.calibration->correlation ? *in.calibration->correlation
+                                               : calib::CorrelationOf(r.chosen().covariance_rad2);
+  page.Chart(CorrelationChart(correlation), "Correlation matrix of the estimate: dark red or blue cells "
+                                            "(|r| near 1) are pairs the flight could not separate.");
+
+  page.Heading("Convergence");
+  page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options)),
+             "Each estimate from the first n sightings of the solve set in time order (the paper's figures 7 "
+             "and 11): a curve that has not settled, or settles late, marks a poorly determined angle.");
+
+  page.Heading("Geo-location errors before and after correction");
+  const Errors errors = ComputeErrors(p, after_rad);
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups = {{"solve", r.solve_set}};
+  std::map<std::string, std::vector<std::size_t>> by_route;
+  for (const std::size_t i : r.holdout_set) by_route[p.observations[i].route].push_back(i);
+  for (const auto& [route, set] : by_route) groups.push_back({"held-out " + route, set});
+  page.Chart(BoxPlotChart(groups, errors),
+             "Box plots of the longitude, latitude and altitude errors (target minus control point, metres "
+             "east, north and up), before (grey) and after (blue), for the solve set and each held-out route "
+             "(the paper's figures 8 and 12).");
+  page.Chart(ScatterChart(p, errors), "Horizontal scatter of the geo-located points around each control "
+                                      "point, before and after correction (the paper's figure 14).");
+  if (r.nonlinear_summary) {
+    page.Chart(ResidualChart(p, r.solve_set, *r.nonlinear_summary),
+               "Whitened residuals of the solve set against gimbal azimuth, gimbal pitch and range, at the "
+               "nonlinear solution: a trend left in any of them is systematic error the five angles do not "
+               "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof).");
+  }
+
+  page.Heading("Statistics (the paper's tables 2 and 6)");
+  std::vector<std::vector<std::string>> stats = {{"set", "n", "lon sigma (deg)", "lon mean (deg)", "lat sigma (deg)",
+                                                  "lat mean (deg)", "alt sigma (m)", "alt mean (m)", "3-D RMS (m)",
+                                                  "3-D |mean| (m)"}};
+  std::vector<std::size_t> all_holdout = r.holdout_set;
+  stats.push_back(StatisticsRow("solve, before", r.fit_before));
+  stats.push_back(StatisticsRow("solve, after", calib::Validate(p, r.solve_set, after_rad)));
+  if (!r.holdout_set.empty()) {
+    stats.push_back(StatisticsRow("held out, before", r.holdout_before));
+    stats.push_back(StatisticsRow("held out, after", calib::Validate(p, r.holdout_set, after_rad)));
+  }
+  page.Table(stats);
+
+  page.Heading("Inputs, options, version");
+  std::vector<std::vector<std::string>> inputs = {{"input", "rows", "SHA-256"}};
+  inputs.push_back({"<code>" + Escape(in.inputs->measurements_path) + "</code>", std::to_string(in.inputs->measurement_rows),
+                    "<span class=\"small\">" + io::Sha256OfFile(in.inputs->measurements_path) + "</span>"});
+  inputs.push_back({"<code>" + Escape(in.inputs->control_points_path) + "</code>",
+                    std::to_string(in.inputs->control_point_rows),
+                    "<span class=\"small\">" + io::Sha256OfFile(in.inputs->control_points_path) + "</span>"});
+  if (from_file) {
+    inputs.push_back({"<code>" + Escape(in.calibration_path) + "</code>", "",
+                      "<span class=\"small\">" + io::Sha256OfFile(in.calibration_path) + "</span>"});
+  }
+  page.Table(inputs);
+  std::vector<std::vector<std::string>> options = {{"option", "value"}};
+  for (const auto& [name, value] : in.options) options.push_back({Escape(name), Escape(value)});
+  options.push_back({"eocal version", kVersion});
+  page.Table(options);
+  return page.Html();
+}
+
+}  // namespace eocal::apps

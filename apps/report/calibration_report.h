@@ -1,0 +1,29 @@
+// `eocal report`: what an engineer looks at after a calibration flight.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../calibration_inputs.h"
+#include "eocal/calib/calibrate.h"
+#include "eocal/io/calibration_file.h"
+
+namespace eocal::apps {
+
+struct CalibrationReportInput {
+  const CalibrationInputs* inputs = nullptr;
+  const calib::CalibrationResult* result = nullptr;  ///< the solve from the data
+  /// A calibration file to show instead of the solve's estimate (its values
+  /// are then "after"); the solve still gives the convergence and residuals.
+  const io::CalibrationFile* calibration = nullptr;
+  std::string calibration_path;
+  /// name -> value rows for the "options" table.
+  std::vector<std::pair<std::string, std::string>> options;
+  calib::CalibrateOptions calibrate_options;
+};
+
+/// The whole report as one self-contained HTML page.
+std::string CalibrationReportHtml(const CalibrationReportInput& in);
+
+}  // namespace eocal::apps
