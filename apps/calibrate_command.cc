@@ -33,6 +33,7 @@ struct CalibrateCommandOptions {
   double loss_scale = calib::NonlinearOptions().loss_scale;
   std::vector<std::string> holdout_routes;
   std::vector<double> lever_arm_m;
+  bool ignore_unknown_targets = false;
 };
 
 YAML::Node AnglesDeg(const geo::InstallationErrors& rad) {
@@ -185,7 +186,8 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     io::RefuseOutputOverInput(output, {options.measurements_path, options.control_points_path,
                                        options.noise_path});
   }
-  CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path);
+  CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
+                                               {.ignore_unknown_targets = options.ignore_unknown_targets});
   if (!options.lever_arm_m.empty()) {
     in.problem.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
                                       options.lever_arm_m[2]};
@@ -209,6 +211,14 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   if (in.rows_without_target > 0) {
     file.warnings.push_back(std::to_string(in.rows_without_target) +
                             " sightings have no target_id and were not used");
+  }
+  if (in.rows_with_unknown_target > 0) {
+    file.warnings.push_back(std::to_string(in.rows_with_unknown_target) +
+                            " sightings of targets with no control point were ignored: " +
+                            in.unknown_targets);
+  }
+  for (const std::string& id : in.points_without_sightings) {
+    file.warnings.push_back("control point " + id + " has no sightings");
   }
   for (const calib::Outlier& o : r.nonlinear_summary->outliers) {
     const calib::Observation& obs = in.problem.observations[o.observation];
@@ -299,6 +309,9 @@ Command AddCalibrateCommand(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--noise", options->noise_path,
                   "noise YAML (format eocal-noise/1): the input sigmas; default the paper's Table 1");
+  sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
+               "skip sightings whose target_id names no control point (counted in the warnings) "
+               "instead of refusing the file");
   sub->add_option("--geojson", options->geojson_path,
                   "also write a GeoJSON map: the control points and every sighting's target "
                   "before and after correction (kind, row, target_id, route, error_m, set, "

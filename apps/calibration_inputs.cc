@@ -1,5 +1,6 @@
 #include "calibration_inputs.h"
 
+#include <map>
 #include <unordered_map>
 
 #include "eocal/geo/input_error.h"
@@ -7,7 +8,8 @@
 namespace eocal::apps {
 
 CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
-                                        const std::string& control_points_path) {
+                                        const std::string& control_points_path,
+                                        const CalibrationInputOptions& options) {
   CalibrationInputs in;
   in.measurements_path = measurements_path;
   in.control_points_path = control_points_path;
@@ -20,6 +22,9 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   }
   io::MeasurementReader reader(measurements_path, {.require_target_id = true});
   io::Measurement m;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> unknown;  // id -> (rows, first line)
+  std::unordered_map<std::string, std::size_t> line_of_row;            // exact duplicates
+  std::vector<std::size_t> sightings_of(points.size(), 0);
   while (reader.Next(m)) {
     ++in.measurement_rows;
     if (m.target_id.empty()) {
@@ -28,11 +33,19 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     }
     const auto it = index_of.find(m.target_id);
     if (it == index_of.end()) {
-      throw InputError(measurements_path + ":" + std::to_string(m.line) + ":" +
-                       std::to_string(m.target_id_column) + ": column 'target_id' value '" +
-                       m.target_id + "': no control point with this id in " +
-                       control_points_path);
+      auto& [rows, first] = unknown[m.target_id];
+      if (rows++ == 0) first = m.line;
+      continue;
     }
+    std::string key = m.target_id;
+    key.append(reinterpret_cast<const char*>(&m.sighting), sizeof m.sighting);
+    if (const auto [dup, inserted] = line_of_row.emplace(std::move(key), m.line); !inserted) {
+      throw InputError(measurements_path + ":" + std::to_string(m.line) + ": repeats line " +
+                       std::to_string(dup->second) +
+                       " (the same target and every measured value): a sighting logged twice "
+                       "would count twice; remove one");
+    }
+    ++sightings_of[it->second];
     calib::Observation o;
     o.sighting = m.sighting;
     o.control_point = it->second;
@@ -40,6 +53,22 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     o.route = m.route;
     o.time_s = m.time_s.value_or(0.0);
     in.problem.observations.push_back(std::move(o));
+  }
+  reader.CheckAnglesLookLikeDegrees();
+  for (const auto& [id, rows_first] : unknown) {
+    in.rows_with_unknown_target += rows_first.first;
+    in.unknown_targets += (in.unknown_targets.empty() ? "" : ", ") + id + " (" +
+                          std::to_string(rows_first.first) +
+                          (rows_first.first == 1 ? " row" : " rows") + ", first line " +
+                          std::to_string(rows_first.second) + ")";
+  }
+  if (!unknown.empty() && !options.ignore_unknown_targets) {
+    throw InputError(measurements_path + ": sightings of targets with no control point in " +
+                     control_points_path + ": " + in.unknown_targets +
+                     "; add them to the control points, or pass --ignore-unknown-targets");
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (sightings_of[k] == 0) in.points_without_sightings.push_back(points[k].id);
   }
   return in;
 }

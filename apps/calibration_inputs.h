@@ -17,13 +17,25 @@ struct CalibrationInputs {
   std::size_t measurement_rows = 0;     ///< data rows in the measurements file
   std::size_t control_point_rows = 0;
   std::size_t rows_without_target = 0;  ///< sightings with an empty target_id: not used
+  std::size_t rows_with_unknown_target = 0;  ///< ignored (--ignore-unknown-targets)
+  std::string unknown_targets;               ///< "P7 (12 rows, first line 57), ..."
+  std::vector<std::string> points_without_sightings;
+};
+
+struct CalibrationInputOptions {
+  /// Sightings whose target_id names no control point are skipped and
+  /// counted instead of refused.
+  bool ignore_unknown_targets = false;
 };
 
 /// Reads the measurements and control points. Every sighting with a
-/// target_id becomes an observation; an id that names no control point is
-/// bad input (InputError naming the line, column and id). Sightings without
-/// a target_id are counted, not used.
+/// target_id becomes an observation. Refused (InputError): sightings of ids
+/// that name no control point (all of them named, with counts and first
+/// lines, unless ignore_unknown_targets), and a row that repeats another
+/// (every measured value and the target equal: a sighting logged twice
+/// would count twice). Sightings without a target_id are counted, not used.
 CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
-                                        const std::string& control_points_path);
+                                        const std::string& control_points_path,
+                                        const CalibrationInputOptions& options = {});
 
 }  // namespace eocal::apps

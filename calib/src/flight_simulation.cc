@@ -120,7 +120,9 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
         pose.lat_rad = where.lat_rad;
         pose.lon_rad = where.lon_rad;
         pose.height_m = seg.height_m;
-        pose.yaw_rad = at.track_rad + crab.At(t);
+        // As a POS reports it: in [0, 2 pi).
+        const double two_pi = 2 * std::numbers::pi;
+        pose.yaw_rad = std::fmod(std::fmod(at.track_rad + crab.At(t), two_pi) + two_pi, two_pi);
         pose.roll_rad = roll.At(t);
         pose.pitch_rad = pitch.At(t);
         const Eigen::Vector3d platform = geo::EcefFromGeodetic({pose.lat_rad, pose.lon_rad, pose.height_m});

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "eocal/geo/input_error.h"
 #include "eocal/io/number.h"
@@ -39,6 +40,8 @@ std::string Quoted(std::string_view value) {
 }  // namespace
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path_, ec)) throw InputError(path_ + ": is a folder, not a file");
   file_ = std::fopen(path_.c_str(), "rb");
   if (file_ == nullptr) {
     throw InputError(path_ + ": cannot open for reading: " + std::strerror(errno));
@@ -138,6 +141,11 @@ bool CsvReader::FinishLine(std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   line_ = line;
   ++line_number_;
+  if (const std::size_t nul = line_.find('\0'); nul != std::string_view::npos) {
+    throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
+                     std::to_string(TextColumn(line_, nul)) +
+                     ": not a text file (a NUL byte); expected UTF-8 CSV");
+  }
   return true;
 }
 

@@ -176,6 +176,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
         std::async(std::launch::async, [&writer, &batch = batches[next]] { writer.Write(batch); });
     next ^= 1;
   }
+  reader.CheckAnglesLookLikeDegrees();  // before anything is moved into place
   out.Commit();
   if (geojson) geojson->Commit();
   return summary;

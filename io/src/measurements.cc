@@ -1,5 +1,9 @@
 #include "eocal/io/measurements.h"
 
+#include <cmath>
+#include <numbers>
+
+#include "eocal/geo/input_error.h"
 #include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/number.h"
@@ -41,23 +45,69 @@ bool MeasurementReader::Next(Measurement& m) {
   const double range_m = csv_.Number(range_);
   if (!(range_m > 0.0)) csv_.Fail(range_, "range must be > 0 metres");
 
+  // Angles in degrees, each within its plausible range.
+  struct Angle {
+    int column;
+    double limit_deg;
+    const char* what;
+  };
+  const Angle angles[5] = {{roll_, 90, "roll beyond +/-90 degrees is not flight"},
+                           {pitch_, 90, "pitch beyond +/-90 degrees is not flight"},
+                           {yaw_, 360, "yaw beyond +/-360 degrees"},
+                           {azimuth_, 360, "gimbal azimuth beyond +/-360 degrees"},
+                           {gimbal_pitch_, 180, "gimbal pitch beyond +/-180 degrees"}};
+  double deg[5];
+  for (int k = 0; k < 5; ++k) {
+    deg[k] = csv_.Number(angles[k].column);
+    if (std::abs(deg[k]) > angles[k].limit_deg) csv_.Fail(angles[k].column, angles[k].what);
+    angle_max_abs_[k] = std::max(angle_max_abs_[k], std::abs(deg[k]));
+    angle_min_[k] = rows_ ? std::min(angle_min_[k], deg[k]) : deg[k];
+    angle_max_[k] = rows_ ? std::max(angle_max_[k], deg[k]) : deg[k];
+  }
   geo::Sighting& s = m.sighting;
   s.lat_rad = lat_deg * kRadPerDeg;
   s.lon_rad = lon_deg * kRadPerDeg;
   s.height_m = csv_.Number(height_);
-  s.roll_rad = csv_.Number(roll_) * kRadPerDeg;
-  s.pitch_rad = csv_.Number(pitch_) * kRadPerDeg;
-  s.yaw_rad = csv_.Number(yaw_) * kRadPerDeg;
-  s.gimbal_azimuth_rad = csv_.Number(azimuth_) * kRadPerDeg;
-  s.gimbal_pitch_rad = csv_.Number(gimbal_pitch_) * kRadPerDeg;
+  s.roll_rad = deg[0] * kRadPerDeg;
+  s.pitch_rad = deg[1] * kRadPerDeg;
+  s.yaw_rad = deg[2] * kRadPerDeg;
+  s.gimbal_azimuth_rad = deg[3] * kRadPerDeg;
+  s.gimbal_pitch_rad = deg[4] * kRadPerDeg;
   s.range_m = range_m;
 
   m.target_id.assign(target_id_ ? TrimBlanks(csv_.field(*target_id_)) : std::string_view());
   m.time_s = time_s_ ? csv_.OptionalNumber(*time_s_) : std::nullopt;
+  if (m.time_s) {
+    if (last_time_s_ && *m.time_s < *last_time_s_) {
+      csv_.Fail(*time_s_, "time goes backwards (line " + std::to_string(last_time_line_) + " has " +
+                              FormatDouble(*last_time_s_) + " s)");
+    }
+    last_time_s_ = m.time_s;
+    last_time_line_ = csv_.line_number();
+  }
+  ++rows_;
   m.route.assign(route_ ? TrimBlanks(csv_.field(*route_)) : std::string_view());
   m.line = csv_.line_number();
   m.target_id_column = target_id_ ? csv_.TextColumnOf(*target_id_) : 0;
   return true;
+}
+
+void MeasurementReader::CheckAnglesLookLikeDegrees() const {
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  constexpr std::size_t kMinRows = 10;
+  if (rows_ < kMinRows) return;
+  double spread = 0;
+  for (int k = 0; k < 5; ++k) {
+    if (angle_max_abs_[k] > kTwoPi + 1e-9) return;  // some angle is plainly degrees
+    spread = std::max(spread, angle_max_[k] - angle_min_[k]);
+  }
+  if (spread > 1.0) {
+    throw InputError(csv_.path() +
+                     ": every angle column stays within +/-6.2832 and varies by up to " +
+                     FormatDouble(std::round(spread * 1000) / 1000) +
+                     ": the values look like radians, but the columns are degrees (*_deg); convert "
+                     "them (degrees = radians x 57.29578), eocal does not guess");
+  }
 }
 
 std::vector<Measurement> ReadMeasurements(const std::string& path,
@@ -66,6 +116,7 @@ std::vector<Measurement> ReadMeasurements(const std::string& path,
   std::vector<Measurement> rows;
   Measurement m;
   while (reader.Next(m)) rows.push_back(m);
+  reader.CheckAnglesLookLikeDegrees();
   return rows;
 }
 

@@ -64,6 +64,12 @@ void YamlFile::RequireFormat(std::string_view expected) const {
   if (value == expected) return;
   const std::string_view kind = expected.substr(0, expected.find('/'));
   if (value.starts_with(std::string(kind) + "/")) {
+    const std::optional<double> theirs = ParseFiniteDouble(std::string_view(value).substr(kind.size() + 1));
+    const std::optional<double> ours = ParseFiniteDouble(expected.substr(kind.size() + 1));
+    if (theirs && ours && *theirs > *ours) {
+      Fail(format, "key 'format' value '" + value + "': a newer format than this eocal reads ('" +
+                       std::string(expected) + "'); use a newer eocal");
+    }
     Fail(format, "key 'format' value '" + value + "': unknown format version; this eocal reads '" +
                      std::string(expected) + "'");
   }

@@ -95,6 +95,16 @@ INSTANTIATE_TEST_SUITE_P(
                      ":3:35: column 'range_m' value '0': range must be > 0 metres"),
         Measurements("WrongFieldCount", "P1,44.95,124.58\n",
                      ":3: row has 3 fields but the header has 10"),
+        Measurements("RollBeyond90", "P1,44.95,124.58,3155,95,2,90,45,30,5000\n",
+                     ":3:22: column 'roll_deg' value '95': roll beyond +/-90 degrees is not flight"),
+        Measurements("PitchBeyond90", "P1,44.95,124.58,3155,1,-91,90,45,30,5000\n",
+                     ":3:24: column 'pitch_deg' value '-91': pitch beyond +/-90 degrees is not flight"),
+        Measurements("YawBeyond360", "P1,44.95,124.58,3155,1,2,400,45,30,5000\n",
+                     ":3:26: column 'yaw_deg' value '400': yaw beyond +/-360 degrees"),
+        Measurements("GimbalPitchBeyond180", "P1,44.95,124.58,3155,1,2,90,45,190,5000\n",
+                     ":3:32: column 'gimbal_pitch_deg' value '190': gimbal pitch beyond +/-180 degrees"),
+        Measurements("NotText", std::string("P1,44.95,124.58,3155,1,2,90,45,30,5\0" "000\n", 38),
+                     ":3:36: not a text file (a NUL byte)"),
         Case{"MissingColumn", "lat_deg,lon_deg\n1,2\n", "", "",
              "m.csv:1:1: missing column 'height_m' in the header row"},
         Case{"EmptyFile", "", "", "", "m.csv:1: empty file"},
@@ -102,8 +112,9 @@ INSTANTIATE_TEST_SUITE_P(
                       "id,lat_deg,lon_deg,height_m\nP1,44.9,124.5,155\nP1,44.9,124.5,156\n",
                       ":3:1: column 'id' value 'P1': duplicate id, first defined on line 2"),
         Calibration("CalibrationWithoutFormat", "method: linear\n", ":1:1: missing key 'format'"),
-        Calibration("CalibrationOfUnknownVersion", "format: eocal-calibration/9\n",
-                    ":1:9: key 'format' value 'eocal-calibration/9': unknown format version"),
+        Calibration("CalibrationOfNewerVersion", "format: eocal-calibration/9\n",
+                    ":1:9: key 'format' value 'eocal-calibration/9': a newer format than this eocal "
+                    "reads"),
         Calibration("CalibrationValueOfWrongType",
                     kGoodCalibration.substr(0, kGoodCalibration.find("  pos_pitch")) +
                         "  pos_pitch: {deg: 1}\n",
@@ -111,6 +122,36 @@ INSTANTIATE_TEST_SUITE_P(
                     "mapping"),
         Calibration("CalibrationEmpty", " \n", ":1:1: empty file")),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(BadInputFiles, TimeGoingBackwardsIsRefused) {
+  TempDir dir;
+  const std::string m = dir.Write("m.csv", "time_s," + kHeader + "10," + kGoodRow + "9.5," + kGoodRow);
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr(m + ":3:1: column 'time_s' value '9.5': time goes backwards (line 2 has 10 s)"));
+}
+
+TEST(BadInputFiles, AnglesThatLookLikeRadiansAreRefusedNotGuessed) {
+  TempDir dir;
+  std::string rows;
+  for (int i = 0; i < 12; ++i) {
+    // roll, pitch, yaw, azimuth, gimbal pitch in radians: all within 2 pi, yaw varying by 3.
+    rows += "P1,44.95,124.58,3155,0.01,0.02," + std::to_string(0.25 * i) + ",0.7,0.5,5000\n";
+  }
+  const std::string m = dir.Write("m.csv", kHeader + rows);
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("look like radians, but the columns are degrees"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+}
+
+TEST(BadInputFiles, AFolderIsNotAnInputFile) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "m.csv");
+  const auto r = RunEocal({"geolocate", "--measurements", dir / "m.csv", "-o", dir / "t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_EQ(r.err, "eocal: error: " + (dir / "m.csv") + ": is a folder, not a file\n");
+}
 
 TEST(BadInputFiles, MissingInputFileIsNamed) {
   TempDir dir;

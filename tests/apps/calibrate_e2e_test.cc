@@ -102,8 +102,8 @@ TEST(CalibrateEndToEnd, GeometryThatDeterminesNothingIsExitOneWithAdvice) {
       "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
       "gimbal_pitch_deg,range_m\n"
       "P1,44.975,124.58,3155,0,0,90,90,45,4200\n"
-      "P1,44.975,124.58,3155,0,0,90,90,45,4200\n"
-      "P1,44.975,124.58,3155,0,0,90,90,45,4200\n");
+      "P1,44.975,124.58,3155,0,0,90,90,45,4201\n"
+      "P1,44.975,124.58,3155,0,0,90,90,45,4202\n");
   const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints,
                            "-o", dir / "cal.yaml"});
   EXPECT_EQ(r.exit_status, 1);
@@ -122,7 +122,9 @@ TEST(CalibrateEndToEnd, BadInputsAreExitTwoNamingWhere) {
   auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints, "-o",
                      dir / "cal.yaml"});
   EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(m + ":2:38: column 'target_id' value 'P7': no control point"));
+  EXPECT_THAT(r.err, HasSubstr(m + ": sightings of targets with no control point in " +
+                               kControlPoints + ": P7 (1 row, first line 2)"));
+  EXPECT_THAT(r.err, HasSubstr("--ignore-unknown-targets"));
 
   const std::string noise = dir.Write("noise.yaml", "format: eocal-noise/1\nnoise: {lat_deg: 1}\n");
   r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
@@ -192,6 +194,38 @@ TEST(CalibrateEndToEnd, GeoJsonMapsTheControlPointsAndTheTargetsBeforeAndAfter) 
   EXPECT_EQ(kinds["target_after"], 160);
   EXPECT_EQ(holdout, 40);
   EXPECT_LT(after_m, before_m);
+}
+
+TEST(CalibrateEndToEnd, ARowLoggedTwiceIsRefusedNamingBothLines) {
+  TempDir dir;
+  std::string text = ReadFile(kMeasurements);
+  const std::size_t second_row = text.find('\n', text.find('\n') + 1) + 1;  // line 3
+  const std::size_t third_row = text.find('\n', second_row) + 1;
+  text.insert(third_row, text.substr(second_row, third_row - second_row));  // line 4 = line 3
+  const std::string m = dir.Write("m.csv", text);
+  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints,
+                           "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr(m + ":4: repeats line 3"));
+}
+
+TEST(CalibrateEndToEnd, UnknownTargetsCanBeIgnoredAndAreCountedAndSilentPointsWarned) {
+  TempDir dir;
+  std::string text = ReadFile(kMeasurements);
+  const std::size_t first_row = text.find('\n') + 1;
+  text.replace(first_row, 2, "P9");  // the first sighting now names an unknown point
+  const std::string m = dir.Write("m.csv", text);
+  const std::string g = dir.Write(
+      "g.csv", ReadFile(kControlPoints) + "P5,44.96,124.59,150,0.2\n");  // sighted by nobody
+  auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("P9 (1 row, first line 2)"));
+  r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "--ignore-unknown-targets",
+                "-o", dir / "cal.yaml"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
+  EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("1 sightings of targets with no control point were ignored: P9")));
+  EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("control point P5 has no sightings")));
 }
 
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {

@@ -55,8 +55,8 @@ TEST(FlyScenario, BothDirectionsFliesTheLineTwiceAndEveryMetreSpacingCounts) {
   s.segments[0].direction = geo::Segment::Direction::kBoth;
   const SimulatedFlight flight = FlyScenario(s, 1);
   EXPECT_EQ(flight.problem.observations.size(), 2u * 15);  // floor(15.76 km / 1 km) each way
-  EXPECT_NEAR(flight.problem.observations.back().sighting.yaw_rad, 270 * kRadPerDeg - 2 * std::numbers::pi,
-              0.01);
+  // Westbound on the way back; yaw reported in [0, 360).
+  EXPECT_NEAR(flight.problem.observations.back().sighting.yaw_rad, 270 * kRadPerDeg, 0.01);
 }
 
 TEST(FlyScenario, AnOrbitBanksAsACoordinatedTurn) {

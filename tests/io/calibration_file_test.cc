@@ -117,8 +117,11 @@ INSTANTIATE_TEST_SUITE_P(
                        ":1:1: empty file: expected a YAML mapping with a 'format' key"},
         BadCalibration{"NoFormatKey", "method: linear\n" + kParams,
                        ":1:1: missing key 'format' (expected 'format: eocal-calibration/1')"},
-        BadCalibration{"UnknownVersion", "# comment\nformat: eocal-calibration/2\n",
-                       ":2:9: key 'format' value 'eocal-calibration/2': unknown format version; "
+        BadCalibration{"NewerVersion", "# comment\nformat: eocal-calibration/2\n",
+                       ":2:9: key 'format' value 'eocal-calibration/2': a newer format than this "
+                       "eocal reads ('eocal-calibration/1'); use a newer eocal"},
+        BadCalibration{"UnknownVersion", "format: eocal-calibration/x\n",
+                       ":1:9: key 'format' value 'eocal-calibration/x': unknown format version; "
                        "this eocal reads 'eocal-calibration/1'"},
         BadCalibration{"AnotherKindOfFile", "format: eocal-truth/1\n",
                        ":1:9: key 'format' value 'eocal-truth/1': not a eocal-calibration file "

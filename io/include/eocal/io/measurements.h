@@ -46,8 +46,15 @@ class MeasurementReader {
   /// Reads the next row into `m`; false at the end of the file. Throws
   /// InputError naming the line, column and value of anything unusable: an
   /// empty or unparsable number, NaN or Inf, latitude outside [-90, 90],
-  /// longitude outside [-180, 360), range <= 0.
+  /// longitude outside [-180, 360), range <= 0, roll or pitch beyond +/-90
+  /// degrees, yaw or gimbal azimuth beyond +/-360, gimbal pitch beyond
+  /// +/-180, a time_s earlier than the row before's.
   bool Next(Measurement& m);
+
+  /// After the last row: throws InputError when every angle column stays
+  /// within +/-2 pi yet varies by more than a radian's worth: values that
+  /// look like radians in columns that are degrees (at least 10 rows).
+  void CheckAnglesLookLikeDegrees() const;
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
@@ -55,6 +62,10 @@ class MeasurementReader {
  private:
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
+  std::optional<double> last_time_s_;
+  std::size_t last_time_line_ = 0, rows_ = 0;
+  double angle_max_abs_[5] = {0, 0, 0, 0, 0};
+  double angle_min_[5] = {0, 0, 0, 0, 0}, angle_max_[5] = {0, 0, 0, 0, 0};
   int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
 };
 
