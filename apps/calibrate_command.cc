@@ -267,6 +267,12 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     std::cout << "map of the control points and targets written to " << options.geojson_path
               << " (GeoJSON)\n";
   }
+  if (!r.nonlinear_failure.empty()) {
+    std::cout.flush();
+    std::cerr << "eocal: cannot calibrate: the nonlinear estimate failed: " << r.nonlinear_failure
+              << "; the linear estimate was written to " << options.output_path << "\n";
+    return 1;
+  }
   return 0;
 }
 

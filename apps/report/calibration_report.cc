@@ -296,7 +296,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
              "(the paper's figures 8 and 12).");
   page.Chart(ScatterChart(p, errors), "Horizontal scatter of the geo-located points around each control "
                                       "point, before and after correction (the paper's figure 14).");
-  if (r.nonlinear_summary) {
+  if (r.nonlinear_summary && r.nonlinear_summary->whitened_squared.size() == r.solve_set.size()) {
     page.Chart(ResidualChart(p, r.solve_set, *r.nonlinear_summary),
                "Whitened residuals of the solve set against gimbal azimuth, gimbal pitch and range, at the "
                "nonlinear solution: a trend left in any of them is systematic error the five angles do not "

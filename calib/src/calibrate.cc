@@ -6,6 +6,8 @@
 #include <set>
 #include <tuple>
 
+#include <Eigen/QR>
+
 #include "eocal/geo/input_error.h"
 
 namespace eocal::calib {
@@ -96,14 +98,21 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     throw CalibrationError("the sightings determine none of the installation angles: " +
                            std::string(kWhatToFly));
   }
-  if (options.method != Method::kNonlinear) {
+  const bool linear_sound = result.linear_summary.rank == geo::kNumParameters &&
+                            result.linear_summary.errors_rad.allFinite() &&
+                            result.linear_summary.covariance_rad2.allFinite();
+  auto linear_report = [&] {
     EstimateReport r;
     r.errors_rad = result.linear_summary.errors_rad;
     r.covariance_rad2 = result.linear_summary.covariance_rad2;
     r.fit_after = Validate(problem, result.solve_set, r.errors_rad);
     r.holdout_after = Validate(problem, result.holdout_set, r.errors_rad);
-    result.linear = r;
+    return r;
+  };
+  if (!result.linear_summary.errors_rad.allFinite()) {
+    throw CalibrationError("the linear estimate is not finite: the sightings do not determine the angles");
   }
+  if (options.method != Method::kNonlinear) result.linear = linear_report();
 
   // The Fisher information for the observability analysis: the nonlinear
   // solve's, or (linear only) a whitened evaluation at the linear estimate.
@@ -115,10 +124,17 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   NonlinearSummary nonlinear =
       EstimateNonlinear(solve, covariances, result.linear_summary.errors_rad, nonlinear_options);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
-  if (options.method != Method::kLinear) {
-    if (!nonlinear.usable) {
-      throw CalibrationError("the nonlinear solve failed: " + nonlinear.solver_report);
+  const bool nonlinear_failed =
+      options.method != Method::kLinear && (!nonlinear.usable || !nonlinear.covariance_computed);
+  if (nonlinear_failed) {
+    if (!linear_sound) {
+      throw CalibrationError("the nonlinear solve failed (" + nonlinear.failure +
+                             ") and the linear estimate is not sound either");
     }
+    result.nonlinear_failure = nonlinear.failure;
+    if (!result.linear) result.linear = linear_report();
+  }
+  if (options.method != Method::kLinear && !nonlinear_failed) {
     EstimateReport r;
     r.errors_rad = nonlinear.errors_rad;
     r.covariance_rad2 = nonlinear.covariance_rad2;
@@ -134,9 +150,18 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
                               nonlinear.solver_report);
   }
   const EstimateReport& chosen = result.chosen();
-  result.observability =
-      AnalyseObservability(nonlinear.information, chosen.errors_rad, options.observability);
+  const Matrix5d information =
+      nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)
+          ? nonlinear.information
+          : result.linear_summary.covariance_rad2.completeOrthogonalDecomposition().pseudoInverse();
+  result.observability = AnalyseObservability(information, chosen.errors_rad, options.observability);
   result.warnings = result.observability.warnings;
+  if (!result.nonlinear_failure.empty()) {
+    result.warnings.insert(result.warnings.begin(),
+                           "the nonlinear estimate failed: " + result.nonlinear_failure +
+                               "; this file holds the linear estimate (the paper's), whose std is "
+                               "the linear sandwich covariance");
+  }
   if (nonlinear.rank_deficient) {
     result.warnings.push_back(
         "the information matrix is singular to within " +

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <memory>
 
 #include "eocal/calib/control_point_residual.h"
@@ -62,7 +63,15 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
     const Eigen::Matrix3d& covariance = covariances[i];
     const Eigen::Vector3d platform =
         geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
-    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariance).matrixL();
+    const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
+    if (llt.info() != Eigen::Success || !covariance.allFinite() ||
+        !(llt.matrixL().toDenseMatrix().diagonal().array() > 0).all()) {
+      summary.failure = "the noise model leaves the error covariance of the sighting on line " +
+                        std::to_string(o.line) +
+                        " singular, so it cannot be whitened (give every measurement a sigma > 0)";
+      return summary;
+    }
+    const Eigen::Matrix3d l = llt.matrixL();
     covariance_factors.push_back(l);
     // W = L^-1: then W^T W = (L L^T)^-1 = S^-1.
     const Eigen::Matrix3d sqrt_information = l.triangularView<Eigen::Lower>().solve(
@@ -99,7 +108,9 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   ceres::Solve(solver_options, &ceres_problem, &solver_summary);
   summary.solver_report = solver_summary.BriefReport();
   summary.iterations = static_cast<int>(solver_summary.iterations.size());
-  summary.usable = solver_summary.IsSolutionUsable();
+  summary.usable = solver_summary.IsSolutionUsable() && summary.errors_rad.allFinite() &&
+                   std::isfinite(solver_summary.final_cost);
+  if (!summary.usable) summary.failure = "Ceres found no usable solution: " + solver_summary.BriefReport();
   summary.converged = summary.usable && solver_summary.termination_type == ceres::CONVERGENCE;
 
   // Residuals, outliers, the variance factor and the Fisher information at
@@ -168,12 +179,18 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
     covariance_options.min_reciprocal_condition_number = options.null_space_tolerance;
     ceres::Covariance covariance(covariance_options);
     const std::vector<std::pair<const double*, const double*>> blocks = {{at.data(), at.data()}};
-    if (covariance.Compute(blocks, &square_root)) {
+    if (!jtj.allFinite()) {
+      summary.failure = "the Jacobian at the solution is not finite, so no covariance";
+    } else if (covariance.Compute(blocks, &square_root)) {
       summary.covariance_computed =
           covariance.GetCovarianceBlock(at.data(), at.data(), summary.covariance_rad2.data());
       // Symmetric to the last bit, so that the correlations written are too.
       summary.covariance_rad2 =
           (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
+    }
+    if (!summary.covariance_computed || !summary.covariance_rad2.allFinite()) {
+      summary.covariance_computed = false;
+      if (summary.failure.empty()) summary.failure = "ceres::Covariance could not compute the covariance";
     }
   }
   return summary;

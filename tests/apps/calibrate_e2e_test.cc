@@ -228,6 +228,31 @@ TEST(CalibrateEndToEnd, UnknownTargetsCanBeIgnoredAndAreCountedAndSilentPointsWa
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("control point P5 has no sightings")));
 }
 
+TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateIsWritten) {
+  // Noise on the range alone: each sighting's error covariance has rank 1,
+  // so no residual can be whitened and the nonlinear solve cannot run; the
+  // paper's unweighted linear estimate can.
+  TempDir dir;
+  const std::string noise = dir.Write(
+      "noise.yaml",
+      "format: eocal-noise/1\n"
+      "noise: {lat_deg: 0, lon_deg: 0, height_m: 0, roll_deg: 0, pitch_deg: 0, yaw_deg: 0,\n"
+      "        gimbal_azimuth_deg: 0, gimbal_pitch_deg: 0, range_m: 5}\n");
+  const std::string m = dir.Write("m.csv", ReadFile(kMeasurements));
+  const std::string g = dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n"
+                                           "P3,44.9523944,124.5809611,155\n");
+  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "--noise", noise,
+                           "-o", dir / "cal.yaml"});
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_THAT(r.err, HasSubstr("the nonlinear estimate failed: the noise model leaves the error covariance"));
+  EXPECT_THAT(r.err, HasSubstr("the linear estimate was written to"));
+  const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
+  EXPECT_EQ(cal.method, "linear");
+  EXPECT_TRUE(cal.parameters_rad.allFinite());
+  EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("the nonlinear estimate failed")));
+  EXPECT_EQ(ReadFile(dir / "cal.yaml").find("nan"), std::string::npos);
+}
+
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
   TempDir dir;
   ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",

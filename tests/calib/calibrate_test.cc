@@ -5,6 +5,7 @@
 
 #include "calib/synthetic.h"
 #include "eocal/geo/input_error.h"
+#include <limits>
 
 namespace eocal::calib {
 namespace {
@@ -152,6 +153,15 @@ TEST_F(Calibrate, SightingsFromOnePoseAreRefusedWithAdviceOnWhatToFly) {
   CalibrationProblem two = problem;
   two.observations.resize(2);
   EXPECT_THROW(calib::Calibrate(two, {}), CalibrationError);
+}
+
+TEST_F(Calibrate, ANonFiniteSightingIsAFailureNeverANanEstimate) {
+  // The readers refuse NaN; a library caller might not: the solve must fail
+  // loudly rather than return NaN angles.
+  CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 71);
+  problem.observations[5].sighting.range_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(calib::Calibrate(problem, {}), CalibrationError);
 }
 
 TEST_F(Calibrate, HeldOutRoutesAreNotSolvedFromAndAnUnknownRouteIsBadInput) {

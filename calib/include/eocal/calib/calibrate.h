@@ -65,6 +65,10 @@ struct CalibrationResult {
   ValidationStatistics fit_before, holdout_before;
   Observability observability;
   std::vector<std::string> warnings;
+  /// Not empty when the nonlinear estimate was asked for and failed while the
+  /// linear one is sound: the result then carries the linear estimate (a
+  /// warning says why), and the program writes it but exits 1.
+  std::string nonlinear_failure;
 
   /// The estimate the calibration file carries: the nonlinear one unless
   /// only the linear one was asked for.
@@ -74,8 +78,10 @@ struct CalibrationResult {
 
 /// Calibrates from `problem`. Throws CalibrationError when the solve set
 /// cannot determine the errors (fewer than 3 sightings, or fewer than 3
-/// distinct platform poses) or the solver fails, and eocal::InputError when
-/// a held-out route has no sighting.
+/// distinct platform poses), or when the nonlinear solve or its covariance
+/// fails and the linear estimate is not sound either (see
+/// nonlinear_failure), and eocal::InputError when a held-out route has no
+/// sighting. No estimate it returns holds a NaN or an infinity.
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options);
 
 }  // namespace eocal::calib

@@ -85,7 +85,8 @@ struct NonlinearSummary {
   std::vector<Eigen::Vector3d> residual_enu_m;
   std::vector<double> whitened_squared;
   int iterations = 0;
-  bool usable = false;     ///< Ceres' IsSolutionUsable()
+  bool usable = false;     ///< Ceres' IsSolutionUsable(), and everything finite
+  std::string failure;     ///< why not usable, or why the covariance is missing
   bool converged = false;  ///< usable, and stopped by a tolerance, not the iteration limit
   std::string solver_report;  ///< Ceres' brief report
 };
