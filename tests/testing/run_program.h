@@ -2,6 +2,7 @@
 #pragma once
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@ struct ProgramResult {
   int exit_status = -1;  ///< the program's exit status; -1 if it did not exit normally
   std::string out;       ///< what it wrote to standard output
   std::string err;       ///< what it wrote to standard error
+  long max_rss_kib = 0;  ///< its peak resident memory
 };
 
 /// Runs `program` with `args` (no shell), standard input closed.
@@ -38,8 +40,10 @@ inline ProgramResult RunProgram(const std::string& program, const std::vector<st
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
   ProgramResult r;
+  r.max_rss_kib = usage.ru_maxrss;
   r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = ReadFile(out_path);
   r.err = ReadFile(err_path);

@@ -1,0 +1,153 @@
+// Hostile and huge inputs: each is a clear error, or is processed in bounded
+// memory and time; never a crash, a hang or a half-written file.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadFile;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kMeasurements = kExamples + "flight/measurements.csv";
+const std::string kControlPoints = kExamples + "flight/control_points.csv";
+const std::string kHeader =
+    "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n";
+
+// Every reader, given `path` as its input, with the rest of the command valid.
+std::vector<std::vector<std::string>> EveryReaderOn(const std::string& path, const TempDir& dir) {
+  return {
+      {"geolocate", "--measurements", path, "-o", dir / "t.csv"},
+      {"geolocate", "--measurements", kMeasurements, "--control-points", path, "-o", dir / "t.csv"},
+      {"geolocate", "--measurements", kMeasurements, "--calibration", path, "-o", dir / "t.csv"},
+      {"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints, "--noise", path,
+       "-o", dir / "c.yaml"},
+      {"plan", path},
+  };
+}
+
+void ExpectCleanRefusal(const std::vector<std::string>& args, const std::string& what) {
+  const auto r = RunEocal(args);
+  EXPECT_EQ(r.exit_status, 2) << what << ": " << ::testing::PrintToString(args) << "\n" << r.err;
+  EXPECT_THAT(r.err, ::testing::StartsWith("eocal: error: ")) << what;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+}
+
+TEST(Limits, EveryReaderRefusesAZeroByteFile) {
+  TempDir dir;
+  const std::string empty = dir.Write("empty", "");
+  for (const auto& args : EveryReaderOn(empty, dir)) ExpectCleanRefusal(args, "empty file");
+}
+
+TEST(Limits, EveryReaderRefusesRandomBytes) {
+  TempDir dir;
+  std::mt19937_64 rng(1);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::string bytes(64 * 1024, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng());
+    const std::string path = dir.Write("random" + std::to_string(trial), bytes);
+    for (const auto& args : EveryReaderOn(path, dir)) ExpectCleanRefusal(args, "random bytes");
+  }
+}
+
+TEST(Limits, YamlNestedTenThousandDeepIsAnErrorNotAStackOverflow) {
+  TempDir dir;
+  const std::string lists = dir.Write("lists.yaml", "format: " + std::string(10000, '[') + "\n");
+  std::string maps = "format: eocal-calibration/1\nmethod: ";
+  for (int i = 0; i < 10000; ++i) maps += "{a: ";
+  const std::string nested_maps = dir.Write("maps.yaml", maps + "\n");
+  for (const std::string& path : {lists, nested_maps}) {
+    for (const auto& args : EveryReaderOn(path, dir)) {
+      if (args[0] == "geolocate" && args[2] == path) continue;  // the CSV reader: tested elsewhere
+      ExpectCleanRefusal(args, path);
+    }
+  }
+}
+
+TEST(Limits, AMegabyteLineIsReadAndPassedThrough) {
+  TempDir dir;
+  const std::string note(1 << 20, 'x');
+  const std::string m = dir.Write("m.csv", "note," + kHeader + note + ",44.95,124.58,3155,0,0,0,0,0,3000\n");
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(ReadFile(dir / "t.csv"), HasSubstr(note + ",44.95,124.58,3155"));
+}
+
+// Writes `rows` short measurement rows.
+std::string WriteRows(const TempDir& dir, const std::string& name, long rows) {
+  const std::string path = dir / name;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  std::fputs(kHeader.c_str(), f);
+  for (long i = 0; i < rows; ++i) {
+    std::fprintf(f, "44.95,124.58,3155,%ld,0,%ld,0,30,3000\n", i % 7, i % 360);
+  }
+  std::fclose(f);
+  return path;
+}
+
+TEST(Limits, TenMillionRowsStreamInBoundedMemory) {
+  TempDir dir;
+  constexpr long kRows = 10'000'000;
+  const std::string m = WriteRows(dir, "m.csv", kRows);
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("geolocated 10000000 sightings"));
+  // Two 8192-row batches and fixed buffers: tens of MiB, whatever the size
+  // (the input alone is 390 MB).
+  constexpr long kBoundKib = 128 * 1024;
+  EXPECT_LT(r.max_rss_kib, kBoundKib);
+  EXPECT_GT(std::filesystem::file_size(dir / "t.csv"), std::filesystem::file_size(m));
+}
+
+TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOne) {
+  TempDir dir;
+  const std::string m = WriteRows(dir, "m.csv", 3'000'000);
+  const std::string out = dir.Write("t.csv", "yesterday's targets\n");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(EOCAL_BINARY, EOCAL_BINARY, "geolocate", "--measurements", m.c_str(), "-o", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the run is writing its temporary file, then SIGKILL it.
+  bool writing = false;
+  for (int i = 0; i < 3000 && !writing; ++i) {
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+      if (e.path().filename().string().starts_with(".t.csv.tmp.") && e.file_size() > 1'000'000) writing = true;
+    }
+    if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(writing) << "the run never started writing";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
+  // The next run replaces it whole.
+  const auto r = RunEocal({"geolocate", "--measurements", m, "-o", out});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string text = ReadFile(out);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3'000'001);
+}
+
+}  // namespace
+}  // namespace eocal
