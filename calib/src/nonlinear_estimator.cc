@@ -40,10 +40,14 @@ ceres::LossFunction* MakeLoss(const NonlinearOptions& options) {
 
 }  // namespace
 
-NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
-                                   const std::vector<Eigen::Matrix3d>& covariances,
-                                   const geo::InstallationErrors& seed_rad,
-                                   const NonlinearOptions& options) {
+namespace {
+
+// One robust solve from `seed_rad`, with its residuals, outliers, information
+// and covariance.
+NonlinearSummary SolveOnce(const CalibrationProblem& problem,
+                           const std::vector<Eigen::Matrix3d>& covariances,
+                           const geo::InstallationErrors& seed_rad,
+                           const NonlinearOptions& options) {
   const std::size_t n = problem.observations.size();
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
@@ -192,6 +196,59 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
       summary.covariance_computed = false;
       if (summary.failure.empty()) summary.failure = "ceres::Covariance could not compute the covariance";
     }
+  }
+  return summary;
+}
+
+}  // namespace
+
+NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
+                                   const std::vector<Eigen::Matrix3d>& covariances,
+                                   const geo::InstallationErrors& seed_rad,
+                                   const NonlinearOptions& options) {
+  NonlinearSummary summary = SolveOnce(problem, covariances, seed_rad, options);
+  if (options.loss == Loss::kNone || options.outlier_rejection_rounds <= 0 || !summary.usable) {
+    return summary;
+  }
+  // Iterated rejection: solve on the sightings that fit, classify every
+  // sighting again against the new estimate, until the set of outliers
+  // stops changing. Each round's estimate comes from inliers only.
+  std::vector<std::size_t> outliers;
+  for (const Outlier& o : summary.outliers) outliers.push_back(o.observation);
+  for (int round = 0; round < options.outlier_rejection_rounds && !outliers.empty(); ++round) {
+    CalibrationProblem inliers;
+    inliers.control_points = problem.control_points;
+    inliers.lever_arm_in_body_m = problem.lever_arm_in_body_m;
+    std::vector<Eigen::Matrix3d> inlier_covariances;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+      if (k < outliers.size() && outliers[k] == i) {
+        ++k;
+        continue;
+      }
+      inliers.observations.push_back(problem.observations[i]);
+      inlier_covariances.push_back(covariances[i]);
+    }
+    if (inliers.observations.size() * 3 <= geo::kNumParameters) break;
+    NonlinearSummary refit = SolveOnce(inliers, inlier_covariances, summary.errors_rad, options);
+    if (!refit.usable) break;
+    // Every sighting's residual at the refit estimate: one evaluation, no iteration.
+    NonlinearOptions evaluate = options;
+    evaluate.max_iterations = 0;
+    evaluate.compute_covariance = false;
+    evaluate.prior_std_rad = 0;
+    const NonlinearSummary all = SolveOnce(problem, covariances, refit.errors_rad, evaluate);
+    std::vector<std::size_t> next;
+    for (const Outlier& o : all.outliers) next.push_back(o.observation);
+    // The refit's estimate, covariance, information and variance factor
+    // (from the inliers); residuals and outliers over every sighting.
+    refit.residual_enu_m = all.residual_enu_m;
+    refit.whitened_squared = all.whitened_squared;
+    refit.outliers = all.outliers;
+    refit.iterations += summary.iterations;
+    summary = std::move(refit);
+    if (next == outliers) break;
+    outliers = std::move(next);
   }
   return summary;
 }

@@ -48,6 +48,14 @@ struct NonlinearOptions {
   /// but stops the solver drifting along one it does not, where it stays at
   /// zero as in the linear minimum-norm solution. 0 disables it.
   double prior_std_rad = 10 * geo::kRadPerDeg;
+  /// With a robust loss: after the solve, the sightings beyond
+  /// outlier_chi_square are set aside and the rest solved again, every
+  /// sighting being classified afresh against each new estimate, until the
+  /// set stops changing or after this many rounds (0: the loss alone). The
+  /// loss alone is pulled off by a large consistent contamination (a wrong
+  /// point tracked in 20-30 % of the sightings, tests/calib/robust_test.cc);
+  /// with the rounds both losses hold to 50 %.
+  int outlier_rejection_rounds = 10;
   /// Iteration limit of the Levenberg-Marquardt solve.
   int max_iterations = 50;
   /// Threads for the residual and Jacobian evaluations.
