@@ -12,6 +12,7 @@ endif()
 
 option(EOCAL_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(EOCAL_BUILD_BENCHMARKS "Build the benchmarks in tests/bench/ (not run by ctest)" ON)
+option(EOCAL_FUZZ "Build the libFuzzer targets of every reader (clang++; the fuzz preset)" OFF)
 
 # Every target of ours compiles warning-clean under these.
 add_library(eocal_warnings INTERFACE)
@@ -57,4 +58,8 @@ install(FILES ${CMAKE_BINARY_DIR}/eocalConfig.cmake ${CMAKE_BINARY_DIR}/eocalCon
 if(EOCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EOCAL_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -20,6 +20,7 @@ packages=(
   libbenchmark-dev      # benchmarks in tests/bench/
   gnuplot-nox           # the reports' charts (SVG)
   chromium              # the reports' test: rendered headless, as a person would see them
+  clang-14 libclang-rt-14-dev  # libFuzzer and the sanitizers' runtime for the fuzz targets
 )
 
 missing=()
