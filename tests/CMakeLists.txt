@@ -25,7 +25,8 @@ endif()
 
 # The installed package, used by another project (examples/library_use).
 add_test(NAME install/library_use
-  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/library_use_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/library_use_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install/library_use PROPERTIES TIMEOUT 300)
 
 # The reports, rendered in headless Chromium (screenshots in build/report/).

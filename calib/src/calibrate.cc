@@ -124,8 +124,12 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   NonlinearSummary nonlinear =
       EstimateNonlinear(solve, covariances, result.linear_summary.errors_rad, nonlinear_options);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
-  const bool nonlinear_failed =
-      options.method != Method::kLinear && (!nonlinear.usable || !nonlinear.covariance_computed);
+  if (nonlinear.usable && !nonlinear.converged && nonlinear.failure.empty()) {
+    nonlinear.failure = "Ceres did not converge within " + std::to_string(options.nonlinear.max_iterations) +
+                        " iterations (" + nonlinear.solver_report + ")";
+  }
+  const bool nonlinear_failed = options.method != Method::kLinear &&
+                                (!nonlinear.usable || !nonlinear.converged || !nonlinear.covariance_computed);
   if (nonlinear_failed) {
     if (!linear_sound) {
       throw CalibrationError("the nonlinear solve failed (" + nonlinear.failure +
@@ -143,12 +147,6 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     result.nonlinear = r;
   }
 
-  if (result.nonlinear && !nonlinear.converged) {
-    result.warnings.push_back("the nonlinear solve stopped at its iteration limit (" +
-                              std::to_string(nonlinear.iterations) +
-                              " iterations) before its tolerances were met: " +
-                              nonlinear.solver_report);
-  }
   const EstimateReport& chosen = result.chosen();
   const Matrix5d information =
       nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)

@@ -164,6 +164,20 @@ TEST_F(Calibrate, ANonFiniteSightingIsAFailureNeverANanEstimate) {
   EXPECT_THROW(calib::Calibrate(problem, {}), CalibrationError);
 }
 
+TEST_F(Calibrate, ASolveThatDoesNotConvergeFallsBackToTheLinearEstimateAndSaysWhy) {
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 73);
+  CalibrateOptions options;
+  options.nonlinear.max_iterations = 1;  // stopped before its tolerances are met
+  const CalibrationResult r = calib::Calibrate(problem, options);
+  ASSERT_FALSE(r.nonlinear_failure.empty());
+  EXPECT_THAT(r.nonlinear_failure, HasSubstr("did not converge within 1 iterations"));
+  EXPECT_FALSE(r.nonlinear.has_value());
+  ASSERT_TRUE(r.linear.has_value());
+  EXPECT_STREQ(r.chosen_method(), "linear");
+  EXPECT_THAT(r.warnings.front(), HasSubstr("the nonlinear estimate failed"));
+}
+
 TEST_F(Calibrate, HeldOutRoutesAreNotSolvedFromAndAnUnknownRouteIsBadInput) {
   CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, noise_, 41);

@@ -3,10 +3,13 @@
 # examples/library_use against the installed package only, and runs it on
 # the example calibration. Proves: the headers, the libraries and the CMake
 # package are installed, and find_package(eocal) resolves their dependencies.
-#   library_use_test.sh BUILD_DIR SOURCE_DIR
+#   library_use_test.sh BUILD_DIR SOURCE_DIR [CXX_FLAGS]
+# CXX_FLAGS: the flags eocal was built with (a sanitizer build's libraries
+# need the same flags in the project that links them).
 set -euo pipefail
 build=$1
 source=$2
+flags=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
@@ -15,7 +18,7 @@ test -f "$work/prefix/include/eocal/geo/model.h"
 test -f "$work/prefix/lib/cmake/eocal/eocalConfig.cmake"
 "$work/prefix/bin/eocal" --version
 cmake -S "$source/examples/library_use" -B "$work/use" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
 cmake --build "$work/use" >/dev/null
 out=$("$work/use/geolocate_one" "$source/examples/flight/calibration_truth.yaml")
 echo "$out"
