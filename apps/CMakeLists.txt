@@ -12,6 +12,7 @@ add_executable(eocal
   report/monte_carlo_report.cc
   report_command.cc
   simulate_command.cc
+  solve_options.cc
   statistics_output.cc
   validate_command.cc)
 target_link_libraries(eocal PRIVATE

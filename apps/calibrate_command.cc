@@ -19,6 +19,7 @@
 #include "eocal/io/geojson_writer.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/noise_file.h"
+#include "solve_options.h"
 #include "eocal/io/number.h"
 #include "eocal/version.h"
 #include "statistics_output.h"
@@ -26,12 +27,8 @@
 namespace eocal::apps {
 namespace {
 
-struct CalibrateCommandOptions {
-  std::string measurements_path, control_points_path, output_path, noise_path, geojson_path;
-  calib::Method method = calib::Method::kBoth;
-  calib::Loss loss = calib::Loss::kHuber;
-  double loss_scale = calib::NonlinearOptions().loss_scale;
-  std::vector<std::string> holdout_routes;
+struct CalibrateCommandOptions : SolveOptions {
+  std::string measurements_path, control_points_path, output_path, geojson_path;
   std::vector<double> lever_arm_m;
   bool ignore_unknown_targets = false;
 };
@@ -192,12 +189,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     in.problem.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
                                       options.lever_arm_m[2]};
   }
-  calib::CalibrateOptions calibrate;
-  calibrate.method = options.method;
-  calibrate.holdout_routes = options.holdout_routes;
-  calibrate.nonlinear.loss = options.loss;
-  calibrate.nonlinear.loss_scale = options.loss_scale;
-  if (!options.noise_path.empty()) calibrate.noise = io::ReadNoiseFile(options.noise_path);
+  const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
   const calib::CalibrationResult r = calib::Calibrate(in.problem, calibrate);
 
   io::CalibrationFile file;
@@ -292,29 +284,7 @@ Command AddCalibrateCommand(CLI::App& app) {
       ->required();
   sub->add_option("-o,--output", options->output_path, "calibration YAML to write (atomically)")
       ->required();
-  const std::map<std::string, calib::Method> methods = {
-      {"linear", calib::Method::kLinear},
-      {"nonlinear", calib::Method::kNonlinear},
-      {"both", calib::Method::kBoth}};
-  sub->add_option("--method", options->method,
-                  "linear (the paper's), nonlinear (Ceres, exact rotations) or both; with both "
-                  "the file carries the nonlinear estimate and the linear one under 'linear'")
-      ->transform(CLI::CheckedTransformer(methods))
-      ->default_str("both");
-  const std::map<std::string, calib::Loss> losses = {
-      {"none", calib::Loss::kNone}, {"huber", calib::Loss::kHuber}, {"cauchy", calib::Loss::kCauchy}};
-  sub->add_option("--loss", options->loss, "robust loss of the nonlinear solve: none, huber or cauchy")
-      ->transform(CLI::CheckedTransformer(losses))
-      ->default_str("huber");
-  sub->add_option("--loss-scale", options->loss_scale,
-                  "robust loss scale, on the whitened residual's norm (standard deviations)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  sub->add_option("--holdout-routes", options->holdout_routes,
-                  "routes (the route column) to leave out of the solve and validate on, e.g. L4,L5")
-      ->delimiter(',');
-  sub->add_option("--noise", options->noise_path,
-                  "noise YAML (format eocal-noise/1): the input sigmas; default the paper's Table 1");
+  AddSolveOptions(sub, *options);
   sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
                "skip sightings whose target_id names no control point (counted in the warnings) "
                "instead of refusing the file");

@@ -14,16 +14,13 @@
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/noise_file.h"
 #include "report/calibration_report.h"
+#include "solve_options.h"
 
 namespace eocal::apps {
 namespace {
 
-struct ReportOptions {
-  std::string measurements_path, control_points_path, calibration_path, noise_path, output_path;
-  calib::Method method = calib::Method::kBoth;
-  calib::Loss loss = calib::Loss::kHuber;
-  double loss_scale = calib::NonlinearOptions().loss_scale;
-  std::vector<std::string> holdout_routes;
+struct ReportOptions : SolveOptions {
+  std::string measurements_path, control_points_path, calibration_path, output_path;
 };
 
 int RunReport(const ReportOptions& options) {
@@ -35,12 +32,7 @@ int RunReport(const ReportOptions& options) {
     file = io::ReadCalibrationFile(options.calibration_path);
     inputs.problem.lever_arm_in_body_m = file.lever_arm_in_body_m;
   }
-  calib::CalibrateOptions calibrate;
-  calibrate.method = options.method;
-  calibrate.holdout_routes = options.holdout_routes;
-  calibrate.nonlinear.loss = options.loss;
-  calibrate.nonlinear.loss_scale = options.loss_scale;
-  if (!options.noise_path.empty()) calibrate.noise = io::ReadNoiseFile(options.noise_path);
+  const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
   const calib::CalibrationResult result = calib::Calibrate(inputs.problem, calibrate);
 
   CalibrationReportInput report;
@@ -74,19 +66,7 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--calibration", options->calibration_path,
                   "show this calibration file's estimate (else the one solved from the data)");
   sub->add_option("-o,--output", options->output_path, "the HTML page to write")->required();
-  const std::map<std::string, calib::Method> methods = {
-      {"linear", calib::Method::kLinear}, {"nonlinear", calib::Method::kNonlinear}, {"both", calib::Method::kBoth}};
-  sub->add_option("--method", options->method, "as calibrate: linear, nonlinear or both")
-      ->transform(CLI::CheckedTransformer(methods))
-      ->default_str("both");
-  const std::map<std::string, calib::Loss> losses = {
-      {"none", calib::Loss::kNone}, {"huber", calib::Loss::kHuber}, {"cauchy", calib::Loss::kCauchy}};
-  sub->add_option("--loss", options->loss, "as calibrate: none, huber or cauchy")
-      ->transform(CLI::CheckedTransformer(losses))
-      ->default_str("huber");
-  sub->add_option("--loss-scale", options->loss_scale, "as calibrate")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--holdout-routes", options->holdout_routes, "routes to hold out and validate on")->delimiter(',');
-  sub->add_option("--noise", options->noise_path, "noise YAML (default the paper's Table 1)");
+  AddSolveOptions(sub, *options);
   return {sub, [options] { return RunReport(*options); }};
 }
 
