@@ -33,22 +33,19 @@ struct CalibrateCommandOptions : SolveOptions {
   bool ignore_unknown_targets = false;
 };
 
-YAML::Node AnglesDeg(const geo::InstallationErrors& rad) {
+// The paper's five angles of `values`, in degrees.
+YAML::Node AnglesDeg(const geo::SensorVector& values) {
   YAML::Node node;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    node[std::string(p.key)] = io::FormatDouble(rad[p.index] * geo::kDegPerRad);
+  for (const geo::Term t : geo::kPaperAngles) {
+    node[std::string(geo::KeyOf(t))] = io::FormatDouble(geo::At(values, t) * geo::kDegPerRad);
   }
   return node;
 }
 
-geo::InstallationErrors StdRad(const calib::Matrix5d& covariance) {
-  return covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-}
-
 YAML::Node EstimateYaml(const calib::EstimateReport& r, bool with_holdout) {
   YAML::Node node;
-  node["parameters_deg"] = AnglesDeg(r.errors_rad);
-  node["std_deg"] = AnglesDeg(StdRad(r.covariance_rad2));
+  node["parameters_deg"] = AnglesDeg(r.values);
+  node["std_deg"] = AnglesDeg(r.Std());
   node["fit_after"] = StatisticsYaml(r.fit_after);
   if (with_holdout) node["holdout_after"] = StatisticsYaml(r.holdout_after);
   return node;
@@ -62,11 +59,15 @@ YAML::Node InputYaml(const std::string& path, std::size_t rows) {
   return node;
 }
 
+// A combination with its value and 1-sigma in its lead term's unit:
+// value_deg and std_deg for an angle, value_m and std_m for a length, ...
 YAML::Node CombinationYaml(const calib::Combination& c) {
   YAML::Node node;
+  const geo::TermInfo& lead = geo::InfoOf(c.lead);
+  const std::string unit(lead.unit);
   node["combination"] = c.Describe();
-  node["value_deg"] = io::FormatDouble(c.value_rad * geo::kDegPerRad);
-  node["std_deg"] = io::FormatDouble(c.std_rad * geo::kDegPerRad);
+  node["value_" + unit] = io::FormatDouble(c.value / lead.internal_per_file_unit);
+  node["std_" + unit] = io::FormatDouble(c.std / lead.internal_per_file_unit);
   return node;
 }
 
@@ -77,11 +78,14 @@ YAML::Node ObservabilityYaml(const calib::Observability& o) {
   node["weak_directions"] = YAML::Node(YAML::NodeType::Sequence);
   for (const calib::WeakDirection& w : o.weak_directions) {
     YAML::Node direction;
-    for (const geo::ParameterInfo& p : geo::kParameters) {
-      direction["direction"][std::string(p.key)] = io::FormatDouble(w.direction[p.index]);
+    // Components in characteristic sizes (geo::TermInfo::typical): for the
+    // paper's five angles, a unit vector in radians.
+    for (int i = 0; i < o.layout.size(); ++i) {
+      direction["direction"][std::string(geo::KeyOf(o.layout.term(i)))] =
+          io::FormatDouble(w.direction[i]);
     }
-    direction["std_deg"] =
-        std::isinf(w.std_rad) ? std::string(".inf") : io::FormatDouble(w.std_rad * geo::kDegPerRad);
+    direction["std_sizes"] =
+        std::isinf(w.std_sizes) ? std::string(".inf") : io::FormatDouble(w.std_sizes);
     direction["determined"] = YAML::Node(YAML::NodeType::Sequence);
     for (const calib::Combination& c : w.determined) direction["determined"].push_back(CombinationYaml(c));
     node["weak_directions"].push_back(direction);
@@ -89,33 +93,27 @@ YAML::Node ObservabilityYaml(const calib::Observability& o) {
   return node;
 }
 
-std::string Deg(double rad, const char* format = "%9.4f") {
-  char text[32];
-  std::snprintf(text, sizeof text, format, rad * geo::kDegPerRad);
-  return text;
-}
-
 void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r,
                   const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
   std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
   if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
   std::cout << " (" << in.problem.control_points.size() << " control points)\n\n";
-  std::cout << "  parameter        ";
-  if (r.linear) std::cout << "  linear (deg) +/- 1 sigma ";
-  if (r.nonlinear) std::cout << "  nonlinear (deg) +/- 1 sigma";
-  std::cout << "\n";
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    char key[24];
-    std::snprintf(key, sizeof key, "  %-16s ", std::string(p.key).c_str());
-    std::cout << key;
+  std::printf("  %-24s", "term (unit)");
+  if (r.linear) std::printf("  %-26s", "      linear +/- 1 sigma");
+  if (r.nonlinear) std::printf("  %s", "   nonlinear +/- 1 sigma");
+  std::printf("\n");
+  const calib::ParameterLayout& layout = r.chosen().layout;
+  for (const geo::Term t : layout.terms()) {
+    const geo::TermInfo& info = geo::InfoOf(t);
+    std::printf("  %-24s", (std::string(info.key) + " (" + std::string(info.unit) + ")").c_str());
     for (const auto* e : {r.linear ? &*r.linear : nullptr, r.nonlinear ? &*r.nonlinear : nullptr}) {
       if (e == nullptr) continue;
-      std::cout << "  " << Deg(e->errors_rad[p.index]) << " +/- "
-                << Deg(std::sqrt(std::max(0.0, e->covariance_rad2(p.index, p.index))), "%-9.4f")
-                << "  ";
+      std::printf("  %11.*f +/- %-9.*f", info.decimals, geo::At(e->values, t) / info.internal_per_file_unit,
+                  info.decimals, geo::At(e->Std(), t) / info.internal_per_file_unit);
     }
-    std::cout << "\n";
+    std::printf("\n");
   }
+  std::fflush(stdout);
   if (r.nonlinear) {
     std::printf("\n  variance factor %.3f (%zu degrees of freedom); loss %s, scale %.2f\n",
                 r.nonlinear_summary->variance_factor, r.nonlinear_summary->degrees_of_freedom,
@@ -156,8 +154,8 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
   std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out);
   for (const std::size_t i : r.holdout_set) held_out[i] = true;
   for (const calib::Outlier& o : r.nonlinear_summary->outliers) outlier[o.observation] = true;
-  const geo::Geolocator before(geo::InstallationErrors::Zero(), in.problem.lever_arm_in_body_m);
-  const geo::Geolocator after(r.chosen().errors_rad, in.problem.lever_arm_in_body_m);
+  const geo::Geolocator before(geo::SensorVector::Zero(), in.problem.lever_arm_in_body_m);
+  const geo::Geolocator after(r.chosen().values, in.problem.lever_arm_in_body_m);
   for (const auto& [kind, geolocator] : {std::pair{"target_before", &before},
                                          std::pair{"target_after", &after}}) {
     for (std::size_t i = 0; i < in.problem.observations.size(); ++i) {
@@ -195,9 +193,10 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   io::CalibrationFile file;
   const calib::EstimateReport& chosen = r.chosen();
   file.method = r.chosen_method();
-  file.parameters_rad = chosen.errors_rad;
-  file.std_rad = StdRad(chosen.covariance_rad2);
-  file.correlation = calib::CorrelationOf(chosen.covariance_rad2);
+  file.values = chosen.values;
+  file.estimated = chosen.layout.terms();
+  file.std = chosen.Std();
+  file.correlation = calib::CorrelationOf(chosen.covariance);
   file.lever_arm_in_body_m = in.problem.lever_arm_in_body_m;
   file.warnings = r.warnings;
   if (in.rows_without_target > 0) {

@@ -42,7 +42,7 @@ int RunGeolocate(const GeolocateOptions& options) {
     }
     control_points = io::ReadControlPoints(options.control_points_path);
   }
-  const geo::Geolocator geolocator(calibration.parameters_rad, calibration.lever_arm_in_body_m);
+  const geo::Geolocator geolocator(calibration.values, calibration.lever_arm_in_body_m);
   const io::GeolocateFileSummary summary =
       io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
                         options.geojson_path);

@@ -27,32 +27,50 @@ struct MonteCarloCommandOptions {
   int threads = 0;
 };
 
-nlohmann::json Degrees(const calib::Vector5d& rad) {
-  nlohmann::json j;
-  for (const geo::ParameterInfo& p : geo::kParameters) j[std::string(p.key)] = rad[p.index] * geo::kDegPerRad;
+// Per free term in its file unit, keyed by the term's key.
+nlohmann::json InFileUnits(const calib::ParameterLayout& layout, const Eigen::VectorXd& internal) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < layout.size(); ++i) {
+    const geo::TermInfo& info = geo::InfoOf(layout.term(i));
+    j[std::string(info.key)] = internal[i] / info.internal_per_file_unit;
+  }
   return j;
 }
 
-nlohmann::json EstimatorJson(const calib::EstimatorStatistics& s) {
-  return {{"rmse_deg", Degrees(s.rmse_rad)},
-          {"bias_deg", Degrees(s.bias_rad)},
-          {"std_deg", Degrees(s.std_rad)},
+// The paper's angles among the free terms, in degrees (INTERFACE.md's *_deg keys).
+nlohmann::json AnglesDeg(const calib::ParameterLayout& layout, const Eigen::VectorXd& internal) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < layout.size(); ++i) {
+    const geo::TermInfo& info = geo::InfoOf(layout.term(i));
+    if (info.paper_angle) j[std::string(info.key)] = internal[i] * geo::kDegPerRad;
+  }
+  return j;
+}
+
+nlohmann::json EstimatorJson(const calib::ParameterLayout& layout, const calib::EstimatorStatistics& s) {
+  return {{"rmse_deg", AnglesDeg(layout, s.rmse)},
+          {"bias_deg", AnglesDeg(layout, s.bias)},
+          {"std_deg", AnglesDeg(layout, s.std)},
+          {"rmse", InFileUnits(layout, s.rmse)},
+          {"bias", InFileUnits(layout, s.bias)},
+          {"std", InFileUnits(layout, s.std)},
           {"failures", s.failures}};
 }
 
 void PrintEstimator(const char* name, const calib::EstimatorStatistics& s,
-                    const calib::MonteCarloSummary& m, const geo::Scenario& scenario) {
+                    const calib::MonteCarloSummary& m) {
   std::printf("\n  %s%s\n", name,
               s.failures ? (" (" + std::to_string(s.failures) + " failed trials left out)").c_str() : "");
-  std::printf("  %-16s %10s %10s %10s %10s %11s %9s\n", "parameter", "truth", "bias", "std", "RMSE",
+  std::printf("  %-24s %10s %10s %10s %10s %11s %9s\n", "term (unit)", "truth", "bias", "std", "RMSE",
               "sqrt(CRLB)", "RMSE/CRLB");
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    const int i = p.index;
-    std::printf("  %-16s %10.4f %10.4f %10.4f %10.4f %11.4f %9.2f\n", std::string(p.key).c_str(),
-                scenario.truth_rad[i] * geo::kDegPerRad, s.bias_rad[i] * geo::kDegPerRad,
-                s.std_rad[i] * geo::kDegPerRad, s.rmse_rad[i] * geo::kDegPerRad,
-                m.crlb_std_rad[i] * geo::kDegPerRad,
-                m.crlb_std_rad[i] > 0 ? s.rmse_rad[i] / m.crlb_std_rad[i] : 0.0);
+  for (int i = 0; i < m.layout.size(); ++i) {
+    const geo::TermInfo& info = geo::InfoOf(m.layout.term(i));
+    const double f = 1 / info.internal_per_file_unit;
+    const int d = info.decimals;
+    std::printf("  %-24s %10.*f %10.*f %10.*f %10.*f %11.*f %9.2f\n",
+                (std::string(info.key) + " (" + std::string(info.unit) + ")").c_str(), d,
+                geo::At(m.truth, info.term) * f, d, s.bias[i] * f, d, s.std[i] * f, d, s.rmse[i] * f, d,
+                m.crlb_std[i] * f, m.crlb_std[i] > 0 ? s.rmse[i] / m.crlb_std[i] : 0.0);
   }
 }
 
@@ -81,26 +99,31 @@ int RunMonteCarlo(const MonteCarloCommandOptions& options) {
               options.scenario_path.c_str(), m.trials, static_cast<unsigned long long>(mc.seed),
               m.solve_sightings, m.validate_sightings);
   if (m.dropped_by_gimbal_limits) std::printf(", %zu past the gimbal limits", m.dropped_by_gimbal_limits);
-  std::printf("\nangles in degrees; sqrt(CRLB): the Cramer-Rao bound for this geometry and noise\n");
-  PrintEstimator("linear (the paper's)", m.linear, m, scenario);
-  PrintEstimator("nonlinear (no loss)", m.nonlinear, m, scenario);
-  PrintEstimator("nonlinear (huber)", m.nonlinear_huber, m, scenario);
+  std::printf("\neach term in its unit; sqrt(CRLB): the Cramer-Rao bound for this geometry and noise\n");
+  if (m.linear) PrintEstimator("linear (the paper's)", *m.linear, m);
+  PrintEstimator("nonlinear (no loss)", m.nonlinear, m);
+  PrintEstimator("nonlinear (huber)", m.nonlinear_huber, m);
+  std::printf("\n  huber's reported std against its spread: mean Mahalanobis^2 %.2f (honest: %d), "
+              "95 %% coverage %.3f (honest: 0.95)\n",
+              m.huber_reported.mean_mahalanobis2, m.layout.size(), m.huber_reported.coverage_95);
   std::printf("\ngeo-location on the %s, averaged over the trials, nonlinear (huber):\n",
               m.statistics_on_validation_routes ? "validation routes" : "solve routes (no validation route)");
   std::fflush(stdout);
   std::cout << StatisticsTable(m.before, m.after_nonlinear_huber);
   std::printf("  after, linear estimate: RMS %.2f m, |mean| %.2f m\n", m.after_linear.rms_m,
               m.after_linear.mean_m);
-  std::printf("\nconvergence (linear estimate, RMSE in degrees) as sightings are added in time order\n");
-  std::printf("  %9s", "sightings");
-  for (const geo::ParameterInfo& p : geo::kParameters) std::printf(" %14s", std::string(p.key).c_str());
-  std::printf("\n");
-  for (std::size_t k = 0; k < m.convergence_sightings.size(); ++k) {
-    std::printf("  %9zu", m.convergence_sightings[k]);
-    for (int i = 0; i < geo::kNumParameters; ++i) {
-      std::printf(" %14.4f", m.convergence_rmse_rad[k][i] * geo::kDegPerRad);
-    }
+  if (!m.convergence_sightings.empty()) {
+    std::printf("\nconvergence (linear estimate, RMSE in degrees) as sightings are added in time order\n");
+    std::printf("  %9s", "sightings");
+    for (const geo::Term t : m.layout.terms()) std::printf(" %14s", std::string(geo::KeyOf(t)).c_str());
     std::printf("\n");
+    for (std::size_t k = 0; k < m.convergence_sightings.size(); ++k) {
+      std::printf("  %9zu", m.convergence_sightings[k]);
+      for (int i = 0; i < m.layout.size(); ++i) {
+        std::printf(" %14.4f", m.convergence_rmse[k][i] * geo::kDegPerRad);
+      }
+      std::printf("\n");
+    }
   }
   std::fflush(stdout);
 
@@ -111,26 +134,33 @@ int RunMonteCarlo(const MonteCarloCommandOptions& options) {
     json["solve_sightings"] = m.solve_sightings;
     json["validate_sightings"] = m.validate_sightings;
     json["dropped_by_gimbal_limits"] = m.dropped_by_gimbal_limits;
-    json["truth_deg"] = Degrees(scenario.truth_rad);
-    json["crlb_std_deg"] = Degrees(m.crlb_std_rad);
-    json["estimators"]["linear"] = EstimatorJson(m.linear);
-    json["estimators"]["nonlinear"] = EstimatorJson(m.nonlinear);
-    json["estimators"]["nonlinear_huber"] = EstimatorJson(m.nonlinear_huber);
+    json["estimated"] = nlohmann::json::array();
+    for (const geo::Term t : m.layout.terms()) json["estimated"].push_back(std::string(geo::KeyOf(t)));
+    json["truth_deg"] = AnglesDeg(m.layout, m.layout.Gather(m.truth));
+    json["truth"] = InFileUnits(m.layout, m.layout.Gather(m.truth));
+    json["crlb_std_deg"] = AnglesDeg(m.layout, m.crlb_std);
+    json["crlb_std"] = InFileUnits(m.layout, m.crlb_std);
+    if (m.linear) json["estimators"]["linear"] = EstimatorJson(m.layout, *m.linear);
+    json["estimators"]["nonlinear"] = EstimatorJson(m.layout, m.nonlinear);
+    json["estimators"]["nonlinear_huber"] = EstimatorJson(m.layout, m.nonlinear_huber);
+    json["estimators"]["nonlinear_huber"]["reported_std"] = InFileUnits(m.layout, m.huber_reported.mean_std);
+    json["estimators"]["nonlinear_huber"]["mean_mahalanobis2"] = m.huber_reported.mean_mahalanobis2;
+    json["estimators"]["nonlinear_huber"]["coverage_95"] = m.huber_reported.coverage_95;
     json["validation"]["on_validation_routes"] = m.statistics_on_validation_routes;
     json["validation"]["before"] = StatisticsJson(m.before);
     json["validation"]["after_linear"] = StatisticsJson(m.after_linear);
     json["validation"]["after_nonlinear"] = StatisticsJson(m.after_nonlinear);
     json["validation"]["after_nonlinear_huber"] = StatisticsJson(m.after_nonlinear_huber);
     json["convergence"]["sightings"] = m.convergence_sightings;
-    for (const geo::ParameterInfo& p : geo::kParameters) {
+    for (int i = 0; i < m.layout.size(); ++i) {
       nlohmann::json series = nlohmann::json::array();
-      for (const auto& r : m.convergence_rmse_rad) series.push_back(r[p.index] * geo::kDegPerRad);
-      json["convergence"]["linear_rmse_deg"][std::string(p.key)] = series;
+      for (const auto& r : m.convergence_rmse) series.push_back(r[i] * geo::kDegPerRad);
+      json["convergence"]["linear_rmse_deg"][std::string(geo::KeyOf(m.layout.term(i)))] = series;
     }
     io::WriteFileAtomically(options.json_path, json.dump(2) + "\n");
   }
   if (!options.report_path.empty()) {
-    io::WriteFileAtomically(options.report_path, MonteCarloReportHtml(options.scenario_path, scenario, m));
+    io::WriteFileAtomically(options.report_path, MonteCarloReportHtml(options.scenario_path, m));
     std::printf("report written to %s\n", options.report_path.c_str());
   }
   return 0;

@@ -30,17 +30,19 @@ int RunPlan(const PlanOptions& options) {
   std::printf("plan of %s: %zu sightings to solve, %zu to validate", options.scenario_path.c_str(),
               plan.solve_sightings, plan.validate_sightings);
   if (plan.dropped_by_gimbal_limits) std::printf(", %zu past the gimbal limits", plan.dropped_by_gimbal_limits);
-  std::printf("\n\n  predicted 1-sigma (Cramer-Rao bound), degrees\n");
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    std::printf("  %-16s %9.4f deg\n", std::string(p.key).c_str(),
-                plan.predicted_std_rad[p.index] * geo::kDegPerRad);
+  const calib::ParameterLayout& layout = plan.layout;
+  std::printf("\n\n  predicted 1-sigma (Cramer-Rao bound)\n");
+  for (int i = 0; i < layout.size(); ++i) {
+    const geo::TermInfo& info = geo::InfoOf(layout.term(i));
+    std::printf("  %-16s %9.*f %s\n", std::string(info.key).c_str(), info.decimals,
+                plan.predicted_std[i] / info.internal_per_file_unit, std::string(info.unit).c_str());
   }
   std::printf("\n  correlation\n  %-16s", "");
-  for (const geo::ParameterInfo& p : geo::kParameters) std::printf(" %8.8s", std::string(p.key).c_str());
+  for (const geo::Term t : layout.terms()) std::printf(" %8.8s", std::string(geo::KeyOf(t)).c_str());
   std::printf("\n");
-  for (int i = 0; i < geo::kNumParameters; ++i) {
-    std::printf("  %-16s", std::string(geo::kParameters[i].key).c_str());
-    for (int j = 0; j < geo::kNumParameters; ++j) std::printf(" %8.3f", plan.correlation(i, j));
+  for (int i = 0; i < layout.size(); ++i) {
+    std::printf("  %-16s", std::string(geo::KeyOf(layout.term(i))).c_str());
+    for (int j = 0; j < layout.size(); ++j) std::printf(" %8.3f", plan.correlation(i, j));
     std::printf("\n");
   }
   std::printf("\n  condition number %.3g\n", plan.observability.condition_number);
@@ -51,13 +53,19 @@ int RunPlan(const PlanOptions& options) {
 
   if (!options.json_path.empty()) {
     nlohmann::json json;
-    for (const geo::ParameterInfo& p : geo::kParameters) {
-      json["predicted_std_deg"][std::string(p.key)] = plan.predicted_std_rad[p.index] * geo::kDegPerRad;
+    json["estimated"] = nlohmann::json::array();
+    json["predicted_std_deg"] = nlohmann::json::object();
+    json["predicted_std"] = nlohmann::json::object();
+    for (int i = 0; i < layout.size(); ++i) {
+      const geo::TermInfo& info = geo::InfoOf(layout.term(i));
+      json["estimated"].push_back(std::string(info.key));
+      if (info.paper_angle) json["predicted_std_deg"][std::string(info.key)] = plan.predicted_std[i] * geo::kDegPerRad;
+      json["predicted_std"][std::string(info.key)] = plan.predicted_std[i] / info.internal_per_file_unit;
     }
     json["correlation"] = nlohmann::json::array();
-    for (int i = 0; i < geo::kNumParameters; ++i) {
+    for (int i = 0; i < layout.size(); ++i) {
       nlohmann::json row = nlohmann::json::array();
-      for (int j = 0; j < geo::kNumParameters; ++j) row.push_back(plan.correlation(i, j));
+      for (int j = 0; j < layout.size(); ++j) row.push_back(plan.correlation(i, j));
       json["correlation"].push_back(row);
     }
     json["warnings"] = plan.observability.warnings;

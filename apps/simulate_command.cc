@@ -77,7 +77,7 @@ int RunSimulate(const SimulateOptions& options) {
     for (int k = 0; k < 3; ++k) extra["lever_arm_m"].push_back(io::FormatDouble(scenario.lever_arm_in_body_m[k]));
   }
   extra["eocal_version"] = std::string(kVersion);
-  io::WriteTruthFile(dir + "/truth.yaml", scenario.truth_rad, scenario.noise, extra);
+  io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 
   std::cout << "simulated " << rows.size() << " sightings of " << points.size()
             << " control points (seed " << seed << ")";

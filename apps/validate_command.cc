@@ -33,9 +33,9 @@ int RunValidate(const ValidateOptions& options) {
   std::vector<std::size_t> all(in.problem.observations.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const calib::ValidationStatistics before =
-      calib::Validate(in.problem, all, geo::InstallationErrors::Zero());
+      calib::Validate(in.problem, all, geo::SensorVector::Zero());
   const calib::ValidationStatistics after =
-      calib::Validate(in.problem, all, calibration.parameters_rad);
+      calib::Validate(in.problem, all, calibration.values);
 
   std::cout << "validation of " << options.calibration_path << " (" << calibration.method
             << ") on " << options.measurements_path << "\n"

@@ -24,7 +24,11 @@ std::string Fixed(double x, int digits) {
   return text;
 }
 
-std::string Key(int i) { return std::string(geo::kParameters[i].key); }
+double InFileUnits(geo::Term t, double internal) { return internal / geo::InfoOf(t).internal_per_file_unit; }
+
+std::string Label(geo::Term t) {
+  return std::string(geo::KeyOf(t)) + " (" + std::string(geo::InfoOf(t).unit) + ")";
+}
 
 // The observations of `set` in time order (time_s, then line).
 std::vector<std::size_t> InTimeOrder(const calib::CalibrationProblem& p, std::vector<std::size_t> set) {
@@ -44,68 +48,77 @@ calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::
   return out;
 }
 
-std::string CorrelationChart(const calib::Matrix5d& c) {
+std::string CorrelationChart(const Eigen::MatrixXd& c, const std::vector<geo::Term>& terms) {
+  const int n = static_cast<int>(terms.size());
   std::ostringstream s;
   s << "$corr << EOD\n";
-  for (int i = 0; i < 5; ++i) {
-    for (int j = 0; j < 5; ++j) s << c(i, j) << (j < 4 ? " " : "\n");
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) s << c(i, j) << (j + 1 < n ? " " : "\n");
   }
   s << "EOD\nset view map\nset size ratio -1\nunset key\nset cbrange [-1:1]\n"
     << "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\n"
-    << "set xrange [-0.5:4.5]\nset yrange [4.5:-0.5]\nset xtics (";
-  for (int i = 0; i < 5; ++i) s << (i ? ", " : "") << "'" << Key(i) << "' " << i;
+    << "set xrange [-0.5:" << n - 0.5 << "]\nset yrange [" << n - 0.5 << ":-0.5]\nset xtics (";
+  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << "'" << geo::KeyOf(terms[i]) << "' " << i;
   s << ") rotate by 25 right\nset ytics (";
-  for (int i = 0; i < 5; ++i) s << (i ? ", " : "") << "'" << Key(i) << "' " << i;
+  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << "'" << geo::KeyOf(terms[i]) << "' " << i;
   s << ")\nset title 'correlation of the estimate'\n"
     << "plot $corr matrix with image pixels, $corr matrix using 1:2:(sprintf('%.2f', $3)) with labels\n";
-  return RenderSvg(s.str(), 520, 440);
+  return RenderSvg(s.str(), 520 + 20 * std::max(0, n - 5), 440 + 20 * std::max(0, n - 5));
 }
 
 struct Convergence {
   std::vector<std::size_t> sightings;
-  std::vector<geo::InstallationErrors> linear, nonlinear;
+  std::vector<geo::SensorVector> linear, nonlinear;
 };
 
 Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
                                const calib::CalibrateOptions& options) {
   Convergence c;
   const std::vector<std::size_t> ordered = InTimeOrder(p, solve);
+  const calib::SensorConfig& sensor = options.sensor;
   constexpr int kPoints = 12;
   for (int k = 1; k <= kPoints; ++k) {
     const std::size_t n = ordered.size() * k / kPoints;
-    if (n < 6) continue;
+    if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
     const calib::CalibrationProblem prefix = Subset(p, ordered, n);
-    const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(prefix, options.noise);
+    const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(
+        prefix, options.noise, calib::WithPaperAngles(sensor.values, calib::Vector5d::Zero()));
     const calib::LinearSummary linear = calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{});
     calib::NonlinearOptions nonlinear_options = options.nonlinear;
     nonlinear_options.compute_covariance = false;
-    const calib::NonlinearSummary nonlinear =
-        calib::EstimateNonlinear(prefix, covariances, linear.errors_rad, nonlinear_options);
+    const calib::NonlinearSummary nonlinear = calib::EstimateNonlinear(
+        prefix, covariances, sensor, calib::SeedFromLinear(sensor, linear.angles_rad), nonlinear_options);
     c.sightings.push_back(n);
-    c.linear.push_back(linear.errors_rad);
-    c.nonlinear.push_back(nonlinear.errors_rad);
+    c.linear.push_back(calib::WithPaperAngles(sensor.values, linear.angles_rad));
+    c.nonlinear.push_back(nonlinear.values);
   }
   return c;
 }
 
-std::string ConvergenceChart(const Convergence& c) {
+// Each free term's estimate as sightings are added; the linear (five-angle)
+// one beside it when it estimates the same terms.
+std::string ConvergenceChart(const Convergence& c, const calib::ParameterLayout& layout, bool with_linear) {
+  const int k = layout.size();
   std::ostringstream s;
   s << "$c << EOD\n";
-  for (std::size_t k = 0; k < c.sightings.size(); ++k) {
-    s << c.sightings[k];
-    for (int i = 0; i < 5; ++i) s << " " << c.linear[k][i] * geo::kDegPerRad;
-    for (int i = 0; i < 5; ++i) s << " " << c.nonlinear[k][i] * geo::kDegPerRad;
+  for (std::size_t n = 0; n < c.sightings.size(); ++n) {
+    s << c.sightings[n];
+    for (const geo::Term t : layout.terms()) s << " " << InFileUnits(t, geo::At(c.linear[n], t));
+    for (const geo::Term t : layout.terms()) s << " " << InFileUnits(t, geo::At(c.nonlinear[n], t));
     s << "\n";
   }
-  s << "EOD\nset multiplot layout 3,2 title 'estimates as sightings are added in time order (deg)'\n"
+  const int rows = (k + 1) / 2;
+  s << "EOD\nset multiplot layout " << rows << ",2 title 'estimates as sightings are added in time order'\n"
     << "set key top right font ',9'\nset grid\n";
-  for (int i = 0; i < 5; ++i) {
-    s << "set title '" << Key(i) << "'\nset xlabel 'sightings'\n"
-      << "plot $c using 1:" << 2 + i << " with linespoints pt 7 ps 0.5 lc '#888888' title 'linear', "
-      << "$c using 1:" << 7 + i << " with linespoints pt 7 ps 0.5 lc '#1f77b4' title 'nonlinear'\n";
+  for (int i = 0; i < k; ++i) {
+    s << "set title '" << Label(layout.term(i)) << "'\nset xlabel 'sightings'\nplot ";
+    if (with_linear) {
+      s << "$c using 1:" << 2 + i << " with linespoints pt 7 ps 0.5 lc '#888888' title 'linear', ";
+    }
+    s << "$c using 1:" << 2 + k + i << " with linespoints pt 7 ps 0.5 lc '#1f77b4' title 'nonlinear'\n";
   }
   s << "unset multiplot\n";
-  return RenderSvg(s.str(), kWidth, 820);
+  return RenderSvg(s.str(), kWidth, 275 * rows);
 }
 
 // Per observation: ENU error before and after.
@@ -113,15 +126,15 @@ struct Errors {
   std::vector<Eigen::Vector3d> before, after;
 };
 
-Errors ComputeErrors(const calib::CalibrationProblem& p, const geo::InstallationErrors& after_rad) {
+Errors ComputeErrors(const calib::CalibrationProblem& p, const geo::SensorVector& after) {
   Errors e;
   std::vector<geo::EnuFrame> frames;
   for (const calib::ControlPoint& cp : p.control_points) frames.emplace_back(cp.position);
-  const geo::Geolocator before(geo::InstallationErrors::Zero(), p.lever_arm_in_body_m);
-  const geo::Geolocator after(after_rad, p.lever_arm_in_body_m);
+  const geo::Geolocator uncorrected(geo::SensorVector::Zero(), p.lever_arm_in_body_m);
+  const geo::Geolocator corrected(after, p.lever_arm_in_body_m);
   for (const calib::Observation& o : p.observations) {
-    e.before.push_back(frames[o.control_point].EnuFromEcef(before.LocateInEcef(o.sighting)));
-    e.after.push_back(frames[o.control_point].EnuFromEcef(after.LocateInEcef(o.sighting)));
+    e.before.push_back(frames[o.control_point].EnuFromEcef(uncorrected.LocateInEcef(o.sighting)));
+    e.after.push_back(frames[o.control_point].EnuFromEcef(corrected.LocateInEcef(o.sighting)));
   }
   return e;
 }
@@ -232,7 +245,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   const calib::CalibrationProblem& p = in.inputs->problem;
   const calib::CalibrationResult& r = *in.result;
   const bool from_file = in.calibration != nullptr;
-  const geo::InstallationErrors after_rad = from_file ? in.calibration->parameters_rad : r.chosen().errors_rad;
+  const geo::SensorVector after = from_file ? in.calibration->values : r.chosen().values;
 
   HtmlPage page("eocal calibration report");
   page.Paragraph("Measurements <code>" + Escape(in.inputs->measurements_path) + "</code>, control points <code>" +
@@ -245,23 +258,28 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   std::vector<std::string> warnings = from_file ? in.calibration->warnings : r.warnings;
   page.Warnings(warnings);
 
-  page.Heading("Estimates (degrees, 1-sigma)");
-  std::vector<std::vector<std::string>> rows = {{"parameter"}};
-  std::vector<std::pair<std::string, std::pair<geo::InstallationErrors, geo::InstallationErrors>>> columns;
-  auto std_of = [](const calib::Matrix5d& c) { return geo::InstallationErrors(c.diagonal().cwiseMax(0.0).cwiseSqrt()); };
+  page.Heading("Estimates (1-sigma)");
+  std::vector<std::vector<std::string>> rows = {{"term"}};
+  struct Column {
+    std::string name;
+    geo::SensorVector values, std;
+  };
+  std::vector<Column> columns;
   if (from_file) {
-    columns.push_back({"file (" + in.calibration->method + ")",
-                       {in.calibration->parameters_rad,
-                        in.calibration->std_rad.value_or(geo::InstallationErrors::Zero())}});
+    columns.push_back({"file (" + in.calibration->method + ")", in.calibration->values,
+                       in.calibration->std.value_or(geo::SensorVector::Zero())});
   }
-  if (r.linear) columns.push_back({"linear (the paper's)", {r.linear->errors_rad, std_of(r.linear->covariance_rad2)}});
-  if (r.nonlinear) columns.push_back({"nonlinear", {r.nonlinear->errors_rad, std_of(r.nonlinear->covariance_rad2)}});
-  for (const auto& c : columns) rows[0].push_back(Escape(c.first));
-  for (int i = 0; i < 5; ++i) {
-    std::vector<std::string> row = {"<code>" + Key(i) + "</code>"};
-    for (const auto& c : columns) {
-      row.push_back(Fixed(c.second.first[i] * geo::kDegPerRad, 4) + " &plusmn; " +
-                    Fixed(c.second.second[i] * geo::kDegPerRad, 4));
+  if (r.linear) columns.push_back({"linear (the paper's)", r.linear->values, r.linear->Std()});
+  if (r.nonlinear) columns.push_back({"nonlinear", r.nonlinear->values, r.nonlinear->Std()});
+  for (const Column& c : columns) rows[0].push_back(Escape(c.name));
+  std::vector<geo::Term> shown = r.chosen().layout.terms();
+  if (from_file) shown = in.calibration->estimated;
+  for (const geo::Term t : shown) {
+    std::vector<std::string> row = {"<code>" + Label(t) + "</code>"};
+    const int d = geo::InfoOf(t).decimals;
+    for (const Column& c : columns) {
+      row.push_back(Fixed(InFileUnits(t, geo::At(c.values, t)), d) + " &plusmn; " +
+                    Fixed(InFileUnits(t, geo::At(c.std, t)), d));
     }
     rows.push_back(row);
   }
@@ -270,22 +288,26 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
     page.Paragraph("Variance factor " + Fixed(r.nonlinear_summary->variance_factor, 3) + " (" +
                    std::to_string(r.nonlinear_summary->degrees_of_freedom) +
                    " degrees of freedom; about 1 when the noise model fits). Condition number of the information " +
-                   Fixed(r.observability.condition_number, 0) + ". Outliers: " +
-                   std::to_string(r.nonlinear_summary->outliers.size()) + ".");
+                   "(scaled by each term's characteristic size) " + Fixed(r.observability.condition_number, 0) +
+                   ". Outliers: " + std::to_string(r.nonlinear_summary->outliers.size()) + ".");
   }
-  const calib::Matrix5d correlation =
-      from_file && in.calibration->correlation ? *in.calibration->correlation
-                                               : calib::CorrelationOf(r.chosen().covariance_rad2);
-  page.Chart(CorrelationChart(correlation), "Correlation matrix of the estimate: dark red or blue cells "
-                                            "(|r| near 1) are pairs the flight could not separate.");
+  const bool file_correlation = from_file && in.calibration->correlation &&
+                                in.calibration->correlation->rows() == static_cast<Eigen::Index>(shown.size());
+  const Eigen::MatrixXd correlation =
+      file_correlation ? *in.calibration->correlation : calib::CorrelationOf(r.chosen().covariance);
+  page.Chart(CorrelationChart(correlation, file_correlation ? shown : r.chosen().layout.terms()),
+             "Correlation matrix of the estimate: dark red or blue cells (|r| near 1) are pairs the flight "
+             "could not separate.");
 
   page.Heading("Convergence");
-  page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options)),
+  page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options),
+                              in.calibrate_options.sensor.free,
+                              in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles()),
              "Each estimate from the first n sightings of the solve set in time order (the paper's figures 7 "
-             "and 11): a curve that has not settled, or settles late, marks a poorly determined angle.");
+             "and 11): a curve that has not settled, or settles late, marks a poorly determined term.");
 
   page.Heading("Geo-location errors before and after correction");
-  const Errors errors = ComputeErrors(p, after_rad);
+  const Errors errors = ComputeErrors(p, after);
   std::vector<std::pair<std::string, std::vector<std::size_t>>> groups = {{"solve", r.solve_set}};
   std::map<std::string, std::vector<std::size_t>> by_route;
   for (const std::size_t i : r.holdout_set) by_route[p.observations[i].route].push_back(i);
@@ -299,7 +321,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   if (r.nonlinear_summary && r.nonlinear_summary->whitened_squared.size() == r.solve_set.size()) {
     page.Chart(ResidualChart(p, r.solve_set, *r.nonlinear_summary),
                "Whitened residuals of the solve set against gimbal azimuth, gimbal pitch and range, at the "
-               "nonlinear solution: a trend left in any of them is systematic error the five angles do not "
+               "nonlinear solution: a trend left in any of them is systematic error the estimated terms do not "
                "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof).");
   }
 
@@ -309,10 +331,10 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                                                   "3-D |mean| (m)"}};
   std::vector<std::size_t> all_holdout = r.holdout_set;
   stats.push_back(StatisticsRow("solve, before", r.fit_before));
-  stats.push_back(StatisticsRow("solve, after", calib::Validate(p, r.solve_set, after_rad)));
+  stats.push_back(StatisticsRow("solve, after", calib::Validate(p, r.solve_set, after)));
   if (!r.holdout_set.empty()) {
     stats.push_back(StatisticsRow("held out, before", r.holdout_before));
-    stats.push_back(StatisticsRow("held out, after", calib::Validate(p, r.holdout_set, after_rad)));
+    stats.push_back(StatisticsRow("held out, after", calib::Validate(p, r.holdout_set, after)));
   }
   page.Table(stats);
 

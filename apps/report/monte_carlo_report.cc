@@ -17,20 +17,31 @@ std::string Fixed(double x, int digits) {
   return text;
 }
 
-std::string HistogramChart(const geo::Scenario& scenario, const calib::MonteCarloSummary& m) {
+// In the term's file unit.
+double InFileUnits(geo::Term t, double internal) { return internal / geo::InfoOf(t).internal_per_file_unit; }
+
+std::string Label(geo::Term t) {
+  return std::string(geo::KeyOf(t)) + " (" + std::string(geo::InfoOf(t).unit) + ")";
+}
+
+std::string HistogramChart(const calib::MonteCarloSummary& m) {
+  const calib::ParameterLayout& layout = m.layout;
+  const int k = layout.size();
   std::ostringstream s;
   s << "$e << EOD\n";
-  for (std::size_t t = 0; t < m.nonlinear_estimates.size(); ++t) {
-    for (int i = 0; i < 5; ++i) s << m.nonlinear_estimates[t][i] * geo::kDegPerRad << (i < 4 ? " " : "\n");
+  for (const Eigen::VectorXd& e : m.nonlinear_estimates) {
+    for (int i = 0; i < k; ++i) s << InFileUnits(layout.term(i), e[i]) << (i + 1 < k ? " " : "\n");
   }
-  s << "EOD\nset multiplot layout 3,2 title 'nonlinear estimates over the trials (deg): histogram, truth (black), "
-       "normal curve of the Cramer-Rao bound (red)'\nunset key\nset grid\nset style fill solid 0.4\n";
+  const int rows = (k + 1) / 2;
+  s << "EOD\nset multiplot layout " << rows << ",2 title 'nonlinear estimates over the trials: histogram, "
+       "truth (black), normal curve of the Cramer-Rao bound (red)'\nunset key\nset grid\nset style fill solid 0.4\n";
   const double n = static_cast<double>(m.nonlinear_estimates.size());
-  for (int i = 0; i < 5; ++i) {
-    const double truth = scenario.truth_rad[i] * geo::kDegPerRad;
-    const double crlb = m.crlb_std_rad[i] * geo::kDegPerRad;
+  for (int i = 0; i < k; ++i) {
+    const geo::Term t = layout.term(i);
+    const double truth = InFileUnits(t, geo::At(m.truth, t));
+    const double crlb = InFileUnits(t, m.crlb_std[i]);
     const double bin = crlb / 2;
-    s << "set title '" << geo::kParameters[i].key << "'\n"
+    s << "set title '" << Label(t) << "'\n"
       << "set xrange [" << truth - 4.5 * crlb << ":" << truth + 4.5 * crlb << "]\n"
       << "set arrow 1 from " << truth << ", graph 0 to " << truth << ", graph 1 nohead lw 2 lc 'black'\n"
       << "plot $e using (" << bin << " * floor($" << i + 1 << " / " << bin << ") + " << bin / 2
@@ -39,22 +50,23 @@ std::string HistogramChart(const geo::Scenario& scenario, const calib::MonteCarl
       << ")**2) with lines lw 2 lc '#d62728'\nunset arrow 1\n";
   }
   s << "unset multiplot\n";
-  return RenderSvg(s.str(), 760, 820);
+  return RenderSvg(s.str(), 760, 275 * rows);
 }
 
 std::string ConvergenceChart(const calib::MonteCarloSummary& m) {
+  const calib::ParameterLayout& layout = m.layout;
   std::ostringstream s;
   s << "$c << EOD\n";
   for (std::size_t k = 0; k < m.convergence_sightings.size(); ++k) {
     s << m.convergence_sightings[k];
-    for (int i = 0; i < 5; ++i) s << " " << m.convergence_rmse_rad[k][i] * geo::kDegPerRad;
+    for (int i = 0; i < layout.size(); ++i) s << " " << InFileUnits(layout.term(i), m.convergence_rmse[k][i]);
     s << "\n";
   }
   s << "EOD\nset logscale y\nset grid\nset key outside right\nset xlabel 'solve sightings, in time order'\n"
     << "set ylabel 'RMSE of the linear estimate (deg)'\nplot ";
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < layout.size(); ++i) {
     s << (i ? ", " : "") << "$c using 1:" << i + 2 << " with linespoints pt 7 ps 0.5 title '"
-      << geo::kParameters[i].key << "'";
+      << geo::KeyOf(layout.term(i)) << "'";
   }
   s << "\n";
   return RenderSvg(s.str(), 760, 360);
@@ -62,7 +74,7 @@ std::string ConvergenceChart(const calib::MonteCarloSummary& m) {
 
 }  // namespace
 
-std::string MonteCarloReportHtml(const std::string& scenario_path, const geo::Scenario& scenario,
+std::string MonteCarloReportHtml(const std::string& scenario_path,
                                  const calib::MonteCarloSummary& m) {
   HtmlPage page("eocal Monte Carlo report");
   page.Paragraph("Scenario <code>" + Escape(scenario_path) + "</code>: " + std::to_string(m.trials) +
@@ -71,22 +83,26 @@ std::string MonteCarloReportHtml(const std::string& scenario_path, const geo::Sc
                  (m.dropped_by_gimbal_limits ? ", " + std::to_string(m.dropped_by_gimbal_limits) +
                                                    " past the gimbal limits"
                                              : std::string()) +
-                 ". Angles in degrees; sqrt(CRLB) is the best standard deviation any unbiased estimator "
-                 "can reach with this geometry and noise.");
-  page.Chart(HistogramChart(scenario, m), "Distribution of the nonlinear estimates: an efficient estimator's "
-                                          "histogram follows the red curve.");
-  page.Heading("Estimators against the truth and the bound (degrees)");
+                 ". Each term in its unit; sqrt(CRLB) is the best standard deviation any unbiased "
+                 "estimator can reach with this geometry and noise.");
+  page.Chart(HistogramChart(m), "Distribution of the nonlinear estimates: an efficient estimator's "
+                                "histogram follows the red curve.");
+  page.Heading("Estimators against the truth and the bound");
   std::vector<std::vector<std::string>> rows = {
-      {"estimator", "parameter", "truth", "bias", "std", "RMSE", "sqrt(CRLB)", "RMSE / sqrt(CRLB)"}};
-  for (const auto& [name, stats] : {std::pair{"linear (the paper's)", &m.linear},
-                                    std::pair{"nonlinear", &m.nonlinear},
-                                    std::pair{"nonlinear, huber", &m.nonlinear_huber}}) {
-    for (int i = 0; i < 5; ++i) {
-      rows.push_back({i == 0 ? name : "", "<code>" + std::string(geo::kParameters[i].key) + "</code>",
-                      Fixed(scenario.truth_rad[i] * geo::kDegPerRad, 4), Fixed(stats->bias_rad[i] * geo::kDegPerRad, 4),
-                      Fixed(stats->std_rad[i] * geo::kDegPerRad, 4), Fixed(stats->rmse_rad[i] * geo::kDegPerRad, 4),
-                      Fixed(m.crlb_std_rad[i] * geo::kDegPerRad, 4),
-                      Fixed(m.crlb_std_rad[i] > 0 ? stats->rmse_rad[i] / m.crlb_std_rad[i] : 0, 2)});
+      {"estimator", "term", "truth", "bias", "std", "RMSE", "sqrt(CRLB)", "RMSE / sqrt(CRLB)"}};
+  std::vector<std::pair<const char*, const calib::EstimatorStatistics*>> estimators;
+  if (m.linear) estimators.push_back({"linear (the paper's)", &*m.linear});
+  estimators.push_back({"nonlinear", &m.nonlinear});
+  estimators.push_back({"nonlinear, huber", &m.nonlinear_huber});
+  for (const auto& [name, stats] : estimators) {
+    for (int i = 0; i < m.layout.size(); ++i) {
+      const geo::Term t = m.layout.term(i);
+      const int d = geo::InfoOf(t).decimals;
+      rows.push_back({i == 0 ? name : "", "<code>" + Label(t) + "</code>",
+                      Fixed(InFileUnits(t, geo::At(m.truth, t)), d), Fixed(InFileUnits(t, stats->bias[i]), d),
+                      Fixed(InFileUnits(t, stats->std[i]), d), Fixed(InFileUnits(t, stats->rmse[i]), d),
+                      Fixed(InFileUnits(t, m.crlb_std[i]), d),
+                      Fixed(m.crlb_std[i] > 0 ? stats->rmse[i] / m.crlb_std[i] : 0, 2)});
     }
   }
   page.Table(rows);
@@ -99,9 +115,11 @@ std::string MonteCarloReportHtml(const std::string& scenario_path, const geo::Sc
     stats.push_back({name, Fixed(s->rms_m, 2), Fixed(s->mean_m, 2), Fixed(s->sigma.alt_m, 2)});
   }
   page.Table(stats);
-  page.Heading("Convergence");
-  page.Chart(ConvergenceChart(m), "RMSE of the paper's linear estimate as the solve sightings are added in "
-                                  "time order (the paper's figures 7 and 11).");
+  if (!m.convergence_sightings.empty()) {
+    page.Heading("Convergence");
+    page.Chart(ConvergenceChart(m), "RMSE of the paper's linear estimate as the solve sightings are added in "
+                                    "time order (the paper's figures 7 and 11).");
+  }
   page.Paragraph(std::string("eocal ") + kVersion + ", seed and trials as above.");
   return page.Html();
 }

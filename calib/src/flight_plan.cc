@@ -9,7 +9,7 @@
 namespace eocal::calib {
 namespace {
 
-bool Involves(const WeakDirection& w, geo::Parameter p) {
+bool Involves(const WeakDirection& w, geo::Term p) {
   return std::find(w.involved.begin(), w.involved.end(), p) != w.involved.end();
 }
 
@@ -18,13 +18,13 @@ bool Involves(const WeakDirection& w, geo::Parameter p) {
 std::vector<std::string> HintsFor(const Observability& o) {
   std::vector<std::string> hints;
   for (const WeakDirection& w : o.weak_directions) {
-    if (Involves(w, geo::kPosYaw) && Involves(w, geo::kGimbalAzimuth)) {
+    if (Involves(w, geo::Term::kPosYaw) && Involves(w, geo::Term::kGimbalAzimuth)) {
       hints.push_back(
           "pos_yaw and gimbal_azimuth separate only when the body tilts: add banked turns "
           "(orbits, both directions) or climbs and descents while sighting the point");
     }
-    if (Involves(w, geo::kGimbalPitch) &&
-        (Involves(w, geo::kPosPitch) || Involves(w, geo::kPosRoll))) {
+    if (Involves(w, geo::Term::kGimbalPitch) &&
+        (Involves(w, geo::Term::kPosPitch) || Involves(w, geo::Term::kPosRoll))) {
       hints.push_back(
           "gimbal_pitch is a rotation about the body's pitch axis, which on one heading is a "
           "fixed mix of the POS pitch and roll axes: fly a second heading at right angles");
@@ -41,7 +41,7 @@ std::vector<std::string> HintsFor(const Observability& o) {
 }
 
 PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
-                       const ObservabilityOptions& options) {
+                       const ObservabilityOptions& options, const ParameterLayout& layout) {
   const SimulatedFlight flight = FlyScenario(scenario, seed);
   PlanSummary plan;
   plan.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
@@ -53,10 +53,11 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   }
   plan.solve_sightings = solve.observations.size();
   plan.validate_sightings = flight.problem.observations.size() - plan.solve_sightings;
+  plan.layout = layout;
   plan.information = FisherInformation(solve, SightingCovariances(solve, scenario.noise),
-                                       scenario.truth_rad);
-  plan.observability = AnalyseObservability(plan.information, scenario.truth_rad, options);
-  plan.predicted_std_rad = plan.observability.covariance_rad2.diagonal().cwiseSqrt();
+                                       SensorConfig{layout, scenario.truth});
+  plan.observability = AnalyseObservability(plan.information, layout, scenario.truth, options);
+  plan.predicted_std = plan.observability.covariance.diagonal().cwiseSqrt();
   plan.correlation = plan.observability.correlation;
   plan.hints = HintsFor(plan.observability);
   return plan;

@@ -89,7 +89,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
     p.control_points.push_back({cp.id, cp.position, cp.sigma_m});
   }
   std::mt19937_64 rng(seed);
-  const geo::Misalignment<double> truth = geo::MisalignmentFrom(scenario.truth_rad.data());
+  const geo::SensorModel truth = geo::SensorModelFrom(scenario.truth);
   const geo::GimbalLimits& limits = scenario.gimbal_limits;
   double time_s = 0;
   for (const geo::Segment& seg : scenario.segments) {

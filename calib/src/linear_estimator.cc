@@ -7,6 +7,29 @@
 
 namespace eocal::calib {
 
+Vector5d PaperAnglesOf(const geo::SensorVector& values) {
+  Vector5d angles;
+  for (int k = 0; k < 5; ++k) angles[k] = geo::At(values, geo::kPaperAngles[k]);
+  return angles;
+}
+
+geo::SensorVector WithPaperAngles(geo::SensorVector values, const Vector5d& angles_rad) {
+  for (int k = 0; k < 5; ++k) geo::At(values, geo::kPaperAngles[k]) = angles_rad[k];
+  return values;
+}
+
+geo::SensorVector SeedFromLinear(const SensorConfig& config, const Vector5d& angles_rad) {
+  return config.free.Scatter(config.free.Gather(WithPaperAngles(config.values, angles_rad)),
+                             config.values);
+}
+
+namespace {
+
+// Columns of X, in geo::kPaperAngles order.
+constexpr int kYaw = 0, kPitch = 1, kRoll = 2, kAzimuth = 3, kGimbalPitch = 4;
+
+}  // namespace
+
 LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
                              const Eigen::Vector3d& target_in_ecef_m,
                              const Eigen::Vector3d& lever_arm_in_body_m) {
@@ -18,11 +41,11 @@ LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& plat
   const Eigen::Vector3d v = a * (lever_arm_in_body_m + m);
 
   LinearBlock block;
-  block.x.col(geo::kPosYaw) << -v.y(), v.x(), 0;
-  block.x.col(geo::kPosPitch) << v.z(), 0, -v.x();
-  block.x.col(geo::kPosRoll) << 0, -v.z(), v.y();
-  block.x.col(geo::kGimbalAzimuth) = a * Eigen::Vector3d(-m.y(), m.x(), 0);
-  block.x.col(geo::kGimbalPitch) = a * Eigen::Vector3d(m.z(), 0, -m.x());
+  block.x.col(kYaw) << -v.y(), v.x(), 0;
+  block.x.col(kPitch) << v.z(), 0, -v.x();
+  block.x.col(kRoll) << 0, -v.z(), v.y();
+  block.x.col(kAzimuth) = a * Eigen::Vector3d(-m.y(), m.x(), 0);
+  block.x.col(kGimbalPitch) = a * Eigen::Vector3d(m.z(), 0, -m.x());
   block.y = n - v;  // eq. 21
   return block;
 }
@@ -35,7 +58,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNo
 LinearSummary EstimateLinear(const CalibrationProblem& problem,
                              const std::vector<Eigen::Matrix3d>& covariances,
                              const LinearOptions& options) {
-  constexpr int kP = geo::kNumParameters;
+  constexpr int kP = 5;
   const std::size_t n = problem.observations.size();
   Eigen::MatrixXd x(3 * n, kP);
   Eigen::VectorXd y(3 * n);
@@ -70,8 +93,8 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
     }
   }
   const Eigen::Matrix<double, kP, kP>& v = svd.matrixV();
-  summary.errors_rad = v * inverse_singular.asDiagonal() * svd.matrixU().transpose() * qty;
-  summary.rms_residual_m = std::sqrt((y - x * summary.errors_rad).squaredNorm() / (3.0 * n));
+  summary.angles_rad = v * inverse_singular.asDiagonal() * svd.matrixU().transpose() * qty;
+  summary.rms_residual_m = std::sqrt((y - x * summary.angles_rad).squaredNorm() / (3.0 * n));
 
   // Sandwich: d = G X^T y with G = (X^T X)^+ = V S^-2 V^T; Cov(d) = G (sum
   // X_i^T S_i X_i) G, S_i the covariance of y_i (the target's, in NED at the

@@ -1,5 +1,6 @@
 #include "eocal/calib/monte_carlo.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -8,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "eocal/calib/chi_square.h"
 #include "eocal/calib/fisher_information.h"
 #include "eocal/calib/flight_simulation.h"
 #include "eocal/calib/linear_estimator.h"
@@ -18,10 +20,11 @@ namespace eocal::calib {
 namespace {
 
 struct TrialResult {
-  geo::InstallationErrors linear, nonlinear, huber;
+  geo::SensorVector linear, nonlinear, huber;
   bool nonlinear_ok = false, huber_ok = false;
+  Eigen::MatrixXd huber_covariance;  // empty when not computed
   ValidationStatistics before, after_linear, after_nonlinear, after_huber;
-  std::vector<geo::InstallationErrors> convergence;  // linear estimate at each point
+  std::vector<geo::SensorVector> convergence;  // linear estimate at each point
 };
 
 CalibrationProblem Select(const CalibrationProblem& p, const std::vector<std::size_t>& indices,
@@ -35,60 +38,76 @@ CalibrationProblem Select(const CalibrationProblem& p, const std::vector<std::si
   return out;
 }
 
-TrialResult RunTrial(const geo::Scenario& scenario, const SimulatedFlight& flight,
-                     const std::vector<std::size_t>& solve_set,
-                     const std::vector<std::size_t>& stats_set,
-                     const std::vector<std::size_t>& checkpoints, std::uint64_t seed, int trial) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+struct Study {
+  const geo::Scenario& scenario;
+  const SimulatedFlight& flight;
+  const SensorConfig& sensor;
+  bool paper_problem;
+  std::vector<std::size_t> solve_set, stats_set, checkpoints;
+  std::uint64_t seed;
+};
+
+TrialResult RunTrial(const Study& study, int trial) {
+  std::seed_seq seq{static_cast<std::uint32_t>(study.seed), static_cast<std::uint32_t>(study.seed >> 32),
                     static_cast<std::uint32_t>(trial)};
   std::mt19937_64 rng(seq);
-  const NoisyFlight noisy = AddMeasurementNoise(flight, scenario, rng);
-  const CalibrationProblem solve = Select(noisy.problem, solve_set, solve_set.size());
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(solve, scenario.noise);
+  const NoisyFlight noisy = AddMeasurementNoise(study.flight, study.scenario, rng);
+  const CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
+  const SensorConfig& sensor = study.sensor;
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(
+      solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
 
   TrialResult r;
-  r.linear = EstimateLinear(solve, std::vector<Eigen::Matrix3d>{}).errors_rad;
+  const Vector5d linear_angles = EstimateLinear(solve, std::vector<Eigen::Matrix3d>{}).angles_rad;
+  r.linear = WithPaperAngles(sensor.values, linear_angles);
+  const geo::SensorVector seed = SeedFromLinear(sensor, linear_angles);
   NonlinearOptions options;
   options.compute_covariance = false;
   options.loss = Loss::kNone;
-  const NonlinearSummary plain = EstimateNonlinear(solve, covariances, r.linear, options);
-  r.nonlinear = plain.errors_rad;
+  const NonlinearSummary plain = EstimateNonlinear(solve, covariances, sensor, seed, options);
+  r.nonlinear = plain.values;
   r.nonlinear_ok = plain.usable;
   options.loss = Loss::kHuber;
-  const NonlinearSummary huber = EstimateNonlinear(solve, covariances, r.linear, options);
-  r.huber = huber.errors_rad;
+  options.compute_covariance = true;
+  const NonlinearSummary huber = EstimateNonlinear(solve, covariances, sensor, seed, options);
+  r.huber = huber.values;
   r.huber_ok = huber.usable;
+  if (huber.covariance_computed) r.huber_covariance = huber.covariance;
 
-  r.before = Validate(noisy.problem, stats_set, geo::InstallationErrors::Zero());
-  r.after_linear = Validate(noisy.problem, stats_set, r.linear);
-  r.after_nonlinear = Validate(noisy.problem, stats_set, r.nonlinear);
-  r.after_huber = Validate(noisy.problem, stats_set, r.huber);
+  const CalibrationProblem& p = noisy.problem;
+  r.before = Validate(p, study.stats_set, geo::SensorVector::Zero());
+  r.after_linear = Validate(p, study.stats_set, r.linear);
+  r.after_nonlinear = Validate(p, study.stats_set, r.nonlinear);
+  r.after_huber = Validate(p, study.stats_set, r.huber);
   // The solve set is in time order: its first n sightings are the flight so far.
   std::vector<std::size_t> in_time_order(solve.observations.size());
   for (std::size_t i = 0; i < in_time_order.size(); ++i) in_time_order[i] = i;
-  for (const std::size_t n : checkpoints) {
-    r.convergence.push_back(
-        EstimateLinear(Select(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}).errors_rad);
+  for (const std::size_t n : study.checkpoints) {
+    r.convergence.push_back(WithPaperAngles(
+        sensor.values,
+        EstimateLinear(Select(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}).angles_rad));
   }
   return r;
 }
 
-EstimatorStatistics Statistics(const std::vector<geo::InstallationErrors>& estimates,
-                               const geo::InstallationErrors& truth, int failures) {
+EstimatorStatistics Statistics(const std::vector<Eigen::VectorXd>& estimates,
+                               const Eigen::VectorXd& truth, int failures) {
   EstimatorStatistics s;
   s.failures = failures;
+  const Eigen::Index k = truth.size();
+  s.bias = s.std = s.rmse = Eigen::VectorXd::Zero(k);
   const double n = static_cast<double>(estimates.size());
   if (estimates.empty()) return s;
-  Vector5d mean = Vector5d::Zero(), sq = Vector5d::Zero();
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(k), sq = Eigen::VectorXd::Zero(k);
   for (const auto& e : estimates) {
     mean += e / n;
     sq += (e - truth).cwiseAbs2() / n;
   }
-  Vector5d var = Vector5d::Zero();
+  Eigen::VectorXd var = Eigen::VectorXd::Zero(k);
   for (const auto& e : estimates) var += (e - mean).cwiseAbs2() / std::max(1.0, n - 1);
-  s.bias_rad = mean - truth;
-  s.std_rad = var.cwiseSqrt();
-  s.rmse_rad = sq.cwiseSqrt();
+  s.bias = mean - truth;
+  s.std = var.cwiseSqrt();
+  s.rmse = sq.cwiseSqrt();
   return s;
 }
 
@@ -108,29 +127,38 @@ void Accumulate(const ValidationStatistics& x, double w, ValidationStatistics& s
 
 MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloOptions& options) {
   const SimulatedFlight flight = FlyScenario(scenario, options.seed);
-  const std::vector<std::size_t> solve_set = ObservationsFor(flight, false);
-  std::vector<std::size_t> stats_set = ObservationsFor(flight, true);
+  const ParameterLayout& layout = options.sensor.free;
+  Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(),
+              ObservationsFor(flight, false), ObservationsFor(flight, true), {}, options.seed};
   MonteCarloSummary summary;
   summary.trials = options.trials;
-  summary.solve_sightings = solve_set.size();
-  summary.validate_sightings = stats_set.size();
+  summary.layout = layout;
+  summary.truth = scenario.truth;
+  summary.solve_sightings = study.solve_set.size();
+  summary.validate_sightings = study.stats_set.size();
   summary.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
-  if (stats_set.empty()) {
-    stats_set = solve_set;
+  if (study.stats_set.empty()) {
+    study.stats_set = study.solve_set;
     summary.statistics_on_validation_routes = false;
   }
 
   // The bound: the noise-free solve set at the truth.
-  const CalibrationProblem truth_solve = Select(flight.problem, solve_set, solve_set.size());
-  const Matrix5d information = FisherInformation(
-      truth_solve, SightingCovariances(truth_solve, scenario.noise), scenario.truth_rad);
-  summary.crlb_std_rad =
-      AnalyseObservability(information, scenario.truth_rad).covariance_rad2.diagonal().cwiseSqrt();
+  const CalibrationProblem truth_solve = Select(flight.problem, study.solve_set, study.solve_set.size());
+  SensorConfig at_truth{layout, scenario.truth};
+  const Eigen::MatrixXd information = FisherInformation(
+      truth_solve,
+      SightingCovariances(truth_solve, scenario.noise, WithPaperAngles(options.sensor.values, Vector5d::Zero())),
+      at_truth);
+  summary.crlb_std =
+      AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();
 
-  for (int k = 1; k <= options.convergence_points; ++k) {
-    const std::size_t n = solve_set.size() * k / options.convergence_points;
-    if (n >= 3) summary.convergence_sightings.push_back(n);
+  if (study.paper_problem) {
+    for (int k = 1; k <= options.convergence_points; ++k) {
+      const std::size_t n = study.solve_set.size() * k / options.convergence_points;
+      if (n >= 3) study.checkpoints.push_back(n);
+    }
   }
+  summary.convergence_sightings = study.checkpoints;
 
   std::vector<TrialResult> results(options.trials);
   std::atomic<int> next{0}, done{0};
@@ -139,8 +167,7 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   auto worker = [&] {
     for (int t; (t = next++) < options.trials;) {
       try {
-        results[t] = RunTrial(scenario, flight, solve_set, stats_set,
-                              summary.convergence_sightings, options.seed, t);
+        results[t] = RunTrial(study, t);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -161,28 +188,45 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   if (failure) std::rethrow_exception(failure);
 
   // Aggregate in trial order: the same figures whatever the thread count.
-  std::vector<geo::InstallationErrors> linear, nonlinear, huber;
+  const Eigen::VectorXd truth = layout.Gather(scenario.truth);
+  std::vector<Eigen::VectorXd> linear, nonlinear, huber;
   int nonlinear_failures = 0, huber_failures = 0;
   const double w = 1.0 / options.trials;
+  const double chi2_95 = layout.empty() ? 0 : ChiSquareQuantileAbove(0.05, layout.size());
+  ReportedUncertainty& reported = summary.huber_reported;
+  reported.mean_std = Eigen::VectorXd::Zero(layout.size());
+  int with_covariance = 0;
   for (const TrialResult& r : results) {
-    linear.push_back(r.linear);
-    if (r.nonlinear_ok) nonlinear.push_back(r.nonlinear); else ++nonlinear_failures;
-    if (r.huber_ok) huber.push_back(r.huber); else ++huber_failures;
+    linear.push_back(layout.Gather(r.linear));
+    if (r.nonlinear_ok) nonlinear.push_back(layout.Gather(r.nonlinear)); else ++nonlinear_failures;
+    if (r.huber_ok) huber.push_back(layout.Gather(r.huber)); else ++huber_failures;
+    if (r.huber_ok && r.huber_covariance.size() > 0) {
+      const Eigen::VectorXd e = layout.Gather(r.huber) - truth;
+      const double m2 = e.dot(r.huber_covariance.ldlt().solve(e));
+      reported.mean_std += r.huber_covariance.diagonal().cwiseSqrt();
+      reported.mean_mahalanobis2 += m2;
+      reported.coverage_95 += m2 < chi2_95 ? 1 : 0;
+      ++with_covariance;
+    }
     Accumulate(r.before, w, summary.before);
     Accumulate(r.after_linear, w, summary.after_linear);
     Accumulate(r.after_nonlinear, w, summary.after_nonlinear);
     Accumulate(r.after_huber, w, summary.after_nonlinear_huber);
   }
-  summary.linear_estimates = linear;
+  if (with_covariance > 0) {
+    reported.mean_std /= with_covariance;
+    reported.mean_mahalanobis2 /= with_covariance;
+    reported.coverage_95 /= with_covariance;
+  }
   summary.nonlinear_estimates = nonlinear;
   summary.huber_estimates = huber;
-  summary.linear = Statistics(linear, scenario.truth_rad, 0);
-  summary.nonlinear = Statistics(nonlinear, scenario.truth_rad, nonlinear_failures);
-  summary.nonlinear_huber = Statistics(huber, scenario.truth_rad, huber_failures);
+  if (study.paper_problem) summary.linear = Statistics(linear, truth, 0);
+  summary.nonlinear = Statistics(nonlinear, truth, nonlinear_failures);
+  summary.nonlinear_huber = Statistics(huber, truth, huber_failures);
   for (std::size_t k = 0; k < summary.convergence_sightings.size(); ++k) {
-    std::vector<geo::InstallationErrors> at;
-    for (const TrialResult& r : results) at.push_back(r.convergence[k]);
-    summary.convergence_rmse_rad.push_back(Statistics(at, scenario.truth_rad, 0).rmse_rad);
+    std::vector<Eigen::VectorXd> at;
+    for (const TrialResult& r : results) at.push_back(layout.Gather(r.convergence[k]));
+    summary.convergence_rmse.push_back(Statistics(at, truth, 0).rmse);
   }
   return summary;
 }

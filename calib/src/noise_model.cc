@@ -11,7 +11,7 @@ namespace eocal::calib {
 
 Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
-                                                const geo::InstallationErrors& errors_rad,
+                                                const geo::SensorVector& terms,
                                                 const Eigen::Vector3d& lever_arm_in_body_m) {
   using Jet = ceres::Jet<double, 9>;
   geo::SightingT<Jet> sj = s.Cast<Jet>();
@@ -38,36 +38,34 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
     platform_in_ecef[k].v[1] = transverse_m * ecef_from_enu(k, 0);
     platform_in_ecef[k].v[2] = ecef_from_enu(k, 2);
   }
-  Jet errors[geo::kNumParameters];
-  for (int k = 0; k < geo::kNumParameters; ++k) errors[k] = Jet(errors_rad[k]);
-
+  const geo::SensorModelT<Jet> model = geo::SensorModelFrom(terms.cast<Jet>().eval());
   const geo::Vector3<Jet> target =
-      geo::TargetInEcef(sj, platform_in_ecef, errors, lever_arm_in_body_m.cast<Jet>().eval());
+      geo::TargetInEcef(sj, platform_in_ecef, model, lever_arm_in_body_m.cast<Jet>().eval());
   Eigen::Matrix<double, 3, 9> target_jacobian_in_ecef;
   for (int k = 0; k < 3; ++k) target_jacobian_in_ecef.row(k) = target[k].v.transpose();
   return frame.ecef_from_enu().transpose() * target_jacobian_in_ecef;
 }
 
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
-                                      const geo::InstallationErrors& errors_rad,
+                                      const geo::SensorVector& terms,
                                       const Eigen::Vector3d& lever_arm_in_body_m,
                                       const SightingNoise& noise, double extra_sigma_m) {
-  const Eigen::Matrix<double, 3, 9> j =
-      TargetJacobianInEnu(s, frame, errors_rad, lever_arm_in_body_m);
+  const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, terms, lever_arm_in_body_m);
   const Eigen::Matrix<double, 9, 1> variance = noise.AsVector().cwiseAbs2();
   return j * variance.asDiagonal() * j.transpose() +
          extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
 }
 
 std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
-                                                 const SightingNoise& noise) {
+                                                 const SightingNoise& noise,
+                                                 const geo::SensorVector& at) {
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
   std::vector<Eigen::Matrix3d> covariances;
   covariances.reserve(problem.observations.size());
   for (const Observation& o : problem.observations) {
     covariances.push_back(TargetCovarianceInEnu(
-        o.sighting, frames[o.control_point], geo::InstallationErrors::Zero(),
+        o.sighting, frames[o.control_point], at,
         problem.lever_arm_in_body_m, noise, problem.control_points[o.control_point].sigma_m));
   }
   return covariances;

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/geo/model.h"
 #include "eocal/geo/pointing.h"
 #include "eocal/geo/wgs84.h"
@@ -62,9 +62,8 @@ int main(int argc, char** argv) {
         {"P1", {44.9517639 * kRad, 124.5797389 * kRad, 155.0}, 0.2, 0},
         {"P3", {44.9523944 * kRad, 124.5809611 * kRad, 155.0}, 0.2, 0},
     };
-    // The paper's flight estimate (section 3.2.2), in Parameter order.
-    eocal::geo::InstallationErrors truth;
-    truth << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 0.097 * kRad;
+    // The paper's flight estimate (section 3.2.2).
+    const eocal::geo::SensorVector truth = eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
 
     const double h = 3155.0;
     const std::vector<Line> lines = {
@@ -79,8 +78,7 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> gauss(0.0, 1.0);
     const Noise noise;
-    const eocal::geo::Misalignment<double> misalignment =
-        eocal::geo::MisalignmentFrom(truth.data());
+    const eocal::geo::SensorModel misalignment = eocal::geo::SensorModelFrom(truth);
 
     std::vector<eocal::io::Measurement> rows;
     double time_s = 0;
@@ -136,7 +134,7 @@ int main(int argc, char** argv) {
     eocal::io::WriteControlPoints(dir + "/control_points.csv", points);
     eocal::io::CalibrationFile calibration;
     calibration.method = "nonlinear";
-    calibration.parameters_rad = truth;
+    calibration.values = truth;
     calibration.warnings.push_back(
         "not estimated: these are the errors examples/flight was simulated with");
     eocal::io::WriteCalibrationFile(dir + "/calibration_truth.yaml", calibration);

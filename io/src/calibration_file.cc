@@ -17,11 +17,11 @@ namespace {
 // Numbers are written in the shortest form that reads back exactly.
 YAML::Emitter& EmitNumber(YAML::Emitter& out, double x) { return out << FormatDouble(x); }
 
-void EmitAngles(YAML::Emitter& out, const char* key, const geo::InstallationErrors& rad) {
+void EmitAngles(YAML::Emitter& out, const char* key, const geo::SensorVector& values) {
   out << YAML::Key << key << YAML::Value << YAML::BeginMap;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    out << YAML::Key << std::string(p.key) << YAML::Value;
-    EmitNumber(out, rad[p.index] * kDegPerRad);
+  for (const geo::Term t : geo::kPaperAngles) {
+    out << YAML::Key << std::string(geo::KeyOf(t)) << YAML::Value;
+    EmitNumber(out, geo::At(values, t) / geo::InfoOf(t).internal_per_file_unit);
   }
   out << YAML::EndMap;
 }
@@ -39,27 +39,28 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
   if (c.method != "linear" && c.method != "nonlinear") {
     file.Fail(method, "key 'method' value '" + c.method + "': expected 'linear' or 'nonlinear'");
   }
-  c.parameters_rad = file.InstallationErrorsDeg(file.Require(root, "parameters_deg"), "parameters_deg");
+  file.PaperAnglesDeg(file.Require(root, "parameters_deg"), "parameters_deg", c.values);
+  c.estimated.assign(geo::kPaperAngles.begin(), geo::kPaperAngles.end());
   if (const YAML::Node std_deg = root["std_deg"]) {
-    c.std_rad = file.InstallationErrorsDeg(std_deg, "std_deg");
-    for (int i = 0; i < geo::kNumParameters; ++i) {
-      if ((*c.std_rad)[i] < 0) {
-        file.Fail(std_deg[std::string(geo::kParameters[i].key)],
-                  "a standard deviation must be >= 0");
+    c.std = geo::SensorVector::Zero();
+    file.PaperAnglesDeg(std_deg, "std_deg", *c.std);
+    for (const geo::Term t : geo::kPaperAngles) {
+      if (geo::At(*c.std, t) < 0) {
+        file.Fail(std_deg[std::string(geo::KeyOf(t))], "a standard deviation must be >= 0");
       }
     }
   }
   if (const YAML::Node correlation = root["correlation"]) {
+    const std::size_t n = c.estimated.size();
     file.RequireSequence(correlation, "key 'correlation'");
-    if (correlation.size() != geo::kNumParameters) {
-      file.Fail(correlation,
-                "key 'correlation': expected 5 rows, found " + std::to_string(correlation.size()));
+    if (correlation.size() != n) {
+      file.Fail(correlation, "key 'correlation': expected " + std::to_string(n) + " rows, found " +
+                                 std::to_string(correlation.size()));
     }
-    c.correlation.emplace();
-    for (int i = 0; i < geo::kNumParameters; ++i) {
-      const std::vector<double> row =
-          file.Numbers(correlation[i], geo::kNumParameters, "key 'correlation' row");
-      for (int j = 0; j < geo::kNumParameters; ++j) (*c.correlation)(i, j) = row[j];
+    c.correlation = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::vector<double> row = file.Numbers(correlation[i], n, "key 'correlation' row");
+      for (std::size_t j = 0; j < n; ++j) (*c.correlation)(i, j) = row[j];
     }
   }
   if (const YAML::Node warnings = root["warnings"]; warnings && !warnings.IsNull()) {
@@ -96,13 +97,13 @@ std::string CalibrationYaml(const CalibrationFile& c, const YAML::Node& extra) {
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << std::string(kCalibrationFormat);
   out << YAML::Key << "method" << YAML::Value << c.method;
-  EmitAngles(out, "parameters_deg", c.parameters_rad);
-  if (c.std_rad) EmitAngles(out, "std_deg", *c.std_rad);
+  EmitAngles(out, "parameters_deg", c.values);
+  if (c.std) EmitAngles(out, "std_deg", *c.std);
   if (c.correlation) {
     out << YAML::Key << "correlation" << YAML::Value << YAML::BeginSeq;
-    for (int i = 0; i < geo::kNumParameters; ++i) {
+    for (Eigen::Index i = 0; i < c.correlation->rows(); ++i) {
       out << YAML::Flow << YAML::BeginSeq;
-      for (int j = 0; j < geo::kNumParameters; ++j) EmitNumber(out, (*c.correlation)(i, j));
+      for (Eigen::Index j = 0; j < c.correlation->cols(); ++j) EmitNumber(out, (*c.correlation)(i, j));
       out << YAML::EndSeq;
     }
     out << YAML::EndSeq;

@@ -27,7 +27,7 @@ class ScenarioReader {
     }
     if (const YAML::Node n = root["speed_mps"]) s.speed_mps = Positive(n, "speed_mps");
     if (const YAML::Node n = root["turn_s"]) s.turn_s = NonNegative(n, "turn_s");
-    s.truth_rad = file_.InstallationErrorsDeg(file_.Require(root, "truth_deg"), "truth_deg");
+    file_.PaperAnglesDeg(file_.Require(root, "truth_deg"), "truth_deg", s.truth);
     if (const YAML::Node n = root["noise"]) s.noise = ReadNoiseMap(file_, n, "noise");
     if (const YAML::Node n = root["lever_arm_m"]) {
       const std::vector<double> xyz = file_.Numbers(n, 3, "key 'lever_arm_m'");

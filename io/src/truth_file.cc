@@ -8,15 +8,15 @@
 
 namespace eocal::io {
 
-void WriteTruthFile(const std::string& path, const geo::InstallationErrors& truth_rad,
+void WriteTruthFile(const std::string& path, const geo::SensorVector& truth,
                     const geo::SightingNoise& noise, const YAML::Node& extra) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << std::string(kTruthFormat);
   out << YAML::Key << "parameters_deg" << YAML::Value << YAML::BeginMap;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    out << YAML::Key << std::string(p.key) << YAML::Value
-        << FormatDouble(truth_rad[p.index] * geo::kDegPerRad);
+  for (const geo::Term t : geo::kPaperAngles) {
+    out << YAML::Key << std::string(geo::KeyOf(t)) << YAML::Value
+        << FormatDouble(geo::At(truth, t) / geo::InfoOf(t).internal_per_file_unit);
   }
   out << YAML::EndMap;
   out << YAML::Key << "noise" << YAML::Value << YAML::Load(NoiseYamlMap(noise));
@@ -27,10 +27,12 @@ void WriteTruthFile(const std::string& path, const geo::InstallationErrors& trut
   WriteFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
-geo::InstallationErrors ReadTruthFile(const std::string& path) {
+geo::SensorVector ReadTruthFile(const std::string& path) {
   const YamlFile file(path);
   file.RequireFormat(kTruthFormat);
-  return file.InstallationErrorsDeg(file.Require(file.root(), "parameters_deg"), "parameters_deg");
+  geo::SensorVector truth = geo::SensorVector::Zero();
+  file.PaperAnglesDeg(file.Require(file.root(), "parameters_deg"), "parameters_deg", truth);
+  return truth;
 }
 
 }  // namespace eocal::io

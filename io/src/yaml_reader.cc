@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "eocal/geo/input_error.h"
-#include "eocal/geo/installation_errors.h"
 #include "eocal/geo/units.h"
 #include "eocal/io/number.h"
 
@@ -120,16 +119,25 @@ std::vector<double> YamlFile::Numbers(const YAML::Node& node, std::size_t n,
   return values;
 }
 
-Eigen::Matrix<double, 5, 1> YamlFile::InstallationErrorsDeg(const YAML::Node& node,
-                                                            std::string_view key) const {
+void YamlFile::PaperAnglesDeg(const YAML::Node& node, std::string_view key,
+                              geo::SensorVector& values) const {
   const std::string name(key);
   RequireMap(node, "key '" + name + "'");
-  geo::InstallationErrors rad;
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    rad[p.index] =
-        Number(Require(node, p.key), "key '" + name + "." + std::string(p.key) + "'") * geo::kRadPerDeg;
+  for (const auto& kv : node) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const std::optional<geo::Term> term = geo::TermFromKey(k);
+    if (!term || !geo::InfoOf(*term).paper_angle) {
+      Fail(kv.first, "key '" + name + "." + k + "': not one of the five angles (pos_yaw, pos_pitch, " +
+                         "pos_roll, gimbal_azimuth, gimbal_pitch)" +
+                         (term ? "; it belongs under 'terms'" : std::string()));
+    }
   }
-  return rad;
+  for (const geo::Term t : geo::kPaperAngles) {
+    const geo::TermInfo& info = geo::InfoOf(t);
+    geo::At(values, t) =
+        Number(Require(node, info.key), "key '" + name + "." + std::string(info.key) + "'") *
+        info.internal_per_file_unit;
+  }
 }
 
 void YamlFile::Fail(const YAML::Node& node, std::string_view problem) const {

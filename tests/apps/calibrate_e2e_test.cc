@@ -79,7 +79,7 @@ TEST(CalibrateEndToEnd, WritesAFileThatGeolocateAndTheReaderAccept) {
             0);
   const io::CalibrationFile file = io::ReadCalibrationFile(dir / "cal.yaml");
   EXPECT_EQ(file.method, "nonlinear");
-  ASSERT_TRUE(file.std_rad && file.correlation);
+  ASSERT_TRUE(file.std && file.correlation);
   EXPECT_EQ(*file.correlation, file.correlation->transpose());
   // The example's flight (level lines, four headings) separates pos_yaw and
   // gimbal_azimuth only weakly, and the file says so in the contract's terms.
@@ -165,7 +165,7 @@ TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
   const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
   // Every sigma doubled: the covariance scales by 4, the std by 2, and the
   // variance factor by 1/4 (the data did not change), which warns.
-  EXPECT_NEAR((*b.std_rad)[geo::kPosPitch] / (*a.std_rad)[geo::kPosPitch], 2.0, 0.02);
+  EXPECT_NEAR(geo::At(*b.std, geo::Term::kPosPitch) / geo::At(*a.std, geo::Term::kPosPitch), 2.0, 0.02);
   EXPECT_THAT(b.warnings, ::testing::Contains(HasSubstr("variance factor")));
 }
 
@@ -248,7 +248,7 @@ TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateI
   EXPECT_THAT(r.err, HasSubstr("the linear estimate was written to"));
   const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
   EXPECT_EQ(cal.method, "linear");
-  EXPECT_TRUE(cal.parameters_rad.allFinite());
+  EXPECT_TRUE(cal.values.allFinite());
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("the nonlinear estimate failed")));
   EXPECT_EQ(ReadFile(dir / "cal.yaml").find("nan"), std::string::npos);
 }
@@ -267,8 +267,8 @@ TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
             0);
   const io::CalibrationFile a = io::ReadCalibrationFile(dir / "a.yaml");
   const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
-  EXPECT_EQ(a.parameters_rad, b.parameters_rad);
-  EXPECT_EQ(*a.std_rad, *b.std_rad);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(*a.std, *b.std);
 }
 
 }  // namespace

@@ -46,20 +46,19 @@ TEST(SimulateEndToEnd, CalibratingASimulatedFlightRecoversTheTruthWithinThreeSig
                            "-o", dir / "cal.yaml"});
   ASSERT_EQ(c.exit_status, 0) << c.err;
   EXPECT_THAT(c.out, HasSubstr("256 sightings solved, 256 held out"));
-  const geo::InstallationErrors truth = io::ReadTruthFile(dir / "truth.yaml");
+  const geo::SensorVector truth = io::ReadTruthFile(dir / "truth.yaml");
   for (const char* method : {"nonlinear", "linear"}) {
     const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
     const YAML::Node yaml = YAML::LoadFile(dir / "cal.yaml");
-    for (const geo::ParameterInfo& p : geo::kParameters) {
+    for (const geo::Term t : geo::kPaperAngles) {
+      const std::string key(geo::KeyOf(t));
       const double estimate = std::string(method) == "nonlinear"
-                                  ? cal.parameters_rad[p.index]
-                                  : yaml["linear"]["parameters_deg"][std::string(p.key)].as<double>() *
-                                        geo::kRadPerDeg;
+                                  ? geo::At(cal.values, t)
+                                  : yaml["linear"]["parameters_deg"][key].as<double>() * geo::kRadPerDeg;
       const double sigma = std::string(method) == "nonlinear"
-                               ? (*cal.std_rad)[p.index]
-                               : yaml["linear"]["std_deg"][std::string(p.key)].as<double>() *
-                                     geo::kRadPerDeg;
-      EXPECT_LT(std::abs(estimate - truth[p.index]), 3 * sigma) << method << " " << p.key;
+                               ? geo::At(*cal.std, t)
+                               : yaml["linear"]["std_deg"][key].as<double>() * geo::kRadPerDeg;
+      EXPECT_LT(std::abs(estimate - geo::At(truth, t)), 3 * sigma) << method << " " << key;
     }
   }
 }
@@ -95,8 +94,8 @@ TEST(MonteCarloEndToEnd, JsonHoldsTheContractsKeys) {
   EXPECT_THAT(r.out, HasSubstr("sqrt(CRLB)"));
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "mc.json"));
   EXPECT_EQ(j["trials"], 20);
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    const std::string key(p.key);
+  for (const geo::Term t : geo::kPaperAngles) {
+    const std::string key(geo::KeyOf(t));
     EXPECT_GT(j["crlb_std_deg"][key].get<double>(), 0) << key;
     for (const char* estimator : {"linear", "nonlinear", "nonlinear_huber"}) {
       for (const char* stat : {"rmse_deg", "bias_deg", "std_deg"}) {
@@ -112,8 +111,8 @@ TEST(PlanEndToEnd, JsonHoldsPredictedStdCorrelationAndWarnings) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("hint:"));
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "plan.json"));
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    EXPECT_GT(j["predicted_std_deg"][std::string(p.key)].get<double>(), 0);
+  for (const geo::Term t : geo::kPaperAngles) {
+    EXPECT_GT(j["predicted_std_deg"][std::string(geo::KeyOf(t))].get<double>(), 0);
   }
   ASSERT_EQ(j["correlation"].size(), 5u);
   EXPECT_EQ(j["correlation"][0].size(), 5u);

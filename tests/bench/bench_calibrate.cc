@@ -23,9 +23,7 @@ eocal::calib::CalibrationProblem PaperLikeProblem(std::size_t n) {
   eocal::calib::CalibrationProblem p;
   p.control_points = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
   const eocal::geo::EnuFrame frame(p.control_points[0].position);
-  eocal::geo::InstallationErrors truth;
-  truth << 0.206 * kRadPerDeg, -0.198 * kRadPerDeg, -0.098 * kRadPerDeg, 0.061 * kRadPerDeg,
-      0.097 * kRadPerDeg;
+  const eocal::geo::SensorVector truth = eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   const eocal::geo::SightingNoise noise;
@@ -90,5 +88,42 @@ void BM_PlanPaperFlight(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::PlanFlight(scenario, scenario.seed));
 }
 BENCHMARK(BM_PlanPaperFlight)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+// One residual and its Jacobian: what the solve pays per sighting and step.
+#include <memory>
+
+#include "eocal/calib/sighting_residual.h"
+
+namespace {
+
+void BM_SightingResidualWithJacobian(benchmark::State& state) {
+  const eocal::calib::CalibrationProblem problem = PaperLikeProblem(1024);
+  const eocal::geo::EnuFrame frame(problem.control_points[0].position);
+  const eocal::calib::TargetFrame target{frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()};
+  std::vector<eocal::geo::Term> free;
+  for (int k = 0; k < state.range(0); ++k) free.push_back(eocal::geo::kTerms[k].term);
+  const eocal::calib::SensorBlock sensor{eocal::calib::ParameterLayout(free), eocal::geo::SensorVector::Zero(),
+                                         Eigen::Vector3d::Zero()};
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  for (const eocal::calib::Observation& o : problem.observations) {
+    const eocal::geo::Sighting& s = o.sighting;
+    const Eigen::Vector3d p = eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+    costs.emplace_back(eocal::calib::MakeSightingCost(
+        eocal::calib::SightingResidual(eocal::geo::GeometryOf(s, p), &target, Eigen::Matrix3d::Identity(), &sensor),
+        false));
+  }
+  const Eigen::VectorXd at = Eigen::VectorXd::Constant(state.range(0), 1e-3);
+  const double* parameters[] = {at.data()};
+  std::vector<double> j(3 * state.range(0));
+  double* jacobians[] = {j.data()};
+  double r[3];
+  for (auto _ : state) {
+    for (const auto& c : costs) benchmark::DoNotOptimize(c->Evaluate(parameters, r, jacobians));
+  }
+  state.SetItemsProcessed(state.iterations() * costs.size());
+}
+BENCHMARK(BM_SightingResidualWithJacobian)->Arg(5)->Arg(eocal::geo::kNumTerms);
 
 }  // namespace

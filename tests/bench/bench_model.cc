@@ -34,10 +34,8 @@ std::vector<Sighting> MakeSightings(std::size_t n) {
   return s;
 }
 
-eocal::geo::InstallationErrors PaperErrors() {
-  eocal::geo::InstallationErrors e;
-  e << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 0.097 * kRad;
-  return e;
+eocal::geo::SensorVector PaperErrors() {
+  return eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
 }
 
 constexpr std::size_t kBatch = 4096;
@@ -73,12 +71,12 @@ void BM_ChainWithErrorAngles(benchmark::State& state) {
   for (const Sighting& s : sightings) {
     platforms.push_back(eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
   }
-  const eocal::geo::InstallationErrors e = PaperErrors();
+  const eocal::geo::SensorVector e = PaperErrors();
   const Eigen::Vector3d lever = Eigen::Vector3d::Zero();
   for (auto _ : state) {
     for (std::size_t i = 0; i < kBatch; ++i) {
       benchmark::DoNotOptimize(
-          eocal::geo::TargetInEcef(sightings[i], platforms[i], e.data(), lever));
+          eocal::geo::TargetInEcef(sightings[i], platforms[i], eocal::geo::SensorModelFrom(e), lever));
     }
   }
   state.SetItemsProcessed(state.iterations() * kBatch);

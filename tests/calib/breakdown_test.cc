@@ -17,7 +17,7 @@ enum class Corruption { kShortRange, kWrongPoint };
 double WorstSigmas(Corruption kind, double fraction, Loss loss) {
   const ControlPoint cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
-  const geo::InstallationErrors truth = testing::PaperTable1Errors();
+  const geo::SensorVector truth = testing::PaperTable1Errors();
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame, 40);
   CalibrationProblem p = testing::MakeProblem(cp, poses, truth, geo::SightingNoise(), 91);
   std::mt19937_64 rng(92);
@@ -39,9 +39,10 @@ double WorstSigmas(Corruption kind, double fraction, Loss loss) {
   options.nonlinear.loss = loss;
   const CalibrationResult r = Calibrate(p, options);
   double worst = 0;
-  for (int k = 0; k < geo::kNumParameters; ++k) {
-    worst = std::max(worst, std::abs(r.nonlinear->errors_rad[k] - truth[k]) /
-                                std::sqrt(r.nonlinear->covariance_rad2(k, k)));
+  for (int k = 0; k < r.nonlinear->layout.size(); ++k) {
+    const geo::Term t = r.nonlinear->layout.term(k);
+    worst = std::max(worst, std::abs(geo::At(r.nonlinear->values, t) - geo::At(truth, t)) /
+                                std::sqrt(r.nonlinear->covariance(k, k)));
   }
   return worst;
 }

@@ -15,14 +15,15 @@ using geo::kRadPerDeg;
 
 constexpr double kSigmas = 3;  // "within 3 sigma"
 
-void ExpectWithinSigmas(const EstimateReport& r, const geo::InstallationErrors& truth,
+void ExpectWithinSigmas(const EstimateReport& r, const geo::SensorVector& truth,
                         const char* what) {
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    const double sigma = std::sqrt(r.covariance_rad2(p.index, p.index));
-    EXPECT_GT(sigma, 0) << what << " " << p.key;
-    EXPECT_LT(std::abs(r.errors_rad[p.index] - truth[p.index]), kSigmas * sigma)
-        << what << " " << p.key << ": estimate " << r.errors_rad[p.index] / kRadPerDeg
-        << " deg, truth " << truth[p.index] / kRadPerDeg << " deg, sigma " << sigma / kRadPerDeg;
+  for (int i = 0; i < r.layout.size(); ++i) {
+    const geo::Term t = r.layout.term(i);
+    const double sigma = std::sqrt(r.covariance(i, i));
+    EXPECT_GT(sigma, 0) << what << " " << geo::KeyOf(t);
+    EXPECT_LT(std::abs(geo::At(r.values, t) - geo::At(truth, t)), kSigmas * sigma)
+        << what << " " << geo::KeyOf(t) << ": estimate " << geo::At(r.values, t) << ", truth "
+        << geo::At(truth, t) << ", sigma " << sigma << " (internal units)";
   }
 }
 
@@ -30,7 +31,7 @@ class Calibrate : public ::testing::Test {
  protected:
   ControlPoint cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
-  geo::InstallationErrors truth_ = testing::PaperTable1Errors();
+  geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;
 };
 
@@ -56,43 +57,44 @@ TEST_F(Calibrate, ReportedSigmaMatchesTheSpreadOverFiftyNoiseDraws) {
   constexpr int kDraws = 50;
   constexpr double kTolerance = 0.30;
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 20);
-  std::vector<geo::InstallationErrors> linear, nonlinear;
-  Vector5d reported_linear = Vector5d::Zero(), reported_nonlinear = Vector5d::Zero();
+  std::vector<Eigen::VectorXd> linear, nonlinear;
+  Eigen::VectorXd reported_linear = Eigen::VectorXd::Zero(5), reported_nonlinear = Eigen::VectorXd::Zero(5);
   for (int draw = 0; draw < kDraws; ++draw) {
     const CalibrationResult r =
         calib::Calibrate(testing::MakeProblem(cp_, poses, truth_, noise_, 1000 + draw), {});
-    linear.push_back(r.linear->errors_rad);
-    nonlinear.push_back(r.nonlinear->errors_rad);
-    reported_linear += r.linear->covariance_rad2.diagonal().cwiseSqrt() / kDraws;
-    reported_nonlinear += r.nonlinear->covariance_rad2.diagonal().cwiseSqrt() / kDraws;
+    linear.push_back(testing::Angles(r.linear->values));
+    nonlinear.push_back(testing::Angles(r.nonlinear->values));
+    reported_linear += r.linear->covariance.diagonal().cwiseSqrt() / kDraws;
+    reported_nonlinear += r.nonlinear->covariance.diagonal().cwiseSqrt() / kDraws;
   }
-  auto spread = [&](const std::vector<geo::InstallationErrors>& xs) {
-    Vector5d mean = Vector5d::Zero(), var = Vector5d::Zero();
+  auto spread = [&](const std::vector<Eigen::VectorXd>& xs) {
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(5), var = Eigen::VectorXd::Zero(5);
     for (const auto& x : xs) mean += x / kDraws;
     for (const auto& x : xs) var += (x - mean).cwiseAbs2() / (kDraws - 1);
-    return Vector5d(var.cwiseSqrt());
+    return Eigen::VectorXd(var.cwiseSqrt());
   };
-  const Vector5d spread_linear = spread(linear), spread_nonlinear = spread(nonlinear);
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    EXPECT_NEAR(reported_nonlinear[p.index] / spread_nonlinear[p.index], 1.0, kTolerance)
-        << "nonlinear " << p.key;
-    EXPECT_NEAR(reported_linear[p.index] / spread_linear[p.index], 1.0, kTolerance)
-        << "linear " << p.key;
+  const Eigen::VectorXd spread_linear = spread(linear), spread_nonlinear = spread(nonlinear);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(reported_nonlinear[k] / spread_nonlinear[k], 1.0, kTolerance)
+        << "nonlinear " << geo::KeyOf(geo::kPaperAngles[k]);
+    EXPECT_NEAR(reported_linear[k] / spread_linear[k], 1.0, kTolerance)
+        << "linear " << geo::KeyOf(geo::kPaperAngles[k]);
   }
 }
 
 TEST_F(Calibrate, ThreeDegreeErrorsBiasTheLinearEstimateAndTheCrossCheckSaysSo) {
-  geo::InstallationErrors big;
-  big << 3 * kRadPerDeg, -3 * kRadPerDeg, 3 * kRadPerDeg, -3 * kRadPerDeg, 3 * kRadPerDeg;
+  geo::SensorVector big = geo::SensorVector::Zero();
+  for (int k = 0; k < 5; ++k) geo::At(big, geo::kPaperAngles[k]) = (k % 2 ? -3 : 3) * kRadPerDeg;
   const CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), big, noise_, 23);
   const CalibrationResult r = calib::Calibrate(problem, {});
   ExpectWithinSigmas(*r.nonlinear, big, "nonlinear");
   double worst_linear_sigmas = 0;
-  for (int k = 0; k < geo::kNumParameters; ++k) {
-    const double sigma = std::sqrt(r.nonlinear->covariance_rad2(k, k));
+  for (int k = 0; k < 5; ++k) {
+    const geo::Term t = geo::kPaperAngles[k];
+    const double sigma = std::sqrt(r.nonlinear->covariance(k, k));
     worst_linear_sigmas =
-        std::max(worst_linear_sigmas, std::abs(r.linear->errors_rad[k] - big[k]) / sigma);
+        std::max(worst_linear_sigmas, std::abs(geo::At(r.linear->values, t) - geo::At(big, t)) / sigma);
   }
   EXPECT_GT(worst_linear_sigmas, 10.0) << "the small-angle model should be visibly biased";
   EXPECT_THAT(r.warnings, ::testing::Contains(HasSubstr(
@@ -124,16 +126,20 @@ TEST_F(Calibrate, LevelFlightOnOneHeadingNamesEveryPoorlyDeterminedPair) {
     ASSERT_EQ(w.involved.size(), 2u);
     ASSERT_EQ(w.determined.size(), 1u);
     const Combination& c = w.determined[0];
-    EXPECT_NEAR(std::abs(c.coefficients[w.involved[0]]), 1.0, 0.05);
-    EXPECT_NEAR(c.coefficients[w.involved[0]], c.coefficients[w.involved[1]], 0.05) << "a sum";
-    EXPECT_LT(std::abs(c.value_rad - c.coefficients.dot(truth_)), kSigmas * c.std_rad)
+    const double a = c.coefficients[c.layout.IndexOf(w.involved[0])];
+    const double b = c.coefficients[c.layout.IndexOf(w.involved[1])];
+    EXPECT_NEAR(std::abs(a), 1.0, 0.05);
+    EXPECT_NEAR(a, b, 0.05) << "a sum";
+    EXPECT_LT(std::abs(c.value - c.coefficients.dot(c.layout.Gather(truth_))), kSigmas * c.std)
         << c.Describe();
     ++sums_checked;
   }
   EXPECT_EQ(sums_checked, 2);
   // The one parameter in no weak direction is determined on its own.
-  const double roll_sigma = std::sqrt(r.nonlinear->covariance_rad2(geo::kPosRoll, geo::kPosRoll));
-  EXPECT_LT(std::abs(r.nonlinear->errors_rad[geo::kPosRoll] - truth_[geo::kPosRoll]),
+  const int roll = r.nonlinear->layout.IndexOf(geo::Term::kPosRoll);
+  const double roll_sigma = std::sqrt(r.nonlinear->covariance(roll, roll));
+  EXPECT_LT(std::abs(geo::At(r.nonlinear->values, geo::Term::kPosRoll) -
+                     geo::At(truth_, geo::Term::kPosRoll)),
             kSigmas * roll_sigma);
 }
 

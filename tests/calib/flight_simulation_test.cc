@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "calib/synthetic.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/units.h"
 
@@ -16,8 +17,7 @@ using geo::kRadPerDeg;
 geo::Scenario OneLine(int count) {
   geo::Scenario s;
   s.control_points = {{"P", {45 * kRadPerDeg, 125 * kRadPerDeg, 100}, 0}};
-  s.truth_rad << 0.3 * kRadPerDeg, -0.05 * kRadPerDeg, 0.2 * kRadPerDeg, -0.2 * kRadPerDeg,
-      0.1 * kRadPerDeg;
+  s.truth = testing::PaperTable1Errors();
   geo::Segment seg;
   seg.route = std::string("L1");  // (not = "L1": GCC 12 warns falsely, -Wrestrict)
   seg.target = std::string("P");
@@ -35,7 +35,7 @@ TEST(FlyScenario, EveryNoiseFreeSightingGeolocatesOntoItsPointWithTheTrueErrors)
   s.segments[0].attitude.pitch.mean_rad = 1 * kRadPerDeg;
   const SimulatedFlight flight = FlyScenario(s, 7);
   ASSERT_EQ(flight.problem.observations.size(), 50u);
-  const geo::Geolocator truth(s.truth_rad), before;
+  const geo::Geolocator truth(s.truth), before;
   const geo::EnuFrame frame(s.control_points[0].position);
   for (const Observation& o : flight.problem.observations) {
     EXPECT_LT(frame.EnuFromEcef(truth.LocateInEcef(o.sighting)).norm(), 1e-6);

@@ -12,17 +12,17 @@ namespace eocal::calib {
 namespace {
 
 using geo::kRadPerDeg;
-using Jet5 = ceres::Jet<double, geo::kNumParameters>;
+using Jet5 = ceres::Jet<double, 5>;
 
 // The exact model's Jacobian of the target offset in NED with respect to
 // the five errors at zero error, by automatic differentiation of the one model.
 Eigen::Matrix<double, 3, 5> ExactJacobianAtZero(const geo::Sighting& s,
                                                 const Eigen::Vector3d& lever) {
   const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-  Jet5 zero[geo::kNumParameters];
-  for (int k = 0; k < geo::kNumParameters; ++k) zero[k] = Jet5(0.0, k);
+  geo::SensorVectorT<Jet5> zero = geo::SensorVectorT<Jet5>::Zero();
+  for (int k = 0; k < 5; ++k) geo::At(zero, geo::kPaperAngles[k]) = Jet5(0.0, k);
   const geo::Vector3<Jet5> offset =
-      geo::TargetOffsetInNed(geo::GeometryOf(s, p), geo::MisalignmentFrom(zero), lever);
+      geo::TargetOffsetInNed(geo::GeometryOf(s, p), geo::SensorModelFrom(zero), lever);
   Eigen::Matrix<double, 3, 5> j;
   for (int i = 0; i < 3; ++i) j.row(i) = offset[i].v.transpose();
   return j;
@@ -63,7 +63,7 @@ TEST(PaperLinearBlock, YIsTheMisfitOfTheUncorrectedModel) {
   s.range_m = 4000;
   const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d t = geo::TargetInEcef(s, p, geo::InstallationErrors::Zero().eval().data(), zero);
+  const Eigen::Vector3d t = geo::TargetInEcef(s, p, geo::SensorModel{}, zero);
   EXPECT_LT(PaperLinearBlock(s, p, t, zero).y.norm(), 1e-6);
   const Eigen::Vector3d north_in_ecef = geo::EcefFromNed(s.lat_rad, s.lon_rad).col(0);
   EXPECT_TRUE(PaperLinearBlock(s, p, t + 12.0 * north_in_ecef, zero)
@@ -73,7 +73,7 @@ TEST(PaperLinearBlock, YIsTheMisfitOfTheUncorrectedModel) {
 TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {
   const ControlPoint cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
-  const geo::InstallationErrors truth = testing::PaperTable1Errors();
+  const geo::SensorVector truth = testing::PaperTable1Errors();
   geo::SightingNoise no_noise;
   no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
   const CalibrationProblem problem =
@@ -82,8 +82,9 @@ TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {
   EXPECT_EQ(linear.rank, 5);
   // Dropped second-order terms are ~ |d|^2 ~ (0.3 deg)^2 = 2.7e-5 rad
   // (0.0016 deg) relative to the first-order ones.
-  for (int k = 0; k < geo::kNumParameters; ++k) {
-    EXPECT_NEAR(linear.errors_rad[k], truth[k], 0.005 * kRadPerDeg) << geo::kParameters[k].key;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(linear.angles_rad[k], geo::At(truth, geo::kPaperAngles[k]), 0.005 * kRadPerDeg)
+        << geo::KeyOf(geo::kPaperAngles[k]);
   }
 }
 

@@ -34,16 +34,16 @@ TEST_F(PaperFlightMonteCarlo, NonlinearRmseIsWithinFifteenPercentOfTheCramerRaoB
   const MonteCarloSummary& m = *summary_;
   EXPECT_EQ(m.solve_sightings, 260u);
   EXPECT_EQ(m.nonlinear.failures, 0);
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    EXPECT_NEAR(m.nonlinear.rmse_rad[p.index] / m.crlb_std_rad[p.index], 1.0, 0.15) << p.key;
+  for (int k = 0; k < m.layout.size(); ++k) {
+    EXPECT_NEAR(m.nonlinear.rmse[k] / m.crlb_std[k], 1.0, 0.15) << geo::KeyOf(m.layout.term(k));
   }
 }
 
 TEST_F(PaperFlightMonteCarlo, PlansPredictedStdAgreesWithTheMonteCarloRmse) {
   const PlanSummary plan = PlanFlight(*scenario_, scenario_->seed);
-  for (const geo::ParameterInfo& p : geo::kParameters) {
-    EXPECT_NEAR(summary_->nonlinear.rmse_rad[p.index] / plan.predicted_std_rad[p.index], 1.0, 0.20)
-        << p.key;
+  for (int k = 0; k < plan.layout.size(); ++k) {
+    EXPECT_NEAR(summary_->nonlinear.rmse[k] / plan.predicted_std[k], 1.0, 0.20)
+        << geo::KeyOf(plan.layout.term(k));
   }
   // The level lines leave pos_yaw and gimbal_azimuth poorly separated, and plan says so.
   ASSERT_EQ(plan.observability.weak_directions.size(), 1u);
@@ -56,8 +56,8 @@ TEST_F(PaperFlightMonteCarlo, CorrectionReducesTheValidationErrorAndConvergenceI
   EXPECT_LT(m.after_nonlinear_huber.rms_m, m.before.rms_m);
   EXPECT_LT(m.after_nonlinear_huber.mean_m, 0.5 * m.before.mean_m);
   ASSERT_EQ(m.convergence_sightings.back(), 260u);
-  for (int k = 0; k < geo::kNumParameters; ++k) {
-    EXPECT_LT(m.convergence_rmse_rad.back()[k], m.convergence_rmse_rad.front()[k]);
+  for (int k = 0; k < m.layout.size(); ++k) {
+    EXPECT_LT(m.convergence_rmse.back()[k], m.convergence_rmse.front()[k]);
   }
 }
 
@@ -69,8 +69,8 @@ TEST(MonteCarlo, ResultsDoNotDependOnTheNumberOfThreads) {
   MonteCarloOptions three = one;
   three.threads = 3;
   const MonteCarloSummary a = RunMonteCarlo(s, one), b = RunMonteCarlo(s, three);
-  EXPECT_EQ(a.nonlinear.rmse_rad, b.nonlinear.rmse_rad);
-  EXPECT_EQ(a.linear.bias_rad, b.linear.bias_rad);
+  EXPECT_EQ(a.nonlinear.rmse, b.nonlinear.rmse);
+  EXPECT_EQ(a.linear->bias, b.linear->bias);
   EXPECT_EQ(a.after_nonlinear_huber.rms_m, b.after_nonlinear_huber.rms_m);
 }
 

@@ -14,7 +14,7 @@ TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
   // Propagated to first order vs. 20000 noisy geo-locations of one sighting.
   const ControlPoint cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
-  const geo::InstallationErrors truth = testing::PaperTable1Errors();
+  const geo::SensorVector truth = testing::PaperTable1Errors();
   const geo::Sighting s = SightingOf(testing::PoseAt(frame, 2500, -1500, 3000, 3, 1, 75),
                                      frame.origin_in_ecef_m(), truth);
   const geo::SightingNoise noise;

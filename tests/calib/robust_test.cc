@@ -16,7 +16,7 @@ class Robust : public ::testing::Test {
  protected:
   ControlPoint cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
-  geo::InstallationErrors truth_ = testing::PaperTable1Errors();
+  geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;
 
   static CalibrateOptions WithLoss(Loss loss) {
@@ -29,9 +29,10 @@ class Robust : public ::testing::Test {
   // Largest |estimate - truth| / sigma over the five angles.
   double WorstSigmas(const EstimateReport& r) const {
     double worst = 0;
-    for (int k = 0; k < geo::kNumParameters; ++k) {
-      worst = std::max(worst, std::abs(r.errors_rad[k] - truth_[k]) /
-                                  std::sqrt(r.covariance_rad2(k, k)));
+    for (int k = 0; k < r.layout.size(); ++k) {
+      const geo::Term t = r.layout.term(k);
+      worst = std::max(worst, std::abs(geo::At(r.values, t) - geo::At(truth_, t)) /
+                                  std::sqrt(r.covariance(k, k)));
     }
     return worst;
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "eocal/calib/problem.h"
+#include "eocal/calib/sensor_config.h"
 #include "eocal/calib/simulation.h"
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
@@ -15,12 +16,12 @@ namespace eocal::calib::testing {
 
 using geo::kRadPerDeg;
 
-/// The paper's Table 1 installation errors (section 3.1.2).
-inline geo::InstallationErrors PaperTable1Errors() {
-  geo::InstallationErrors e;
-  e << 0.3 * kRadPerDeg, -0.05 * kRadPerDeg, 0.2 * kRadPerDeg, -0.2 * kRadPerDeg,
-      0.1 * kRadPerDeg;
-  return e;
+/// The paper's Table 1 installation errors (section 3.1.2); every other term 0.
+inline geo::SensorVector PaperTable1Errors() { return geo::PaperAnglesDeg(0.3, -0.05, 0.2, -0.2, 0.1); }
+
+/// The paper's five angles of `values`, as a vector over the default layout.
+inline Eigen::VectorXd Angles(const geo::SensorVector& values) {
+  return ParameterLayout::PaperAngles().Gather(values);
 }
 
 /// A platform pose `east_m`, `north_m` from the point `origin`, at `height_m`
@@ -76,7 +77,7 @@ inline std::vector<geo::Sighting> LevelOneHeadingPoses(const geo::EnuFrame& fram
 /// `truth`, plus `noise` (one draw per measurement from `seed`).
 inline CalibrationProblem MakeProblem(const ControlPoint& point,
                                       const std::vector<geo::Sighting>& poses,
-                                      const geo::InstallationErrors& truth,
+                                      const geo::SensorVector& truth,
                                       const geo::SightingNoise& noise, std::uint64_t seed) {
   CalibrationProblem p;
   p.control_points = {point};

@@ -24,11 +24,11 @@ TEST(Validate, StatisticsOfKnownOffsetsAreTheTablesDefinitions) {
   for (int i = 0; i < 2; ++i) {
     Observation o;
     o.sighting = SightingOf(testing::PoseAt(frame, 2000, 1000 * i, 3000, 0, 0, 0),
-                            frame.origin_in_ecef_m(), geo::InstallationErrors::Zero());
+                            frame.origin_in_ecef_m(), geo::SensorVector::Zero());
     o.control_point = i;
     p.observations.push_back(o);
   }
-  const ValidationStatistics s = Validate(p, {0, 1}, geo::InstallationErrors::Zero());
+  const ValidationStatistics s = Validate(p, {0, 1}, geo::SensorVector::Zero());
   EXPECT_EQ(s.n, 2u);
   EXPECT_NEAR(s.rms_m, std::sqrt(17.0), 1e-6);
   EXPECT_NEAR(s.mean_m, 1.0, 1e-6);

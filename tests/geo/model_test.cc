@@ -32,7 +32,7 @@ Geodetic PlatformOf(const Sighting& s) { return {s.lat_rad, s.lon_rad, s.height_
 
 // The target's east, north, up (metres) from the platform.
 Eigen::Vector3d EnuOffset(const Sighting& s,
-                          const InstallationErrors& errors = InstallationErrors::Zero(),
+                          const SensorVector& errors = SensorVector::Zero(),
                           const Eigen::Vector3d& lever = Eigen::Vector3d::Zero()) {
   return EnuFrame(PlatformOf(s)).EnuFromEcef(Geolocator(errors, lever).LocateInEcef(s));
 }
@@ -102,7 +102,7 @@ TEST(Model, RightAzimuthLooksEastAndRollRightTiltsTheNadirWest) {
 // Each installation error, for a geometry where its effect is plain: the
 // target moves by range * sin(error) in the expected direction.
 struct ErrorCase {
-  Parameter parameter;
+  Term parameter;
   double gimbal_pitch_deg;  // 0 = nadir, 90 = forward
   Eigen::Vector3d unit_shift_enu;
 };
@@ -113,37 +113,37 @@ TEST_P(InstallationErrorEffect, MovesTheTargetTheExpectedWay) {
   const ErrorCase c = GetParam();
   constexpr double kRange_m = 3000, kError = 0.5 * kRad;
   const Sighting s = LevelNorthbound(0, c.gimbal_pitch_deg, kRange_m);
-  InstallationErrors errors = InstallationErrors::Zero();
-  errors[c.parameter] = kError;
+  SensorVector errors = SensorVector::Zero();
+  At(errors, c.parameter) = kError;
   const Eigen::Vector3d shift = EnuOffset(s, errors) - EnuOffset(s);
   const Eigen::Vector3d expected = kRange_m * std::sin(kError) * c.unit_shift_enu;
   // The rest of the shift is second order: range * (1 - cos(error)).
   const double second_order_m = kRange_m * (1 - std::cos(kError)) + kPositionTolerance_m;
-  EXPECT_NEAR(shift.x(), expected.x(), second_order_m) << kParameters[c.parameter].key;
-  EXPECT_NEAR(shift.y(), expected.y(), second_order_m) << kParameters[c.parameter].key;
-  EXPECT_NEAR(shift.z(), expected.z(), second_order_m) << kParameters[c.parameter].key;
+  EXPECT_NEAR(shift.x(), expected.x(), second_order_m) << KeyOf(c.parameter);
+  EXPECT_NEAR(shift.y(), expected.y(), second_order_m) << KeyOf(c.parameter);
+  EXPECT_NEAR(shift.z(), expected.z(), second_order_m) << KeyOf(c.parameter);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     FiveErrors, InstallationErrorEffect,
     ::testing::Values(
         // POS yaw turns a forward line of sight to the east (clockwise seen from above).
-        ErrorCase{kPosYaw, 90, Eigen::Vector3d(1, 0, 0)},
+        ErrorCase{Term::kPosYaw, 90, Eigen::Vector3d(1, 0, 0)},
         // POS pitch tips the nadir forward: north.
-        ErrorCase{kPosPitch, 0, Eigen::Vector3d(0, 1, 0)},
+        ErrorCase{Term::kPosPitch, 0, Eigen::Vector3d(0, 1, 0)},
         // POS roll rolls the right wing down: the nadir leans west.
-        ErrorCase{kPosRoll, 0, Eigen::Vector3d(-1, 0, 0)},
+        ErrorCase{Term::kPosRoll, 0, Eigen::Vector3d(-1, 0, 0)},
         // Gimbal azimuth turns a forward line of sight to the right: east.
-        ErrorCase{kGimbalAzimuth, 90, Eigen::Vector3d(1, 0, 0)},
+        ErrorCase{Term::kGimbalAzimuth, 90, Eigen::Vector3d(1, 0, 0)},
         // Gimbal pitch tips the nadir toward the nose: north.
-        ErrorCase{kGimbalPitch, 0, Eigen::Vector3d(0, 1, 0)}),
-    [](const auto& info) { return std::string(kParameters[info.param.parameter].key); });
+        ErrorCase{Term::kGimbalPitch, 0, Eigen::Vector3d(0, 1, 0)}),
+    [](const auto& info) { return std::string(KeyOf(info.param.parameter)); });
 
 TEST(Model, YawAndAzimuthErrorsDoNotMoveANadirSighting) {
   const Sighting s = LevelNorthbound(0, 0, 3000);
-  for (const Parameter p : {kPosYaw, kGimbalAzimuth}) {
-    InstallationErrors errors = InstallationErrors::Zero();
-    errors[p] = 0.5 * kRad;
+  for (const Term p : {Term::kPosYaw, Term::kGimbalAzimuth}) {
+    SensorVector errors = SensorVector::Zero();
+    At(errors, p) = 0.5 * kRad;
     EXPECT_LT((EnuOffset(s, errors) - EnuOffset(s)).norm(), kPositionTolerance_m);
   }
 }
@@ -152,7 +152,7 @@ TEST(Model, LeverArmShiftsTheTargetByTheBodyOffset) {
   // Level, heading north: body x = north, y = east, z = down.
   const Sighting s = LevelNorthbound(0, 0, 3000);
   const Eigen::Vector3d lever(2.0, -1.0, 0.5);
-  const Eigen::Vector3d shift = EnuOffset(s, InstallationErrors::Zero(), lever) - EnuOffset(s);
+  const Eigen::Vector3d shift = EnuOffset(s, SensorVector::Zero(), lever) - EnuOffset(s);
   EXPECT_TRUE(shift.isApprox(Eigen::Vector3d(-1.0, 2.0, -0.5), 1e-9)) << shift.transpose();
 }
 
@@ -173,19 +173,19 @@ TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatrices) {
     s.gimbal_azimuth_rad = angle(rng);
     s.gimbal_pitch_rad = angle(rng) / 2;
     s.range_m = 4000;
-    InstallationErrors e;
-    for (int k = 0; k < kNumParameters; ++k) e[k] = small(rng);
+    SensorVector e;
+    for (int k = 0; k < kNumTerms; ++k) e[k] = small(rng);
     const Eigen::Vector3d lever(small(rng), small(rng), small(rng));
 
     const Eigen::Vector3d p = EcefFromGeodetic(PlatformOf(s));
     const Matrix3<double> m_gp = RotZ(s.lon_rad) * RotY(-s.lat_rad - std::numbers::pi / 2);
-    const Matrix3<double> m_pb = RotZ(e[kPosYaw]) * RotY(e[kPosPitch]) * RotX(e[kPosRoll]) *
+    const Matrix3<double> m_pb = RotZ(At(e, Term::kPosYaw)) * RotY(At(e, Term::kPosPitch)) * RotX(At(e, Term::kPosRoll)) *
                                  RotZ(s.yaw_rad) * RotY(s.pitch_rad) * RotX(s.roll_rad);
-    const Matrix3<double> m_bv = RotZ(e[kGimbalAzimuth]) * RotY(e[kGimbalPitch]) *
+    const Matrix3<double> m_bv = RotZ(At(e, Term::kGimbalAzimuth)) * RotY(At(e, Term::kGimbalPitch)) *
                                  RotZ(s.gimbal_azimuth_rad) * RotY(s.gimbal_pitch_rad);
     const Eigen::Vector3d expected =
         p + m_gp * m_pb * (lever + m_bv * Eigen::Vector3d(0, 0, s.range_m));
-    EXPECT_LT((TargetInEcef(s, p, e.data(), lever) - expected).norm(), 1e-8);
+    EXPECT_LT((TargetInEcef(s, p, SensorModelFrom(e), lever) - expected).norm(), 1e-8);
     EXPECT_LT((Geolocator(e, lever).LocateInEcef(s) - expected).norm(), 1e-8);
   }
 }

@@ -24,10 +24,10 @@ TEST(PointAt, ReadingFedBackThroughTheModelHitsTheTarget) {
     pose.roll_rad = 20 * kRad * u(rng);
     pose.pitch_rad = 5 * kRad * u(rng);
     pose.yaw_rad = 180 * kRad * u(rng);
-    InstallationErrors e;
-    for (int k = 0; k < kNumParameters; ++k) e[k] = 3 * kRad * u(rng);
+    SensorVector e;
+    for (int k = 0; k < kNumTerms; ++k) e[k] = 3 * kRad * u(rng);
     const Eigen::Vector3d lever(0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
-    const Misalignment<double> m = MisalignmentFrom(e.data());
+    const SensorModel m = SensorModelFrom(e);
     const Eigen::Vector3d platform = EcefFromGeodetic({pose.lat_rad, pose.lon_rad, pose.height_m});
 
     const GimbalReading<double> r = PointAt(pose, platform, target, m, lever);
@@ -49,7 +49,7 @@ TEST(PointAt, StraightDownReadsZeroPitchAndTheHeightAsRange) {
   const Eigen::Vector3d platform = EcefFromGeodetic({pose.lat_rad, pose.lon_rad, 2000});
   const Eigen::Vector3d below = EcefFromGeodetic({pose.lat_rad, pose.lon_rad, 500});
   const GimbalReading<double> r =
-      PointAt(pose, platform, below, Misalignment<double>{}, Eigen::Vector3d::Zero().eval());
+      PointAt(pose, platform, below, SensorModel{}, Eigen::Vector3d::Zero().eval());
   EXPECT_NEAR(r.gimbal_pitch_rad, 0.0, 1e-7);
   EXPECT_NEAR(r.range_m, 1500, 1e-6);
 }

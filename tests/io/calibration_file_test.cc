@@ -38,13 +38,13 @@ TEST(CalibrationFile, ReadsTheContractsExample) {
   TempDir dir;
   const CalibrationFile c = ReadCalibrationFile(dir.Write("c.yaml", kContractExample));
   EXPECT_EQ(c.method, "nonlinear");
-  EXPECT_DOUBLE_EQ(c.parameters_rad[geo::kPosYaw], 0.206 * kRad);
-  EXPECT_DOUBLE_EQ(c.parameters_rad[geo::kPosPitch], -0.198 * kRad);
-  EXPECT_DOUBLE_EQ(c.parameters_rad[geo::kPosRoll], -0.098 * kRad);
-  EXPECT_DOUBLE_EQ(c.parameters_rad[geo::kGimbalAzimuth], 0.061 * kRad);
-  EXPECT_DOUBLE_EQ(c.parameters_rad[geo::kGimbalPitch], 0.097 * kRad);
-  ASSERT_TRUE(c.std_rad.has_value());
-  EXPECT_DOUBLE_EQ((*c.std_rad)[geo::kGimbalPitch], 0.05 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosYaw), 0.206 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosPitch), -0.198 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosRoll), -0.098 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalAzimuth), 0.061 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalPitch), 0.097 * kRad);
+  ASSERT_TRUE(c.std.has_value());
+  EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kGimbalPitch), 0.05 * kRad);
   ASSERT_TRUE(c.correlation.has_value());
   EXPECT_EQ((*c.correlation)(3, 4), -0.9);
   ASSERT_EQ(c.warnings.size(), 1u);
@@ -59,9 +59,10 @@ TEST(CalibrationFile, WriteThenReadGivesTheSameCalibration) {
   TempDir dir;
   CalibrationFile c;
   c.method = "linear";
-  c.parameters_rad << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 1e-7;
-  c.std_rad = geo::InstallationErrors::Constant(0.01 * kRad);
-  c.correlation = Eigen::Matrix<double, 5, 5>::Identity();
+  c.values << 0.206 * kRad, -0.198 * kRad, -0.098 * kRad, 0.061 * kRad, 1e-7;
+  c.estimated.assign(geo::kPaperAngles.begin(), geo::kPaperAngles.end());
+  c.std = geo::SensorVector::Constant(0.01 * kRad);
+  c.correlation = Eigen::MatrixXd::Identity(5, 5);
   (*c.correlation)(0, 3) = (*c.correlation)(3, 0) = -0.987654321;
   c.warnings = {"a warning: with a colon", "another \"quoted\" one"};
   c.outliers = {{57, "P3", 412.3}, {60, "", 99.5}};
@@ -72,9 +73,9 @@ TEST(CalibrationFile, WriteThenReadGivesTheSameCalibration) {
 
   const CalibrationFile back = ReadCalibrationFile(dir / "c.yaml");
   EXPECT_EQ(back.method, "linear");
-  for (int i = 0; i < geo::kNumParameters; ++i) {
-    EXPECT_DOUBLE_EQ(back.parameters_rad[i], c.parameters_rad[i]);
-    EXPECT_DOUBLE_EQ((*back.std_rad)[i], (*c.std_rad)[i]);
+  for (int i = 0; i < geo::kNumTerms; ++i) {
+    EXPECT_DOUBLE_EQ(back.values[i], c.values[i]);
+    EXPECT_DOUBLE_EQ((*back.std)[i], (*c.std)[i]);
   }
   EXPECT_EQ(*back.correlation, *c.correlation);  // written exactly
   EXPECT_EQ(back.warnings, c.warnings);
@@ -87,7 +88,7 @@ TEST(CalibrationFile, WriteThenReadGivesTheSameCalibration) {
 
 TEST(CalibrationFile, WritesDegreesInTheirShortestForm) {
   CalibrationFile c;
-  c.parameters_rad[geo::kPosYaw] = 0.25 * kRad;
+  geo::At(c.values, geo::Term::kPosYaw) = 0.25 * kRad;
   EXPECT_THAT(CalibrationYaml(c), HasSubstr("pos_yaw: 0.25\n"));
   EXPECT_THAT(CalibrationYaml(c), HasSubstr("warnings: []\n"));
 }

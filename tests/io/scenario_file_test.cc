@@ -22,7 +22,7 @@ TEST(ScenarioFile, ReadsThePaperFlight) {
   ASSERT_EQ(s.control_points.size(), 4u);
   EXPECT_EQ(s.control_points[2].id, "P3");
   EXPECT_DOUBLE_EQ(s.control_points[2].position.lat_rad, 44.9523944 * geo::kRadPerDeg);
-  EXPECT_DOUBLE_EQ(s.truth_rad[geo::kPosYaw], 0.206 * geo::kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(s.truth, geo::Term::kPosYaw), 0.206 * geo::kRadPerDeg);
   ASSERT_EQ(s.segments.size(), 8u);
   EXPECT_EQ(s.segments[0].route, "L1");
   EXPECT_FALSE(s.segments[0].validate);

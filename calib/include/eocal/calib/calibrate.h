@@ -11,6 +11,7 @@
 #include "eocal/calib/linear_estimator.h"
 #include "eocal/calib/nonlinear_estimator.h"
 #include "eocal/calib/observability.h"
+#include "eocal/calib/sensor_config.h"
 #include "eocal/calib/validation.h"
 
 namespace eocal::calib {
@@ -31,12 +32,16 @@ struct CalibrateOptions {
   /// Which estimates to compute. kNonlinear and kBoth both solve linearly
   /// first (the seed); kBoth also reports the linear estimate.
   Method method = Method::kBoth;
+  /// Which terms are estimated (default: the paper's five angles) and the
+  /// values of the others (default: zero).
+  SensorConfig sensor;
   /// Input noise of the sightings (default: the paper's Table 1).
   SightingNoise noise;
   /// Routes held out of the solve and used only to validate.
   std::vector<std::string> holdout_routes;
-  /// The linear and nonlinear estimates are cross-checked: a difference of
-  /// more than this many (nonlinear) standard deviations in any angle warns.
+  /// When the free terms are the paper's five angles, the linear and
+  /// nonlinear estimates are cross-checked: a difference of more than this
+  /// many (nonlinear) standard deviations in any angle warns.
   double cross_check_sigmas = 3;
   /// The variance factor warns when outside 1 +/- this many standard
   /// deviations of its chi-square distribution (sqrt(2 / dof)); 3.29 is the
@@ -49,18 +54,25 @@ struct CalibrateOptions {
 
 /// An estimate and how geo-location fares with it.
 struct EstimateReport {
-  geo::InstallationErrors errors_rad = geo::InstallationErrors::Zero();
-  Matrix5d covariance_rad2 = Matrix5d::Zero();
+  /// Every term: the estimate of the free ones, the held values of the rest.
+  geo::SensorVector values = geo::SensorVector::Zero();
+  ParameterLayout layout;      ///< the estimated terms, the order of `covariance`
+  Eigen::MatrixXd covariance;  ///< of the estimated terms (internal units^2)
   ValidationStatistics fit_after;      ///< on the solve set
   ValidationStatistics holdout_after;  ///< on the held-out routes (n = 0 if none)
+
+  /// Each term's 1-sigma (internal units; 0 for a held term).
+  geo::SensorVector Std() const { return StdOf(layout, covariance); }
 };
 
 struct CalibrationResult {
   std::vector<std::size_t> solve_set;    ///< indices into problem.observations
   std::vector<std::size_t> holdout_set;
-  LinearSummary linear_summary;          ///< always computed (the seed)
+  LinearSummary linear_summary;          ///< computed whenever an angle is free (the seed)
   std::optional<NonlinearSummary> nonlinear_summary;
-  std::optional<EstimateReport> linear;     ///< when the method asks for it
+  /// When the method asks for it and the free terms are the paper's five
+  /// angles (otherwise the linear estimate is only the nonlinear one's seed).
+  std::optional<EstimateReport> linear;
   std::optional<EstimateReport> nonlinear;  ///< when the method asks for it
   ValidationStatistics fit_before, holdout_before;
   Observability observability;
@@ -77,11 +89,12 @@ struct CalibrationResult {
 };
 
 /// Calibrates from `problem`. Throws CalibrationError when the solve set
-/// cannot determine the errors (fewer than 3 sightings, or fewer than 3
-/// distinct platform poses), or when the nonlinear solve or its covariance
-/// fails and the linear estimate is not sound either (see
+/// cannot determine the terms (fewer sightings than the free terms need,
+/// or fewer than 3 distinct platform poses), or when the nonlinear solve or
+/// its covariance fails and the linear estimate is not sound either (see
 /// nonlinear_failure), and eocal::InputError when a held-out route has no
-/// sighting. No estimate it returns holds a NaN or an infinity.
+/// sighting or the linear method is asked for terms other than the paper's
+/// five angles. No estimate it returns holds a NaN or an infinity.
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options);
 
 }  // namespace eocal::calib

@@ -2,20 +2,22 @@
 // flight planner are made of.
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
-#include "eocal/calib/linear_estimator.h"
 #include "eocal/calib/problem.h"
+#include "eocal/calib/sensor_config.h"
 
 namespace eocal::calib {
 
-/// sum_i J_i^T S_i^-1 J_i (1/rad^2) over the observations: J_i the 3x5
-/// Jacobian of observation i's target (east, north, up at its control
-/// point, metres) with respect to the five errors at `errors_rad`, S_i its
-/// covariance (SightingCovariances). For normal noise its inverse is the
-/// Cramer-Rao bound of any unbiased estimator of the five errors.
-Matrix5d FisherInformation(const CalibrationProblem& problem,
-                           const std::vector<Eigen::Matrix3d>& covariances,
-                           const geo::InstallationErrors& errors_rad);
+/// sum_i J_i^T S_i^-1 J_i (1 / internal unit^2) over the observations, over
+/// the free terms of `config` at its values: J_i the Jacobian of observation
+/// i's target (east, north, up at its control point, metres), S_i its
+/// covariance (SightingCovariances). The same residuals as the solve (the
+/// Bundle). For normal noise its inverse is the Cramer-Rao bound of any
+/// unbiased estimator of the free terms.
+Eigen::MatrixXd FisherInformation(const CalibrationProblem& problem,
+                                  const std::vector<Eigen::Matrix3d>& covariances,
+                                  const SensorConfig& config);
 
 }  // namespace eocal::calib

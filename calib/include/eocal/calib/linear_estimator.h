@@ -27,17 +27,28 @@
 
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/problem.h"
-#include "eocal/geo/installation_errors.h"
+#include "eocal/calib/sensor_config.h"
+#include "eocal/geo/sensor_model.h"
 
 namespace eocal::calib {
 
-using Matrix5d = Eigen::Matrix<double, geo::kNumParameters, geo::kNumParameters>;
-using Vector5d = Eigen::Matrix<double, geo::kNumParameters, 1>;
+/// The paper's method knows five angles, in geo::kPaperAngles order; these
+/// small types are its own (everything else works over a ParameterLayout).
+using Matrix5d = Eigen::Matrix<double, 5, 5>;
+using Vector5d = Eigen::Matrix<double, 5, 1>;
+
+/// The paper's five angles of `values`, in geo::kPaperAngles order.
+Vector5d PaperAnglesOf(const geo::SensorVector& values);
+/// `values` with the paper's five angles replaced by `angles_rad`.
+geo::SensorVector WithPaperAngles(geo::SensorVector values, const Vector5d& angles_rad);
+/// Where a nonlinear solve of `config` starts from the linear estimate
+/// `angles_rad`: the config's values, with its free angles replaced.
+geo::SensorVector SeedFromLinear(const SensorConfig& config, const Vector5d& angles_rad);
 
 /// One sighting's block of the linear system: X (3 x 5) and y (3), in NED
 /// at the platform (metres per radian, metres).
 struct LinearBlock {
-  Eigen::Matrix<double, 3, geo::kNumParameters> x;
+  Eigen::Matrix<double, 3, 5> x;
   Eigen::Vector3d y;
 };
 
@@ -55,8 +66,9 @@ struct LinearOptions {
 };
 
 struct LinearSummary {
-  geo::InstallationErrors errors_rad = geo::InstallationErrors::Zero();
-  /// Covariance of errors_rad (rad^2) propagated from the input noise
+  /// The five angles (radians, geo::kPaperAngles order).
+  Vector5d angles_rad = Vector5d::Zero();
+  /// Covariance of angles_rad (rad^2) propagated from the input noise
   /// through the least-squares solution (the "sandwich" G X^T S X G, with
   /// S the sightings' covariances): the paper's estimator is unweighted, so
   /// its precision is not (X^T W X)^-1.

@@ -7,7 +7,7 @@
 
 #include "eocal/calib/problem.h"
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting.h"
 #include "eocal/geo/sighting_noise.h"
 #include "eocal/geo/wgs84.h"
@@ -18,12 +18,12 @@ using geo::SightingNoise;
 
 /// The 3x3 covariance (m^2) of a sighting's geo-located target in the
 /// east-north-up frame `frame`, propagated to first order from `noise`
-/// through the model (with `errors_rad` applied), plus `extra_sigma_m`^2 on
+/// through the model (with the sensor terms `terms` applied), plus `extra_sigma_m`^2 on
 /// each axis (the control point's survey uncertainty). The platform
 /// position's derivatives come from GeographicLib (the radii of curvature
 /// and the local axes); the rest is the model, differentiated by Jets.
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
-                                      const geo::InstallationErrors& errors_rad,
+                                      const geo::SensorVector& terms,
                                       const Eigen::Vector3d& lever_arm_in_body_m,
                                       const SightingNoise& noise, double extra_sigma_m = 0);
 
@@ -32,14 +32,16 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
 /// and metres).
 Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
-                                                const geo::InstallationErrors& errors_rad,
+                                                const geo::SensorVector& terms,
                                                 const Eigen::Vector3d& lever_arm_in_body_m);
 
 /// Each observation's target covariance (m^2) in its control point's
-/// east-north-up frame, propagated at zero installation error: the errors
-/// are milliradians, which change the propagation by parts in a thousand
-/// (and a few percent at 3 degrees), so both estimators share it.
+/// east-north-up frame, propagated with the sensor terms `at` (their held
+/// values; the installation angles are milliradians, which change the
+/// propagation by parts in a thousand and a few percent at 3 degrees, so
+/// they are taken as zero and both estimators share it).
 std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
-                                                 const SightingNoise& noise);
+                                                 const SightingNoise& noise,
+                                                 const geo::SensorVector& at = geo::SensorVector::Zero());
 
 }  // namespace eocal::calib

@@ -1,53 +1,35 @@
-// The nonlinear estimate: Ceres on the exact model, whitened by each
-// sighting's propagated covariance, with a robust loss, seeded by the linear
-// estimate.
+// The nonlinear estimate: Ceres on the exact model (the Bundle), whitened by
+// each sighting's propagated covariance, with a robust loss and iterated
+// outlier rejection, seeded by the linear estimate; its covariance.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "eocal/calib/linear_estimator.h"
+#include "eocal/calib/bundle.h"
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/problem.h"
+#include "eocal/calib/sensor_config.h"
 
 namespace eocal::calib {
 
-enum class Loss {
-  kNone,    ///< plain least squares
-  kHuber,   ///< quadratic up to the scale, linear beyond
-  kCauchy,  ///< quadratic up to the scale, logarithmic beyond: far outliers count for ~nothing
-};
-
-/// "none", "huber", "cauchy".
-const char* LossName(Loss loss);
-
 struct NonlinearOptions {
   Loss loss = Loss::kHuber;
-  /// Scale of the robust loss, on the norm of the whitened 3-D residual
-  /// (dimensionless, in standard deviations). Ceres' HuberLoss(a) and
-  /// CauchyLoss(a) take it as the threshold on the norm, not its square.
-  /// 3.0: a clean sighting's whitened norm is below it 97 % of the time
-  /// (chi-square, 3 degrees of freedom: P(chi2 < 9) = 0.971), so the loss
-  /// leaves good data nearly untouched.
+  /// Scale of the robust loss (BundleOptions::loss_scale).
   double loss_scale = 3.0;
   /// After the solve a sighting whose whitened squared residual exceeds this
   /// is listed as an outlier: the chi-square 99.9 % point for 3 degrees of
   /// freedom, so about 1 clean sighting in 1000 is listed by chance.
   double outlier_chi_square = 16.266;
-  /// The covariance treats directions of the information matrix whose
-  /// eigenvalue is below this fraction of the largest as its null space: when
-  /// there are any, ceres::Covariance uses DENSE_SVD with null_space_rank -1
-  /// (their variance is not determined, and the warnings say so); otherwise
-  /// SPARSE_QR.
+  /// The covariance treats directions of the information (scaled by each
+  /// term's characteristic size, so that units do not matter) whose
+  /// eigenvalue is below this fraction of the largest as its null space:
+  /// they carry no variance there, and the warnings say so.
   double null_space_tolerance = 1e-12;
-  /// A zero-mean normal prior on each angle with this standard deviation
-  /// (ceres::NormalPrior). Installation errors are a few milliradians
-  /// (the paper's section 2.4.1), so 10 deg says nothing about any direction
-  /// the data determines (its information, 33 rad^-2, is ~1e-5 of theirs)
-  /// but stops the solver drifting along one it does not, where it stays at
-  /// zero as in the linear minimum-norm solution. 0 disables it.
-  double prior_std_rad = 10 * geo::kRadPerDeg;
+  /// The weak default prior on each free term, in characteristic sizes
+  /// (BundleOptions::default_prior_sizes; 10 deg for an angle). 0 disables it.
+  double default_prior_sizes = 200;
   /// With a robust loss: after the solve, the sightings beyond
   /// outlier_chi_square are set aside and the rest solved again, every
   /// sighting being classified afresh against each new estimate, until the
@@ -56,7 +38,8 @@ struct NonlinearOptions {
   /// point tracked in 20-30 % of the sightings, tests/calib/robust_test.cc);
   /// with the rounds both losses hold to 50 %.
   int outlier_rejection_rounds = 10;
-  /// Iteration limit of the Levenberg-Marquardt solve.
+  /// Iteration limit of each Levenberg-Marquardt solve (0: evaluate at the
+  /// seed only).
   int max_iterations = 50;
   /// Threads for the residual and Jacobian evaluations.
   int num_threads = 1;
@@ -73,25 +56,33 @@ struct Outlier {
 };
 
 struct NonlinearSummary {
-  geo::InstallationErrors errors_rad = geo::InstallationErrors::Zero();
-  /// Covariance of errors_rad (rad^2), from ceres::Covariance at the solution.
-  Matrix5d covariance_rad2 = Matrix5d::Zero();
+  /// Every term: the estimate of the free ones, the held values of the rest.
+  geo::SensorVector values = geo::SensorVector::Zero();
+  ParameterLayout layout;  ///< the free terms, the order of the matrices below
+  /// Covariance of the free terms (internal units^2): the inverse of the
+  /// information Ceres solves with at the solution (loss weights and the
+  /// default prior included), computed on the scaled information.
+  Eigen::MatrixXd covariance;
   bool covariance_computed = false;
-  /// The information's smallest eigenvalue is below null_space_tolerance of
-  /// its largest: the covariance is the SVD pseudo-inverse.
+  /// The data's information has a direction whose scaled eigenvalue is
+  /// below null_space_tolerance of its largest: the data determine nothing
+  /// there, and the covariance there is the default prior's.
   bool rank_deficient = false;
-  /// Whitened information sum J_i^T J_i over the sightings kept (1/rad^2),
-  /// without the loss: the Fisher information of this geometry and noise.
-  Matrix5d information = Matrix5d::Zero();
+  /// Whitened information sum J_i^T J_i over the sightings kept, without the
+  /// loss and the prior: the Fisher information of this geometry and noise.
+  Eigen::MatrixXd information;
   /// A-posteriori variance factor: the kept sightings' whitened squared
-  /// residuals over their degrees of freedom (3 n - 5). About 1 when the
-  /// noise model fits the data.
+  /// residuals over their degrees of freedom (3 n - free terms). About 1
+  /// when the noise model fits the data.
   double variance_factor = 0;
   std::size_t degrees_of_freedom = 0;
   std::vector<Outlier> outliers;  ///< ordered by observation
   /// Per observation: the residual east, north, up (m) and its chi-square.
   std::vector<Eigen::Vector3d> residual_enu_m;
   std::vector<double> whitened_squared;
+  /// Per observation: whether the final solve used it (not an outlier set
+  /// aside by the rejection rounds).
+  std::vector<bool> used;
   int iterations = 0;
   bool usable = false;     ///< Ceres' IsSolutionUsable(), and everything finite
   std::string failure;     ///< why not usable, or why the covariance is missing
@@ -99,11 +90,23 @@ struct NonlinearSummary {
   std::string solver_report;  ///< Ceres' brief report
 };
 
-/// Solves from `seed_rad` (the linear estimate), whitening each residual by
-/// its observation's covariance (SightingCovariances).
+/// Solves from `seed` (every term's value; the free ones start there),
+/// whitening each residual by its observation's covariance
+/// (SightingCovariances). `config` names the free terms and the held values.
 NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
-                                   const geo::InstallationErrors& seed_rad,
+                                   const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options = {});
+
+/// The covariance of the free terms of `layout` from their information
+/// (internal units): the pseudo-inverse of the information scaled by each
+/// term's characteristic size, D H D with D = diag(typical), so that the
+/// null-space test compares terms of different units fairly. Directions
+/// whose scaled eigenvalue is below `null_space_tolerance` of the largest
+/// carry no variance; `rank_deficient`, if given, says whether there were any.
+Eigen::MatrixXd CovarianceFromInformation(const Eigen::MatrixXd& information,
+                                          const ParameterLayout& layout,
+                                          double null_space_tolerance = 1e-12,
+                                          bool* rank_deficient = nullptr);
 
 }  // namespace eocal::calib

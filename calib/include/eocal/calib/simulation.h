@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <random>
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting.h"
 #include "eocal/geo/sighting_noise.h"
 
@@ -13,10 +13,10 @@ namespace eocal::calib {
 
 /// The noise-free sighting of `target_in_ecef_m` from a platform at `pose`
 /// (position and attitude as the POS reports them; its gimbal and range are
-/// ignored) whose installation errors are `truth_rad`: the gimbal angles and
+/// ignored) whose sensor terms are `truth`: the gimbal angles and
 /// range come from running the model backwards (geo::PointAt).
 geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& target_in_ecef_m,
-                         const geo::InstallationErrors& truth_rad,
+                         const geo::SensorVector& truth,
                          const Eigen::Vector3d& lever_arm_in_body_m = Eigen::Vector3d::Zero());
 
 /// Adds independent normal noise of `noise` to each of the nine

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "eocal/calib/problem.h"
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 
 namespace eocal::calib {
 
@@ -28,9 +28,9 @@ struct ValidationStatistics {
 };
 
 /// The statistics over `observations` (indices into problem.observations)
-/// geo-located with `errors_rad` (zero: before correction).
+/// geo-located with the sensor terms `terms` (zero: before correction).
 ValidationStatistics Validate(const CalibrationProblem& problem,
                               const std::vector<std::size_t>& observations,
-                              const geo::InstallationErrors& errors_rad);
+                              const geo::SensorVector& terms);
 
 }  // namespace eocal::calib

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting_noise.h"
 #include "eocal/geo/wgs84.h"
 
@@ -87,7 +87,7 @@ struct Scenario {
   std::string name;
   std::uint64_t seed = 1;  ///< default seed (the command line may override it)
   std::vector<ScenarioPoint> control_points;
-  InstallationErrors truth_rad = InstallationErrors::Zero();
+  SensorVector truth = SensorVector::Zero();  ///< the true terms (internal units)
   SightingNoise noise;     ///< default: the paper's Table 1
   Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
   double speed_mps = 50;   ///< ground speed along every segment

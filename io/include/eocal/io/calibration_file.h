@@ -23,7 +23,7 @@
 #include <string_view>
 #include <vector>
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 
 namespace eocal::io {
 
@@ -39,9 +39,14 @@ struct CalibrationOutlier {
 /// The contents of a calibration file that eocal acts on.
 struct CalibrationFile {
   std::string method = "nonlinear";  ///< "linear" or "nonlinear"
-  geo::InstallationErrors parameters_rad = geo::InstallationErrors::Zero();
-  std::optional<geo::InstallationErrors> std_rad;  ///< 1-sigma, when known
-  std::optional<Eigen::Matrix<double, geo::kNumParameters, geo::kNumParameters>> correlation;
+  /// Every term of the model (internal units), estimated or held.
+  geo::SensorVector values = geo::SensorVector::Zero();
+  /// The estimated terms, in the order of `correlation`.
+  std::vector<geo::Term> estimated;
+  /// Each term's 1-sigma (internal units; 0 for a held term), when known.
+  std::optional<geo::SensorVector> std;
+  /// Correlation of the estimated terms, when known.
+  std::optional<Eigen::MatrixXd> correlation;
   std::vector<std::string> warnings;
   std::vector<CalibrationOutlier> outliers;
   /// Body-frame offset from the POS reference point to the gimbal centre (m).

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "eocal/geo/installation_errors.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting_noise.h"
 
 namespace eocal::io {
@@ -19,10 +19,10 @@ namespace eocal::io {
 inline constexpr std::string_view kTruthFormat = "eocal-truth/1";
 
 /// Writes the truth file atomically; the keys of the map `extra` follow.
-void WriteTruthFile(const std::string& path, const geo::InstallationErrors& truth_rad,
+void WriteTruthFile(const std::string& path, const geo::SensorVector& truth,
                     const geo::SightingNoise& noise, const YAML::Node& extra);
 
-/// The true errors of a truth file (radians). Throws InputError as the other readers.
-geo::InstallationErrors ReadTruthFile(const std::string& path);
+/// The true terms of a truth file (internal units). Throws InputError as the other readers.
+geo::SensorVector ReadTruthFile(const std::string& path);
 
 }  // namespace eocal::io

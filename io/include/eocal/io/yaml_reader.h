@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "eocal/geo/sensor_model.h"
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,11 +44,10 @@ class YamlFile {
   /// `node` as a sequence of exactly `n` finite numbers.
   std::vector<double> Numbers(const YAML::Node& node, std::size_t n, std::string_view what) const;
 
-  /// The mapping `node` of the five installation errors, keyed as
-  /// parameters_deg (all five required), in degrees; returned in radians.
-  /// `key` names it in messages.
-  Eigen::Matrix<double, 5, 1> InstallationErrorsDeg(const YAML::Node& node,
-                                                    std::string_view key) const;
+  /// Reads the mapping `node` of the paper's five angles, keyed as
+  /// parameters_deg (all five required, nothing else), in degrees, into
+  /// `values` (radians). `key` names it in messages.
+  void PaperAnglesDeg(const YAML::Node& node, std::string_view key, geo::SensorVector& values) const;
 
   /// Throws InputError "path:line:col: problem" at `node`.
   [[noreturn]] void Fail(const YAML::Node& node, std::string_view problem) const;

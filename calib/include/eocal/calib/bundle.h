@@ -1,0 +1,139 @@
+// The calibration as one Ceres problem: a block of the free sensor terms,
+// one residual per sighting (sighting_residual.h), a weak default prior.
+// Built once and reused for the solve, the outlier rounds, the residuals,
+// the information and the covariance, so that no round or evaluation pays
+// for building a problem again.
+#pragma once
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "eocal/calib/problem.h"
+#include "eocal/calib/sensor_config.h"
+#include "eocal/calib/sighting_residual.h"
+
+namespace eocal::calib {
+
+enum class Loss {
+  kNone,    ///< plain least squares
+  kHuber,   ///< quadratic up to the scale, linear beyond
+  kCauchy,  ///< quadratic up to the scale, logarithmic beyond: far outliers count for ~nothing
+};
+
+/// "none", "huber", "cauchy".
+const char* LossName(Loss loss);
+
+struct BundleOptions {
+  Loss loss = Loss::kHuber;
+  /// Scale of the robust loss, on the norm of the whitened 3-D residual
+  /// (dimensionless, in standard deviations). Ceres' HuberLoss(a) and
+  /// CauchyLoss(a) take it as the threshold on the norm, not its square.
+  /// 3.0: a clean sighting's whitened norm is below it 97 % of the time
+  /// (chi-square, 3 degrees of freedom: P(chi2 < 9) = 0.971), so the loss
+  /// leaves good data nearly untouched.
+  double loss_scale = 3.0;
+  /// A zero-mean normal prior (ceres::NormalPrior) on each free term with a
+  /// standard deviation of this many of the term's characteristic sizes
+  /// (geo::TermInfo::typical; 200 x 0.05 deg = 10 deg for an angle). It says
+  /// nothing about any direction the data determine (an angle's prior
+  /// information, 33 rad^-2, is ~1e-5 of theirs) but stops the solver
+  /// drifting along one they do not, where the estimate then stays near
+  /// zero, as the linear minimum-norm solution does. 0 disables it.
+  double default_prior_sizes = 200;
+  /// Iteration limit of the Levenberg-Marquardt solve.
+  int max_iterations = 50;
+  /// Threads for the residual and Jacobian evaluations.
+  int num_threads = 1;
+};
+
+/// What one Ceres solve did.
+struct BundleSolveReport {
+  bool usable = false;     ///< Ceres' IsSolutionUsable(), and everything finite
+  bool converged = false;  ///< stopped by a tolerance, not by the iteration limit
+  int iterations = 0;
+  std::string brief_report;
+};
+
+class Bundle {
+ public:
+  /// One residual per observation of `problem`, whitened by its covariance
+  /// (`covariances[i]`, from SightingCovariances); the free terms of
+  /// `config` start at its values. `problem`, `covariances` and `config`
+  /// need not outlive the bundle.
+  Bundle(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
+         const SensorConfig& config, const BundleOptions& options = {});
+  ~Bundle();
+  Bundle(const Bundle&) = delete;
+  Bundle& operator=(const Bundle&) = delete;
+
+  /// Why the bundle cannot be solved (a covariance that cannot be whitened,
+  /// naming the sighting's line); empty when it can.
+  const std::string& failure() const { return failure_; }
+
+  const ParameterLayout& layout() const { return sensor_.layout; }
+  std::size_t num_observations() const { return costs_.size(); }
+  const BundleOptions& options() const { return options_; }
+
+  /// Every term: the held values with the free ones' current values.
+  geo::SensorVector values() const;
+  /// Sets the free terms from `values` (held ones are kept as configured).
+  void SetValues(const geo::SensorVector& values);
+
+  /// Leaves the observations marked true out of the solve (and nothing
+  /// else) until the next call; none at the start.
+  void SetExcluded(const std::vector<bool>& excluded);
+  const std::vector<bool>& excluded() const { return excluded_; }
+
+  /// Levenberg-Marquardt from the current values, over the observations
+  /// not excluded, with the loss and the default prior.
+  BundleSolveReport Solve();
+
+  /// Every observation's whitened residual r and its residual in metres
+  /// east, north, up (L r, with L L^T its covariance), at the current values.
+  void Evaluate(std::vector<Eigen::Vector3d>& whitened, std::vector<Eigen::Vector3d>& enu_m) const;
+
+  /// The information over the free terms from the observations marked in
+  /// `use`: sum_i w_i J_i^T J_i of the whitened Jacobians at the current
+  /// values, with w_i = rho'(|r_i|^2) of the loss when `with_loss` (the
+  /// Jacobian Ceres solves with: for Huber and Cauchy rho'' <= 0, so Ceres'
+  /// correction is the plain sqrt(rho') scaling) and 1 otherwise, plus the
+  /// default prior's information when `with_prior`. (1 / internal unit^2.)
+  Eigen::MatrixXd Information(const std::vector<bool>& use, bool with_loss, bool with_prior) const;
+
+  /// One of several informations wanted from one pass over the Jacobians.
+  struct InformationRequest {
+    const std::vector<bool>* use = nullptr;  ///< the observations to sum
+    bool with_loss = false, with_prior = false;
+  };
+  /// The informations of `requests`, each as Information() computes it,
+  /// evaluating every Jacobian once.
+  std::vector<Eigen::MatrixXd> Informations(const std::vector<InformationRequest>& requests) const;
+
+ private:
+  void BuildCeresProblem();
+  template <typename F>
+  void ForEachObservation(const F& f) const;  // f(i), over the threads
+
+  BundleOptions options_;
+  SensorBlock sensor_;
+  Eigen::VectorXd free_;  // the free block Ceres holds
+  std::vector<TargetFrame> targets_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
+  std::vector<Eigen::Matrix3d> covariance_factors_;  // L with S = L L^T, per observation
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::unique_ptr<ceres::CostFunction> prior_;
+  Eigen::VectorXd prior_information_diagonal_;  // 1 / sigma^2 of the default prior
+  std::vector<bool> excluded_;
+  std::unique_ptr<ceres::Problem> ceres_problem_;  // built on the first Solve
+  std::vector<ceres::ResidualBlockId> blocks_;
+  std::string failure_;
+};
+
+}  // namespace eocal::calib

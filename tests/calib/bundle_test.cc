@@ -1,0 +1,135 @@
+// The one Ceres problem of a calibration: its covariance is the one
+// ceres::Covariance computes, and reusing it across the outlier rounds gives
+// what a problem built afresh from the kept sightings gives.
+#include "eocal/calib/bundle.h"
+
+#include <ceres/covariance.h>
+#include <ceres/normal_prior.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+
+#include "calib/synthetic.h"
+#include "eocal/calib/nonlinear_estimator.h"
+
+namespace eocal::calib {
+namespace {
+
+class BundleTest : public ::testing::Test {
+ protected:
+  ControlPoint cp_ = testing::PaperSimulationPoint();
+  geo::EnuFrame frame_{cp_.position};
+  geo::SensorVector truth_ = testing::PaperTable1Errors();
+  geo::SightingNoise noise_;
+};
+
+TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 10), truth_, noise_, 3);
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  const SensorConfig config;  // the five angles
+  NonlinearOptions options;
+  options.outlier_rejection_rounds = 0;
+  const NonlinearSummary summary = EstimateNonlinear(problem, covariances, config, truth_, options);
+  ASSERT_TRUE(summary.covariance_computed);
+
+  // The same residuals, loss and prior in a problem of the test's own, at
+  // the solution, through ceres::Covariance (dense SVD of the Jacobian).
+  const TargetFrame target{frame_.ecef_from_enu().transpose(), frame_.origin_in_ecef_m()};
+  const SensorBlock sensor{config.free, config.values, problem.lever_arm_in_body_m};
+  Eigen::VectorXd at = config.free.Gather(summary.values);
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem with_loss(problem_options);
+  ceres::HuberLoss huber(options.loss_scale);
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    const geo::Sighting& s = problem.observations[i].sighting;
+    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariances[i]).matrixL();
+    const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+    const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+    with_loss.AddResidualBlock(
+        MakeSightingCost(SightingResidual(geo::GeometryOf(s, p), &target, w, &sensor), false), &huber,
+        at.data());
+  }
+  const Eigen::VectorXd prior_sigma = options.default_prior_sizes * config.free.TypicalSizes();
+  with_loss.AddResidualBlock(new ceres::NormalPrior(prior_sigma.cwiseInverse().asDiagonal(),
+                                                    ceres::Vector::Zero(5)),
+                             nullptr, at.data());
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{at.data(), at.data()}};
+  ASSERT_TRUE(covariance.Compute(blocks, &with_loss));
+  Eigen::Matrix<double, 5, 5, Eigen::RowMajor> expected;
+  ASSERT_TRUE(covariance.GetCovarianceBlock(at.data(), at.data(), expected.data()));
+  // Two factorisations of the same matrix: equal to rounding of the
+  // condition number (~1e6 here, the yaw/azimuth pair) times 1e-16.
+  EXPECT_LE((summary.covariance - Eigen::MatrixXd(expected)).norm(), 1e-8 * expected.norm());
+}
+
+TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSightings) {
+  CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 20), truth_, noise_, 5);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(0, 1), shortfall(200, 800);
+  for (Observation& o : problem.observations) {
+    if (u(rng) < 0.15) o.sighting.range_m -= shortfall(rng);
+  }
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  const SensorConfig config;
+  const NonlinearSummary rounds = EstimateNonlinear(problem, covariances, config, truth_ * 0.5);
+  ASSERT_TRUE(rounds.usable && rounds.covariance_computed);
+  ASSERT_FALSE(rounds.outliers.empty());
+
+  CalibrationProblem kept;
+  kept.control_points = problem.control_points;
+  std::vector<Eigen::Matrix3d> kept_covariances;
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    if (!rounds.used[i]) continue;
+    kept.observations.push_back(problem.observations[i]);
+    kept_covariances.push_back(covariances[i]);
+  }
+  ASSERT_LT(kept.observations.size(), problem.observations.size());
+  NonlinearOptions once;
+  once.outlier_rejection_rounds = 0;
+  const NonlinearSummary fresh = EstimateNonlinear(kept, kept_covariances, config, truth_ * 0.5, once);
+  ASSERT_TRUE(fresh.usable && fresh.covariance_computed);
+  // Both stop at Ceres' parameter tolerance (1e-8 relative): far inside a
+  // thousandth of a sigma.
+  for (int k = 0; k < 5; ++k) {
+    const double sigma = std::sqrt(fresh.covariance(k, k));
+    EXPECT_NEAR(rounds.values[k], fresh.values[k], 1e-3 * sigma) << geo::kTerms[k].key;
+    EXPECT_NEAR(std::sqrt(rounds.covariance(k, k)), sigma, 1e-6 * sigma) << geo::kTerms[k].key;
+  }
+}
+
+TEST_F(BundleTest, InformationDoesNotDependOnTheNumberOfThreadsBeyondRounding) {
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 2000), truth_, noise_, 7);
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  BundleOptions one, two;
+  two.num_threads = 2;
+  const Bundle a(problem, covariances, SensorConfig{}, one), b(problem, covariances, SensorConfig{}, two);
+  const std::vector<bool> all(problem.observations.size(), true);
+  const Eigen::MatrixXd ia = a.Information(all, true, true), ib = b.Information(all, true, true);
+  EXPECT_LE((ia - ib).norm(), 1e-12 * ia.norm());
+  std::vector<Eigen::Vector3d> wa, ea, wb, eb;
+  a.Evaluate(wa, ea);
+  b.Evaluate(wb, eb);
+  EXPECT_EQ(wa, wb);
+}
+
+TEST_F(BundleTest, ACovarianceThatCannotBeWhitenedIsAFailureNamingTheLine) {
+  CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 4), truth_, noise_, 9);
+  std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  covariances[2] = Eigen::Matrix3d::Zero();
+  const Bundle bundle(problem, covariances, SensorConfig{});
+  EXPECT_NE(bundle.failure().find("line " + std::to_string(problem.observations[2].line)),
+            std::string::npos)
+      << bundle.failure();
+}
+
+}  // namespace
+}  // namespace eocal::calib

@@ -1,0 +1,98 @@
+#include "eocal/calib/sighting_residual.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "calib/synthetic.h"
+
+namespace eocal::calib {
+namespace {
+
+using geo::kRadPerDeg;
+
+class SightingResidualTest : public ::testing::Test {
+ protected:
+  ControlPoint cp_ = testing::PaperSimulationPoint();
+  geo::EnuFrame frame_{cp_.position};
+  TargetFrame target_{frame_.ecef_from_enu().transpose(), frame_.origin_in_ecef_m()};
+  geo::SensorVector truth_ = testing::PaperTable1Errors();
+
+  std::unique_ptr<ceres::CostFunction> CostOf(const geo::Sighting& s, const SensorBlock& sensor,
+                                              const Eigen::Matrix3d& w, bool adjusted) const {
+    const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
+    return std::unique_ptr<ceres::CostFunction>(
+        MakeSightingCost(SightingResidual(geo::GeometryOf(s, p), &target_, w, &sensor), adjusted));
+  }
+};
+
+TEST_F(SightingResidualTest, AutomaticDerivativesPassCeresGradientCheckerForEveryBlockSize) {
+  const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 6);
+  Eigen::Matrix3d w;
+  w << 0.1, 0, 0, 0.01, 0.08, 0, -0.02, 0.03, 0.12;
+  const Eigen::Vector3d lever(0.2, 0, -0.3);
+  // Every number of free terms from one to all of them, with and without a
+  // target block.
+  for (int k = 1; k <= geo::kNumTerms; ++k) {
+    std::vector<geo::Term> free;
+    for (int i = 0; i < k; ++i) free.push_back(geo::kTerms[(i * 2) % geo::kNumTerms].term);
+    SensorBlock sensor{ParameterLayout(free), truth_ * 0.5, lever};
+    for (const bool adjusted : {false, true}) {
+      for (std::size_t n = 0; n < poses.size(); n += 5) {
+        const geo::Sighting s = SightingOf(poses[n], frame_.origin_in_ecef_m(), truth_, lever);
+        const std::unique_ptr<ceres::CostFunction> cost = CostOf(s, sensor, w, adjusted);
+        ceres::NumericDiffOptions numeric;
+        const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+        ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
+        ceres::GradientChecker::ProbeResults results;
+        const Eigen::VectorXd at = sensor.layout.Gather(truth_ * 0.7);
+        const Eigen::Vector3d offset(0.3, -0.2, 0.1);
+        std::vector<const double*> parameters = {at.data()};
+        if (adjusted) parameters.push_back(offset.data());
+        EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results))
+            << sensor.layout.Keys() << (adjusted ? " + target" : "") << ": " << results.error_log;
+      }
+    }
+  }
+}
+
+TEST_F(SightingResidualTest, IsZeroAtTheTruthForANoiseFreeSightingAndTensOfMetresBefore) {
+  const geo::Sighting s = SightingOf(testing::PoseAt(frame_, 3000, 1000, 3000, 5, 2, 40),
+                                     frame_.origin_in_ecef_m(), truth_);
+  const SensorBlock sensor{ParameterLayout::PaperAngles(), geo::SensorVector::Zero(), Eigen::Vector3d::Zero()};
+  const std::unique_ptr<ceres::CostFunction> cost = CostOf(s, sensor, Eigen::Matrix3d::Identity(), false);
+  const Eigen::VectorXd at_truth = sensor.layout.Gather(truth_);
+  const double* parameters[] = {at_truth.data()};
+  Eigen::Vector3d r;
+  ASSERT_TRUE(cost->Evaluate(parameters, r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-6);  // metres, identity whitening
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(5);
+  const double* before[] = {zero.data()};
+  ASSERT_TRUE(cost->Evaluate(before, r.data(), nullptr));
+  EXPECT_GT(r.norm(), 10.0);  // the uncorrected model misses by tens of metres
+}
+
+TEST_F(SightingResidualTest, HeldTermsAreAppliedAndAnAdjustedTargetMovesTheReference) {
+  // With every angle held at the truth and only one free, the residual at
+  // that one's true value is zero; a target block shifted by d (ENU) changes
+  // the whitened residual by -W d.
+  const geo::Sighting s = SightingOf(testing::PoseAt(frame_, -2000, 2500, 3000, -3, 1, 200),
+                                     frame_.origin_in_ecef_m(), truth_);
+  const SensorBlock sensor{ParameterLayout({geo::Term::kGimbalPitch}), truth_, Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d w = Eigen::Matrix3d::Identity() * 0.5;
+  const std::unique_ptr<ceres::CostFunction> fixed = CostOf(s, sensor, w, false);
+  const std::unique_ptr<ceres::CostFunction> adjusted = CostOf(s, sensor, w, true);
+  const double gimbal_pitch = geo::At(truth_, geo::Term::kGimbalPitch);
+  const Eigen::Vector3d d(1.5, -2.0, 0.25);
+  const double* fixed_parameters[] = {&gimbal_pitch};
+  const double* adjusted_parameters[] = {&gimbal_pitch, d.data()};
+  Eigen::Vector3d r_fixed, r_adjusted;
+  ASSERT_TRUE(fixed->Evaluate(fixed_parameters, r_fixed.data(), nullptr));
+  ASSERT_TRUE(adjusted->Evaluate(adjusted_parameters, r_adjusted.data(), nullptr));
+  EXPECT_LT(r_fixed.norm(), 1e-6);
+  EXPECT_LT((r_adjusted - (r_fixed - w * d)).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace eocal::calib
