@@ -14,6 +14,7 @@ add_executable(eocal
   simulate_command.cc
   solve_options.cc
   statistics_output.cc
+  term_list.cc
   validate_command.cc)
 target_link_libraries(eocal PRIVATE
   eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json eocal_warnings)

@@ -29,7 +29,6 @@ namespace {
 
 struct CalibrateCommandOptions : SolveOptions {
   std::string measurements_path, control_points_path, output_path, geojson_path;
-  std::vector<double> lever_arm_m;
   bool ignore_unknown_targets = false;
 };
 
@@ -154,8 +153,8 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
   std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out);
   for (const std::size_t i : r.holdout_set) held_out[i] = true;
   for (const calib::Outlier& o : r.nonlinear_summary->outliers) outlier[o.observation] = true;
-  const geo::Geolocator before(geo::SensorVector::Zero(), in.problem.lever_arm_in_body_m);
-  const geo::Geolocator after(r.chosen().values, in.problem.lever_arm_in_body_m);
+  const geo::Geolocator before(geo::SensorVector::Zero());
+  const geo::Geolocator after(r.chosen().values);
   for (const auto& [kind, geolocator] : {std::pair{"target_before", &before},
                                          std::pair{"target_after", &after}}) {
     for (std::size_t i = 0; i < in.problem.observations.size(); ++i) {
@@ -175,21 +174,9 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
   map.Commit();
 }
 
-int RunCalibrate(const CalibrateCommandOptions& options) {
-  for (const std::string& output : {options.output_path, options.geojson_path}) {
-    if (output.empty()) continue;
-    io::RefuseOutputOverInput(output, {options.measurements_path, options.control_points_path,
-                                       options.noise_path});
-  }
-  CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                                               {.ignore_unknown_targets = options.ignore_unknown_targets});
-  if (!options.lever_arm_m.empty()) {
-    in.problem.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
-                                      options.lever_arm_m[2]};
-  }
-  const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
-  const calib::CalibrationResult r = calib::Calibrate(in.problem, calibrate);
-
+// The contract's part of the calibration file: the estimate, its std and
+// correlation, every other term's value, the warnings and the outliers.
+io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::CalibrationResult& r) {
   io::CalibrationFile file;
   const calib::EstimateReport& chosen = r.chosen();
   file.method = r.chosen_method();
@@ -197,7 +184,6 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   file.estimated = chosen.layout.terms();
   file.std = chosen.Std();
   file.correlation = calib::CorrelationOf(chosen.covariance);
-  file.lever_arm_in_body_m = in.problem.lever_arm_in_body_m;
   file.warnings = r.warnings;
   if (in.rows_without_target > 0) {
     file.warnings.push_back(std::to_string(in.rows_without_target) +
@@ -215,7 +201,14 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     const calib::Observation& obs = in.problem.observations[o.observation];
     file.outliers.push_back({obs.line, in.problem.control_points[obs.control_point].id, o.residual_m});
   }
+  return file;
+}
 
+// eocal's additions: both estimates, fit and held-out statistics,
+// observability, inputs, options, version.
+YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult& r,
+                     const CalibrateCommandOptions& options, const calib::CalibrateOptions& calibrate) {
+  const calib::EstimateReport& chosen = r.chosen();
   YAML::Node extra;
   extra["method_requested"] = calib::MethodName(options.method);
   if (r.linear && r.nonlinear) extra["linear"] = EstimateYaml(*r.linear, !r.holdout_set.empty());
@@ -244,13 +237,35 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows);
   extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows);
   if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0);
+  if (!options.model_path.empty()) extra["inputs"]["model"] = InputYaml(options.model_path, 0);
   extra["noise"] = YAML::Load(io::NoiseYamlMap(calibrate.noise));
   extra["options"]["method"] = calib::MethodName(options.method);
   extra["options"]["loss"] = calib::LossName(options.loss);
   extra["options"]["loss_scale"] = io::FormatDouble(options.loss_scale);
   extra["options"]["holdout_routes"] = YAML::Node(YAML::NodeType::Sequence);
   for (const std::string& route : options.holdout_routes) extra["options"]["holdout_routes"].push_back(route);
+  extra["options"]["estimate"] = EstimateAuto(options) ? std::string("auto") : calibrate.sensor.free.Keys();
+  extra["options"]["default_prior"] =
+      io::FormatDouble(calibrate.nonlinear.default_prior_sizes) +
+      " characteristic sizes on each estimated term, zero mean (10 deg for an angle)";
   extra["eocal_version"] = std::string(kVersion);
+  return extra;
+}
+
+int RunCalibrate(const CalibrateCommandOptions& options) {
+  std::vector<std::string> inputs = {options.measurements_path, options.control_points_path};
+  for (const std::string& path : InputPathsOf(options)) inputs.push_back(path);
+  for (const std::string& output : {options.output_path, options.geojson_path}) {
+    if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
+  }
+  const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
+  const CalibrationInputs in = ReadCalibrationInputs(
+      options.measurements_path, options.control_points_path,
+      {.ignore_unknown_targets = options.ignore_unknown_targets,
+       .motion_required_by = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values)});
+  const calib::CalibrationResult r = calib::Calibrate(in.problem, calibrate);
+  const io::CalibrationFile file = CalibrationFileOf(in, r);
+  const YAML::Node extra = ExtraKeys(in, r, options, calibrate);
   io::WriteCalibrationFile(options.output_path, file, extra);
   if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
   PrintSummary(in, r, file, options);
@@ -273,9 +288,10 @@ Command AddCalibrateCommand(CLI::App& app) {
   auto options = std::make_shared<CalibrateCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "calibrate",
-      "Estimate the five installation angles (POS yaw, pitch, roll; gimbal azimuth, pitch)\n"
-      "from sightings of surveyed control points: the paper's linear estimate and a Ceres\n"
-      "nonlinear refinement, with std, correlations, observability warnings and outliers.");
+      "Estimate the terms of the sensor model (default: the five installation angles, POS yaw,\n"
+      "pitch, roll and gimbal azimuth, pitch) from sightings of surveyed control points: the\n"
+      "paper's linear estimate and a Ceres nonlinear refinement, with std, correlations,\n"
+      "observability warnings, outliers and a check of what the model is missing.");
   sub->add_option("--measurements", options->measurements_path,
                   "measurements CSV; target_id names the control point of each sighting")
       ->required();
@@ -291,11 +307,6 @@ Command AddCalibrateCommand(CLI::App& app) {
                   "also write a GeoJSON map: the control points and every sighting's target "
                   "before and after correction (kind, row, target_id, route, error_m, set, "
                   "outlier)");
-  sub->add_option("--lever-arm-m", options->lever_arm_m,
-                  "x,y,z: body-frame offset in metres from the POS reference point to the "
-                  "gimbal's centre of rotation (default 0,0,0); written to the calibration")
-      ->expected(3)
-      ->delimiter(',');
   return {sub, [options] { return RunCalibrate(*options); }};
 }
 

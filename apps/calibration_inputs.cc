@@ -1,11 +1,23 @@
 #include "calibration_inputs.h"
 
+#include <algorithm>
 #include <map>
 #include <unordered_map>
 
 #include "eocal/geo/input_error.h"
+#include "eocal/io/number.h"
 
 namespace eocal::apps {
+
+std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values) {
+  if (std::find(free.begin(), free.end(), geo::Term::kTimeOffset) != free.end()) {
+    return "time_offset_s is estimated";
+  }
+  if (const double dt = geo::At(values, geo::Term::kTimeOffset); dt != 0) {
+    return "time_offset_s is held at " + io::FormatDouble(dt) + " s";
+  }
+  return "";
+}
 
 CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
                                         const std::string& control_points_path,
@@ -21,6 +33,8 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     in.problem.control_points.push_back({p.id, p.position, p.sigma_m.value_or(0.0)});
   }
   io::MeasurementReader reader(measurements_path, {.require_target_id = true});
+  if (!options.motion_required_by.empty()) io::RequireMotionColumns(reader, options.motion_required_by);
+  in.problem.has_motion = reader.has_motion();
   io::Measurement m;
   std::map<std::string, std::pair<std::size_t, std::size_t>> unknown;  // id -> (rows, first line)
   std::unordered_map<std::string, std::size_t> line_of_row;            // exact duplicates

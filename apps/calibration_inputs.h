@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "eocal/calib/problem.h"
+#include "eocal/geo/sensor_model.h"
 #include "eocal/io/control_points.h"
 #include "eocal/io/measurements.h"
 
@@ -26,7 +27,14 @@ struct CalibrationInputOptions {
   /// Sightings whose target_id names no control point are skipped and
   /// counted instead of refused.
   bool ignore_unknown_targets = false;
+  /// Not empty: what needs the velocity and rate columns (for example
+  /// "time_offset_s is estimated"); a file without them is refused.
+  std::string motion_required_by;
 };
+
+/// Why `values` with `free` terms needs the motion columns ("time_offset_s
+/// is estimated", "time_offset_s is held at 0.05 s"), or "" when it does not.
+std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values);
 
 /// Reads the measurements and control points. Every sighting with a
 /// target_id becomes an observation. Refused (InputError): sightings of ids

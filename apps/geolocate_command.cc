@@ -31,8 +31,9 @@ int RunGeolocate(const GeolocateOptions& options) {
     calibration = io::ReadCalibrationFile(options.calibration_path);
   }
   if (!options.lever_arm_m.empty()) {
-    calibration.lever_arm_in_body_m = {options.lever_arm_m[0], options.lever_arm_m[1],
-                                       options.lever_arm_m[2]};
+    geo::At(calibration.values, geo::Term::kLeverArmX) = options.lever_arm_m[0];
+    geo::At(calibration.values, geo::Term::kLeverArmY) = options.lever_arm_m[1];
+    geo::At(calibration.values, geo::Term::kLeverArmZ) = options.lever_arm_m[2];
   }
   std::vector<io::ControlPoint> control_points;
   if (!options.control_points_path.empty()) {
@@ -42,7 +43,7 @@ int RunGeolocate(const GeolocateOptions& options) {
     }
     control_points = io::ReadControlPoints(options.control_points_path);
   }
-  const geo::Geolocator geolocator(calibration.values, calibration.lever_arm_in_body_m);
+  const geo::Geolocator geolocator(calibration.values);
   const io::GeolocateFileSummary summary =
       io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
                         options.geojson_path);
@@ -81,8 +82,8 @@ Command AddGeolocateCommand(CLI::App& app) {
                   "pitch_deg, yaw_deg, gimbal_azimuth_deg, gimbal_pitch_deg, range_m)")
       ->required();
   sub->add_option("--calibration", options->calibration_path,
-                  "calibration YAML (format eocal-calibration/1); without it, targets are "
-                  "geo-located before correction (all five errors zero)");
+                  "calibration YAML (format eocal-calibration/1 or /2; every term applied); without "
+                  "it, targets are geo-located before correction (every term zero)");
   sub->add_option("--control-points", options->control_points_path,
                   "control-points CSV: adds error_east_m, error_north_m, error_up_m (target "
                   "minus the row's control point, metres, in its east-north-up frame)");

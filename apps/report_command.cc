@@ -24,15 +24,17 @@ struct ReportOptions : SolveOptions {
 };
 
 int RunReport(const ReportOptions& options) {
-  io::RefuseOutputOverInput(options.output_path, {options.measurements_path, options.control_points_path,
-                                                  options.calibration_path, options.noise_path});
-  CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path);
+  std::vector<std::string> input_paths = {options.measurements_path, options.control_points_path,
+                                          options.calibration_path};
+  for (const std::string& path : InputPathsOf(options)) input_paths.push_back(path);
+  io::RefuseOutputOverInput(options.output_path, input_paths);
   io::CalibrationFile file;
-  if (!options.calibration_path.empty()) {
-    file = io::ReadCalibrationFile(options.calibration_path);
-    inputs.problem.lever_arm_in_body_m = file.lever_arm_in_body_m;
-  }
+  if (!options.calibration_path.empty()) file = io::ReadCalibrationFile(options.calibration_path);
   const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
+  std::string motion = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values);
+  if (motion.empty()) motion = MotionRequiredBy({}, file.values);
+  const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
+                                                         {.motion_required_by = motion});
   const calib::CalibrationResult result = calib::Calibrate(inputs.problem, calibrate);
 
   CalibrationReportInput report;

@@ -73,9 +73,6 @@ int RunSimulate(const SimulateOptions& options) {
   for (const std::size_t i : noisy.outliers) {
     extra["outliers"]["lines"].push_back(noisy.problem.observations[i].line);
   }
-  if (!scenario.lever_arm_in_body_m.isZero(0.0)) {
-    for (int k = 0; k < 3; ++k) extra["lever_arm_m"].push_back(io::FormatDouble(scenario.lever_arm_in_body_m[k]));
-  }
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 

@@ -2,7 +2,10 @@
 
 #include <map>
 
+#include "eocal/geo/input_error.h"
 #include "eocal/io/noise_file.h"
+#include "eocal/io/prior_file.h"
+#include "term_list.h"
 
 namespace eocal::apps {
 
@@ -30,6 +33,24 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
       ->delimiter(',');
   sub->add_option("--noise", options.noise_path,
                   "noise YAML (format eocal-noise/1): the input sigmas; default the paper's Table 1");
+  sub->add_option("--estimate", options.estimate,
+                  "the terms to estimate, KEY,KEY,... of " + AllTermKeys() +
+                      " (default: the five angles), or 'auto': start from the five angles and add "
+                      "the terms the model check finds the data call for and determine")
+      ->delimiter(',');
+  sub->add_option("--model", options.model_path,
+                  "a calibration, prior or truth file: the values every term not estimated is held at "
+                  "(and where the estimated ones start); default 0");
+  sub->add_option("--lever-arm-m", options.lever_arm_m,
+                  "x,y,z: body-frame offset in metres from the POS reference point to the gimbal's centre "
+                  "of rotation (overrides --model's; default 0,0,0): held, or where the solve starts "
+                  "when lever_arm_*_m are estimated")
+      ->expected(3)
+      ->delimiter(',');
+}
+
+bool EstimateAuto(const SolveOptions& options) {
+  return options.estimate.size() == 1 && options.estimate.front() == "auto";
 }
 
 calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
@@ -39,7 +60,20 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
   calibrate.nonlinear.loss = options.loss;
   calibrate.nonlinear.loss_scale = options.loss_scale;
   if (!options.noise_path.empty()) calibrate.noise = io::ReadNoiseFile(options.noise_path);
+  if (!options.estimate.empty() && !EstimateAuto(options)) {
+    calibrate.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));
+  }
+  if (!options.model_path.empty()) calibrate.sensor.values = io::ReadModelValues(options.model_path);
+  if (!options.lever_arm_m.empty()) {
+    geo::At(calibrate.sensor.values, geo::Term::kLeverArmX) = options.lever_arm_m[0];
+    geo::At(calibrate.sensor.values, geo::Term::kLeverArmY) = options.lever_arm_m[1];
+    geo::At(calibrate.sensor.values, geo::Term::kLeverArmZ) = options.lever_arm_m[2];
+  }
   return calibrate;
+}
+
+std::vector<std::string> InputPathsOf(const SolveOptions& options) {
+  return {options.noise_path, options.model_path};
 }
 
 }  // namespace eocal::apps

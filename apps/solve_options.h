@@ -1,4 +1,4 @@
-// The options `calibrate` and `report` share: how the calibration is solved.
+// The options `calibrate` and `report` share: what is estimated and how.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -14,13 +14,26 @@ struct SolveOptions {
   calib::Loss loss = calib::Loss::kHuber;
   double loss_scale = calib::NonlinearOptions().loss_scale;
   std::vector<std::string> holdout_routes;
-  std::string noise_path;  // empty: the paper's Table 1
+  std::string noise_path;              // empty: the paper's Table 1
+  std::vector<std::string> estimate;   // term keys, or {"auto"}; empty: the five angles
+  std::string model_path;              // the held terms' values; empty: zero
+  std::vector<double> lever_arm_m;     // x, y, z: overrides the model's lever arm
 };
 
-/// Registers --method, --loss, --loss-scale, --holdout-routes and --noise.
+/// Registers --method, --loss, --loss-scale, --holdout-routes, --noise,
+/// --estimate, --model and --lever-arm-m.
 void AddSolveOptions(CLI::App* sub, SolveOptions& options);
 
-/// The library's options for `options` (reads the noise file, if any).
+/// `--estimate auto`: the terms are chosen by the model check.
+bool EstimateAuto(const SolveOptions& options);
+
+/// The library's options for `options`: reads the noise and model files, if
+/// any; the free terms of --estimate (the five angles for auto), every
+/// other term held at --model's value (--lever-arm-m's for the lever arm)
+/// or zero. Throws InputError for an unknown term or a bad file.
 calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options);
+
+/// The input files `options` names (for refusing an output over one of them).
+std::vector<std::string> InputPathsOf(const SolveOptions& options);
 
 }  // namespace eocal::apps

@@ -28,8 +28,9 @@ int RunValidate(const ValidateOptions& options) {
                                                   options.calibration_path});
   }
   const io::CalibrationFile calibration = io::ReadCalibrationFile(options.calibration_path);
-  CalibrationInputs in = ReadCalibrationInputs(options.measurements_path, options.control_points_path);
-  in.problem.lever_arm_in_body_m = calibration.lever_arm_in_body_m;
+  const CalibrationInputs in =
+      ReadCalibrationInputs(options.measurements_path, options.control_points_path,
+                            {.motion_required_by = MotionRequiredBy({}, calibration.values)});
   std::vector<std::size_t> all(in.problem.observations.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const calib::ValidationStatistics before =

@@ -4,7 +4,7 @@
 # inlining may grow one unit (--param inline-unit-growth), and with every
 # size in one unit it stopped inlining the Jet arithmetic, making each
 # residual 3x slower (BM_SightingResidualWithJacobian, tests/bench/README.md).
-set(EOCAL_SENSOR_BLOCK_SIZES 1 2 3 4 5)
+set(EOCAL_SENSOR_BLOCK_SIZES 1 2 3 4 5 6 7 8 9 10 11 12 13 14)
 set(sighting_cost_sources)
 foreach(k ${EOCAL_SENSOR_BLOCK_SIZES})
   set(source ${CMAKE_CURRENT_BINARY_DIR}/sighting_cost_of_size_${k}.cc)

@@ -10,6 +10,7 @@ add_library(eocal_io
   src/measurements.cc
   src/noise_file.cc
   src/number.cc
+  src/prior_file.cc
   src/scenario_file.cc
   src/text.cc
   src/truth_file.cc

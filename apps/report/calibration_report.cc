@@ -43,7 +43,7 @@ calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::
                                  std::size_t n) {
   calib::CalibrationProblem out;
   out.control_points = p.control_points;
-  out.lever_arm_in_body_m = p.lever_arm_in_body_m;
+  out.has_motion = p.has_motion;
   for (std::size_t k = 0; k < n && k < set.size(); ++k) out.observations.push_back(p.observations[set[k]]);
   return out;
 }
@@ -130,8 +130,8 @@ Errors ComputeErrors(const calib::CalibrationProblem& p, const geo::SensorVector
   Errors e;
   std::vector<geo::EnuFrame> frames;
   for (const calib::ControlPoint& cp : p.control_points) frames.emplace_back(cp.position);
-  const geo::Geolocator uncorrected(geo::SensorVector::Zero(), p.lever_arm_in_body_m);
-  const geo::Geolocator corrected(after, p.lever_arm_in_body_m);
+  const geo::Geolocator uncorrected(geo::SensorVector::Zero());
+  const geo::Geolocator corrected(after);
   for (const calib::Observation& o : p.observations) {
     e.before.push_back(frames[o.control_point].EnuFromEcef(uncorrected.LocateInEcef(o.sighting)));
     e.after.push_back(frames[o.control_point].EnuFromEcef(corrected.LocateInEcef(o.sighting)));

@@ -41,9 +41,7 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const BundleOptions& options) {
 Bundle::Bundle(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
                const SensorConfig& config, const BundleOptions& options)
     : options_(options), loss_(MakeLoss(options)) {
-  sensor_.layout = config.free;
-  sensor_.held = config.values;
-  sensor_.lever_arm_in_body_m = problem.lever_arm_in_body_m;
+  sensor_ = SensorBlock(config.free, config.values);
   free_ = config.free.Gather(config.values);
   for (const ControlPoint& p : problem.control_points) {
     const geo::EnuFrame frame(p.position);
@@ -137,12 +135,9 @@ BundleSolveReport Bundle::Solve() {
   solver_options.num_threads = options_.num_threads;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
-  // Steps below 1e-8 of the terms' size (~1e-10 rad) change nothing a user
-  // can see; stopping there also ends the slow drift along a direction the
-  // data does not determine.
-  solver_options.function_tolerance = 1e-10;
-  solver_options.gradient_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-8;
+  solver_options.function_tolerance = options_.function_tolerance;
+  solver_options.gradient_tolerance = options_.gradient_tolerance;
+  solver_options.parameter_tolerance = options_.parameter_tolerance;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, ceres_problem_.get(), &summary);
   report.brief_report = summary.BriefReport();

@@ -54,7 +54,7 @@ std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<s
 CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
   CalibrationProblem sub;
   sub.control_points = problem.control_points;
-  sub.lever_arm_in_body_m = problem.lever_arm_in_body_m;
+  sub.has_motion = problem.has_motion;
   for (const std::size_t i : set) sub.observations.push_back(problem.observations[i]);
   return sub;
 }
@@ -83,6 +83,14 @@ void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const Calibra
   if (options.method == Method::kLinear && !(free == ParameterLayout::PaperAngles())) {
     throw InputError("the linear method (the paper's) estimates exactly the five angles; " +
                      free.Keys() + " needs the nonlinear method");
+  }
+  const bool latency = free.Contains(geo::Term::kTimeOffset) ||
+                       geo::At(options.sensor.values, geo::Term::kTimeOffset) != 0;
+  if (latency && !problem.has_motion) {
+    throw InputError(
+        "time_offset_s is estimated or held non-zero, which needs the sightings' velocity and attitude "
+        "rates (the vel_north_mps, vel_east_mps, vel_down_mps, roll_rate_dps, pitch_rate_dps, "
+        "yaw_rate_dps columns)");
   }
   const std::size_t poses = DistinctPoses(problem, result.solve_set);
   const std::size_t needed = std::max<std::size_t>(3, (free.size() + 2) / 3);

@@ -47,7 +47,7 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   plan.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
   CalibrationProblem solve;
   solve.control_points = flight.problem.control_points;
-  solve.lever_arm_in_body_m = flight.problem.lever_arm_in_body_m;
+  solve.has_motion = flight.problem.has_motion;
   for (const std::size_t i : ObservationsFor(flight, false)) {
     solve.observations.push_back(flight.problem.observations[i]);
   }

@@ -84,7 +84,6 @@ std::vector<Path> PathsOf(const geo::Segment& seg) {
 SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
   SimulatedFlight flight;
   CalibrationProblem& p = flight.problem;
-  p.lever_arm_in_body_m = scenario.lever_arm_in_body_m;
   for (const geo::ScenarioPoint& cp : scenario.control_points) {
     p.control_points.push_back({cp.id, cp.position, cp.sigma_m});
   }
@@ -127,7 +126,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
         pose.pitch_rad = pitch.At(t);
         const Eigen::Vector3d platform = geo::EcefFromGeodetic({pose.lat_rad, pose.lon_rad, pose.height_m});
         const geo::GimbalReading<double> reading =
-            geo::PointAt(pose, platform, target_in_ecef, truth, scenario.lever_arm_in_body_m);
+            geo::PointAt(pose, platform, target_in_ecef, truth);
         if (reading.gimbal_pitch_rad < limits.pitch_min_rad ||
             reading.gimbal_pitch_rad > limits.pitch_max_rad ||
             reading.gimbal_azimuth_rad < limits.azimuth_min_rad ||

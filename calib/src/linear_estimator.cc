@@ -31,14 +31,17 @@ constexpr int kYaw = 0, kPitch = 1, kRoll = 2, kAzimuth = 3, kGimbalPitch = 4;
 }  // namespace
 
 LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
-                             const Eigen::Vector3d& target_in_ecef_m,
-                             const Eigen::Vector3d& lever_arm_in_body_m) {
-  const Eigen::Matrix3d ecef_from_ned = geo::EcefFromNed(s.lat_rad, s.lon_rad);
-  const Eigen::Matrix3d a = geo::NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);        // eq. 17
-  const Eigen::Vector3d m =
-      s.range_m * geo::ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad);        // eq. 16
-  const Eigen::Vector3d n = ecef_from_ned.transpose() * (target_in_ecef_m - platform_in_ecef_m);  // eq. 15
-  const Eigen::Vector3d v = a * (lever_arm_in_body_m + m);
+                             const Eigen::Vector3d& target_in_ecef_m, const geo::SensorVector& held) {
+  // The held terms, with the five angles (what X is the derivative in) at zero.
+  const geo::SensorModel model = geo::SensorModelFrom(WithPaperAngles(held, Vector5d::Zero()));
+  const geo::SightingGeometry<double> g = geo::GeometryOf(s, platform_in_ecef_m);
+  const Eigen::Matrix3d a = model.latency ? geo::NedFromBodyAfterLatency(s, model.time_offset)
+                                          : g.ned_from_body;                               // eq. 17
+  const Eigen::Vector3d m = (s.range_m * model.range_scale_factor + model.range_bias) *
+                            geo::CorrectedLineOfSightInBody(g, model);                    // eq. 16
+  Eigen::Vector3d n = g.ecef_from_ned.transpose() * (target_in_ecef_m - platform_in_ecef_m);  // eq. 15
+  if (model.latency) n -= Eigen::Vector3d(s.vel_north_mps, s.vel_east_mps, s.vel_down_mps) * model.time_offset;
+  const Eigen::Vector3d v = a * (model.lever_arm_in_body_m + m);
 
   LinearBlock block;
   block.x.col(kYaw) << -v.y(), v.x(), 0;
@@ -51,13 +54,13 @@ LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& plat
 }
 
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
-                             const LinearOptions& options) {
-  return EstimateLinear(problem, SightingCovariances(problem, noise), options);
+                             const LinearOptions& options, const geo::SensorVector& held) {
+  return EstimateLinear(problem, SightingCovariances(problem, noise, held), options, held);
 }
 
 LinearSummary EstimateLinear(const CalibrationProblem& problem,
                              const std::vector<Eigen::Matrix3d>& covariances,
-                             const LinearOptions& options) {
+                             const LinearOptions& options, const geo::SensorVector& held) {
   constexpr int kP = 5;
   const std::size_t n = problem.observations.size();
   Eigen::MatrixXd x(3 * n, kP);
@@ -70,8 +73,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
     platforms[i] =
         geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
     const LinearBlock block = PaperLinearBlock(o.sighting, platforms[i],
-                                               frames[o.control_point].origin_in_ecef_m(),
-                                               problem.lever_arm_in_body_m);
+                                               frames[o.control_point].origin_in_ecef_m(), held);
     x.middleRows<3>(3 * i) = block.x;
     y.segment<3>(3 * i) = block.y;
   }

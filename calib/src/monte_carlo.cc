@@ -31,7 +31,7 @@ CalibrationProblem Select(const CalibrationProblem& p, const std::vector<std::si
                           std::size_t first_n) {
   CalibrationProblem out;
   out.control_points = p.control_points;
-  out.lever_arm_in_body_m = p.lever_arm_in_body_m;
+  out.has_motion = p.has_motion;
   for (std::size_t k = 0; k < first_n && k < indices.size(); ++k) {
     out.observations.push_back(p.observations[indices[k]]);
   }

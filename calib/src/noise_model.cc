@@ -11,8 +11,7 @@ namespace eocal::calib {
 
 Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
-                                                const geo::SensorVector& terms,
-                                                const Eigen::Vector3d& lever_arm_in_body_m) {
+                                                const geo::SensorVector& terms) {
   using Jet = ceres::Jet<double, 9>;
   geo::SightingT<Jet> sj = s.Cast<Jet>();
   Jet* const fields[9] = {&sj.lat_rad,   &sj.lon_rad,   &sj.height_m,
@@ -38,9 +37,8 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
     platform_in_ecef[k].v[1] = transverse_m * ecef_from_enu(k, 0);
     platform_in_ecef[k].v[2] = ecef_from_enu(k, 2);
   }
-  const geo::SensorModelT<Jet> model = geo::SensorModelFrom(terms.cast<Jet>().eval());
-  const geo::Vector3<Jet> target =
-      geo::TargetInEcef(sj, platform_in_ecef, model, lever_arm_in_body_m.cast<Jet>().eval());
+  const geo::SensorModelT<Jet> model(terms.cast<Jet>().eval(), geo::NonzeroTerms(terms));
+  const geo::Vector3<Jet> target = geo::TargetInEcef(sj, platform_in_ecef, model);
   Eigen::Matrix<double, 3, 9> target_jacobian_in_ecef;
   for (int k = 0; k < 3; ++k) target_jacobian_in_ecef.row(k) = target[k].v.transpose();
   return frame.ecef_from_enu().transpose() * target_jacobian_in_ecef;
@@ -48,9 +46,8 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
 
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
                                       const geo::SensorVector& terms,
-                                      const Eigen::Vector3d& lever_arm_in_body_m,
                                       const SightingNoise& noise, double extra_sigma_m) {
-  const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, terms, lever_arm_in_body_m);
+  const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, terms);
   const Eigen::Matrix<double, 9, 1> variance = noise.AsVector().cwiseAbs2();
   return j * variance.asDiagonal() * j.transpose() +
          extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
@@ -65,8 +62,8 @@ std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& probl
   covariances.reserve(problem.observations.size());
   for (const Observation& o : problem.observations) {
     covariances.push_back(TargetCovarianceInEnu(
-        o.sighting, frames[o.control_point], at,
-        problem.lever_arm_in_body_m, noise, problem.control_points[o.control_point].sigma_m));
+        o.sighting, frames[o.control_point], at, noise,
+        problem.control_points[o.control_point].sigma_m));
   }
   return covariances;
 }

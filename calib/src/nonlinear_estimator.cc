@@ -62,6 +62,9 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   bundle_options.default_prior_sizes = options.default_prior_sizes;
   bundle_options.max_iterations = options.max_iterations;
   bundle_options.num_threads = options.num_threads;
+  bundle_options.function_tolerance = options.function_tolerance;
+  bundle_options.gradient_tolerance = options.gradient_tolerance;
+  bundle_options.parameter_tolerance = options.parameter_tolerance;
   Bundle bundle(problem, covariances, config, bundle_options);
 
   NonlinearSummary summary;

@@ -6,13 +6,11 @@
 namespace eocal::calib {
 
 geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& target_in_ecef_m,
-                         const geo::SensorVector& truth,
-                         const Eigen::Vector3d& lever_arm_in_body_m) {
+                         const geo::SensorVector& truth) {
   const Eigen::Vector3d platform =
       geo::EcefFromGeodetic({pose.lat_rad, pose.lon_rad, pose.height_m});
   const geo::GimbalReading<double> reading =
-      geo::PointAt(pose, platform, target_in_ecef_m, geo::SensorModelFrom(truth),
-                   lever_arm_in_body_m);
+      geo::PointAt(pose, platform, target_in_ecef_m, geo::SensorModelFrom(truth));
   geo::Sighting s = pose;
   s.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
   s.gimbal_pitch_rad = reading.gimbal_pitch_rad;

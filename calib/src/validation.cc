@@ -11,7 +11,7 @@ namespace eocal::calib {
 ValidationStatistics Validate(const CalibrationProblem& problem,
                               const std::vector<std::size_t>& observations,
                               const geo::SensorVector& terms) {
-  const geo::Geolocator geolocator(terms, problem.lever_arm_in_body_m);
+  const geo::Geolocator geolocator(terms);
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
 

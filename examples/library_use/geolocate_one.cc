@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   if (argc != 2) return std::fprintf(stderr, "usage: geolocate_one CALIBRATION.yaml\n"), 2;
   try {
     const eocal::io::CalibrationFile c = eocal::io::ReadCalibrationFile(argv[1]);
-    const eocal::geo::Geolocator geolocator(c.values, c.lever_arm_in_body_m);
+    const eocal::geo::Geolocator geolocator(c.values);  // every term of the file
     using eocal::geo::kRadPerDeg;
     // lat, lon (rad), height (m); roll, pitch, yaw; gimbal azimuth, pitch (rad); range (m)
     const eocal::geo::Sighting s{44.975 * kRadPerDeg, 124.58 * kRadPerDeg, 3155, 0, 1.5 * kRadPerDeg,

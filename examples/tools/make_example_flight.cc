@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
         s.roll_rad = std::sin(6.0 * f) * kRad;
         const Eigen::Vector3d platform = eocal::geo::EcefFromGeodetic(where);
         const auto reading =
-            eocal::geo::PointAt(s, platform, target, misalignment, Eigen::Vector3d::Zero().eval());
+            eocal::geo::PointAt(s, platform, target, misalignment);
         s.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
         s.gimbal_pitch_rad = reading.gimbal_pitch_rad;
         s.range_m = reading.range_m;

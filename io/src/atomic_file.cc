@@ -93,7 +93,7 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   file.Commit();
 }
 
-void RefuseOutputOverInput(const std::string& output, std::initializer_list<std::string> inputs) {
+void RefuseOutputOverInput(const std::string& output, const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {
     if (input.empty()) continue;
     std::error_code ec;

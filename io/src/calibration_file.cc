@@ -1,5 +1,6 @@
 #include "eocal/io/calibration_file.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "eocal/geo/units.h"
@@ -28,11 +29,19 @@ void EmitAngles(YAML::Emitter& out, const char* key, const geo::SensorVector& va
 
 }  // namespace
 
+std::optional<Eigen::MatrixXd> CalibrationFile::Covariance() const {
+  const Eigen::Index n = static_cast<Eigen::Index>(estimated.size());
+  if (!std || !correlation || correlation->rows() != n) return std::nullopt;
+  Eigen::VectorXd sigma(n);
+  for (Eigen::Index i = 0; i < n; ++i) sigma[i] = geo::At(*std, estimated[i]);
+  return Eigen::MatrixXd(sigma.asDiagonal() * *correlation * sigma.asDiagonal());
+}
+
 CalibrationFile ReadCalibrationFile(const std::string& path) {
   const YamlFile file(path);
-  file.RequireFormat(kCalibrationFormat);
-  const YAML::Node& root = file.root();
   CalibrationFile c;
+  c.format = file.RequireFormatVersion(kCalibrationKind, kCalibrationVersion);
+  const YAML::Node& root = file.root();
 
   const YAML::Node method = file.Require(root, "method");
   c.method = file.String(method, "key 'method'");
@@ -40,7 +49,27 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
     file.Fail(method, "key 'method' value '" + c.method + "': expected 'linear' or 'nonlinear'");
   }
   file.PaperAnglesDeg(file.Require(root, "parameters_deg"), "parameters_deg", c.values);
-  c.estimated.assign(geo::kPaperAngles.begin(), geo::kPaperAngles.end());
+  std::vector<geo::Term> terms_read;
+  if (const YAML::Node terms = root["terms"]) terms_read = file.TermValues(terms, "terms", false, c.values);
+  if (const YAML::Node lever = root["lever_arm_m"]) {
+    for (const geo::Term t : terms_read) {
+      if (t == geo::Term::kLeverArmX || t == geo::Term::kLeverArmY || t == geo::Term::kLeverArmZ) {
+        file.Fail(lever, "key 'lever_arm_m' and key 'terms." + std::string(geo::KeyOf(t)) +
+                             "' both give the lever arm; keep one");
+      }
+    }
+    const std::vector<double> xyz = file.Numbers(lever, 3, "key 'lever_arm_m'");
+    geo::At(c.values, geo::Term::kLeverArmX) = xyz[0];
+    geo::At(c.values, geo::Term::kLeverArmY) = xyz[1];
+    geo::At(c.values, geo::Term::kLeverArmZ) = xyz[2];
+  }
+
+  // What was estimated: format 1 always the five angles; format 2 says.
+  if (c.format == 1) {
+    c.estimated.assign(geo::kPaperAngles.begin(), geo::kPaperAngles.end());
+  } else if (const YAML::Node estimated = root["estimated"]) {
+    c.estimated = file.TermKeys(estimated, "estimated");
+  }
   if (const YAML::Node std_deg = root["std_deg"]) {
     c.std = geo::SensorVector::Zero();
     file.PaperAnglesDeg(std_deg, "std_deg", *c.std);
@@ -50,8 +79,19 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
       }
     }
   }
+  if (const YAML::Node std = root["std"]; std && c.format >= 2) {
+    if (!c.std) c.std = geo::SensorVector::Zero();
+    for (const geo::Term t : file.TermValues(std, "std", true, *c.std)) {
+      const YAML::Node value = std[std::string(geo::KeyOf(t))];
+      if (std::find(c.estimated.begin(), c.estimated.end(), t) == c.estimated.end()) {
+        file.Fail(value, "key 'std." + std::string(geo::KeyOf(t)) + "': not an estimated term (see 'estimated')");
+      }
+      if (geo::At(*c.std, t) < 0) file.Fail(value, "a standard deviation must be >= 0");
+    }
+  }
   if (const YAML::Node correlation = root["correlation"]) {
     const std::size_t n = c.estimated.size();
+    if (n == 0) file.Fail(correlation, "key 'correlation' needs key 'estimated', which names its rows");
     file.RequireSequence(correlation, "key 'correlation'");
     if (correlation.size() != n) {
       file.Fail(correlation, "key 'correlation': expected " + std::to_string(n) + " rows, found " +
@@ -85,20 +125,35 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
       c.outliers.push_back(std::move(outlier));
     }
   }
-  if (const YAML::Node lever = root["lever_arm_m"]) {
-    const std::vector<double> xyz = file.Numbers(lever, 3, "key 'lever_arm_m'");
-    c.lever_arm_in_body_m = {xyz[0], xyz[1], xyz[2]};
-  }
   return c;
 }
 
 std::string CalibrationYaml(const CalibrationFile& c, const YAML::Node& extra) {
   YAML::Emitter out;
   out << YAML::BeginMap;
-  out << YAML::Key << "format" << YAML::Value << std::string(kCalibrationFormat);
+  out << YAML::Key << "format" << YAML::Value
+      << std::string(kCalibrationKind) + "/" + std::to_string(kCalibrationVersion);
   out << YAML::Key << "method" << YAML::Value << c.method;
   EmitAngles(out, "parameters_deg", c.values);
   if (c.std) EmitAngles(out, "std_deg", *c.std);
+  out << YAML::Key << "terms" << YAML::Value << YAML::BeginMap;
+  for (const geo::TermInfo& t : geo::kTerms) {
+    if (t.paper_angle) continue;
+    out << YAML::Key << std::string(t.key) << YAML::Value;
+    EmitNumber(out, geo::At(c.values, t.term) / t.internal_per_file_unit);
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "estimated" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const geo::Term t : c.estimated) out << std::string(geo::KeyOf(t));
+  out << YAML::EndSeq;
+  if (c.std) {
+    out << YAML::Key << "std" << YAML::Value << YAML::BeginMap;
+    for (const geo::Term t : c.estimated) {
+      out << YAML::Key << std::string(geo::KeyOf(t)) << YAML::Value;
+      EmitNumber(out, geo::At(*c.std, t) / geo::InfoOf(t).internal_per_file_unit);
+    }
+    out << YAML::EndMap;
+  }
   if (c.correlation) {
     out << YAML::Key << "correlation" << YAML::Value << YAML::BeginSeq;
     for (Eigen::Index i = 0; i < c.correlation->rows(); ++i) {
@@ -126,11 +181,6 @@ std::string CalibrationYaml(const CalibrationFile& c, const YAML::Node& extra) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
-  if (!c.lever_arm_in_body_m.isZero(0.0)) {
-    out << YAML::Key << "lever_arm_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (int i = 0; i < 3; ++i) EmitNumber(out, c.lever_arm_in_body_m[i]);
-    out << YAML::EndSeq;
-  }
   if (extra && extra.IsMap()) {
     for (const auto& kv : extra) out << YAML::Key << kv.first << YAML::Value << kv.second;
   }

@@ -142,6 +142,9 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
   RefuseOutputOverInput(output_path, {measurements_path});
   if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
   MeasurementReader reader(measurements_path);
+  if (const double dt = geo::At(geolocator.terms(), geo::Term::kTimeOffset); dt != 0) {
+    RequireMotionColumns(reader, "the calibration's time_offset_s is " + FormatDouble(dt) + " s");
+  }
   std::vector<const char*> appended(std::begin(kTargetColumns), std::end(kTargetColumns));
   if (!control_points.empty()) {
     appended.insert(appended.end(), std::begin(kErrorColumns), std::end(kErrorColumns));

@@ -32,6 +32,25 @@ MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions 
   }
   time_s_ = csv_.FindColumn("time_s");
   route_ = csv_.FindColumn("route");
+  // The motion columns come together or not at all: half of them would be
+  // a latency applied to half the state.
+  std::array<std::optional<int>, 6> motion;
+  std::string present, missing;
+  for (int k = 0; k < 6; ++k) {
+    motion[k] = csv_.FindColumn(kMotionColumns[k]);
+    std::string& list = motion[k] ? present : missing;
+    if (!list.empty()) list += ", ";
+    list += kMotionColumns[k];
+  }
+  if (!present.empty() && !missing.empty()) {
+    throw InputError(csv_.path() + ":" + std::to_string(csv_.header_line_number()) + ": has " + present +
+                     " but not " + missing +
+                     ": the platform's velocity and attitude rates come together (all six or none)");
+  }
+  if (missing.empty()) {
+    motion_.emplace();
+    for (int k = 0; k < 6; ++k) (*motion_)[k] = *motion[k];
+  }
 }
 
 bool MeasurementReader::Next(Measurement& m) {
@@ -74,6 +93,21 @@ bool MeasurementReader::Next(Measurement& m) {
   s.gimbal_azimuth_rad = deg[3] * kRadPerDeg;
   s.gimbal_pitch_rad = deg[4] * kRadPerDeg;
   s.range_m = range_m;
+  if (motion_) {
+    // Velocity in m/s, rates in deg/s; beyond these an aircraft is not what
+    // the columns describe (a unit slip: km/h, rad/s read as deg/s by 57x).
+    double* const fields[6] = {&s.vel_north_mps,  &s.vel_east_mps,   &s.vel_down_mps,
+                               &s.roll_rate_rps, &s.pitch_rate_rps, &s.yaw_rate_rps};
+    for (int k = 0; k < 6; ++k) {
+      const int column = (*motion_)[k];
+      const double value = csv_.Number(column);
+      if (k < 3 && std::abs(value) > 1000) csv_.Fail(column, "velocity beyond +/-1000 m/s is not an aircraft");
+      if (k >= 3 && std::abs(value) > 1000) {
+        csv_.Fail(column, "an attitude rate beyond +/-1000 deg/s is not an aircraft");
+      }
+      *fields[k] = k < 3 ? value : value * kRadPerDeg;
+    }
+  }
 
   m.target_id.assign(target_id_ ? TrimBlanks(csv_.field(*target_id_)) : std::string_view());
   m.time_s = time_s_ ? csv_.OptionalNumber(*time_s_) : std::nullopt;
@@ -110,6 +144,15 @@ void MeasurementReader::CheckAnglesLookLikeDegrees() const {
   }
 }
 
+void RequireMotionColumns(const MeasurementReader& reader, const std::string& why) {
+  if (reader.has_motion()) return;
+  std::string missing;
+  for (const char* column : kMotionColumns) missing += (missing.empty() ? "" : ", ") + std::string(column);
+  throw InputError(reader.csv().path() + ":" + std::to_string(reader.csv().header_line_number()) + ": " + why +
+                   ", which needs the platform's velocity and attitude rates, but the file has no " +
+                   missing + " columns");
+}
+
 std::vector<Measurement> ReadMeasurements(const std::string& path,
                                           MeasurementReaderOptions options) {
   MeasurementReader reader(path, options);
@@ -124,11 +167,16 @@ std::vector<Measurement> ReadMeasurements(const std::string& path,
 
 namespace eocal::io {
 
-void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows) {
+void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows,
+                       bool with_motion) {
   AtomicOutputFile out(path);
-  out.Write(
+  std::string header =
       "target_id,time_s,route,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"
-      "gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n");
+      "gimbal_azimuth_deg,gimbal_pitch_deg,range_m";
+  if (with_motion) {
+    for (const char* column : kMotionColumns) header.append(",").append(column);
+  }
+  out.Write(header + "\n");
   std::string row;
   for (const Measurement& m : rows) {
     const geo::Sighting& s = m.sighting;
@@ -144,6 +192,13 @@ void WriteMeasurements(const std::string& path, const std::vector<Measurement>& 
           s.gimbal_pitch_rad * kDegPerRad, s.range_m}) {
       row.push_back(',');
       AppendDouble(value, row);
+    }
+    if (with_motion) {
+      for (const double value : {s.vel_north_mps, s.vel_east_mps, s.vel_down_mps, s.roll_rate_rps * kDegPerRad,
+                                 s.pitch_rate_rps * kDegPerRad, s.yaw_rate_rps * kDegPerRad}) {
+        row.push_back(',');
+        AppendDouble(value, row);
+      }
     }
     row.push_back('\n');
     out.Write(row);

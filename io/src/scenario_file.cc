@@ -29,9 +29,19 @@ class ScenarioReader {
     if (const YAML::Node n = root["turn_s"]) s.turn_s = NonNegative(n, "turn_s");
     file_.PaperAnglesDeg(file_.Require(root, "truth_deg"), "truth_deg", s.truth);
     if (const YAML::Node n = root["noise"]) s.noise = ReadNoiseMap(file_, n, "noise");
+    std::vector<geo::Term> terms;
+    if (const YAML::Node n = root["truth_terms"]) terms = file_.TermValues(n, "truth_terms", false, s.truth);
     if (const YAML::Node n = root["lever_arm_m"]) {
+      for (const geo::Term t : terms) {
+        if (t == geo::Term::kLeverArmX || t == geo::Term::kLeverArmY || t == geo::Term::kLeverArmZ) {
+          file_.Fail(n, "key 'lever_arm_m' and key 'truth_terms." + std::string(geo::KeyOf(t)) +
+                            "' both give the lever arm; keep one");
+        }
+      }
       const std::vector<double> xyz = file_.Numbers(n, 3, "key 'lever_arm_m'");
-      s.lever_arm_in_body_m = {xyz[0], xyz[1], xyz[2]};
+      geo::At(s.truth, geo::Term::kLeverArmX) = xyz[0];
+      geo::At(s.truth, geo::Term::kLeverArmY) = xyz[1];
+      geo::At(s.truth, geo::Term::kLeverArmZ) = xyz[2];
     }
     if (const YAML::Node n = root["gimbal_limits"]) ReadLimits(n, s.gimbal_limits);
     if (const YAML::Node n = root["outliers"]) ReadOutliers(n, s.outliers);

@@ -1,5 +1,6 @@
 #include "eocal/io/yaml_reader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -76,6 +77,30 @@ void YamlFile::RequireFormat(std::string_view expected) const {
                    " file (expected '" + std::string(expected) + "')");
 }
 
+int YamlFile::RequireFormatVersion(std::string_view kind, int newest) const {
+  const std::string newest_format = std::string(kind) + "/" + std::to_string(newest);
+  const YAML::Node format = root_["format"];
+  if (!format) Fail(root_, "missing key 'format' (expected 'format: " + newest_format + "')");
+  if (!format.IsScalar()) Fail(format, "key 'format' must be a string");
+  const std::string value = format.Scalar();
+  const std::string prefix = std::string(kind) + "/";
+  if (value.starts_with(prefix)) {
+    const std::string_view version = std::string_view(value).substr(prefix.size());
+    for (int v = 1; v <= newest; ++v) {
+      if (version == std::to_string(v)) return v;
+    }
+    const std::optional<double> theirs = ParseFiniteDouble(version);
+    if (theirs && *theirs > newest) {
+      Fail(format, "key 'format' value '" + value + "': a newer format than this eocal reads ('" +
+                       newest_format + "'); use a newer eocal");
+    }
+    Fail(format, "key 'format' value '" + value + "': unknown format version; this eocal reads '" +
+                     std::string(kind) + "/1' to '" + newest_format + "'");
+  }
+  Fail(format, "key 'format' value '" + value + "': not a " + std::string(kind) + " file (expected '" +
+                   newest_format + "')");
+}
+
 YAML::Node YamlFile::Require(const YAML::Node& map, std::string_view key) const {
   YAML::Node value = map[std::string(key)];
   if (!value) Fail(map, "missing key '" + std::string(key) + "'");
@@ -138,6 +163,50 @@ void YamlFile::PaperAnglesDeg(const YAML::Node& node, std::string_view key,
         Number(Require(node, info.key), "key '" + name + "." + std::string(info.key) + "'") *
         info.internal_per_file_unit;
   }
+}
+
+std::vector<geo::Term> YamlFile::TermValues(const YAML::Node& node, std::string_view key,
+                                            bool paper_angles, geo::SensorVector& values) const {
+  const std::string name(key);
+  RequireMap(node, "key '" + name + "'");
+  std::vector<geo::Term> read;
+  for (const auto& kv : node) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const std::optional<geo::Term> term = geo::TermFromKey(k);
+    if (!term) {
+      std::string known;
+      for (const geo::TermInfo& t : geo::kTerms) {
+        if (paper_angles || !t.paper_angle) known += (known.empty() ? "" : ", ") + std::string(t.key);
+      }
+      Fail(kv.first, "key '" + name + "." + k + "': not a term of the sensor model (" + known + ")");
+    }
+    if (!paper_angles && geo::InfoOf(*term).paper_angle) {
+      Fail(kv.first, "key '" + name + "." + k + "': one of the five angles, which belong under 'parameters_deg'");
+    }
+    if (std::find(read.begin(), read.end(), *term) != read.end()) {
+      Fail(kv.first, "key '" + name + "." + k + "' appears twice");
+    }
+    read.push_back(*term);
+    geo::At(values, *term) =
+        Number(kv.second, "key '" + name + "." + k + "'") * geo::InfoOf(*term).internal_per_file_unit;
+  }
+  return read;
+}
+
+std::vector<geo::Term> YamlFile::TermKeys(const YAML::Node& node, std::string_view key) const {
+  const std::string name(key);
+  RequireSequence(node, "key '" + name + "'");
+  std::vector<geo::Term> read;
+  for (const YAML::Node& item : node) {
+    const std::string k = String(item, "key '" + name + "' entry");
+    const std::optional<geo::Term> term = geo::TermFromKey(k);
+    if (!term) Fail(item, "key '" + name + "' entry '" + k + "': not a term of the sensor model");
+    if (std::find(read.begin(), read.end(), *term) != read.end()) {
+      Fail(item, "key '" + name + "' entry '" + k + "' appears twice");
+    }
+    read.push_back(*term);
+  }
+  return read;
 }
 
 void YamlFile::Fail(const YAML::Node& node, std::string_view problem) const {

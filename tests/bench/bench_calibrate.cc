@@ -104,8 +104,7 @@ void BM_SightingResidualWithJacobian(benchmark::State& state) {
   const eocal::calib::TargetFrame target{frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()};
   std::vector<eocal::geo::Term> free;
   for (int k = 0; k < state.range(0); ++k) free.push_back(eocal::geo::kTerms[k].term);
-  const eocal::calib::SensorBlock sensor{eocal::calib::ParameterLayout(free), eocal::geo::SensorVector::Zero(),
-                                         Eigen::Vector3d::Zero()};
+  const eocal::calib::SensorBlock sensor(eocal::calib::ParameterLayout(free), eocal::geo::SensorVector::Zero());
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   for (const eocal::calib::Observation& o : problem.observations) {
     const eocal::geo::Sighting& s = o.sighting;

@@ -72,11 +72,11 @@ void BM_ChainWithErrorAngles(benchmark::State& state) {
     platforms.push_back(eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
   }
   const eocal::geo::SensorVector e = PaperErrors();
-  const Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  const eocal::geo::TermSet active = eocal::geo::NonzeroTerms(e);
   for (auto _ : state) {
     for (std::size_t i = 0; i < kBatch; ++i) {
       benchmark::DoNotOptimize(
-          eocal::geo::TargetInEcef(sightings[i], platforms[i], eocal::geo::SensorModelFrom(e), lever));
+          eocal::geo::TargetInEcef(sightings[i], platforms[i], eocal::geo::SensorModel(e, active)));
     }
   }
   state.SetItemsProcessed(state.iterations() * kBatch);

@@ -37,7 +37,7 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
   // The same residuals, loss and prior in a problem of the test's own, at
   // the solution, through ceres::Covariance (dense SVD of the Jacobian).
   const TargetFrame target{frame_.ecef_from_enu().transpose(), frame_.origin_in_ecef_m()};
-  const SensorBlock sensor{config.free, config.values, problem.lever_arm_in_body_m};
+  const SensorBlock sensor(config.free, config.values);
   Eigen::VectorXd at = config.free.Gather(summary.values);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;

@@ -15,20 +15,20 @@ using geo::kRadPerDeg;
 using Jet5 = ceres::Jet<double, 5>;
 
 // The exact model's Jacobian of the target offset in NED with respect to
-// the five errors at zero error, by automatic differentiation of the one model.
-Eigen::Matrix<double, 3, 5> ExactJacobianAtZero(const geo::Sighting& s,
-                                                const Eigen::Vector3d& lever) {
+// the five angles at zero, every other term held at `held`, by automatic
+// differentiation of the one model.
+Eigen::Matrix<double, 3, 5> ExactJacobianAtZero(const geo::Sighting& s, const geo::SensorVector& held) {
   const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-  geo::SensorVectorT<Jet5> zero = geo::SensorVectorT<Jet5>::Zero();
-  for (int k = 0; k < 5; ++k) geo::At(zero, geo::kPaperAngles[k]) = Jet5(0.0, k);
-  const geo::Vector3<Jet5> offset =
-      geo::TargetOffsetInNed(geo::GeometryOf(s, p), geo::SensorModelFrom(zero), lever);
+  geo::SensorVectorT<Jet5> terms = held.cast<Jet5>();
+  for (int k = 0; k < 5; ++k) geo::At(terms, geo::kPaperAngles[k]) = Jet5(0.0, k);
+  const geo::Vector3<Jet5> offset = geo::TargetOffsetInNed(
+      geo::GeometryOf(s, p), geo::SensorModelT<Jet5>(terms, geo::TermSet().set()));
   Eigen::Matrix<double, 3, 5> j;
   for (int i = 0; i < 3; ++i) j.row(i) = offset[i].v.transpose();
   return j;
 }
 
-TEST(PaperLinearBlock, XEqualsTheExactModelsJacobianAtZeroError) {
+TEST(PaperLinearBlock, XEqualsTheExactModelsJacobianAtZeroAnglesWithEveryOtherTermHeld) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   constexpr double kRelativeTolerance = 1e-9;
@@ -43,10 +43,17 @@ TEST(PaperLinearBlock, XEqualsTheExactModelsJacobianAtZeroError) {
     s.gimbal_azimuth_rad = 180 * kRadPerDeg * u(rng);
     s.gimbal_pitch_rad = 90 * kRadPerDeg * (1 + u(rng));
     s.range_m = 6000 + 3000 * u(rng);
-    const Eigen::Vector3d lever(0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
+    s.vel_north_mps = 60 * u(rng), s.vel_east_mps = 60 * u(rng), s.vel_down_mps = 2 * u(rng);
+    s.roll_rate_rps = 5 * kRadPerDeg * u(rng), s.pitch_rate_rps = kRadPerDeg * u(rng);
+    s.yaw_rate_rps = 3 * kRadPerDeg * u(rng);
+    // Half the draws with the paper's model, half with every other term held.
+    geo::SensorVector held = geo::SensorVector::Zero();
+    if (trial % 2) {
+      for (const geo::TermInfo& t : geo::kTerms) geo::At(held, t.term) = 3 * t.typical * u(rng);
+    }
     const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-    const LinearBlock block = PaperLinearBlock(s, p, p, lever);
-    const Eigen::Matrix<double, 3, 5> exact = ExactJacobianAtZero(s, lever);
+    const LinearBlock block = PaperLinearBlock(s, p, p, held);
+    const Eigen::Matrix<double, 3, 5> exact = ExactJacobianAtZero(s, held);
     EXPECT_LE((block.x - exact).norm(), kRelativeTolerance * exact.norm()) << "trial " << trial;
   }
 }
@@ -62,12 +69,15 @@ TEST(PaperLinearBlock, YIsTheMisfitOfTheUncorrectedModel) {
   s.gimbal_azimuth_rad = 70 * kRadPerDeg;
   s.range_m = 4000;
   const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d t = geo::TargetInEcef(s, p, geo::SensorModel{}, zero);
-  EXPECT_LT(PaperLinearBlock(s, p, t, zero).y.norm(), 1e-6);
+  const Eigen::Vector3d t = geo::TargetInEcef(s, p, geo::SensorModel{});
+  EXPECT_LT(PaperLinearBlock(s, p, t).y.norm(), 1e-6);
   const Eigen::Vector3d north_in_ecef = geo::EcefFromNed(s.lat_rad, s.lon_rad).col(0);
-  EXPECT_TRUE(PaperLinearBlock(s, p, t + 12.0 * north_in_ecef, zero)
-                  .y.isApprox(Eigen::Vector3d(12, 0, 0), 1e-9));
+  EXPECT_TRUE(PaperLinearBlock(s, p, t + 12.0 * north_in_ecef).y.isApprox(Eigen::Vector3d(12, 0, 0), 1e-9));
+  // With a held range bias, where the biased model puts the target is y = 0 too.
+  geo::SensorVector held = geo::SensorVector::Zero();
+  geo::At(held, geo::Term::kRangeBias) = 4.0;
+  const Eigen::Vector3d biased = geo::TargetInEcef(s, p, geo::SensorModelFrom(held));
+  EXPECT_LT(PaperLinearBlock(s, p, biased, held).y.norm(), 1e-6);
 }
 
 TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {

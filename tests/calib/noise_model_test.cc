@@ -19,7 +19,7 @@ TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
                                      frame.origin_in_ecef_m(), truth);
   const geo::SightingNoise noise;
   const Eigen::Matrix3d predicted =
-      TargetCovarianceInEnu(s, frame, truth, Eigen::Vector3d::Zero(), noise);
+      TargetCovarianceInEnu(s, frame, truth, noise);
   const geo::Geolocator geolocator(truth);
   std::mt19937_64 rng(9);
   constexpr int kDraws = 20000;

@@ -31,27 +31,48 @@ TEST_F(SightingResidualTest, AutomaticDerivativesPassCeresGradientCheckerForEver
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 6);
   Eigen::Matrix3d w;
   w << 0.1, 0, 0, 0.01, 0.08, 0, -0.02, 0.03, 0.12;
-  const Eigen::Vector3d lever(0.2, 0, -0.3);
-  // Every number of free terms from one to all of them, with and without a
-  // target block.
+  // Every term at a few of its characteristic sizes.
+  geo::SensorVector held = truth_;
+  for (const geo::TermInfo& t : geo::kTerms) {
+    if (!t.paper_angle) geo::At(held, t.term) = (geo::IndexOf(t.term) % 3 - 1.2) * 3 * t.typical;
+  }
+  // Every number of free terms from one to all of them (i * 5 mod 14 visits
+  // each term once), with and without a target block.
   for (int k = 1; k <= geo::kNumTerms; ++k) {
     std::vector<geo::Term> free;
-    for (int i = 0; i < k; ++i) free.push_back(geo::kTerms[(i * 2) % geo::kNumTerms].term);
-    SensorBlock sensor{ParameterLayout(free), truth_ * 0.5, lever};
+    for (int i = 0; i < k; ++i) free.push_back(geo::kTerms[(i * 5) % geo::kNumTerms].term);
+    const SensorBlock sensor(ParameterLayout(free), held);
+    ASSERT_EQ(sensor.layout.size(), k);
     for (const bool adjusted : {false, true}) {
       for (std::size_t n = 0; n < poses.size(); n += 5) {
-        const geo::Sighting s = SightingOf(poses[n], frame_.origin_in_ecef_m(), truth_, lever);
+        geo::Sighting pose = poses[n];
+        pose.vel_north_mps = 40, pose.vel_east_mps = -25, pose.vel_down_mps = 1;
+        pose.roll_rate_rps = 0.03, pose.pitch_rate_rps = -0.01, pose.yaw_rate_rps = 0.02;
+        const geo::Sighting s = SightingOf(pose, frame_.origin_in_ecef_m(), held);
         const std::unique_ptr<ceres::CostFunction> cost = CostOf(s, sensor, w, adjusted);
         ceres::NumericDiffOptions numeric;
         const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
         ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
         ceres::GradientChecker::ProbeResults results;
-        const Eigen::VectorXd at = sensor.layout.Gather(truth_ * 0.7);
+        const Eigen::VectorXd at = sensor.layout.Gather(held * 0.7);
         const Eigen::Vector3d offset(0.3, -0.2, 0.1);
         std::vector<const double*> parameters = {at.data()};
         if (adjusted) parameters.push_back(offset.data());
-        EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results))
-            << sensor.layout.Keys() << (adjusted ? " + target" : "") << ": " << results.error_log;
+        // The checker's own test is per entry, relative to the entry: a
+        // near-zero one (3e-4 per metre for a lever arm across a long line of
+        // sight) misses it by the central differences' ~1e-10 of rounding.
+        // Judge each column against its own size instead: 1e-7 of it.
+        checker.Probe(parameters.data(), 1e-7, &results);
+        ASSERT_TRUE(results.return_value);
+        for (std::size_t b = 0; b < results.jacobians.size(); ++b) {
+          for (Eigen::Index c = 0; c < results.jacobians[b].cols(); ++c) {
+            const double scale = results.numeric_jacobians[b].col(c).norm();
+            EXPECT_LE((results.jacobians[b].col(c) - results.numeric_jacobians[b].col(c)).norm(),
+                      1e-7 * scale + 1e-12)
+                << sensor.layout.Keys() << (adjusted ? " + target" : "") << ", block " << b << ", column "
+                << c << ": " << results.error_log;
+          }
+        }
       }
     }
   }
@@ -60,7 +81,7 @@ TEST_F(SightingResidualTest, AutomaticDerivativesPassCeresGradientCheckerForEver
 TEST_F(SightingResidualTest, IsZeroAtTheTruthForANoiseFreeSightingAndTensOfMetresBefore) {
   const geo::Sighting s = SightingOf(testing::PoseAt(frame_, 3000, 1000, 3000, 5, 2, 40),
                                      frame_.origin_in_ecef_m(), truth_);
-  const SensorBlock sensor{ParameterLayout::PaperAngles(), geo::SensorVector::Zero(), Eigen::Vector3d::Zero()};
+  const SensorBlock sensor(ParameterLayout::PaperAngles(), geo::SensorVector::Zero());
   const std::unique_ptr<ceres::CostFunction> cost = CostOf(s, sensor, Eigen::Matrix3d::Identity(), false);
   const Eigen::VectorXd at_truth = sensor.layout.Gather(truth_);
   const double* parameters[] = {at_truth.data()};
@@ -79,7 +100,7 @@ TEST_F(SightingResidualTest, HeldTermsAreAppliedAndAnAdjustedTargetMovesTheRefer
   // the whitened residual by -W d.
   const geo::Sighting s = SightingOf(testing::PoseAt(frame_, -2000, 2500, 3000, -3, 1, 200),
                                      frame_.origin_in_ecef_m(), truth_);
-  const SensorBlock sensor{ParameterLayout({geo::Term::kGimbalPitch}), truth_, Eigen::Vector3d::Zero()};
+  const SensorBlock sensor(ParameterLayout({geo::Term::kGimbalPitch}), truth_);
   Eigen::Matrix3d w = Eigen::Matrix3d::Identity() * 0.5;
   const std::unique_ptr<ceres::CostFunction> fixed = CostOf(s, sensor, w, false);
   const std::unique_ptr<ceres::CostFunction> adjusted = CostOf(s, sensor, w, true);

@@ -81,6 +81,7 @@ inline CalibrationProblem MakeProblem(const ControlPoint& point,
                                       const geo::SightingNoise& noise, std::uint64_t seed) {
   CalibrationProblem p;
   p.control_points = {point};
+  p.has_motion = true;  // the poses' velocities and rates (zero unless MovingPose set them)
   const Eigen::Vector3d target = geo::EcefFromGeodetic(point.position);
   std::mt19937_64 rng(seed);
   std::size_t line = 2;
@@ -93,6 +94,85 @@ inline CalibrationProblem MakeProblem(const ControlPoint& point,
     p.observations.push_back(o);
   }
   return p;
+}
+
+/// Today's instruments (issue 9's "modern" noise): a post-processed GNSS/IMU
+/// (3 cm horizontal, 5 cm vertical, 0.005 deg roll and pitch, 0.008 deg
+/// heading), a 17-bit gimbal (0.003 deg) and a 0.5 m laser; at 45 deg of
+/// latitude 3 cm is 2.7e-7 deg of latitude and 3.8e-7 deg of longitude.
+/// examples/noise_modern.yaml holds the same figures.
+inline geo::SightingNoise ModernNoise() {
+  geo::SightingNoise n;
+  n.lat_rad = 2.7e-7 * kRadPerDeg;
+  n.lon_rad = 3.8e-7 * kRadPerDeg;
+  n.height_m = 0.05;
+  n.roll_rad = n.pitch_rad = 0.005 * kRadPerDeg;
+  n.yaw_rad = 0.008 * kRadPerDeg;
+  n.gimbal_azimuth_rad = n.gimbal_pitch_rad = 0.003 * kRadPerDeg;
+  n.range_m = 0.5;
+  return n;
+}
+
+/// A pose moving at `speed_mps` along `track_deg` (from north), with the
+/// attitude rates given: what a POS logs on a line or an orbit.
+inline geo::Sighting MovingPose(const geo::EnuFrame& frame, double east_m, double north_m, double up_m,
+                                double roll_deg, double pitch_deg, double yaw_deg, double speed_mps,
+                                double track_deg, double roll_rate_dps, double yaw_rate_dps) {
+  geo::Sighting s = PoseAt(frame, east_m, north_m, up_m, roll_deg, pitch_deg, yaw_deg);
+  s.vel_north_mps = speed_mps * std::cos(track_deg * kRadPerDeg);
+  s.vel_east_mps = speed_mps * std::sin(track_deg * kRadPerDeg);
+  s.roll_rate_rps = roll_rate_dps * kRadPerDeg;
+  s.yaw_rate_rps = yaw_rate_dps * kRadPerDeg;
+  return s;
+}
+
+/// A flight that determines every term of the catalogue: lines north,
+/// south, east and west of the point in four headings, each at two speeds
+/// (40 and 80 m/s: lever_arm_x_m against time_offset_s) and two heights
+/// (1.5 and 3.5 km: range_bias_m against range_scale_ppm and lever_arm_z_m),
+/// wings rocking; and orbits of 3 km either way banked 25 deg at 60 m/s,
+/// which sweep the gimbal azimuth (gimbal_pitch_index against gimbal_pitch)
+/// and tilt the body (pos_yaw against gimbal_azimuth). 16 x `per_line` + 2 x
+/// `per_orbit` poses, with velocities and rates.
+inline std::vector<geo::Sighting> EveryTermPoses(const geo::EnuFrame& frame, int per_line = 20,
+                                                 int per_orbit = 60) {
+  std::vector<geo::Sighting> poses;
+  for (const double speed : {40.0, 80.0}) {
+    for (const double up : {1500.0, 3500.0}) {
+      for (int k = 0; k < per_line; ++k) {
+        const double along = -5000 + 10000.0 * (k + 0.5) / per_line;
+        const double rock = 2 * std::sin(0.7 * k), rock_rate = 2 * 0.7 * std::cos(0.7 * k) * speed / 500;
+        poses.push_back(MovingPose(frame, along, 2500, up, rock, 1.5, 92, speed, 90, rock_rate, 0));
+        poses.push_back(MovingPose(frame, -along, -2500, up, rock, 1.5, 268, speed, 270, rock_rate, 0));
+        poses.push_back(MovingPose(frame, 2500, -along, up, rock, 1.5, 182, speed, 180, rock_rate, 0));
+        poses.push_back(MovingPose(frame, -2500, along, up, rock, 1.5, 358, speed, 0, rock_rate, 0));
+      }
+    }
+  }
+  const double v = 60, r = 3000, yaw_rate_dps = v / r / kRadPerDeg;
+  for (int k = 0; k < per_orbit; ++k) {
+    const double t = 2 * std::numbers::pi * k / per_orbit;
+    poses.push_back(MovingPose(frame, r * std::sin(t), r * std::cos(t), 3000, 25, 2, t / kRadPerDeg + 90, v,
+                               t / kRadPerDeg + 90, 0, yaw_rate_dps));
+    poses.push_back(MovingPose(frame, r * std::sin(-t), r * std::cos(-t), 2000, -25, 2, -t / kRadPerDeg - 90, v,
+                               -t / kRadPerDeg - 90, 0, -yaw_rate_dps));
+  }
+  return poses;
+}
+
+/// Every term non-zero, at sizes a real platform might have.
+inline geo::SensorVector EveryTermTruth() {
+  geo::SensorVector e = geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
+  geo::At(e, geo::Term::kGimbalPitchIndex) = 0.04 * kRadPerDeg;
+  geo::At(e, geo::Term::kGimbalCollimation) = -0.03 * kRadPerDeg;
+  geo::At(e, geo::Term::kGimbalAxisTilt) = 0.02 * kRadPerDeg;
+  geo::At(e, geo::Term::kRangeBias) = 3.0;
+  geo::At(e, geo::Term::kRangeScale) = 40e-6;
+  geo::At(e, geo::Term::kLeverArmX) = 0.6;
+  geo::At(e, geo::Term::kLeverArmY) = -0.25;
+  geo::At(e, geo::Term::kLeverArmZ) = 0.4;
+  geo::At(e, geo::Term::kTimeOffset) = 0.05;
+  return e;
 }
 
 /// The paper's simulated control point (section 3.1.2).

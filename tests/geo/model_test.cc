@@ -31,10 +31,16 @@ Sighting LevelNorthbound(double gimbal_azimuth_deg, double gimbal_pitch_deg, dou
 Geodetic PlatformOf(const Sighting& s) { return {s.lat_rad, s.lon_rad, s.height_m}; }
 
 // The target's east, north, up (metres) from the platform.
-Eigen::Vector3d EnuOffset(const Sighting& s,
-                          const SensorVector& errors = SensorVector::Zero(),
-                          const Eigen::Vector3d& lever = Eigen::Vector3d::Zero()) {
-  return EnuFrame(PlatformOf(s)).EnuFromEcef(Geolocator(errors, lever).LocateInEcef(s));
+Eigen::Vector3d EnuOffset(const Sighting& s, const SensorVector& terms = SensorVector::Zero()) {
+  return EnuFrame(PlatformOf(s)).EnuFromEcef(Geolocator(terms).LocateInEcef(s));
+}
+
+SensorVector LeverArm(double x, double y, double z) {
+  SensorVector v = SensorVector::Zero();
+  At(v, Term::kLeverArmX) = x;
+  At(v, Term::kLeverArmY) = y;
+  At(v, Term::kLeverArmZ) = z;
+  return v;
 }
 
 TEST(EcefFromNed, EqualsRzOfLongitudeTimesRyOfMinusLatitudeMinusHalfPi) {
@@ -151,14 +157,93 @@ TEST(Model, YawAndAzimuthErrorsDoNotMoveANadirSighting) {
 TEST(Model, LeverArmShiftsTheTargetByTheBodyOffset) {
   // Level, heading north: body x = north, y = east, z = down.
   const Sighting s = LevelNorthbound(0, 0, 3000);
-  const Eigen::Vector3d lever(2.0, -1.0, 0.5);
-  const Eigen::Vector3d shift = EnuOffset(s, SensorVector::Zero(), lever) - EnuOffset(s);
+  const Eigen::Vector3d shift = EnuOffset(s, LeverArm(2.0, -1.0, 0.5)) - EnuOffset(s);
   EXPECT_TRUE(shift.isApprox(Eigen::Vector3d(-1.0, 2.0, -0.5), 1e-9)) << shift.transpose();
 }
 
-TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatrices) {
-  // INTERFACE.md: T = P + M_gp * Rz(dpsi)Ry(dtheta)Rx(dphi) M_pb * (lever +
-  // Rz(dbeta)Ry(dalpha) M_bv [0 0 R]^T), every matrix from RotX/RotY/RotZ.
+// An oblique sighting in a gentle bank, heading east of north.
+Sighting Oblique() {
+  Sighting s = LevelNorthbound(37, 55, 4200);
+  s.roll_rad = 3 * kRad;
+  s.pitch_rad = 1 * kRad;
+  s.yaw_rad = 20 * kRad;
+  return s;
+}
+
+SensorVector One(Term t, double value) {
+  SensorVector v = SensorVector::Zero();
+  At(v, t) = value;
+  return v;
+}
+
+TEST(Model, RangeBiasMovesTheTargetAlongTheLineOfSightByTheBias) {
+  const Sighting s = Oblique();
+  const Eigen::Vector3d before = EnuOffset(s);  // from the gimbal centre: no lever arm
+  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kRangeBias, 3.0)) - before;
+  EXPECT_LT((shift - 3.0 * before / s.range_m).norm(), kPositionTolerance_m) << shift.transpose();
+}
+
+TEST(Model, RangeScaleMovesTheTargetAlongTheLineOfSightByRangeTimesScale) {
+  const Sighting s = Oblique();
+  const Eigen::Vector3d before = EnuOffset(s);
+  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kRangeScale, 250e-6)) - before;
+  EXPECT_LT((shift - 250e-6 * before).norm(), kPositionTolerance_m);  // 1.05 m along the line of sight
+}
+
+TEST(Model, TimeOffsetMovesTheTargetByVelocityTimesTheOffsetInLevelFlight) {
+  Sighting s = Oblique();
+  s.roll_rad = s.pitch_rad = 0;
+  s.vel_north_mps = 50, s.vel_east_mps = 10, s.vel_down_mps = -1.5;  // no rates: a straight line
+  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kTimeOffset, 0.04)) - EnuOffset(s);
+  EXPECT_LT((shift - Eigen::Vector3d(0.4, 2.0, 0.06)).norm(), kPositionTolerance_m) << shift.transpose();
+}
+
+TEST(Model, TimeOffsetWithAYawRateTurnsTheSightingExactlyAsAYawErrorOfRateTimesOffset) {
+  // Rz(d_psi) Rz(psi) = Rz(psi + psi_dot dt): the same rotation, to rounding.
+  Sighting s = Oblique();
+  s.yaw_rate_rps = 3 * kRad;
+  EXPECT_LT((EnuOffset(s, One(Term::kTimeOffset, 0.05)) - EnuOffset(s, One(Term::kPosYaw, 0.15 * kRad))).norm(),
+            kPositionTolerance_m);
+}
+
+TEST(Model, AxisTiltHasNoEffectWhenTheLineOfSightIsPerpendicularToTheAzimuthAxis) {
+  for (const double azimuth_deg : {-120.0, 0.0, 35.0, 90.0}) {
+    const Sighting s = LevelNorthbound(azimuth_deg, 90, 3000);  // horizontal line of sight
+    EXPECT_LT((EnuOffset(s, One(Term::kGimbalAxisTilt, 0.5 * kRad)) - EnuOffset(s)).norm(), kPositionTolerance_m)
+        << "azimuth " << azimuth_deg;
+  }
+  // Straight down, the tilted pitch axis leans the line of sight to the left
+  // (body -y, west when heading north) by range * sin(t).
+  const Sighting nadir = LevelNorthbound(0, 0, 3000);
+  const Eigen::Vector3d shift = EnuOffset(nadir, One(Term::kGimbalAxisTilt, 0.5 * kRad)) - EnuOffset(nadir);
+  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRad), kPositionTolerance_m);
+  EXPECT_NEAR(shift.y(), 0, kPositionTolerance_m);
+}
+
+TEST(Model, CollimationTurnsAForwardLineOfSightToTheLeft) {
+  // alpha = 90 deg: Rx(c) e_z turned forward is [cos c, -sin c, 0]: left of the nose.
+  const Sighting s = LevelNorthbound(0, 90, 3000);
+  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kGimbalCollimation, 0.5 * kRad)) - EnuOffset(s);
+  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRad), kPositionTolerance_m);
+  EXPECT_NEAR(shift.y(), 3000 * (std::cos(0.5 * kRad) - 1), kPositionTolerance_m);
+}
+
+TEST(Model, PitchIndexIsTheGimbalPitchErrorAtZeroAzimuthAndNotAtNinety) {
+  // At beta = 0 the encoder's pitch axis is the body's y axis, about which
+  // the gimbal pitch installation error turns too; at beta = 90 deg it is
+  // the body's x axis.
+  const SensorVector index = One(Term::kGimbalPitchIndex, 0.3 * kRad);
+  const SensorVector mount = One(Term::kGimbalPitch, 0.3 * kRad);
+  const Sighting ahead = LevelNorthbound(0, 40, 3000);
+  EXPECT_LT((EnuOffset(ahead, index) - EnuOffset(ahead, mount)).norm(), kPositionTolerance_m);
+  const Sighting abeam = LevelNorthbound(90, 40, 3000);
+  EXPECT_GT((EnuOffset(abeam, index) - EnuOffset(abeam, mount)).norm(), 3000 * 0.3 * kRad);
+}
+
+TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatricesForEveryTerm) {
+  // INTERFACE.md section 4, each matrix from RotX/RotY/RotZ:
+  //   T = P + M_gp v dt + M_gp * Rz(dpsi)Ry(dtheta)Rx(dphi) Rz(psi')Ry(theta')Rx(phi') *
+  //       (l + Rz(dbeta)Ry(dalpha) Rz(beta)Rx(t)Ry(alpha + i) Rx(c) [0 0 1]^T (rho (1 + s) + b))
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
   std::uniform_real_distribution<double> small(-0.05, 0.05);
@@ -173,20 +258,30 @@ TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatrices) {
     s.gimbal_azimuth_rad = angle(rng);
     s.gimbal_pitch_rad = angle(rng) / 2;
     s.range_m = 4000;
+    s.vel_north_mps = 1000 * small(rng), s.vel_east_mps = 1000 * small(rng), s.vel_down_mps = 40 * small(rng);
+    s.roll_rate_rps = small(rng), s.pitch_rate_rps = small(rng), s.yaw_rate_rps = small(rng);
     SensorVector e;
     for (int k = 0; k < kNumTerms; ++k) e[k] = small(rng);
-    const Eigen::Vector3d lever(small(rng), small(rng), small(rng));
+    At(e, Term::kRangeBias) *= 100;   // +/- 5 m
+    At(e, Term::kRangeScale) *= 1e-2;  // +/- 500 ppm
+    At(e, Term::kTimeOffset) *= 2;    // +/- 0.1 s
+    const double dt = At(e, Term::kTimeOffset);
 
     const Eigen::Vector3d p = EcefFromGeodetic(PlatformOf(s));
     const Matrix3<double> m_gp = RotZ(s.lon_rad) * RotY(-s.lat_rad - std::numbers::pi / 2);
-    const Matrix3<double> m_pb = RotZ(At(e, Term::kPosYaw)) * RotY(At(e, Term::kPosPitch)) * RotX(At(e, Term::kPosRoll)) *
-                                 RotZ(s.yaw_rad) * RotY(s.pitch_rad) * RotX(s.roll_rad);
+    const Matrix3<double> m_pb = RotZ(At(e, Term::kPosYaw)) * RotY(At(e, Term::kPosPitch)) *
+                                 RotX(At(e, Term::kPosRoll)) * RotZ(s.yaw_rad + s.yaw_rate_rps * dt) *
+                                 RotY(s.pitch_rad + s.pitch_rate_rps * dt) * RotX(s.roll_rad + s.roll_rate_rps * dt);
     const Matrix3<double> m_bv = RotZ(At(e, Term::kGimbalAzimuth)) * RotY(At(e, Term::kGimbalPitch)) *
-                                 RotZ(s.gimbal_azimuth_rad) * RotY(s.gimbal_pitch_rad);
-    const Eigen::Vector3d expected =
-        p + m_gp * m_pb * (lever + m_bv * Eigen::Vector3d(0, 0, s.range_m));
-    EXPECT_LT((TargetInEcef(s, p, SensorModelFrom(e), lever) - expected).norm(), 1e-8);
-    EXPECT_LT((Geolocator(e, lever).LocateInEcef(s) - expected).norm(), 1e-8);
+                                 RotZ(s.gimbal_azimuth_rad) * RotX(At(e, Term::kGimbalAxisTilt)) *
+                                 RotY(s.gimbal_pitch_rad + At(e, Term::kGimbalPitchIndex));
+    const Eigen::Vector3d u_v = RotX(At(e, Term::kGimbalCollimation)) * Eigen::Vector3d::UnitZ();
+    const double rho = s.range_m * (1 + At(e, Term::kRangeScale)) + At(e, Term::kRangeBias);
+    const Eigen::Vector3d lever(At(e, Term::kLeverArmX), At(e, Term::kLeverArmY), At(e, Term::kLeverArmZ));
+    const Eigen::Vector3d v(s.vel_north_mps, s.vel_east_mps, s.vel_down_mps);
+    const Eigen::Vector3d expected = p + m_gp * v * dt + m_gp * m_pb * (lever + m_bv * u_v * rho);
+    EXPECT_LT((TargetInEcef(s, p, SensorModelFrom(e)) - expected).norm(), 1e-8);
+    EXPECT_LT((Geolocator(e).LocateInEcef(s) - expected).norm(), 1e-8);
   }
 }
 

@@ -134,3 +134,68 @@ TEST(Measurements, LongitudeEdgesOfTheRangeAreAccepted) {
 
 }  // namespace
 }  // namespace eocal::io
+
+namespace eocal::io {
+namespace {
+
+const std::string kMotionHeader =
+    "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+    "gimbal_pitch_deg,range_m,vel_north_mps,vel_east_mps,vel_down_mps,roll_rate_dps,pitch_rate_dps,"
+    "yaw_rate_dps\n";
+
+TEST(Measurements, ReadsTheMotionColumnsVelocityInMetresPerSecondRatesAsRadiansPerSecond) {
+  TempDir dir;
+  MeasurementReader reader(dir.Write("m.csv", kMotionHeader + "P3,44.95,124.58,3155,1,2,90,45,30,5000,"
+                                                              "-1.5,50,0.25,2,-0.5,3\n"));
+  EXPECT_TRUE(reader.has_motion());
+  Measurement m;
+  ASSERT_TRUE(reader.Next(m));
+  EXPECT_EQ(m.sighting.vel_north_mps, -1.5);
+  EXPECT_EQ(m.sighting.vel_east_mps, 50);
+  EXPECT_EQ(m.sighting.vel_down_mps, 0.25);
+  EXPECT_DOUBLE_EQ(m.sighting.roll_rate_rps, 2 * kRad);
+  EXPECT_DOUBLE_EQ(m.sighting.pitch_rate_rps, -0.5 * kRad);
+  EXPECT_DOUBLE_EQ(m.sighting.yaw_rate_rps, 3 * kRad);
+  EXPECT_FALSE(MeasurementReader(dir.Write("plain.csv", kHeader + kGoodRow)).has_motion());
+}
+
+TEST(Measurements, MotionColumnsComeTogetherOrNotAtAll) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", "# two\n" + kHeader.substr(0, kHeader.size() - 1) +
+                                               ",vel_north_mps,yaw_rate_dps\n");
+  EXPECT_EQ(InputErrorOf([&] { MeasurementReader reader(p); }),
+            p + ":2: has vel_north_mps, yaw_rate_dps but not vel_east_mps, vel_down_mps, roll_rate_dps, "
+                "pitch_rate_dps: the platform's velocity and attitude rates come together (all six or none)");
+}
+
+TEST(Measurements, AMotionValueThatIsNotAnAircraftsIsRefusedNamingItsColumn) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", kMotionHeader + "P3,44.95,124.58,3155,1,2,90,45,30,5000,"
+                                                           "0,180,0,2,0,3\nP3,44.95,124.58,3155,1,2,90,45,30,"
+                                                           "5000,0,50,0,2,0,1500\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(p); }),
+              HasSubstr(p + ":3:51: column 'yaw_rate_dps' value '1500': an attitude rate beyond +/-1000 deg/s"));
+  const std::string empty = dir.Write("e.csv", kMotionHeader + "P3,44.95,124.58,3155,1,2,90,45,30,5000,,50,0,2,0,1\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(empty); }), HasSubstr("column 'vel_north_mps'"));
+}
+
+TEST(Measurements, TheMotionColumnsAreWrittenWhenAskedAndReadBackExactly) {
+  TempDir dir;
+  Measurement m;
+  m.sighting = {0.78, 2.17, 3155.5, 0.01, -0.02, 1.6, -2.9, 0.8, 5432.1, 1.25, -49.5, 0.5, 0.031, -0.002, 0.017};
+  WriteMeasurements(dir / "m.csv", {m}, /*with_motion=*/true);
+  const std::vector<Measurement> back = ReadMeasurements(dir / "m.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].sighting.vel_east_mps, -49.5);
+  EXPECT_NEAR(back[0].sighting.yaw_rate_rps, 0.017, 1e-17);
+  const std::string why = "time_offset_s is estimated";
+  WriteMeasurements(dir / "plain.csv", {m});
+  const MeasurementReader plain(dir / "plain.csv");
+  EXPECT_EQ(InputErrorOf([&] { RequireMotionColumns(plain, why); }),
+            (dir / "plain.csv") + ":1: time_offset_s is estimated, which needs the platform's velocity and "
+                                  "attitude rates, but the file has no vel_north_mps, vel_east_mps, vel_down_mps, "
+                                  "roll_rate_dps, pitch_rate_dps, yaw_rate_dps columns");
+}
+
+}  // namespace
+}  // namespace eocal::io

@@ -49,6 +49,14 @@ struct BundleOptions {
   double default_prior_sizes = 200;
   /// Iteration limit of the Levenberg-Marquardt solve.
   int max_iterations = 50;
+  /// Ceres' stopping tolerances: relative change of the cost, of the
+  /// gradient, and of the step against the parameters. Steps below 1e-8 of
+  /// the terms' size (~1e-10 rad) change nothing a user can see; stopping
+  /// there also ends the slow drift along a direction the data does not
+  /// determine.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-8;
   /// Threads for the residual and Jacobian evaluations.
   int num_threads = 1;
 };

@@ -53,10 +53,14 @@ struct LinearBlock {
 };
 
 /// The block of sighting `s`, whose POS reference point is
-/// `platform_in_ecef_m`, sighting the point `target_in_ecef_m`.
+/// `platform_in_ecef_m`, sighting the point `target_in_ecef_m`, with every
+/// other term held at `held` (its five angles are ignored): eq. 15-17 with
+/// the held terms applied, so that a = ned_from_body of the state the
+/// latency points at, m = rho' * the line of sight through the gimbal's
+/// terms, l the lever arm and n the point seen from the platform less v_ned dt.
 LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
                              const Eigen::Vector3d& target_in_ecef_m,
-                             const Eigen::Vector3d& lever_arm_in_body_m);
+                             const geo::SensorVector& held = geo::SensorVector::Zero());
 
 struct LinearOptions {
   /// Singular values of X below this fraction of the largest count as zero:
@@ -78,15 +82,18 @@ struct LinearSummary {
   double rms_residual_m = 0;           ///< of y - X d, per component
 };
 
-/// The paper's estimate from every observation of `problem`; `covariances`
-/// are the observations' target covariances (SightingCovariances), used
-/// only for the precision of the estimate (empty: covariance_rad2 stays zero).
+/// The paper's estimate from every observation of `problem`, every other
+/// term held at `held`; `covariances` are the observations' target
+/// covariances (SightingCovariances), used only for the precision of the
+/// estimate (empty: covariance_rad2 stays zero).
 LinearSummary EstimateLinear(const CalibrationProblem& problem,
                              const std::vector<Eigen::Matrix3d>& covariances,
-                             const LinearOptions& options = {});
+                             const LinearOptions& options = {},
+                             const geo::SensorVector& held = geo::SensorVector::Zero());
 
 /// As above, propagating `noise` for the covariances.
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
-                             const LinearOptions& options = {});
+                             const LinearOptions& options = {},
+                             const geo::SensorVector& held = geo::SensorVector::Zero());
 
 }  // namespace eocal::calib

@@ -24,7 +24,6 @@ using geo::SightingNoise;
 /// and the local axes); the rest is the model, differentiated by Jets.
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
                                       const geo::SensorVector& terms,
-                                      const Eigen::Vector3d& lever_arm_in_body_m,
                                       const SightingNoise& noise, double extra_sigma_m = 0);
 
 /// The 3 x 9 Jacobian of the target's east-north-up position in `frame`
@@ -32,8 +31,7 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
 /// and metres).
 Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
-                                                const geo::SensorVector& terms,
-                                                const Eigen::Vector3d& lever_arm_in_body_m);
+                                                const geo::SensorVector& terms);
 
 /// Each observation's target covariance (m^2) in its control point's
 /// east-north-up frame, propagated with the sensor terms `at` (their held

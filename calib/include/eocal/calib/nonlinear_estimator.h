@@ -41,6 +41,11 @@ struct NonlinearOptions {
   /// Iteration limit of each Levenberg-Marquardt solve (0: evaluate at the
   /// seed only).
   int max_iterations = 50;
+  /// Ceres' stopping tolerances (BundleOptions). A step below 1e-8 of the
+  /// terms' size changes nothing a user can see; noise-free tests tighten them.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-8;
   /// Threads for the residual and Jacobian evaluations.
   int num_threads = 1;
   /// Compute the covariance (a Monte Carlo study, which measures the

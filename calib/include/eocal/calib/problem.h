@@ -27,13 +27,14 @@ struct Observation {
   double time_s = 0;       ///< time of the sighting, for ordering (0 = unknown)
 };
 
-/// The sightings and the points they sight, with the platform's fixed
-/// geometry. Every observation's control_point indexes control_points.
+/// The sightings and the points they sight. Every observation's
+/// control_point indexes control_points.
 struct CalibrationProblem {
   std::vector<ControlPoint> control_points;
   std::vector<Observation> observations;
-  /// Body-frame offset from the POS reference point to the gimbal centre (m).
-  Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
+  /// Every sighting carries the platform's velocity and attitude rates (the
+  /// measurements file has their columns): what time_offset_s needs.
+  bool has_motion = false;
 };
 
 }  // namespace eocal::calib

@@ -22,19 +22,25 @@
 #include <ceres/cost_function.h>
 
 #include <Eigen/Core>
+#include <utility>
 
 #include "eocal/calib/sensor_config.h"
 #include "eocal/geo/model.h"
 
 namespace eocal::calib {
 
-/// What every residual of one solve shares: which terms are free, the
-/// values of the held ones, the platform's lever arm.
+/// What every residual of one solve shares: which terms are free and the
+/// values of the held ones.
 struct SensorBlock {
+  SensorBlock() = default;
+  SensorBlock(ParameterLayout free, const geo::SensorVector& held_values)
+      : layout(std::move(free)), held(held_values), active(geo::NonzeroTerms(held_values)) {
+    for (const geo::Term t : layout.terms()) active[geo::IndexOf(t)] = true;
+  }
   ParameterLayout layout;
   geo::SensorVector held = geo::SensorVector::Zero();
-  /// Body-frame offset from the POS reference point to the gimbal centre (m).
-  Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
+  /// The free terms and the non-zero held ones: what the chain must apply.
+  geo::TermSet active;
 };
 
 /// A target's reference position and its east-north-up axes, shared by its
@@ -79,7 +85,7 @@ class SightingResidual {
     const ParameterLayout& layout = sensor_->layout;
     for (int i = 0; i < layout.size(); ++i) geo::At(terms, layout.term(i)) = free_terms[i];
     const geo::Vector3<T> target_in_ecef =
-        geo::TargetInEcef(geometry_, geo::SensorModelFrom(terms), sensor_->lever_arm_in_body_m);
+        geo::TargetInEcef(geometry_, geo::SensorModelT<T>(terms, sensor_->active));
     // Subtract before rotating: the difference is small, the positions are
     // not. (Materialised: a lazy product would subtract again per row.)
     const geo::Vector3<T> error_in_ecef = target_in_ecef - target_->reference_in_ecef_m;

@@ -12,12 +12,12 @@
 namespace eocal::calib {
 
 /// The noise-free sighting of `target_in_ecef_m` from a platform at `pose`
-/// (position and attitude as the POS reports them; its gimbal and range are
-/// ignored) whose sensor terms are `truth`: the gimbal angles and
-/// range come from running the model backwards (geo::PointAt).
+/// (position, attitude, and velocity and rates, as the POS reports them; its
+/// gimbal and range are ignored) whose sensor terms are `truth`: the gimbal
+/// angles and range come from running the model backwards (geo::PointAt),
+/// so that the model returns the target exactly, latency included.
 geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& target_in_ecef_m,
-                         const geo::SensorVector& truth,
-                         const Eigen::Vector3d& lever_arm_in_body_m = Eigen::Vector3d::Zero());
+                         const geo::SensorVector& truth);
 
 /// Adds independent normal noise of `noise` to each of the nine
 /// measurements (one draw each, in SightingT field order).

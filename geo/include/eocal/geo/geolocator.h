@@ -10,17 +10,17 @@
 
 namespace eocal::geo {
 
-/// Applies one set of sensor terms and one lever arm to many sightings. The
-/// terms' rotations are built once, in the constructor;
+/// Applies one set of sensor terms to many sightings. The terms' rotations
+/// are built once, in the constructor, and only the non-zero terms cost
+/// anything (the five-angle case is the paper's chain alone);
 /// each sighting then costs the model (model.h) plus one GeographicLib
 /// forward conversion. Thread-safe: Locate* are const and allocate nothing.
 class Geolocator {
  public:
   /// `terms`: the sensor model's terms (internal units, indexed by Term),
-  /// zero for "before correction". `lever_arm_in_body_m`: body-frame offset
-  /// (metres) from the POS reference point to the gimbal's centre of rotation.
-  explicit Geolocator(const SensorVector& terms = SensorVector::Zero(),
-                      const Eigen::Vector3d& lever_arm_in_body_m = Eigen::Vector3d::Zero());
+  /// zero for "before correction". A non-zero time_offset_s uses the
+  /// sightings' velocity and rates.
+  explicit Geolocator(const SensorVector& terms = SensorVector::Zero());
 
   /// The target of `s` in ECEF (metres).
   Eigen::Vector3d LocateInEcef(const Sighting& s) const;
@@ -29,11 +29,9 @@ class Geolocator {
   Geodetic Locate(const Sighting& s) const;
 
   const SensorVector& terms() const { return terms_; }
-  const Eigen::Vector3d& lever_arm_in_body_m() const { return lever_arm_in_body_m_; }
 
  private:
   SensorVector terms_;
-  Eigen::Vector3d lever_arm_in_body_m_;
   SensorModel model_;
 };
 

@@ -11,20 +11,24 @@
 //   ned_from_body  = Rz(psi) * Ry(theta) * Rx(phi)           paper eq. (4)
 //   ecef_from_ned  = Rz(L) * Ry(-B - pi/2)                   paper eq. (5)
 //
-// The terms of the sensor model (sensor_model.h) enter as exact rotations
-// (the five installation errors' first-order forms are the paper's
-// equations (11) and (12)):
-//   ned_from_body' = Rz(d_psi) * Ry(d_theta) * Rx(d_phi) * ned_from_body
-//   body_from_view' = Rz(d_beta) * Ry(d_alpha) * body_from_view
+// The terms of the sensor model (sensor_model.h; INTERFACE.md section 4)
+// enter exactly; the five installation angles as rotations (their
+// first-order forms are the paper's equations (11) and (12)):
 //
-// and the target is (paper eqs. (6)-(8), (13), with an optional lever arm)
+//   rho'           = rho * (1 + s) + b
+//   attitude'      = attitude + attitude_rate * dt            (phi, theta, psi)
+//   ned_from_body' = Rz(d_psi) Ry(d_theta) Rx(d_phi) * Rz(psi') Ry(theta') Rx(phi')
+//   body_from_view'= Rz(d_beta) Ry(d_alpha) * Rz(beta) Rx(t) Ry(alpha + i)
+//   u_v            = Rx(c) [0, 0, 1]^T
 //   target_in_ecef = platform_in_ecef
-//                  + ecef_from_ned * ned_from_body' * (lever_arm_in_body
-//                                     + body_from_view' * [0, 0, range]^T)
+//                  + ecef_from_ned * (v_ned * dt + ned_from_body' * (l + body_from_view' * u_v * rho'))
 //
-// where platform_in_ecef is the POS reference point and lever_arm_in_body the
-// body-frame offset from it to the gimbal's centre of rotation (zero unless
-// configured). "Before correction" means every term is zero.
+// (paper eqs. (6)-(8) and (13) when every term but the five angles is
+// zero), where platform_in_ecef is the POS reference point as logged, l the
+// body-frame lever arm from it to the gimbal's centre of rotation (it turns
+// with the corrected body attitude: it is fixed to the airframe), and
+// ecef_from_ned is taken at the logged latitude and longitude. "Before
+// correction" means every term is zero.
 //
 // Everything here is a template over the scalar type T (double or a
 // ceres::Jet) so that the estimators differentiate this very code. The WGS-84
@@ -40,7 +44,6 @@
 
 namespace eocal::geo {
 
-
 /// The line of sight (+Zv) in the body frame: body_from_view * [0 0 1]^T =
 /// [cos(beta) sin(alpha), sin(beta) sin(alpha), cos(alpha)]^T, a unit vector.
 template <typename T>
@@ -49,6 +52,26 @@ Vector3<T> ViewAxisInBody(const T& azimuth_rad, const T& pitch_rad) {
   using std::sin;
   const T sin_pitch = sin(pitch_rad);
   return {cos(azimuth_rad) * sin_pitch, sin(azimuth_rad) * sin_pitch, cos(pitch_rad)};
+}
+
+/// The line of sight in the body frame of a gimbal whose pitch axis is tilted
+/// by `tilt_rad` from perpendicular to the azimuth axis and whose line of
+/// sight is `collimation_rad` off perpendicular to the pitch axis:
+///   Rz(beta) * Rx(t) * Ry(a) * Rx(c) * [0, 0, 1]^T,   a = alpha + i,
+/// multiplied out: with w = Ry(a) Rx(c) e_z = [sin a cos c, -sin c, cos a cos c],
+///   v = Rx(t) w = [w1, cos t w2 - sin t w3, sin t w2 + cos t w3],
+///   result = [cos beta v1 - sin beta v2, sin beta v1 + cos beta v2, v3].
+/// With t = c = 0 it is ViewAxisInBody(beta, a).
+template <typename T>
+Vector3<T> LineOfSightInBody(const T& azimuth_rad, const T& pitch_rad, const T& tilt_rad,
+                             const T& collimation_rad) {
+  using std::cos;
+  using std::sin;
+  const T sa = sin(pitch_rad), ca = cos(pitch_rad), sc = sin(collimation_rad), cc = cos(collimation_rad);
+  const T st = sin(tilt_rad), ct = cos(tilt_rad), sb = sin(azimuth_rad), cb = cos(azimuth_rad);
+  const T w1 = sa * cc, w2 = -sc, w3 = ca * cc;
+  const T v2 = ct * w2 - st * w3, v3 = st * w2 + ct * w3;
+  return {cb * w1 - sb * v2, sb * w1 + cb * v2, v3};
 }
 
 /// body_from_view = Rz(beta) * Ry(alpha): the gimbal's encoder angles
@@ -83,23 +106,35 @@ Matrix3<T> EcefFromNed(const T& lat_rad, const T& lon_rad) {
   return r;
 }
 
-/// The corrected ned_from_body' = model.pos_misalignment * ned_from_body.
+/// ned_from_body of the POS state the sighting's latency points at:
+/// Rz(psi') Ry(theta') Rx(phi') with each angle moved by its rate times dt.
+template <typename T, typename U>
+Matrix3<T> NedFromBodyAfterLatency(const SightingT<U>& s, const T& time_offset_s) {
+  return NedFromBody(T(s.roll_rad) + T(s.roll_rate_rps) * time_offset_s,
+                     T(s.pitch_rad) + T(s.pitch_rate_rps) * time_offset_s,
+                     T(s.yaw_rad) + T(s.yaw_rate_rps) * time_offset_s);
+}
+
+/// The corrected ned_from_body' = pos_misalignment * ned_from_body of the
+/// state the latency points at.
 template <typename T>
 Matrix3<T> CorrectedNedFromBody(const SightingT<T>& s, const SensorModelT<T>& model) {
+  if (model.latency) return model.pos_misalignment * NedFromBodyAfterLatency(s, model.time_offset);
   return model.pos_misalignment * NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);
 }
 
-/// What a sighting's measurements fix before any installation error is
-/// applied: the platform, its NED axes, the POS attitude, the line of sight
-/// in the body frame and the range. Computing it once per sighting lets an
-/// estimator vary only the misalignment (see TargetInEcef below).
+/// What a sighting's measurements fix before any term of the sensor model
+/// is applied: the platform, its NED axes, the POS attitude, the line of
+/// sight in the body frame as the encoders report it, and the measurements
+/// themselves (for the terms that move them). Computing it once per
+/// sighting lets an estimator vary only the terms (see TargetInEcef below).
 template <typename T>
 struct SightingGeometry {
-  Vector3<T> platform_in_ecef_m;  ///< POS reference point
+  Vector3<T> platform_in_ecef_m;  ///< POS reference point, as logged
   Matrix3<T> ecef_from_ned;       ///< eq. (5) at the platform
   Matrix3<T> ned_from_body;       ///< eq. (4), as the POS reports it
   Vector3<T> view_axis_in_body;   ///< eq. (3)'s third column, as the encoders report it
-  T range_m;
+  SightingT<T> measured;          ///< encoders, attitude, rates and velocity, range
 };
 
 /// The geometry of sighting `s`, whose POS reference point is
@@ -108,27 +143,45 @@ template <typename T>
 SightingGeometry<T> GeometryOf(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m) {
   return {platform_in_ecef_m, EcefFromNed(s.lat_rad, s.lon_rad),
           NedFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad),
-          ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad), s.range_m};
+          ViewAxisInBody(s.gimbal_azimuth_rad, s.gimbal_pitch_rad), s};
 }
 
-/// The vector from the POS reference point to the target in NED (metres):
-///   pos_misalignment * ned_from_body * (lever_arm + range * gimbal_misalignment * view_axis)
+/// The line of sight in the body frame with the gimbal's terms applied:
+/// gimbal_misalignment * Rz(beta) Rx(t) Ry(alpha + i) Rx(c) e_z.
+template <typename T, typename U>
+Vector3<T> CorrectedLineOfSightInBody(const SightingGeometry<U>& g, const SensorModelT<T>& model) {
+  if (!model.encoder_terms) return model.gimbal_misalignment * g.view_axis_in_body;
+  const T azimuth(g.measured.gimbal_azimuth_rad);
+  const T pitch = T(g.measured.gimbal_pitch_rad) + model.pitch_index;
+  if (!model.axis_errors) return model.gimbal_misalignment * ViewAxisInBody(azimuth, pitch);
+  return model.gimbal_misalignment *
+         LineOfSightInBody(azimuth, pitch, model.axis_tilt, model.collimation);
+}
+
+/// The vector from the POS reference point as logged to the target in NED
+/// (metres):
+///   v_ned * dt + ned_from_body' * (lever_arm + rho' * line_of_sight')
 /// The geometry's scalar U may differ from the model's T (double
 /// measurements, Jet terms: what a Ceres residual needs); the result is T.
 template <typename T, typename U>
-Vector3<T> TargetOffsetInNed(const SightingGeometry<U>& g, const SensorModelT<T>& model,
-                             const Vector3<U>& lever_arm_in_body_m) {
-  const Vector3<T> view_axis_in_body = model.gimbal_misalignment * g.view_axis_in_body;
-  const Vector3<T> offset_in_body = lever_arm_in_body_m + view_axis_in_body * g.range_m;
-  return model.pos_misalignment * (g.ned_from_body * offset_in_body);
+Vector3<T> TargetOffsetInNed(const SightingGeometry<U>& g, const SensorModelT<T>& model) {
+  const Vector3<T> line_of_sight = CorrectedLineOfSightInBody(g, model);
+  const T range = g.measured.range_m * model.range_scale_factor + model.range_bias;
+  const Vector3<T> offset_in_body = model.lever_arm_in_body_m + line_of_sight * range;
+  if (!model.latency) return model.pos_misalignment * (g.ned_from_body * offset_in_body);
+  const SightingT<U>& s = g.measured;
+  const Vector3<T> platform_moved(T(s.vel_north_mps) * model.time_offset,
+                                  T(s.vel_east_mps) * model.time_offset,
+                                  T(s.vel_down_mps) * model.time_offset);
+  const Matrix3<T> ned_from_body = NedFromBodyAfterLatency(s, model.time_offset);
+  return platform_moved + model.pos_misalignment * (ned_from_body * offset_in_body);
 }
 
 /// THE CHAIN: the target in ECEF (metres),
 ///   platform_in_ecef + ecef_from_ned * TargetOffsetInNed(...).
 template <typename T, typename U>
-Vector3<T> TargetInEcef(const SightingGeometry<U>& g, const SensorModelT<T>& model,
-                        const Vector3<U>& lever_arm_in_body_m) {
-  const Vector3<T> offset_in_ned = TargetOffsetInNed(g, model, lever_arm_in_body_m);
+Vector3<T> TargetInEcef(const SightingGeometry<U>& g, const SensorModelT<T>& model) {
+  const Vector3<T> offset_in_ned = TargetOffsetInNed(g, model);
   return g.ecef_from_ned * offset_in_ned + g.platform_in_ecef_m;
 }
 
@@ -136,8 +189,8 @@ Vector3<T> TargetInEcef(const SightingGeometry<U>& g, const SensorModelT<T>& mod
 /// `platform_in_ecef_m` (from geo::EcefFromGeodetic).
 template <typename T>
 Vector3<T> TargetInEcef(const SightingT<T>& s, const Vector3<T>& platform_in_ecef_m,
-                        const SensorModelT<T>& model, const Vector3<T>& lever_arm_in_body_m) {
-  return TargetInEcef(GeometryOf(s, platform_in_ecef_m), model, lever_arm_in_body_m);
+                        const SensorModelT<T>& model) {
+  return TargetInEcef(GeometryOf(s, platform_in_ecef_m), model);
 }
 
 }  // namespace eocal::geo

@@ -89,7 +89,6 @@ struct Scenario {
   std::vector<ScenarioPoint> control_points;
   SensorVector truth = SensorVector::Zero();  ///< the true terms (internal units)
   SightingNoise noise;     ///< default: the paper's Table 1
-  Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
   double speed_mps = 50;   ///< ground speed along every segment
   double turn_s = 120;     ///< time between the end of a segment and the start of the next
   GimbalLimits gimbal_limits;

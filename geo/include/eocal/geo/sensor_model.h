@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <bitset>
 #include <optional>
 #include <string_view>
 
@@ -21,16 +22,25 @@
 namespace eocal::geo {
 
 /// A term of the sensor model. The order is the catalogue's: the order of
-/// `parameters_deg` in files and of a SensorVector.
+/// a SensorVector, and of `parameters_deg` then `terms` in files.
 enum class Term : int {
-  kPosYaw = 0,         ///< d_psi: POS installation about the yaw (Z) axis
-  kPosPitch = 1,       ///< d_theta: POS installation about the pitch (Y) axis
-  kPosRoll = 2,        ///< d_phi: POS installation about the roll (X) axis
-  kGimbalAzimuth = 3,  ///< d_beta: payload installation about the azimuth axis
-  kGimbalPitch = 4,    ///< d_alpha: payload installation about the pitch axis
+  kPosYaw = 0,            ///< d_psi: POS installation about the yaw (Z) axis
+  kPosPitch = 1,          ///< d_theta: POS installation about the pitch (Y) axis
+  kPosRoll = 2,           ///< d_phi: POS installation about the roll (X) axis
+  kGimbalAzimuth = 3,     ///< d_beta: payload installation about the azimuth axis
+  kGimbalPitch = 4,       ///< d_alpha: payload installation about the pitch axis
+  kGimbalPitchIndex = 5,  ///< i: the pitch encoder's zero
+  kGimbalCollimation = 6, ///< c: line of sight not perpendicular to the pitch axis
+  kGimbalAxisTilt = 7,    ///< t: pitch axis not perpendicular to the azimuth axis
+  kRangeBias = 8,         ///< b: laser range offset
+  kRangeScale = 9,        ///< s: laser range scale error
+  kLeverArmX = 10,        ///< l_x: POS reference point -> gimbal centre, body x (nose)
+  kLeverArmY = 11,        ///< l_y: body y (right wing)
+  kLeverArmZ = 12,        ///< l_z: body z (down)
+  kTimeOffset = 13,       ///< dt: the POS state is taken dt later than logged
 };
 
-inline constexpr int kNumTerms = 5;
+inline constexpr int kNumTerms = 14;
 
 /// What a term is called, in which unit files carry it, and how big it is.
 struct TermInfo {
@@ -44,7 +54,9 @@ struct TermInfo {
   /// the error being estimated, so that a 1-sigma larger than this means
   /// the data do not usefully determine it. Observability works on the
   /// information scaled by these sizes, so that terms of different units
-  /// compare (calib/observability.h).
+  /// compare (calib/observability.h). Each is about half a metre of
+  /// geo-location at the paper's ranges and a 50 m/s aircraft, except the
+  /// angles' 0.05 deg (4 m at 5 km), the paper-era threshold eocal keeps.
   double typical;
   /// One of the paper's five angles, the `parameters_deg` of every file.
   bool paper_angle;
@@ -52,17 +64,28 @@ struct TermInfo {
   int decimals;
 };
 
+inline constexpr double kDegree = kRadPerDeg;
 inline constexpr std::array<TermInfo, kNumTerms> kTerms{{
-    {Term::kPosYaw, "pos_yaw", "deg", kRadPerDeg, "d_psi", "POS installation yaw",
-     0.05 * kRadPerDeg, true, 4},
-    {Term::kPosPitch, "pos_pitch", "deg", kRadPerDeg, "d_theta", "POS installation pitch",
-     0.05 * kRadPerDeg, true, 4},
-    {Term::kPosRoll, "pos_roll", "deg", kRadPerDeg, "d_phi", "POS installation roll",
-     0.05 * kRadPerDeg, true, 4},
-    {Term::kGimbalAzimuth, "gimbal_azimuth", "deg", kRadPerDeg, "d_beta",
-     "gimbal azimuth installation", 0.05 * kRadPerDeg, true, 4},
-    {Term::kGimbalPitch, "gimbal_pitch", "deg", kRadPerDeg, "d_alpha",
-     "gimbal pitch installation", 0.05 * kRadPerDeg, true, 4},
+    {Term::kPosYaw, "pos_yaw", "deg", kDegree, "d_psi", "POS installation yaw", 0.05 * kDegree, true, 4},
+    {Term::kPosPitch, "pos_pitch", "deg", kDegree, "d_theta", "POS installation pitch", 0.05 * kDegree,
+     true, 4},
+    {Term::kPosRoll, "pos_roll", "deg", kDegree, "d_phi", "POS installation roll", 0.05 * kDegree, true, 4},
+    {Term::kGimbalAzimuth, "gimbal_azimuth", "deg", kDegree, "d_beta", "gimbal azimuth installation",
+     0.05 * kDegree, true, 4},
+    {Term::kGimbalPitch, "gimbal_pitch", "deg", kDegree, "d_alpha", "gimbal pitch installation",
+     0.05 * kDegree, true, 4},
+    {Term::kGimbalPitchIndex, "gimbal_pitch_index", "deg", kDegree, "i", "pitch-encoder zero",
+     0.05 * kDegree, false, 4},
+    {Term::kGimbalCollimation, "gimbal_collimation", "deg", kDegree, "c",
+     "line of sight not perpendicular to the pitch axis", 0.05 * kDegree, false, 4},
+    {Term::kGimbalAxisTilt, "gimbal_axis_tilt", "deg", kDegree, "t",
+     "pitch axis not perpendicular to the azimuth axis", 0.05 * kDegree, false, 4},
+    {Term::kRangeBias, "range_bias_m", "m", 1.0, "b", "laser range offset", 0.5, false, 3},
+    {Term::kRangeScale, "range_scale_ppm", "ppm", 1e-6, "s", "laser range scale error", 100e-6, false, 1},
+    {Term::kLeverArmX, "lever_arm_x_m", "m", 1.0, "l_x", "lever arm, body x (nose)", 0.25, false, 3},
+    {Term::kLeverArmY, "lever_arm_y_m", "m", 1.0, "l_y", "lever arm, body y (right wing)", 0.25, false, 3},
+    {Term::kLeverArmZ, "lever_arm_z_m", "m", 1.0, "l_z", "lever arm, body z (down)", 0.25, false, 3},
+    {Term::kTimeOffset, "time_offset_s", "s", 1.0, "dt", "POS-to-sensor latency", 0.005, false, 4},
 }};
 
 /// The paper's five angles, in catalogue order.
@@ -104,6 +127,17 @@ inline SensorVector PaperAnglesDeg(double pos_yaw, double pos_pitch, double pos_
   return v;
 }
 
+/// Which terms of a model may be non-zero: the chain skips the arithmetic of
+/// the others (a structural choice, never a test of a Jet's value).
+using TermSet = std::bitset<kNumTerms>;
+
+/// The terms of `values` that are not exactly zero.
+inline TermSet NonzeroTerms(const SensorVector& values) {
+  TermSet set;
+  for (int k = 0; k < kNumTerms; ++k) set[k] = values[k] != 0.0;
+  return set;
+}
+
 /// Rz(z) * Ry(y) * Rx(x), multiplied out (the product of three RotX/RotY/RotZ
 /// costs four times the arithmetic, which matters for Jets):
 ///   [cz cy, cz sy sx - sz cx, cz sy cx + sz sx]
@@ -138,9 +172,19 @@ Matrix3<T> RotZY(const T& z, const T& y) {
   return r;
 }
 
-/// The sensor model's terms in the form the chain (model.h) applies them:
-/// built once per calibration (double) or per residual evaluation (Jets)
-/// from a SensorVector. This, SensorModelFrom and kTerms are the only code
+/// The sensor model's terms in the form the chain (model.h) applies them,
+/// INTERFACE.md section 4:
+///
+///   rho'  = rho * (1 + s) + b                                (s dimensionless here, ppm in files)
+///   phi'  = phi + phi_dot * dt, theta' = ..., psi' = ...      (the POS state dt later)
+///   P'    = P_ecef(B, L, H) + M_gp(B, L) * v_ned * dt
+///   M_pb' = Rz(d_psi) Ry(d_theta) Rx(d_phi) * Rz(psi') Ry(theta') Rx(phi')
+///   M_bv' = Rz(d_beta) Ry(d_alpha) * Rz(beta) Rx(t) Ry(alpha + i)
+///   u_v   = Rx(c) [0, 0, 1]^T
+///   T     = P' + M_gp(B, L) * M_pb' * (l + M_bv' * u_v * rho')
+///
+/// Built once per calibration (double) or per residual evaluation (Jets)
+/// from a SensorVector. This, kTerms and NonzeroTerms are the only code
 /// that knows where a term sits in the vector.
 template <typename T>
 struct SensorModelT {
@@ -148,22 +192,48 @@ struct SensorModelT {
   Matrix3<T> pos_misalignment;
   /// Rz(d_beta) * Ry(d_alpha): multiplies body_from_view on the left.
   Matrix3<T> gimbal_misalignment;
+  T pitch_index{0};        ///< i (rad), added to the pitch encoder
+  T collimation{0};        ///< c (rad)
+  T axis_tilt{0};          ///< t (rad)
+  T range_scale_factor{1}; ///< 1 + s
+  T range_bias{0};         ///< b (m)
+  Vector3<T> lever_arm_in_body_m = Vector3<T>::Zero();  ///< l (m)
+  T time_offset{0};        ///< dt (s)
+  /// i, c or t may be non-zero: the line of sight comes from the encoders
+  /// through them, not from the sighting's precomputed view axis.
+  bool encoder_terms = false;
+  /// c or t may be non-zero: the general line of sight, not Rz(beta) Ry(alpha + i) e_z.
+  bool axis_errors = false;
+  /// dt may be non-zero: the attitude and position move by their rates.
+  bool latency = false;
 
   /// Every term zero: the model "before correction".
   SensorModelT() : pos_misalignment(Matrix3<T>::Identity()), gimbal_misalignment(Matrix3<T>::Identity()) {}
-  /// The model of the terms `values` (internal units, indexed by Term). Each
-  /// member is built once (a Jet residual builds one per evaluation).
-  explicit SensorModelT(const SensorVectorT<T>& values)
+  /// The model of the terms `values` (internal units, indexed by Term), of
+  /// which only those in `active` may be non-zero (the others' arithmetic is
+  /// skipped; a Jet's derivative is kept only for an active term).
+  SensorModelT(const SensorVectorT<T>& values, const TermSet& active)
       : pos_misalignment(RotZYX(At(values, Term::kPosYaw), At(values, Term::kPosPitch),
                                 At(values, Term::kPosRoll))),
-        gimbal_misalignment(RotZY(At(values, Term::kGimbalAzimuth), At(values, Term::kGimbalPitch))) {}
+        gimbal_misalignment(RotZY(At(values, Term::kGimbalAzimuth), At(values, Term::kGimbalPitch))),
+        pitch_index(At(values, Term::kGimbalPitchIndex)),
+        collimation(At(values, Term::kGimbalCollimation)),
+        axis_tilt(At(values, Term::kGimbalAxisTilt)),
+        range_scale_factor(T(1) + At(values, Term::kRangeScale)),
+        range_bias(At(values, Term::kRangeBias)),
+        lever_arm_in_body_m(At(values, Term::kLeverArmX), At(values, Term::kLeverArmY),
+                            At(values, Term::kLeverArmZ)),
+        time_offset(At(values, Term::kTimeOffset)),
+        encoder_terms(active[IndexOf(Term::kGimbalPitchIndex)] || active[IndexOf(Term::kGimbalCollimation)] ||
+                      active[IndexOf(Term::kGimbalAxisTilt)]),
+        axis_errors(active[IndexOf(Term::kGimbalCollimation)] || active[IndexOf(Term::kGimbalAxisTilt)]),
+        latency(active[IndexOf(Term::kTimeOffset)]) {}
 };
 using SensorModel = SensorModelT<double>;
 
-/// The model of the terms `values` (internal units, indexed by Term).
-template <typename T>
-SensorModelT<T> SensorModelFrom(const SensorVectorT<T>& values) {
-  return SensorModelT<T>(values);
+/// The model of the terms `values`; every non-zero term is applied.
+inline SensorModel SensorModelFrom(const SensorVector& values) {
+  return SensorModel(values, NonzeroTerms(values));
 }
 
 }  // namespace eocal::geo

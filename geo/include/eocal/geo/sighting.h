@@ -6,8 +6,11 @@
 
 namespace eocal::geo {
 
-/// A sighting's nine measured quantities. Templated so that the measurements
-/// themselves can be differentiated (covariance propagation).
+/// A sighting's nine measured quantities, and the platform's motion when the
+/// POS gives it. Templated so that the measurements themselves can be
+/// differentiated (covariance propagation). The motion (velocity and the
+/// rates of the Euler angles) is taken as exact: only the latency term
+/// (time_offset_s) uses it, and zero when the file has no motion columns.
 template <typename T>
 struct SightingT {
   T lat_rad{0};             ///< B: platform geodetic latitude, [-pi/2, pi/2]
@@ -19,13 +22,20 @@ struct SightingT {
   T gimbal_azimuth_rad{0};  ///< beta: 0 = nose, + to the right
   T gimbal_pitch_rad{0};    ///< alpha: 0 = straight down (+Zb), + toward the nose
   T range_m{0};             ///< laser range (m), > 0
+  T vel_north_mps{0};       ///< v_ned: platform velocity north (m/s)
+  T vel_east_mps{0};        ///< east (m/s)
+  T vel_down_mps{0};        ///< down (m/s)
+  T roll_rate_rps{0};       ///< d(phi)/dt (rad/s): the rate of the logged Euler angle, not body p
+  T pitch_rate_rps{0};      ///< d(theta)/dt (rad/s)
+  T yaw_rate_rps{0};        ///< d(psi)/dt (rad/s), continuous through 0/2 pi
 
   /// The same sighting in another scalar type (double -> ceres::Jet, say).
   template <typename U>
   SightingT<U> Cast() const {
-    return {U(lat_rad),   U(lon_rad), U(height_m),           U(roll_rad),
-            U(pitch_rad), U(yaw_rad), U(gimbal_azimuth_rad), U(gimbal_pitch_rad),
-            U(range_m)};
+    return {U(lat_rad),       U(lon_rad),        U(height_m),       U(roll_rad),
+            U(pitch_rad),     U(yaw_rad),        U(gimbal_azimuth_rad), U(gimbal_pitch_rad),
+            U(range_m),       U(vel_north_mps),  U(vel_east_mps),   U(vel_down_mps),
+            U(roll_rate_rps), U(pitch_rate_rps), U(yaw_rate_rps)};
   }
 };
 

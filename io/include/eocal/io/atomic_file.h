@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace eocal::io {
 
@@ -47,6 +48,6 @@ void WriteFileAtomically(const std::string& path, std::string_view contents);
 
 /// Throws InputError when `output` names the same file as any of `inputs`
 /// (through any path, link or symbolic link): an input is never overwritten.
-void RefuseOutputOverInput(const std::string& output, std::initializer_list<std::string> inputs);
+void RefuseOutputOverInput(const std::string& output, const std::vector<std::string>& inputs);
 
 }  // namespace eocal::io

@@ -1,17 +1,23 @@
-// The calibration file (INTERFACE.md section 2), written by `calibrate` and
-// read by `geolocate` and `validate`:
+// The calibration file (INTERFACE.md sections 2 and 4), written by
+// `calibrate` and read by `geolocate`, `validate`, `report` and `--model`:
 //
-//   format: eocal-calibration/1
+//   format: eocal-calibration/2
 //   method: nonlinear            # or linear
-//   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }
-//   std_deg: { same keys }       # 1-sigma (optional when read)
-//   correlation: 5 x 5 list      # order as parameters_deg (optional when read)
+//   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }   # always
+//   std_deg: { same keys }       # 1-sigma; 0 for an angle held fixed
+//   terms: { key: value, ... }   # every other term of the model used, in its unit
+//   estimated: [ key, ... ]      # the free terms, in the order of `correlation`
+//   std: { key: 1-sigma, ... }   # every estimated key, in its unit
+//   correlation: N x N list      # order of `estimated`
 //   warnings: [ ... ]
 //   outliers: [ { line, target_id, residual_m }, ... ]
-//   lever_arm_m: [x, y, z]       # eocal's addition: body frame, metres (optional)
 //
-// Angles are degrees in the file and radians in CalibrationFile. Keys the
-// reader does not know are allowed (later versions add fit statistics).
+// Format 1 (still read): the five angles only, `correlation` 5 x 5 in the
+// order of parameters_deg, and eocal's `lever_arm_m: [x, y, z]` (read as
+// lever_arm_x/y/z_m; a file holding both that and lever-arm terms is
+// refused). Angles are degrees in the file and radians in CalibrationFile.
+// An unknown key in parameters_deg or terms is refused, never half-applied;
+// other top-level keys are ignored (later versions add fit statistics).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -27,7 +33,9 @@
 
 namespace eocal::io {
 
-inline constexpr std::string_view kCalibrationFormat = "eocal-calibration/1";
+inline constexpr std::string_view kCalibrationKind = "eocal-calibration";
+/// The newest format this eocal reads, and the one it writes.
+inline constexpr int kCalibrationVersion = 2;
 
 /// A sighting that a robust solve set aside.
 struct CalibrationOutlier {
@@ -38,6 +46,7 @@ struct CalibrationOutlier {
 
 /// The contents of a calibration file that eocal acts on.
 struct CalibrationFile {
+  int format = kCalibrationVersion;  ///< the version read (written: always the newest)
   std::string method = "nonlinear";  ///< "linear" or "nonlinear"
   /// Every term of the model (internal units), estimated or held.
   geo::SensorVector values = geo::SensorVector::Zero();
@@ -49,16 +58,19 @@ struct CalibrationFile {
   std::optional<Eigen::MatrixXd> correlation;
   std::vector<std::string> warnings;
   std::vector<CalibrationOutlier> outliers;
-  /// Body-frame offset from the POS reference point to the gimbal centre (m).
-  Eigen::Vector3d lever_arm_in_body_m = Eigen::Vector3d::Zero();
+
+  /// The covariance of the estimated terms (internal units^2), when the file
+  /// has their std and correlation.
+  std::optional<Eigen::MatrixXd> Covariance() const;
 };
 
-/// Reads a calibration file. Throws InputError naming the line and column of
-/// a missing key, a wrong type, an unknown format or version, a bad number.
+/// Reads a calibration file, format 1 or 2. Throws InputError naming the
+/// line and column of a missing key, a wrong type, an unknown format or
+/// version, an unknown term, a bad number.
 CalibrationFile ReadCalibrationFile(const std::string& path);
 
-/// The YAML text of `calibration`; the keys of the map `extra` (if any) follow
-/// the standard ones, in their order.
+/// The YAML text of `calibration` in the newest format; the keys of the map
+/// `extra` (if any) follow the standard ones, in their order.
 std::string CalibrationYaml(const CalibrationFile& calibration,
                             const YAML::Node& extra = YAML::Node());
 

@@ -31,6 +31,8 @@ class CsvReader {
   const std::vector<std::string>& columns() const { return columns_; }
   /// The header line as written (without its line end).
   const std::string& header_text() const { return header_text_; }
+  /// The header's line number, from 1.
+  std::size_t header_line_number() const { return header_line_number_; }
 
   /// Index of column `name`, if the header has it.
   std::optional<int> FindColumn(std::string_view name) const;

@@ -7,9 +7,12 @@
 //   gimbal_azimuth_deg, gimbal_pitch_deg   encoder angles
 //   range_m                        laser range, > 0
 //   time_s, route                  optional
+//   vel_north_mps, vel_east_mps, vel_down_mps       optional, all or none: the
+//   roll_rate_dps, pitch_rate_dps, yaw_rate_dps     platform's motion (time_offset_s)
 // Degrees are converted to radians here, once.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -56,12 +59,17 @@ class MeasurementReader {
   /// look like radians in columns that are degrees (at least 10 rows).
   void CheckAnglesLookLikeDegrees() const;
 
+  /// The file has the six motion columns (velocity north, east, down and
+  /// the Euler angles' rates), so every sighting carries them.
+  bool has_motion() const { return motion_.has_value(); }
+
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
 
  private:
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
+  std::optional<std::array<int, 6>> motion_;  // vel_north, vel_east, vel_down, roll, pitch, yaw rates
   std::optional<double> last_time_s_;
   std::size_t last_time_line_ = 0, rows_ = 0;
   double angle_max_abs_[5] = {0, 0, 0, 0, 0};
@@ -69,10 +77,21 @@ class MeasurementReader {
   int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
 };
 
+/// Throws InputError naming the reader's file and the motion columns it
+/// lacks, unless it has them; `why` says what needs them ("time_offset_s is
+/// estimated").
+void RequireMotionColumns(const MeasurementReader& reader, const std::string& why);
+
+/// The six motion columns, in the order of a Sighting's fields.
+inline constexpr const char* kMotionColumns[6] = {"vel_north_mps",  "vel_east_mps",   "vel_down_mps",
+                                                  "roll_rate_dps", "pitch_rate_dps", "yaw_rate_dps"};
+
 /// Writes `rows` as a measurements file, atomically: columns target_id,
 /// time_s, route, then the nine measured quantities in degrees and metres,
-/// each number in its shortest exact form.
-void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows);
+/// and with `with_motion` the six motion columns, each number in its
+/// shortest exact form.
+void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows,
+                       bool with_motion = false);
 
 /// Reads a whole measurements file.
 std::vector<Measurement> ReadMeasurements(const std::string& path,

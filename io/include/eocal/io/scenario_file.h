@@ -5,7 +5,8 @@
 //   name: ...                     seed: 1           speed_mps: 50     turn_s: 120
 //   truth_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }
 //   noise: { lat_deg, ... range_m }                 # optional, default Table 1
-//   lever_arm_m: [x, y, z]                          # optional
+//   truth_terms: { key: value, ... }                # optional: the other terms' truth, in their units
+//   lever_arm_m: [x, y, z]                          # optional (or lever_arm_x/y/z_m in truth_terms)
 //   gimbal_limits: { pitch_min_deg, pitch_max_deg, azimuth_min_deg, azimuth_max_deg }
 //   outliers: { fraction, shortfall_min_m, shortfall_max_m }
 //   attitude: { crab_deg, roll_deg, pitch_deg: { mean, sigma, correlation_s } }

@@ -1,9 +1,12 @@
 // The simulation truth (`truth.yaml`, written by `eocal simulate`):
 //
-//   format: eocal-truth/1
+//   format: eocal-truth/2
 //   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }
+//   terms: { key: value, ... }           # every other term, in its unit (INTERFACE.md section 4)
 //   noise: { lat_deg, ... range_m }      # the input sigmas used, keyed by column name
 //   ... what else the simulation knows (scenario, seed, routes, drops, outliers)
+//
+// Format 1 (the five angles only) is still read.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -16,7 +19,8 @@
 
 namespace eocal::io {
 
-inline constexpr std::string_view kTruthFormat = "eocal-truth/1";
+inline constexpr std::string_view kTruthKind = "eocal-truth";
+inline constexpr int kTruthVersion = 2;
 
 /// Writes the truth file atomically; the keys of the map `extra` follow.
 void WriteTruthFile(const std::string& path, const geo::SensorVector& truth,

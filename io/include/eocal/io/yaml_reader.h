@@ -31,6 +31,11 @@ class YamlFile {
   /// a string, names another kind of file, or an unknown version of this one.
   void RequireFormat(std::string_view expected) const;
 
+  /// Checks that `root()["format"]` is `kind`/N for a version N from 1 to
+  /// `newest` (for example "eocal-calibration", 2) and returns N. Throws
+  /// InputError as RequireFormat does, naming the newest version it reads.
+  int RequireFormatVersion(std::string_view kind, int newest) const;
+
   /// `map[key]`; throws InputError at `map` when it is absent.
   YAML::Node Require(const YAML::Node& map, std::string_view key) const;
   /// `node` as a mapping; throws InputError naming `what` otherwise.
@@ -48,6 +53,18 @@ class YamlFile {
   /// parameters_deg (all five required, nothing else), in degrees, into
   /// `values` (radians). `key` names it in messages.
   void PaperAnglesDeg(const YAML::Node& node, std::string_view key, geo::SensorVector& values) const;
+
+  /// Reads the mapping `node` of terms keyed as INTERFACE.md section 4 (each
+  /// in its file unit) into `values` (internal units) and returns the keys in
+  /// the file's order. An unknown key, a key twice or a value that is not a
+  /// finite number is refused; so is one of the paper's five angles unless
+  /// `paper_angles` (they belong under parameters_deg). `key` names the
+  /// mapping in messages.
+  std::vector<geo::Term> TermValues(const YAML::Node& node, std::string_view key, bool paper_angles,
+                                    geo::SensorVector& values) const;
+
+  /// Reads the list `node` of term keys (each once) in the file's order.
+  std::vector<geo::Term> TermKeys(const YAML::Node& node, std::string_view key) const;
 
   /// Throws InputError "path:line:col: problem" at `node`.
   [[noreturn]] void Fail(const YAML::Node& node, std::string_view problem) const;

@@ -1,0 +1,157 @@
+// The extended sensor model through the program (INTERFACE.md section 4):
+// format 1 files give the targets they always gave, format 2 files carry and
+// apply every term, and --estimate and --model say what is free and held.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/csv_reader.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadFile;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kMeasurements = kFlight + "/measurements.csv";
+const std::string kControlPoints = kFlight + "/control_points.csv";
+const std::string kData = std::string(EOCAL_SOURCE_DIR) + "/tests/apps/data";
+
+// Every row's target in ECEF-free terms: latitude, longitude (deg), height (m).
+std::vector<Eigen::Vector3d> Targets(const std::string& path) {
+  io::CsvReader csv(path);
+  const int lat = csv.RequireColumn("target_lat_deg"), lon = csv.RequireColumn("target_lon_deg"),
+            h = csv.RequireColumn("target_height_m");
+  std::vector<Eigen::Vector3d> t;
+  while (csv.Next()) t.emplace_back(csv.Number(lat), csv.Number(lon), csv.Number(h));
+  return t;
+}
+
+TEST(SensorTerms, AFormatOneCalibrationStillGivesTheTargetsItGaveByteForByte) {
+  // Guards: format 1 (with its lever_arm_m) read as the same terms, and the
+  // chain's five-angle path unchanged by the extended model.
+  TempDir dir;
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
+                           kData + "/calibration_format1.yaml", "--control-points", kControlPoints, "-o",
+                           dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(ReadFile(dir / "t.csv"), ReadFile(kData + "/format1_targets.csv"));
+}
+
+TEST(SensorTerms, TheSameValuesInFormatTwoGiveTheSameTargets) {
+  TempDir dir;
+  io::CalibrationFile c = io::ReadCalibrationFile(kData + "/calibration_format1.yaml");
+  io::WriteCalibrationFile(dir / "c2.yaml", c);
+  EXPECT_THAT(ReadFile(dir / "c2.yaml"), HasSubstr("format: eocal-calibration/2\n"));
+  EXPECT_THAT(ReadFile(dir / "c2.yaml"), HasSubstr("lever_arm_z_m: 0.48\n"));
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "c2.yaml",
+                           "--control-points", kControlPoints, "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(ReadFile(dir / "t.csv"), ReadFile(kData + "/format1_targets.csv"));
+}
+
+TEST(SensorTerms, GeolocateAppliesARangeBiasAlongEveryLineOfSight) {
+  TempDir dir;
+  io::CalibrationFile zero, biased;
+  geo::At(biased.values, geo::Term::kRangeBias) = 10.0;
+  io::WriteCalibrationFile(dir / "zero.yaml", zero);
+  io::WriteCalibrationFile(dir / "biased.yaml", biased);
+  for (const char* name : {"zero", "biased"}) {
+    const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
+                             dir / (std::string(name) + ".yaml"), "-o", dir / (std::string(name) + ".csv")});
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+  const std::vector<Eigen::Vector3d> a = Targets(dir / "zero.csv"), b = Targets(dir / "biased.csv");
+  ASSERT_EQ(a.size(), 160u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    // Degrees to metres near 45 N: 111.1 km per degree of latitude, 78.7 of longitude.
+    const Eigen::Vector3d d((b[i][1] - a[i][1]) * 78.7e3, (b[i][0] - a[i][0]) * 111.1e3, b[i][2] - a[i][2]);
+    EXPECT_NEAR(d.norm(), 10.0, 0.02) << "row " << i;
+    EXPECT_LT(d.z(), 0) << "a longer range puts the target further down the line of sight";
+  }
+}
+
+TEST(SensorTerms, CalibrateWritesFormatTwoWithEveryTermAndTheEstimatedOnesStd) {
+  TempDir dir;
+  const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                           "--estimate", "pos_pitch,pos_roll,gimbal_pitch,range_bias_m,lever_arm_y_m",
+                           "--method", "nonlinear", "-o", dir / "c.yaml"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("range_bias_m (m)"));
+  const YAML::Node yaml = YAML::LoadFile(dir / "c.yaml");
+  EXPECT_EQ(yaml["format"].as<std::string>(), "eocal-calibration/2");
+  ASSERT_EQ(yaml["estimated"].size(), 5u);
+  EXPECT_EQ(yaml["estimated"][3].as<std::string>(), "range_bias_m");
+  EXPECT_EQ(yaml["correlation"].size(), 5u);
+  EXPECT_EQ(yaml["terms"].size(), 9u) << "every other term of the model, estimated or held";
+  EXPECT_GT(yaml["std"]["range_bias_m"].as<double>(), 0);
+  EXPECT_EQ(yaml["std_deg"]["pos_yaw"].as<double>(), 0) << "held fixed";
+  EXPECT_EQ(yaml["parameters_deg"]["pos_yaw"].as<double>(), 0);
+  const io::CalibrationFile back = io::ReadCalibrationFile(dir / "c.yaml");
+  EXPECT_EQ(back.estimated.size(), 5u);
+  EXPECT_NE(geo::At(back.values, geo::Term::kRangeBias), 0.0);
+}
+
+TEST(SensorTerms, ModelHoldsTheTermsNotEstimatedAtItsValues) {
+  TempDir dir;
+  io::CalibrationFile model;
+  geo::At(model.values, geo::Term::kRangeBias) = 4.5;
+  geo::At(model.values, geo::Term::kLeverArmX) = 0.3;
+  io::WriteCalibrationFile(dir / "model.yaml", model);
+  const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                           "--model", dir / "model.yaml", "--lever-arm-m", "0.1,0.2,0.3", "-o", dir / "c.yaml"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const io::CalibrationFile c = io::ReadCalibrationFile(dir / "c.yaml");
+  EXPECT_EQ(geo::At(c.values, geo::Term::kRangeBias), 4.5);
+  EXPECT_EQ(geo::At(c.values, geo::Term::kLeverArmX), 0.1) << "--lever-arm-m overrides the model's";
+  EXPECT_EQ(geo::At(c.values, geo::Term::kLeverArmZ), 0.3);
+  EXPECT_EQ(c.estimated.size(), 5u);
+}
+
+TEST(SensorTerms, BadTermsAndTheLatencyWithoutMotionColumnsAreBadInput) {
+  TempDir dir;
+  const std::vector<std::string> base = {"calibrate", "--measurements", kMeasurements, "--control-points",
+                                         kControlPoints, "-o", dir / "c.yaml"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunEocal(args);
+  };
+  const auto unknown = with({"--estimate", "pos_yaw,range_bias"});
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("--estimate: 'range_bias' is not a term of the sensor model (pos_yaw,"));
+  const auto twice = with({"--estimate", "pos_yaw,pos_yaw"});
+  EXPECT_EQ(twice.exit_status, 2);
+  EXPECT_THAT(twice.err, HasSubstr("'pos_yaw' is named twice"));
+  const auto linear = with({"--estimate", "pos_yaw,range_bias_m", "--method", "linear"});
+  EXPECT_EQ(linear.exit_status, 2);
+  EXPECT_THAT(linear.err, HasSubstr("the linear method (the paper's) estimates exactly the five angles"));
+  const auto latency = with({"--estimate", "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,time_offset_s"});
+  EXPECT_EQ(latency.exit_status, 2);
+  EXPECT_THAT(latency.err, HasSubstr(kMeasurements + ":1: time_offset_s is estimated, which needs the platform's "
+                                                     "velocity and attitude rates, but the file has no vel_north_mps"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
+
+  io::CalibrationFile late;
+  geo::At(late.values, geo::Term::kTimeOffset) = 0.05;
+  io::WriteCalibrationFile(dir / "late.yaml", late);
+  const auto geolocate = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "late.yaml",
+                                   "-o", dir / "t.csv"});
+  EXPECT_EQ(geolocate.exit_status, 2);
+  EXPECT_THAT(geolocate.err, HasSubstr("the calibration's time_offset_s is 0.05 s, which needs"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+  const auto validate = RunEocal({"validate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                                  "--calibration", dir / "late.yaml"});
+  EXPECT_EQ(validate.exit_status, 2);
+  EXPECT_THAT(validate.err, HasSubstr("time_offset_s is held at 0.05 s, which needs"));
+}
+
+}  // namespace
+}  // namespace eocal
