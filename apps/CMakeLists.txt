@@ -4,6 +4,7 @@ add_executable(eocal
   calibrate_command.cc
   calibration_inputs.cc
   geolocate_command.cc
+  model_check_output.cc
   montecarlo_command.cc
   plan_command.cc
   report/calibration_report.cc

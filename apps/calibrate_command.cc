@@ -19,6 +19,7 @@
 #include "eocal/io/geojson_writer.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/noise_file.h"
+#include "model_check_output.h"
 #include "solve_options.h"
 #include "eocal/io/number.h"
 #include "eocal/version.h"
@@ -135,6 +136,9 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
   }
   if (file.outliers.size() > 10) std::cout << "  ... (all are in the calibration file)\n";
   std::fflush(stdout);
+  if (r.model_check) {
+    std::cout << "\n" << ModelCheckTable(r.model_check_all_sightings ? *r.model_check_all_sightings : *r.model_check);
+  }
   std::cout << "warnings: " << file.warnings.size() << "\n";
   for (const std::string& w : file.warnings) std::cout << "  - " << w << "\n";
   std::cout << "\ncalibration written to " << options.output_path << "\n";
@@ -217,6 +221,8 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     extra["degrees_of_freedom"] = r.nonlinear_summary->degrees_of_freedom;
     extra["solver"] = r.nonlinear_summary->solver_report;
   }
+  if (r.model_check) extra["model_check"] = ModelCheckYaml(*r.model_check);
+  if (r.model_check_all_sightings) extra["model_check_all_sightings"] = ModelCheckYaml(*r.model_check_all_sightings);
   extra["condition_number"] = io::FormatDouble(r.observability.condition_number);
   extra["observability"] = ObservabilityYaml(r.observability);
   // Fit and held-out statistics: before, after with the chosen estimate, and

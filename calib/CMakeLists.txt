@@ -26,6 +26,7 @@ add_library(eocal_calib
   src/chi_square.cc
   src/ceres_logging.cc
   src/linear_estimator.cc
+  src/model_check.cc
   src/noise_model.cc
   src/fisher_information.cc
   src/flight_plan.cc

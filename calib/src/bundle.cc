@@ -176,6 +176,40 @@ void Bundle::Evaluate(std::vector<Eigen::Vector3d>& whitened,
   });
 }
 
+void Bundle::NormalEquations(const std::vector<bool>& use, Eigen::MatrixXd& information,
+                             Eigen::VectorXd& gradient) const {
+  const int k = sensor_.layout.size();
+  const std::size_t n = costs_.size();
+  const double* parameters[] = {free_.data()};
+  const int threads = std::max(1, std::min<int>(options_.num_threads, static_cast<int>(n / 4096)));
+  std::vector<Eigen::MatrixXd> partial_h(threads, Eigen::MatrixXd::Zero(k, k));
+  std::vector<Eigen::VectorXd> partial_g(threads, Eigen::VectorXd::Zero(k));
+  auto accumulate = [&](int t) {
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, geo::kNumTerms> j(3, k);
+    Eigen::Vector3d r;
+    double* jacobians[] = {j.data()};
+    for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) {
+      if (!use[i]) continue;
+      costs_[i]->Evaluate(parameters, r.data(), jacobians);
+      partial_h[t].noalias() += j.transpose() * j;
+      partial_g[t].noalias() += j.transpose() * r;
+    }
+  };
+  if (threads == 1) {
+    accumulate(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(accumulate, t);
+    for (std::thread& thread : pool) thread.join();
+  }
+  information = Eigen::MatrixXd::Zero(k, k);
+  gradient = Eigen::VectorXd::Zero(k);
+  for (int t = 0; t < threads; ++t) {  // in thread order: reproducible
+    information += partial_h[t];
+    gradient += partial_g[t];
+  }
+}
+
 Eigen::MatrixXd Bundle::Information(const std::vector<bool>& use, bool with_loss,
                                     bool with_prior) const {
   return Informations({{&use, with_loss, with_prior}}).front();

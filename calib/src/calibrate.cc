@@ -163,6 +163,59 @@ void CrossCheck(const CalibrationResult& result, const CalibrateOptions& options
                      "estimate");
 }
 
+// The model check of the chosen estimate, and, when the robust solve set
+// aside too many sightings, the same on all of them with the plain loss;
+// a warning for each term the data call for, and for the model failure.
+void CheckTheModel(const CalibrationProblem& solve, const std::vector<Eigen::Matrix3d>& covariances,
+                   const geo::SensorVector& seed, const CalibrateOptions& options, CalibrationResult& result) {
+  const NonlinearSummary& nonlinear = *result.nonlinear_summary;
+  const EstimateReport& chosen = result.chosen();
+  std::vector<bool> kept = nonlinear.used;
+  if (kept.size() != solve.observations.size()) kept.assign(solve.observations.size(), true);
+  for (const Outlier& o : nonlinear.outliers) {
+    const auto at = std::lower_bound(result.solve_set.begin(), result.solve_set.end(), o.observation);
+    kept[at - result.solve_set.begin()] = false;
+  }
+  const double f = nonlinear.variance_factor > 0 ? nonlinear.variance_factor : 1.0;
+  result.model_check = CheckModel(solve, covariances, chosen.values, chosen.layout, kept, f, options.model_check);
+
+  const double share = static_cast<double>(nonlinear.outliers.size()) / std::max<std::size_t>(1, result.solve_set.size());
+  if (options.nonlinear.loss != Loss::kNone && share > options.model_failure_share) {
+    result.warnings.push_back(
+        std::to_string(nonlinear.outliers.size()) + " of " + std::to_string(result.solve_set.size()) + " sightings (" +
+        Format("%.0f", 100 * share) + " %) are beyond the outlier threshold: more than " +
+        Format("%.0f", 100 * options.model_failure_share) +
+        " % is a model failure, not outliers (a term the model is missing, or a wrong noise model); the model "
+        "check below also ran on every sighting with the plain loss");
+    NonlinearOptions plain = options.nonlinear;
+    plain.loss = Loss::kNone;
+    plain.compute_covariance = false;
+    const NonlinearSummary all = EstimateNonlinear(solve, covariances, options.sensor, seed, plain);
+    if (all.usable) {
+      // The variance factor of every sighting (the summary's leaves out those
+      // beyond the outlier threshold).
+      double chi_square = 0;
+      for (const double x : all.whitened_squared) chi_square += x;
+      const double dof = 3.0 * all.whitened_squared.size() - options.sensor.free.size();
+      result.model_check_all_sightings =
+          CheckModel(solve, covariances, all.values, options.sensor.free,
+                     std::vector<bool>(solve.observations.size(), true), dof > 0 ? chi_square / dof : 1.0,
+                     options.model_check);
+      result.model_check_all_sightings->sightings = "all, plain loss";
+    }
+  }
+  // With too many set aside, the kept sightings are a truncated sample (the
+  // tail the loss cut off inflates nothing, the variance factor reads low):
+  // the check on every sighting is the one to trust, and the only one named.
+  const ModelCheck& trusted = result.model_check_all_sightings ? *result.model_check_all_sightings
+                                                              : *result.model_check;
+  for (const TermCheck* t : trusted.Flagged()) {
+    result.warnings.push_back("the model is missing a term" +
+                              (trusted.sightings == "kept" ? std::string() : " (every sighting, plain loss)") +
+                              ": " + DescribeFlag(*t, chosen.layout));
+  }
+}
+
 }  // namespace
 
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options) {
@@ -277,6 +330,8 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
                        ", 3 dof) and are listed under outliers");
   }
   result.nonlinear_summary = std::move(nonlinear);
+  // The check needs whitened residuals: none when the nonlinear solve failed.
+  if (options.check_model && result.nonlinear_failure.empty()) CheckTheModel(solve, covariances, seed, options, result);
   return result;
 }
 

@@ -115,6 +115,13 @@ class Bundle {
   /// default prior's information when `with_prior`. (1 / internal unit^2.)
   Eigen::MatrixXd Information(const std::vector<bool>& use, bool with_loss, bool with_prior) const;
 
+  /// The plain normal equations over the observations marked in `use`, at
+  /// the current values: `information` = sum_i J_i^T J_i and `gradient` =
+  /// sum_i J_i^T r_i of the whitened residuals and Jacobians, no loss and no
+  /// prior (what the model check's score test is made of).
+  void NormalEquations(const std::vector<bool>& use, Eigen::MatrixXd& information,
+                       Eigen::VectorXd& gradient) const;
+
   /// One of several informations wanted from one pass over the Jacobians.
   struct InformationRequest {
     const std::vector<bool>* use = nullptr;  ///< the observations to sum

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eocal/calib/linear_estimator.h"
+#include "eocal/calib/model_check.h"
 #include "eocal/calib/nonlinear_estimator.h"
 #include "eocal/calib/observability.h"
 #include "eocal/calib/sensor_config.h"
@@ -47,6 +48,15 @@ struct CalibrateOptions {
   /// deviations of its chi-square distribution (sqrt(2 / dof)); 3.29 is the
   /// two-sided 99.9 % point.
   double variance_factor_sigmas = 3.29;
+  /// Run the model check (model_check.h) after the solve: which terms not
+  /// estimated the data call for.
+  bool check_model = true;
+  ModelCheckOptions model_check;
+  /// When the robust solve sets aside more than this share of the sightings
+  /// it is a model failure, not outliers: a warning says so, and the model
+  /// check also runs on every sighting with the plain loss, so that a
+  /// missing term is named even when the rejection hid its sightings.
+  double model_failure_share = 0.2;
   LinearOptions linear;
   NonlinearOptions nonlinear;
   ObservabilityOptions observability;
@@ -76,6 +86,11 @@ struct CalibrationResult {
   std::optional<EstimateReport> nonlinear;  ///< when the method asks for it
   ValidationStatistics fit_before, holdout_before;
   Observability observability;
+  /// The model check of the chosen estimate on the sightings it kept.
+  std::optional<ModelCheck> model_check;
+  /// The same on every sighting with the plain loss, when the robust solve
+  /// set aside more than model_failure_share of them.
+  std::optional<ModelCheck> model_check_all_sightings;
   std::vector<std::string> warnings;
   /// Not empty when the nonlinear estimate was asked for and failed while the
   /// linear one is sound: the result then carries the linear estimate (a
