@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "calibration_inputs.h"
 #include "command.h"
 #include "eocal/calib/calibrate.h"
+#include "eocal/calib/term_selection.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/file_digest.h"
@@ -258,22 +260,68 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
   return extra;
 }
 
+// The selection's path: the start, each term added with its score and p,
+// and the 3-D RMS after each step (held out when routes are, else the fit).
+YAML::Node AutoEstimateYaml(const calib::AutoEstimate& a) {
+  YAML::Node node;
+  node["path"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const calib::AutoStep& step : a.path) {
+    YAML::Node s;
+    s["term"] = step.start ? std::string("start: the five angles") : std::string(geo::KeyOf(step.term));
+    if (!step.start) {
+      s["score"] = io::FormatDouble(step.score);
+      s["p_value"] = io::FormatDouble(step.p_value);
+    }
+    s["fit_rms_m"] = io::FormatDouble(step.fit_after.rms_m);
+    if (step.holdout_n > 0) s["holdout_rms_m"] = io::FormatDouble(step.holdout_after.rms_m);
+    node["path"].push_back(s);
+  }
+  node["refused"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const std::string& r : a.refused) node["refused"].push_back(r);
+  return node;
+}
+
+std::string AutoEstimateTable(const calib::AutoEstimate& a) {
+  std::string text = "--estimate auto (3-D RMS after each step, " +
+                     std::string(a.path.front().holdout_n > 0 ? "held-out routes" : "solve set") + "):\n";
+  char line[200];
+  for (const calib::AutoStep& step : a.path) {
+    const double rms = step.holdout_n > 0 ? step.holdout_after.rms_m : step.fit_after.rms_m;
+    if (step.start) {
+      std::snprintf(line, sizeof line, "  %-40s %9.3f m\n", "the five angles", rms);
+    } else {
+      std::snprintf(line, sizeof line, "  + %-20s score %9.1f %-12s %9.3f m\n", std::string(geo::KeyOf(step.term)).c_str(),
+                    step.score, calib::DescribeP(step.p_value).c_str(), rms);
+    }
+    text += line;
+  }
+  for (const std::string& r : a.refused) text += "  left out " + r + "\n";
+  return text;
+}
+
 int RunCalibrate(const CalibrateCommandOptions& options) {
   std::vector<std::string> inputs = {options.measurements_path, options.control_points_path};
   for (const std::string& path : InputPathsOf(options)) inputs.push_back(path);
   for (const std::string& output : {options.output_path, options.geojson_path}) {
     if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
   }
-  const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
+  calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
   const CalibrationInputs in = ReadCalibrationInputs(
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,
        .motion_required_by = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values)});
-  const calib::CalibrationResult r = calib::Calibrate(in.problem, calibrate);
+  std::optional<calib::AutoEstimate> automatic;
+  if (EstimateAuto(options)) {
+    automatic = calib::EstimateAutomatically(in.problem, calibrate);
+    calibrate = automatic->options;
+  }
+  const calib::CalibrationResult r = automatic ? automatic->result : calib::Calibrate(in.problem, calibrate);
   const io::CalibrationFile file = CalibrationFileOf(in, r);
-  const YAML::Node extra = ExtraKeys(in, r, options, calibrate);
+  YAML::Node extra = ExtraKeys(in, r, options, calibrate);
+  if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
   io::WriteCalibrationFile(options.output_path, file, extra);
   if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
+  if (automatic) std::cout << AutoEstimateTable(*automatic) << "\n";
   PrintSummary(in, r, file, options);
   if (!options.geojson_path.empty()) {
     std::cout << "map of the control points and targets written to " << options.geojson_path

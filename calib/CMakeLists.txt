@@ -36,6 +36,7 @@ add_library(eocal_calib
   src/observability.cc
   src/sensor_config.cc
   src/sighting_residual.cc
+  src/term_selection.cc
   src/simulation.cc
   src/validation.cc)
 add_library(eocal::calib ALIAS eocal_calib)

@@ -125,6 +125,7 @@ ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen
         if (r > best_r) best_r = r, best = a;
       }
       c.most_correlated_with = estimated.term(best);
+      c.pairwise_correlation = best_r;
     }
     if (v <= options.min_efficient_share * own) {
       c.status = TermCheck::Status::kConfounded;

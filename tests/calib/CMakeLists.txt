@@ -1,4 +1,4 @@
-set(calib_tests bundle extended_terms model_check linear_estimator sighting_residual noise_model calibrate robust validation
+set(calib_tests bundle extended_terms model_check term_selection linear_estimator sighting_residual noise_model calibrate robust validation
   flight_simulation monte_carlo breakdown)
 foreach(t ${calib_tests})
   eocal_add_test(NAME calib/${t}_test SOURCES ${t}_test.cc LIBS eocal::calib eocal::io)

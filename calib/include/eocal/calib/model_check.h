@@ -51,8 +51,10 @@ struct TermCheck {
   bool flagged = false;       ///< p below the Bonferroni threshold
   /// Multiple correlation with the estimated terms: sqrt(1 - V / j_k^T j_k).
   double correlation = 0;
-  /// The estimated term it is most correlated with (when any is estimated).
+  /// The estimated term it is most correlated with (when any is estimated),
+  /// and that correlation (were it estimated too).
   geo::Term most_correlated_with = geo::Term::kPosYaw;
+  double pairwise_correlation = 0;
   double one_step_estimate = 0;  ///< -g / V, internal units
   double one_step_std = 0;       ///< sqrt(f / V), internal units
   /// Why it was not tested, or "" when it was.
