@@ -53,9 +53,10 @@ std::string ModelCheckTable(const calib::ModelCheck& check) {
   std::string text;
   char line[256];
   std::snprintf(line, sizeof line,
-                "model check (%s sightings; score test of each term not estimated, %d tested, flagged "
+                "model check (on %s; the score test of each term not estimated, %d tested, flagged "
                 "below p %.2g):\n",
-                check.sightings.c_str(), check.tested, check.threshold_p);
+                check.sightings == "kept" ? "the sightings kept" : "every sighting, plain loss", check.tested,
+                check.threshold_p);
   text += line;
   for (const calib::TermCheck& t : check.terms) {
     const geo::TermInfo& info = geo::InfoOf(t.term);

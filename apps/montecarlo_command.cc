@@ -11,6 +11,8 @@
 #include <string>
 
 #include "command.h"
+#include "eocal/io/prior_file.h"
+#include "term_list.h"
 #include "eocal/calib/monte_carlo.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/scenario_file.h"
@@ -25,6 +27,8 @@ struct MonteCarloCommandOptions {
   int trials = 100;
   std::optional<std::uint64_t> seed;
   int threads = 0;
+  std::vector<std::string> estimate;  // empty: the five angles
+  std::string model_path;             // the held terms' values; empty: zero
 };
 
 // Per free term in its file unit, keyed by the term's key.
@@ -76,13 +80,15 @@ void PrintEstimator(const char* name, const calib::EstimatorStatistics& s,
 
 int RunMonteCarlo(const MonteCarloCommandOptions& options) {
   for (const std::string& output : {options.json_path, options.report_path}) {
-    if (!output.empty()) io::RefuseOutputOverInput(output, {options.scenario_path});
+    if (!output.empty()) io::RefuseOutputOverInput(output, {options.scenario_path, options.model_path});
   }
   const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
   calib::MonteCarloOptions mc;
   mc.trials = options.trials;
   mc.seed = options.seed.value_or(scenario.seed);
   mc.threads = options.threads;
+  if (!options.estimate.empty()) mc.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));
+  if (!options.model_path.empty()) mc.sensor.values = io::ReadModelValues(options.model_path);
   if (isatty(STDERR_FILENO)) {
     mc.progress = [](int done, int total) {
       constexpr int kWidth = 40;
@@ -181,6 +187,11 @@ Command AddMonteCarloCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10000000));
   sub->add_option("--seed", options->seed,
                   "seed (default: the scenario's); trial t uses (seed, t), whatever the threads");
+  sub->add_option("--estimate", options->estimate,
+                  "the terms each trial estimates, KEY,KEY,... of " + AllTermKeys() + " (default: the five angles)")
+      ->delimiter(',');
+  sub->add_option("--model", options->model_path,
+                  "a calibration, prior or truth file: the values the terms not estimated are held at (default 0)");
   sub->add_option("--threads", options->threads, "worker threads (default: one per core)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--json", options->json_path,

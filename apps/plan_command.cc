@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.h"
+#include "term_list.h"
 #include "eocal/calib/flight_plan.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/scenario_file.h"
@@ -19,13 +20,16 @@ namespace {
 struct PlanOptions {
   std::string scenario_path, json_path;
   std::optional<std::uint64_t> seed;
+  std::vector<std::string> estimate;  // empty: the five angles
 };
 
 int RunPlan(const PlanOptions& options) {
   if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.scenario_path});
   const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
   const calib::PlanSummary plan =
-      calib::PlanFlight(scenario, options.seed.value_or(scenario.seed));
+      calib::PlanFlight(scenario, options.seed.value_or(scenario.seed), {},
+                        options.estimate.empty() ? calib::ParameterLayout::PaperAngles()
+                                                 : calib::ParameterLayout(ParseTermList(options.estimate, "--estimate")));
 
   std::printf("plan of %s: %zu sightings to solve, %zu to validate", options.scenario_path.c_str(),
               plan.solve_sightings, plan.validate_sightings);
@@ -88,13 +92,17 @@ Command AddPlanCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "plan",
       "Predict, from the Fisher information alone, how well a scenario's solve routes will\n"
-      "determine the five angles: 1-sigma (degrees), correlations, poorly separated pairs,\n"
-      "and what to add to the plan.");
+      "determine the terms to estimate (default: the five angles): 1-sigma, correlations,\n"
+      "poorly separated sets, and what to add to the plan.");
   sub->add_option("scenario", options->scenario_path, "scenario YAML (format eocal-scenario/1)")
       ->required();
   sub->add_option("--json", options->json_path,
                   "also write predicted_std_deg, correlation, warnings and hints as JSON");
   sub->add_option("--seed", options->seed, "seed of the attitude's random part (default: the scenario's)");
+  sub->add_option("--estimate", options->estimate,
+                  "the terms the calibration will estimate, KEY,KEY,... of " + AllTermKeys() +
+                      " (default: the five angles)")
+      ->delimiter(',');
   return {sub, [options] { return RunPlan(*options); }};
 }
 

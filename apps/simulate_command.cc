@@ -57,7 +57,7 @@ int RunSimulate(const SimulateOptions& options) {
     points.push_back({p.id, p.position, p.sigma_m, 0});
   }
   const std::string dir = options.output_dir;
-  io::WriteMeasurements(dir + "/measurements.csv", rows);
+  io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);
   io::WriteControlPoints(dir + "/control_points.csv", points);
 
   YAML::Node extra;

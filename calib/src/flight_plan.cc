@@ -29,6 +29,33 @@ std::vector<std::string> HintsFor(const Observability& o) {
           "gimbal_pitch is a rotation about the body's pitch axis, which on one heading is a "
           "fixed mix of the POS pitch and roll axes: fly a second heading at right angles");
     }
+    using geo::Term;
+    if (Involves(w, Term::kTimeOffset) &&
+        (Involves(w, Term::kLeverArmX) || Involves(w, Term::kLeverArmY) || Involves(w, Term::kLeverArmZ))) {
+      hints.push_back(
+          "time_offset_s moves every target by v dt, as a lever arm along the track does: fly the lines at "
+          "two speeds (e.g. 40 and 80 m/s), or turns, where the attitude's rates set the latency apart");
+    }
+    if (Involves(w, Term::kRangeBias) && Involves(w, Term::kRangeScale)) {
+      hints.push_back(
+          "range_bias_m and range_scale_ppm separate only over ranges that differ: fly two heights or "
+          "offsets, so that the slant ranges span a factor of 1.5 or more");
+    }
+    if (Involves(w, Term::kRangeBias) && Involves(w, Term::kLeverArmZ)) {
+      hints.push_back(
+          "looking straight down, range_bias_m and lever_arm_z_m both move the target along the body's z axis: "
+          "sight the points obliquely (gimbal pitch 30 deg or more from nadir)");
+    }
+    if (Involves(w, Term::kGimbalPitchIndex) && Involves(w, Term::kGimbalPitch)) {
+      hints.push_back(
+          "gimbal_pitch_index and gimbal_pitch are one rotation at zero gimbal azimuth: sweep the azimuth "
+          "(orbits, or lines with the point abeam on both sides)");
+    }
+    if (Involves(w, Term::kGimbalCollimation) || Involves(w, Term::kGimbalAxisTilt)) {
+      hints.push_back(
+          "gimbal_collimation and gimbal_axis_tilt differ with the gimbal pitch (the tilt vanishes at a "
+          "horizontal line of sight): sight the points at pitches from near nadir to near the horizon");
+    }
     if (w.involved.size() <= 1 || hints.empty()) {
       hints.push_back(
           "sight each control point from both sides, with gimbal azimuths spread around 45, 135, "

@@ -159,6 +159,7 @@ class ScenarioReader {
     for (const geo::ScenarioPoint& p : s.control_points) known |= p.id == seg.target;
     if (!known) file_.Fail(target, "key 'target' value '" + seg.target + "': no control point with this id");
     seg.height_m = file_.Number(file_.Require(n, "height_m"), "key 'height_m'");
+    if (const YAML::Node v = n["speed_mps"]) seg.speed_mps = Positive(v, "speed_mps");
 
     const YAML::Node line = n["line"], orbit = n["orbit"];
     if (bool(line) == bool(orbit)) file_.Fail(n, "a segment needs exactly one of 'line' and 'orbit'");

@@ -135,3 +135,77 @@ TEST(SimulationEndToEnd, ABadScenarioIsExitTwoNamingWhere) {
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+const std::string kModern = std::string(EOCAL_SOURCE_DIR) + "/examples/modern_flight.yaml";
+const std::string kModernNoise = std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml";
+const std::string kModernTerms =
+    "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m,lever_arm_x_m,lever_arm_z_m,time_offset_s";
+
+TEST(ModernFlightEndToEnd, SimulatedWithMotionColumnsAndCalibratedAutomaticallyToItsTruth) {
+  TempDir dir;
+  const auto s = RunEocal({"simulate", kModern, "-o", dir / "sim"});
+  ASSERT_EQ(s.exit_status, 0) << s.err;
+  EXPECT_THAT(ReadFile(dir / "sim/measurements.csv"), HasSubstr(",vel_north_mps,vel_east_mps,vel_down_mps,"
+                                                                "roll_rate_dps,pitch_rate_dps,yaw_rate_dps\n"));
+  const geo::SensorVector truth = io::ReadTruthFile(dir / "sim/truth.yaml");
+  EXPECT_EQ(geo::At(truth, geo::Term::kTimeOffset), 0.045);
+  const std::vector<std::string> base = {"calibrate", "--measurements", dir / "sim/measurements.csv",
+                                         "--control-points", dir / "sim/control_points.csv", "--holdout-routes",
+                                         "V1,V2", "--noise", kModernNoise};
+  auto calibrate = [&](const std::vector<std::string>& extra, const std::string& out) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"-o", out});
+    return RunEocal(args);
+  };
+  const auto five = calibrate({}, dir / "five.yaml");
+  ASSERT_EQ(five.exit_status, 0) << five.err;
+  EXPECT_THAT(five.out, HasSubstr("is a model failure, not outliers"));
+  EXPECT_THAT(five.out, HasSubstr("the model is missing a term (every sighting, plain loss): range_bias_m"));
+  EXPECT_TRUE(YAML::LoadFile(dir / "five.yaml")["model_check_all_sightings"]["terms"]["time_offset_s"]["flagged"].as<bool>());
+
+  const auto automatic = calibrate({"--estimate", "auto"}, dir / "auto.yaml");
+  ASSERT_EQ(automatic.exit_status, 0) << automatic.err;
+  EXPECT_THAT(automatic.out, HasSubstr("--estimate auto (3-D RMS after each step, held-out routes):"));
+  const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "auto.yaml");
+  EXPECT_EQ(cal.estimated.size(), 9u);
+  for (const geo::Term t : cal.estimated) {
+    EXPECT_LT(std::abs(geo::At(cal.values, t) - geo::At(truth, t)), 3.5 * geo::At(*cal.std, t)) << geo::KeyOf(t);
+  }
+  const YAML::Node path = YAML::LoadFile(dir / "auto.yaml")["auto_estimate"]["path"];
+  ASSERT_EQ(path.size(), 5u);
+  EXPECT_LT(path[4]["holdout_rms_m"].as<double>(), 0.4 * path[0]["holdout_rms_m"].as<double>());
+  EXPECT_EQ(YAML::LoadFile(dir / "auto.yaml")["options"]["estimate"].as<std::string>(), "auto");
+
+  // Geo-located with it, on the held-out routes: near the noise.
+  const auto v = RunEocal({"validate", "--measurements", dir / "sim/measurements.csv", "--control-points",
+                           dir / "sim/control_points.csv", "--calibration", dir / "auto.yaml", "--json",
+                           dir / "v.json"});
+  ASSERT_EQ(v.exit_status, 0) << v.err;
+}
+
+TEST(ModernFlightEndToEnd, PlanAndMonteCarloWorkForAnyEstimatedSet) {
+  TempDir dir;
+  const auto plan = RunEocal({"plan", kModern, "--estimate", kModernTerms, "--json", dir / "plan.json"});
+  ASSERT_EQ(plan.exit_status, 0) << plan.err;
+  const nlohmann::json p = nlohmann::json::parse(ReadFile(dir / "plan.json"));
+  EXPECT_EQ(p["estimated"].size(), 9u);
+  EXPECT_EQ(p["correlation"].size(), 9u);
+  EXPECT_GT(p["predicted_std"]["time_offset_s"].get<double>(), 0);
+  EXPECT_LT(p["predicted_std"]["time_offset_s"].get<double>(), 0.005) << "determined: below its characteristic size";
+  const auto mc = RunEocal({"montecarlo", kModern, "--trials", "8", "--estimate", kModernTerms, "--json", dir / "mc.json"});
+  ASSERT_EQ(mc.exit_status, 0) << mc.err;
+  const nlohmann::json m = nlohmann::json::parse(ReadFile(dir / "mc.json"));
+  EXPECT_GT(m["crlb_std"]["range_bias_m"].get<double>(), 0);
+  EXPECT_TRUE(m["estimators"]["nonlinear_huber"]["rmse"]["lever_arm_z_m"].is_number());
+  EXPECT_FALSE(m["estimators"].contains("linear")) << "the paper's linear method estimates only the five angles";
+  EXPECT_GT(m["crlb_std_deg"]["pos_yaw"].get<double>(), 0);
+  const auto bad = RunEocal({"plan", kModern, "--estimate", "range_bias"});
+  EXPECT_EQ(bad.exit_status, 2);
+}
+
+}  // namespace
+}  // namespace eocal

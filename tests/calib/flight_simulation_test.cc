@@ -133,3 +133,81 @@ TEST(FlyScenario, TheAttitudesRandomPartHasTheStatedSpread) {
 
 }  // namespace
 }  // namespace eocal::calib
+
+namespace eocal::calib {
+namespace {
+
+// An orbit of the point, banked, with the attitude wandering.
+geo::Scenario OneOrbit(double speed_mps) {
+  geo::Scenario s = OneLine(0);
+  geo::Segment& seg = s.segments[0];
+  seg.kind = geo::Segment::Kind::kOrbit;
+  seg.centre = {45 * kRadPerDeg, 125 * kRadPerDeg, 0};
+  seg.radius_m = 3000;
+  seg.spacing.count = 90;
+  seg.speed_mps = speed_mps;
+  seg.attitude.roll.sigma_rad = seg.attitude.pitch.sigma_rad = seg.attitude.crab.sigma_rad = 1 * kRadPerDeg;
+  seg.attitude.roll.correlation_s = seg.attitude.crab.correlation_s = 30;
+  return s;
+}
+
+TEST(FlyScenario, VelocityAndRatesAreThoseOfTheFlownTrajectory) {
+  const SimulatedFlight flight = FlyScenario(OneOrbit(70), 3);
+  const auto& obs = flight.problem.observations;
+  ASSERT_EQ(obs.size(), 90u);
+  EXPECT_TRUE(flight.problem.has_motion);
+  const geo::EnuFrame frame({45 * kRadPerDeg, 125 * kRadPerDeg, 0});
+  for (std::size_t k = 1; k + 1 < obs.size(); ++k) {
+    const geo::Sighting &a = obs[k - 1].sighting, &s = obs[k].sighting, &b = obs[k + 1].sighting;
+    const double dt = obs[k + 1].time_s - obs[k - 1].time_s;
+    // The segment's own speed, along the circle.
+    EXPECT_NEAR(std::hypot(s.vel_north_mps, s.vel_east_mps), 70, 1e-9);
+    // Central differences of the positions: the velocity to the chord's
+    // sagitta, v (1 - cos(w dt / 2) ... ) ~ 0.3 % at 4 degrees a step.
+    const Eigen::Vector3d pa = frame.EnuFromEcef(geo::EcefFromGeodetic({a.lat_rad, a.lon_rad, a.height_m}));
+    const Eigen::Vector3d pb = frame.EnuFromEcef(geo::EcefFromGeodetic({b.lat_rad, b.lon_rad, b.height_m}));
+    EXPECT_NEAR((pb - pa).x() / dt, s.vel_east_mps, 0.01 * 70);
+    EXPECT_NEAR((pb - pa).y() / dt, s.vel_north_mps, 0.01 * 70);
+    // The logged angles' rates are their central differences (the smooth
+    // attitude passes through the draws with Catmull-Rom tangents); the yaw's
+    // includes the turn, 70 / 3000 rad/s.
+    EXPECT_NEAR(s.roll_rate_rps, (b.roll_rad - a.roll_rad) / dt, 1e-12);
+    const double dyaw = std::remainder(b.yaw_rad - a.yaw_rad, 2 * std::numbers::pi);
+    EXPECT_NEAR(s.yaw_rate_rps, dyaw / dt, 1e-9);
+    EXPECT_NEAR(s.yaw_rate_rps, 70.0 / 3000, 0.3 * 70.0 / 3000);
+  }
+}
+
+TEST(FlyScenario, ALatencyIsFlownAsTheStateThatMuchEarlierAndTheModelUndoesItToSecondOrder) {
+  // Every term in the truth, 50 ms of latency, the attitude wandering.
+  // Geo-located with the true terms (the latency by its first-order form),
+  // each noise-free sighting lands on the point to second order in dt:
+  // 1/2 a dt^2 of the platform (0 on a line, 2 mm on the orbit's 1.6 m/s^2)
+  // and of the attitude, whose wander curves by up to ~0.15 deg/s^2 per
+  // angle (1 deg over 30 s, drawn every 3-4 s; 3 sigma of 180 draws): 2e-4
+  // deg, 3 cm at 8 km, for each of roll, pitch and crab, 5 cm together at
+  // worst; 10 cm allowed. Ignored on a straight line, the latency misplaces
+  // the point by about v dt = 3.5 m (on an orbit of the point it nearly
+  // cancels: the body turns back toward the point as fast as it moves on).
+  for (const bool orbit : {false, true}) {
+    geo::Scenario s = OneOrbit(70);
+    if (!orbit) {
+      s.segments[0].kind = geo::Segment::Kind::kLine;
+      s.segments[0].spacing.count = 60;
+    }
+    s.truth = testing::EveryTermTruth();
+    const SimulatedFlight flight = FlyScenario(s, 5);
+    const geo::Geolocator truth(s.truth);
+    geo::SensorVector no_latency = s.truth;
+    geo::At(no_latency, geo::Term::kTimeOffset) = 0;
+    const geo::Geolocator ignoring_it(no_latency);
+    const geo::EnuFrame frame(s.control_points[0].position);
+    for (const Observation& o : flight.problem.observations) {
+      EXPECT_LT(frame.EnuFromEcef(truth.LocateInEcef(o.sighting)).norm(), 0.10) << (orbit ? "orbit" : "line");
+      if (!orbit) EXPECT_GT(frame.EnuFromEcef(ignoring_it.LocateInEcef(o.sighting)).norm(), 2.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eocal::calib

@@ -61,6 +61,7 @@ struct Segment {
   bool clockwise = true;   ///< orbit direction, seen from above
   double turns = 1;        ///< orbit length in turns
   double height_m = 0;     ///< ellipsoidal height flown (m)
+  double speed_mps = 0;    ///< ground speed (m/s); 0: the scenario's
   Spacing spacing;
   AttitudeModel attitude;
   bool roll_given = false;  ///< orbit roll mean given (else: the coordinated-turn bank)
@@ -87,9 +88,11 @@ struct Scenario {
   std::string name;
   std::uint64_t seed = 1;  ///< default seed (the command line may override it)
   std::vector<ScenarioPoint> control_points;
-  SensorVector truth = SensorVector::Zero();  ///< the true terms (internal units)
+  /// The true terms (internal units); a non-zero time_offset_s is flown as a
+  /// latency: each POS record holds the state that much earlier.
+  SensorVector truth = SensorVector::Zero();
   SightingNoise noise;     ///< default: the paper's Table 1
-  double speed_mps = 50;   ///< ground speed along every segment
+  double speed_mps = 50;   ///< ground speed along every segment that gives none
   double turn_s = 120;     ///< time between the end of a segment and the start of the next
   GimbalLimits gimbal_limits;
   OutlierModel outliers;
