@@ -222,6 +222,7 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     extra["variance_factor"] = io::FormatDouble(r.nonlinear_summary->variance_factor);
     extra["degrees_of_freedom"] = r.nonlinear_summary->degrees_of_freedom;
     extra["solver"] = r.nonlinear_summary->solver_report;
+    extra["rejection_rounds"] = r.nonlinear_summary->rejection_rounds;
   }
   if (r.model_check) extra["model_check"] = ModelCheckYaml(*r.model_check);
   if (r.model_check_all_sightings) extra["model_check_all_sightings"] = ModelCheckYaml(*r.model_check_all_sightings);

@@ -1,13 +1,52 @@
 #include "calibration_inputs.h"
 
 #include <algorithm>
+#include <cstring>
+#include <functional>
 #include <map>
+#include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "eocal/geo/input_error.h"
 #include "eocal/io/number.h"
 
 namespace eocal::apps {
+namespace {
+
+// Exact duplicates, "the same target and every measured value", found by
+// hashing each observation's control point and sighting bytes in place (no
+// key is built per row) and comparing the candidates exactly.
+static_assert(sizeof(geo::Sighting) == 15 * sizeof(double), "geo::Sighting: doubles only, no padding");
+
+struct SameRowHash {
+  const std::vector<calib::Observation>* rows;
+  std::size_t operator()(std::size_t i) const {
+    const calib::Observation& o = (*rows)[i];
+    const std::size_t h = std::hash<std::string_view>{}(
+        std::string_view(reinterpret_cast<const char*>(&o.sighting), sizeof o.sighting));
+    return h ^ (static_cast<std::size_t>(o.control_point) * 0x9E3779B97F4A7C15ull);
+  }
+};
+
+struct SameRow {
+  const std::vector<calib::Observation>* rows;
+  bool operator()(std::size_t a, std::size_t b) const {
+    const calib::Observation& x = (*rows)[a];
+    const calib::Observation& y = (*rows)[b];
+    return x.control_point == y.control_point && std::memcmp(&x.sighting, &y.sighting, sizeof x.sighting) == 0;
+  }
+};
+
+// How many rows the file holds, judged from the first ones, with 5 %
+// to spare: reserved, the observations grow without copying.
+std::size_t ExpectedRows(const io::CsvReader& csv, std::size_t rows_so_far) {
+  if (csv.file_size() == 0 || csv.bytes_through_line() == 0) return rows_so_far;
+  const double per_row = static_cast<double>(csv.bytes_through_line()) / static_cast<double>(rows_so_far);
+  return static_cast<std::size_t>(1.05 * static_cast<double>(csv.file_size()) / per_row) + 16;
+}
+
+}  // namespace
 
 std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values) {
   if (std::find(free.begin(), free.end(), geo::Term::kTimeOffset) != free.end()) {
@@ -37,10 +76,12 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   in.problem.has_motion = reader.has_motion();
   io::Measurement m;
   std::map<std::string, std::pair<std::size_t, std::size_t>> unknown;  // id -> (rows, first line)
-  std::unordered_map<std::string, std::size_t> line_of_row;            // exact duplicates
+  std::vector<calib::Observation>& rows = in.problem.observations;
+  std::unordered_set<std::size_t, SameRowHash, SameRow> distinct(1024, SameRowHash{&rows}, SameRow{&rows});
   std::vector<std::size_t> sightings_of(points.size(), 0);
   while (reader.Next(m)) {
     ++in.measurement_rows;
+    if (in.measurement_rows == 256) rows.reserve(ExpectedRows(reader.csv(), in.measurement_rows));
     if (m.target_id.empty()) {
       ++in.rows_without_target;
       continue;
@@ -51,22 +92,19 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
       if (rows++ == 0) first = m.line;
       continue;
     }
-    std::string key = m.target_id;
-    key.append(reinterpret_cast<const char*>(&m.sighting), sizeof m.sighting);
-    if (const auto [dup, inserted] = line_of_row.emplace(std::move(key), m.line); !inserted) {
-      throw InputError(measurements_path + ":" + std::to_string(m.line) + ": repeats line " +
-                       std::to_string(dup->second) +
-                       " (the same target and every measured value): a sighting logged twice "
-                       "would count twice; remove one");
-    }
-    ++sightings_of[it->second];
-    calib::Observation o;
+    calib::Observation& o = rows.emplace_back();
     o.sighting = m.sighting;
     o.control_point = it->second;
     o.line = m.line;
     o.route = m.route;
     o.time_s = m.time_s.value_or(0.0);
-    in.problem.observations.push_back(std::move(o));
+    if (const auto [earlier, inserted] = distinct.insert(rows.size() - 1); !inserted) {
+      throw InputError(measurements_path + ":" + std::to_string(m.line) + ": repeats line " +
+                       std::to_string(rows[*earlier].line) +
+                       " (the same target and every measured value): a sighting logged twice "
+                       "would count twice; remove one");
+    }
+    ++sightings_of[it->second];
   }
   reader.CheckAnglesLookLikeDegrees();
   for (const auto& [id, rows_first] : unknown) {

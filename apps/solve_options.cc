@@ -1,6 +1,8 @@
 #include "solve_options.h"
 
+#include <algorithm>
 #include <map>
+#include <thread>
 
 #include "eocal/geo/input_error.h"
 #include "eocal/io/noise_file.h"
@@ -47,6 +49,10 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
                   "when lever_arm_*_m are estimated")
       ->expected(3)
       ->delimiter(',');
+  sub->add_option("--threads", options.threads,
+                  "threads for the passes over the sightings (default: one per core); the eocal sums "
+                  "do not depend on the count")
+      ->check(CLI::NonNegativeNumber);
 }
 
 bool EstimateAuto(const SolveOptions& options) {
@@ -59,6 +65,8 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
   calibrate.holdout_routes = options.holdout_routes;
   calibrate.nonlinear.loss = options.loss;
   calibrate.nonlinear.loss_scale = options.loss_scale;
+  calibrate.nonlinear.num_threads =
+      options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (!options.noise_path.empty()) calibrate.noise = io::ReadNoiseFile(options.noise_path);
   if (!options.estimate.empty() && !EstimateAuto(options)) {
     calibrate.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));

@@ -18,10 +18,11 @@ struct SolveOptions {
   std::vector<std::string> estimate;   // term keys, or {"auto"}; empty: the five angles
   std::string model_path;              // the held terms' values; empty: zero
   std::vector<double> lever_arm_m;     // x, y, z: overrides the model's lever arm
+  int threads = 0;                     // 0: one per core
 };
 
 /// Registers --method, --loss, --loss-scale, --holdout-routes, --noise,
-/// --estimate, --model and --lever-arm-m.
+/// --estimate, --model, --lever-arm-m and --threads.
 void AddSolveOptions(CLI::App* sub, SolveOptions& options);
 
 /// `--estimate auto`: the terms are chosen by the model check.

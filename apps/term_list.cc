@@ -8,7 +8,10 @@ namespace eocal::apps {
 
 std::string AllTermKeys() {
   std::string keys;
-  for (const geo::TermInfo& t : geo::kTerms) keys += (keys.empty() ? "" : ",") + std::string(t.key);
+  for (const geo::TermInfo& t : geo::kTerms) {
+    if (!keys.empty()) keys += ',';
+    keys += t.key;
+  }
   return keys;
 }
 

@@ -14,10 +14,15 @@ foreach(k ${EOCAL_SENSOR_BLOCK_SIZES})
 
 template ceres::CostFunction* eocal::calib::internal::MakeSightingCostOfSize<${k}>(
     const eocal::calib::SightingResidual&, bool);
+template std::unique_ptr<eocal::calib::SightingCosts>
+eocal::calib::internal::MakeSightingCostsOfSize<${k}>(bool, std::size_t);
 ")
   list(APPEND sighting_cost_sources ${source})
 endforeach()
 list(LENGTH EOCAL_SENSOR_BLOCK_SIZES num_block_sizes)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${sighting_cost_sources} PROPERTIES COMPILE_OPTIONS "--param=inline-unit-growth=400;--param=large-function-growth=400")
+endif()
 
 add_library(eocal_calib
   ${sighting_cost_sources}

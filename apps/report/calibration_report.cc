@@ -83,7 +83,8 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
     const calib::CalibrationProblem prefix = Subset(p, ordered, n);
     const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(
         prefix, options.noise, calib::WithPaperAngles(sensor.values, calib::Vector5d::Zero()));
-    const calib::LinearSummary linear = calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{});
+    const calib::LinearSummary linear =
+        calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
     calib::NonlinearOptions nonlinear_options = options.nonlinear;
     nonlinear_options.compute_covariance = false;
     const calib::NonlinearSummary nonlinear = calib::EstimateNonlinear(

@@ -36,8 +36,10 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
   return text;
 }
 
-// Poses that differ by less than a metre and a hundredth of a degree are one.
-std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
+// Poses that differ by less than a metre and a hundredth of a degree are
+// one; counted up to `enough`.
+std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<std::size_t>& set,
+                          std::size_t enough) {
   std::set<std::array<long long, 8>> poses;
   const double per_rad = 100 * geo::kDegPerRad, per_m_rad = 6.4e6;  // ~1 m of latitude
   for (const std::size_t i : set) {
@@ -47,6 +49,7 @@ std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<s
                   std::llround(s.pitch_rad * per_rad), std::llround(s.yaw_rad * per_rad),
                   std::llround(s.gimbal_azimuth_rad * per_rad),
                   std::llround(s.gimbal_pitch_rad * per_rad)});
+    if (poses.size() >= enough) break;
   }
   return poses.size();
 }
@@ -92,7 +95,7 @@ void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const Calibra
         "rates (the vel_north_mps, vel_east_mps, vel_down_mps, roll_rate_dps, pitch_rate_dps, "
         "yaw_rate_dps columns)");
   }
-  const std::size_t poses = DistinctPoses(problem, result.solve_set);
+  const std::size_t poses = DistinctPoses(problem, result.solve_set, 3);
   const std::size_t needed = std::max<std::size_t>(3, (free.size() + 2) / 3);
   if (result.solve_set.size() < needed || poses < 3) {
     throw CalibrationError(
@@ -106,13 +109,13 @@ void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const Calibra
 
 EstimateReport ReportOf(const CalibrationProblem& problem, const CalibrationResult& result,
                         const geo::SensorVector& values, const ParameterLayout& layout,
-                        const Eigen::MatrixXd& covariance) {
+                        const Eigen::MatrixXd& covariance, int threads) {
   EstimateReport r;
   r.values = values;
   r.layout = layout;
   r.covariance = covariance;
-  r.fit_after = Validate(problem, result.solve_set, values);
-  r.holdout_after = Validate(problem, result.holdout_set, values);
+  r.fit_after = Validate(problem, result.solve_set, values, threads);
+  r.holdout_after = Validate(problem, result.holdout_set, values, threads);
   return r;
 }
 
@@ -166,18 +169,20 @@ void CrossCheck(const CalibrationResult& result, const CalibrateOptions& options
 // The model check of the chosen estimate, and, when the robust solve set
 // aside too many sightings, the same on all of them with the plain loss;
 // a warning for each term the data call for, and for the model failure.
-void CheckTheModel(const CalibrationProblem& solve, const std::vector<Eigen::Matrix3d>& covariances,
-                   const geo::SensorVector& seed, const CalibrateOptions& options, CalibrationResult& result) {
+void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const geo::SensorVector& seed,
+                   const CalibrateOptions& options, CalibrationResult& result) {
   const NonlinearSummary& nonlinear = *result.nonlinear_summary;
   const EstimateReport& chosen = result.chosen();
   std::vector<bool> kept = nonlinear.used;
-  if (kept.size() != solve.observations.size()) kept.assign(solve.observations.size(), true);
+  if (kept.size() != solve->size()) kept.assign(solve->size(), true);
   for (const Outlier& o : nonlinear.outliers) {
     const auto at = std::lower_bound(result.solve_set.begin(), result.solve_set.end(), o.observation);
     kept[at - result.solve_set.begin()] = false;
   }
   const double f = nonlinear.variance_factor > 0 ? nonlinear.variance_factor : 1.0;
-  result.model_check = CheckModel(solve, covariances, chosen.values, chosen.layout, kept, f, options.model_check);
+  ModelCheckOptions check_options = options.model_check;
+  check_options.num_threads = options.nonlinear.num_threads;
+  result.model_check = CheckModel(solve, chosen.values, chosen.layout, kept, f, check_options);
 
   const double share = static_cast<double>(nonlinear.outliers.size()) / std::max<std::size_t>(1, result.solve_set.size());
   if (options.nonlinear.loss != Loss::kNone && share > options.model_failure_share) {
@@ -190,7 +195,7 @@ void CheckTheModel(const CalibrationProblem& solve, const std::vector<Eigen::Mat
     NonlinearOptions plain = options.nonlinear;
     plain.loss = Loss::kNone;
     plain.compute_covariance = false;
-    const NonlinearSummary all = EstimateNonlinear(solve, covariances, options.sensor, seed, plain);
+    const NonlinearSummary all = EstimateNonlinear(solve, options.sensor, seed, plain);
     if (all.usable) {
       // The variance factor of every sighting (the summary's leaves out those
       // beyond the outlier threshold).
@@ -198,9 +203,8 @@ void CheckTheModel(const CalibrationProblem& solve, const std::vector<Eigen::Mat
       for (const double x : all.whitened_squared) chi_square += x;
       const double dof = 3.0 * all.whitened_squared.size() - options.sensor.free.size();
       result.model_check_all_sightings =
-          CheckModel(solve, covariances, all.values, options.sensor.free,
-                     std::vector<bool>(solve.observations.size(), true), dof > 0 ? chi_square / dof : 1.0,
-                     options.model_check);
+          CheckModel(solve, all.values, options.sensor.free, std::vector<bool>(solve->size(), true),
+                     dof > 0 ? chi_square / dof : 1.0, check_options);
       result.model_check_all_sightings->sightings = "all, plain loss";
     }
   }
@@ -230,11 +234,15 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
       result.holdout_set.empty() ? CalibrationProblem{} : Subset(problem, result.solve_set);
   const CalibrationProblem& solve = result.holdout_set.empty() ? problem : held_out_removed;
   const geo::SensorVector before = geo::SensorVector::Zero();
-  result.fit_before = Validate(problem, result.solve_set, before);
-  result.holdout_before = Validate(problem, result.holdout_set, before);
+  const int threads = options.nonlinear.num_threads;
+  result.fit_before = Validate(problem, result.solve_set, before, threads);
+  result.holdout_before = Validate(problem, result.holdout_set, before, threads);
 
   const std::vector<Eigen::Matrix3d> covariances =
-      SightingCovariances(solve, options.noise, WithPaperAngles(config.values, Vector5d::Zero()));
+      SightingCovariances(solve, options.noise, WithPaperAngles(config.values, Vector5d::Zero()), threads);
+  // Shared by the nonlinear solve and the model check's bundles.
+  const std::shared_ptr<const WhitenedSightings> whitened =
+      WhitenSightings(solve, covariances, options.nonlinear.num_threads);
 
   // The paper's linear estimate of the five angles, the other terms held:
   // the seed of the free angles, and an estimate of its own when the five
@@ -245,7 +253,9 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   const bool any_angle_free = std::any_of(geo::kPaperAngles.begin(), geo::kPaperAngles.end(),
                                           [&](geo::Term t) { return free.Contains(t); });
   if (any_angle_free) {
-    result.linear_summary = EstimateLinear(solve, covariances, options.linear);
+    LinearOptions linear = options.linear;
+    linear.num_threads = threads;
+    result.linear_summary = EstimateLinear(solve, covariances, linear, config.values);
     if (result.linear_summary.rank == 0) {
       throw CalibrationError("the sightings determine none of the installation angles: " +
                              std::string(kWhatToFly));
@@ -260,7 +270,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   }
   auto linear_report = [&] {
     return ReportOf(problem, result, WithPaperAngles(config.values, result.linear_summary.angles_rad),
-                    ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2);
+                    ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2, threads);
   };
   if (paper_problem && options.method != Method::kNonlinear) result.linear = linear_report();
 
@@ -271,7 +281,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     nonlinear_options.loss = Loss::kNone;
     nonlinear_options.max_iterations = 0;
   }
-  NonlinearSummary nonlinear = EstimateNonlinear(solve, covariances, config, seed, nonlinear_options);
+  NonlinearSummary nonlinear = EstimateNonlinear(whitened, config, seed, nonlinear_options);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
   if (nonlinear.usable && !nonlinear.converged && nonlinear.failure.empty() &&
       nonlinear_options.max_iterations > 0) {
@@ -289,7 +299,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     result.nonlinear_failure = nonlinear.failure;
     if (!result.linear) result.linear = linear_report();
   } else if (options.method != Method::kLinear) {
-    result.nonlinear = ReportOf(problem, result, nonlinear.values, free, nonlinear.covariance);
+    result.nonlinear = ReportOf(problem, result, nonlinear.values, free, nonlinear.covariance, threads);
   }
 
   // What the data determine: the nonlinear solve's information, or (linear
@@ -331,7 +341,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   }
   result.nonlinear_summary = std::move(nonlinear);
   // The check needs whitened residuals: none when the nonlinear solve failed.
-  if (options.check_model && result.nonlinear_failure.empty()) CheckTheModel(solve, covariances, seed, options, result);
+  if (options.check_model && result.nonlinear_failure.empty()) CheckTheModel(whitened, seed, options, result);
   return result;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "eocal/geo/model.h"
+#include "parallel.h"
 
 namespace eocal::calib {
 
@@ -28,12 +29,13 @@ namespace {
 // Columns of X, in geo::kPaperAngles order.
 constexpr int kYaw = 0, kPitch = 1, kRoll = 2, kAzimuth = 3, kGimbalPitch = 4;
 
-}  // namespace
+// The held terms, with the five angles (what X is the derivative in) at zero.
+geo::SensorModel HeldModel(const geo::SensorVector& held) {
+  return geo::SensorModelFrom(WithPaperAngles(held, Vector5d::Zero()));
+}
 
-LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
-                             const Eigen::Vector3d& target_in_ecef_m, const geo::SensorVector& held) {
-  // The held terms, with the five angles (what X is the derivative in) at zero.
-  const geo::SensorModel model = geo::SensorModelFrom(WithPaperAngles(held, Vector5d::Zero()));
+LinearBlock PaperLinearBlockOf(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
+                               const Eigen::Vector3d& target_in_ecef_m, const geo::SensorModel& model) {
   const geo::SightingGeometry<double> g = geo::GeometryOf(s, platform_in_ecef_m);
   const Eigen::Matrix3d a = model.latency ? geo::NedFromBodyAfterLatency(s, model.time_offset)
                                           : g.ned_from_body;                               // eq. 17
@@ -53,6 +55,13 @@ LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& plat
   return block;
 }
 
+}  // namespace
+
+LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& platform_in_ecef_m,
+                             const Eigen::Vector3d& target_in_ecef_m, const geo::SensorVector& held) {
+  return PaperLinearBlockOf(s, platform_in_ecef_m, target_in_ecef_m, HeldModel(held));
+}
+
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
                              const LinearOptions& options, const geo::SensorVector& held) {
   return EstimateLinear(problem, SightingCovariances(problem, noise, held), options, held);
@@ -67,16 +76,18 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   Eigen::VectorXd y(3 * n);
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
-  std::vector<Eigen::Vector3d> platforms(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Observation& o = problem.observations[i];
-    platforms[i] =
-        geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
-    const LinearBlock block = PaperLinearBlock(o.sighting, platforms[i],
-                                               frames[o.control_point].origin_in_ecef_m(), held);
-    x.middleRows<3>(3 * i) = block.x;
-    y.segment<3>(3 * i) = block.y;
-  }
+  const geo::SensorModel model = HeldModel(held);
+  internal::ForEachChunk(n, options.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Observation& o = problem.observations[i];
+      const Eigen::Vector3d platform =
+          geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+      const LinearBlock block =
+          PaperLinearBlockOf(o.sighting, platform, frames[o.control_point].origin_in_ecef_m(), model);
+      x.middleRows<3>(3 * i) = block.x;
+      y.segment<3>(3 * i) = block.y;
+    }
+  });
 
   // X = Q R; the least-squares solution solves R d = Q^T y, through an SVD
   // of R so that a rank-deficient X gives the minimum-norm solution.
@@ -103,16 +114,20 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   // platform).
   if (covariances.empty()) return summary;  // the estimate only
   const Matrix5d g = v * inverse_singular.cwiseAbs2().asDiagonal() * v.transpose();
+  std::vector<Matrix5d> partial(internal::NumChunks(n), Matrix5d::Zero());
+  internal::ForEachChunk(n, options.num_threads, [&](std::size_t begin, std::size_t end, std::size_t c) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Observation& o = problem.observations[i];
+      const Eigen::Matrix3d& cov_enu = covariances[i];
+      const Eigen::Matrix3d ned_from_enu =
+          geo::EcefFromNed(o.sighting.lat_rad, o.sighting.lon_rad).transpose() *
+          frames[o.control_point].ecef_from_enu();
+      const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
+      partial[c].noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
+    }
+  });
   Matrix5d meat = Matrix5d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Observation& o = problem.observations[i];
-    const Eigen::Matrix3d& cov_enu = covariances[i];
-    const Eigen::Matrix3d ned_from_enu =
-        geo::EcefFromNed(o.sighting.lat_rad, o.sighting.lon_rad).transpose() *
-        frames[o.control_point].ecef_from_enu();
-    const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
-    meat.noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
-  }
+  for (const Matrix5d& m : partial) meat += m;  // in chunk order: the same for any thread count
   summary.covariance_rad2 = g * meat * g;
   summary.covariance_rad2 = (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
   return summary;

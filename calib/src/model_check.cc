@@ -49,6 +49,13 @@ std::string DescribeFlag(const TermCheck& check, const ParameterLayout& estimate
 ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
                       const geo::SensorVector& values, const ParameterLayout& estimated,
                       const std::vector<bool>& use, double variance_factor, const ModelCheckOptions& options) {
+  return CheckModel(WhitenSightings(problem, covariances, options.num_threads), values, estimated, use,
+                    variance_factor, options);
+}
+
+ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
+                      const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
+                      const ModelCheckOptions& options) {
   ModelCheck check;
   check.variance_factor = variance_factor > 0 ? variance_factor : 1.0;
   // Every term's column at the solution: the normal equations over all of them.
@@ -56,8 +63,8 @@ ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen
   BundleOptions plain;
   plain.loss = Loss::kNone;
   plain.default_prior_sizes = 0;
-  plain.num_threads = 2;
-  const Bundle bundle(problem, covariances, SensorConfig{all, values}, plain);
+  plain.num_threads = options.num_threads;
+  const Bundle bundle(sightings, SensorConfig{all, values}, plain);
   if (!bundle.failure().empty()) throw std::runtime_error(bundle.failure());
   Eigen::MatrixXd s;
   Eigen::VectorXd g;
@@ -91,7 +98,7 @@ ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen
     TermCheck c;
     c.term = info.term;
     const int k = all.IndexOf(info.term);
-    if (info.term == geo::Term::kTimeOffset && !problem.has_motion) {
+    if (info.term == geo::Term::kTimeOffset && !sightings->has_motion) {
       c.status = TermCheck::Status::kNeedsMotion;
       c.why_not_tested = "the measurements have no velocity and rate columns (vel_*_mps, *_rate_dps)";
       check.terms.push_back(c);

@@ -58,7 +58,8 @@ TrialResult RunTrial(const Study& study, int trial) {
       solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
 
   TrialResult r;
-  const Vector5d linear_angles = EstimateLinear(solve, std::vector<Eigen::Matrix3d>{}).angles_rad;
+  // The paper's estimate with the terms not estimated held, as calibrate does.
+  const Vector5d linear_angles = EstimateLinear(solve, std::vector<Eigen::Matrix3d>{}, {}, sensor.values).angles_rad;
   r.linear = WithPaperAngles(sensor.values, linear_angles);
   const geo::SensorVector seed = SeedFromLinear(sensor, linear_angles);
   NonlinearOptions options;
@@ -85,7 +86,8 @@ TrialResult RunTrial(const Study& study, int trial) {
   for (const std::size_t n : study.checkpoints) {
     r.convergence.push_back(WithPaperAngles(
         sensor.values,
-        EstimateLinear(Select(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}).angles_rad));
+        EstimateLinear(Select(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}, {}, sensor.values)
+            .angles_rad));
   }
   return r;
 }

@@ -7,6 +7,8 @@
 
 #include "eocal/geo/model.h"
 
+#include "parallel.h"
+
 namespace eocal::calib {
 
 Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
@@ -55,16 +57,17 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
 
 std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
                                                  const SightingNoise& noise,
-                                                 const geo::SensorVector& at) {
+                                                 const geo::SensorVector& at, int threads) {
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
-  std::vector<Eigen::Matrix3d> covariances;
-  covariances.reserve(problem.observations.size());
-  for (const Observation& o : problem.observations) {
-    covariances.push_back(TargetCovarianceInEnu(
-        o.sighting, frames[o.control_point], at, noise,
-        problem.control_points[o.control_point].sigma_m));
-  }
+  std::vector<Eigen::Matrix3d> covariances(problem.observations.size());
+  internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Observation& o = problem.observations[i];
+      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.control_point], at, noise,
+                                             problem.control_points[o.control_point].sigma_m);
+    }
+  });
   return covariances;
 }
 

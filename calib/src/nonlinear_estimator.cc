@@ -32,12 +32,9 @@ namespace {
 // Every observation's residual and chi-square at the bundle's current
 // values, and the outliers among them.
 void Classify(const Bundle& bundle, double outlier_chi_square, NonlinearSummary& summary) {
-  std::vector<Eigen::Vector3d> whitened;
-  bundle.Evaluate(whitened, summary.residual_enu_m);
-  summary.whitened_squared.resize(whitened.size());
+  bundle.Evaluate(summary.whitened_squared, summary.residual_enu_m);
   summary.outliers.clear();
-  for (std::size_t i = 0; i < whitened.size(); ++i) {
-    summary.whitened_squared[i] = whitened[i].squaredNorm();
+  for (std::size_t i = 0; i < summary.whitened_squared.size(); ++i) {
     if (summary.whitened_squared[i] > outlier_chi_square) {
       summary.outliers.push_back({i, summary.whitened_squared[i], summary.residual_enu_m[i].norm()});
     }
@@ -56,6 +53,12 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options) {
+  return EstimateNonlinear(WhitenSightings(problem, covariances, options.num_threads), config, seed, options);
+}
+
+NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings>& sightings,
+                                   const SensorConfig& config, const geo::SensorVector& seed,
+                                   const NonlinearOptions& options) {
   BundleOptions bundle_options;
   bundle_options.loss = options.loss;
   bundle_options.loss_scale = options.loss_scale;
@@ -65,7 +68,7 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   bundle_options.function_tolerance = options.function_tolerance;
   bundle_options.gradient_tolerance = options.gradient_tolerance;
   bundle_options.parameter_tolerance = options.parameter_tolerance;
-  Bundle bundle(problem, covariances, config, bundle_options);
+  Bundle bundle(sightings, config, bundle_options);
 
   NonlinearSummary summary;
   summary.layout = config.free;
@@ -75,7 +78,7 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
     return summary;
   }
   bundle.SetValues(seed);
-  const std::size_t n = problem.observations.size();
+  const std::size_t n = sightings->size();
   auto solve = [&] {
     if (options.max_iterations <= 0) {
       summary.usable = bundle.values().allFinite();
@@ -102,13 +105,19 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
       if ((n - summary.outliers.size()) * 3 <= static_cast<std::size_t>(k)) break;
       const geo::SensorVector before = bundle.values();
       const std::vector<bool> excluded_before = bundle.excluded();
-      const NonlinearSummary state_before = summary;
+      const std::string report_before = summary.solver_report;
+      const bool converged_before = summary.converged;
       bundle.SetExcluded(excluded);
       solve();
-      if (!summary.usable) {  // keep the last usable round
+      ++summary.rejection_rounds;
+      if (!summary.usable) {  // keep the last usable round: its state, evaluated again
         bundle.SetExcluded(excluded_before);
         bundle.SetValues(before);
-        summary = state_before;
+        summary.usable = true;
+        summary.converged = converged_before;
+        summary.solver_report = report_before;
+        summary.failure.clear();
+        Classify(bundle, options.outlier_chi_square, summary);
         break;
       }
       Classify(bundle, options.outlier_chi_square, summary);
@@ -122,7 +131,8 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
   // Residuals, the variance factor and the Fisher information at the
   // solution, without the loss, over the sightings kept.
   summary.used.assign(n, true);
-  for (std::size_t i = 0; i < n; ++i) summary.used[i] = !bundle.excluded()[i];
+  const std::vector<bool> excluded = bundle.excluded();
+  for (std::size_t i = 0; i < n; ++i) summary.used[i] = !excluded[i];
   std::vector<bool> kept = summary.used;
   for (const Outlier& o : summary.outliers) kept[o.observation] = false;
   double kept_chi_square = 0;

@@ -5,12 +5,13 @@
 
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/units.h"
+#include "parallel.h"
 
 namespace eocal::calib {
 
 ValidationStatistics Validate(const CalibrationProblem& problem,
                               const std::vector<std::size_t>& observations,
-                              const geo::SensorVector& terms) {
+                              const geo::SensorVector& terms, int threads) {
   const geo::Geolocator geolocator(terms);
   std::vector<geo::EnuFrame> frames;
   for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
@@ -18,23 +19,34 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
   ValidationStatistics stats;
   stats.n = observations.size();
   if (stats.n == 0) return stats;
+  struct Sums {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+    Eigen::Vector3d enu_sum = Eigen::Vector3d::Zero();
+    double enu_sum_sq = 0;
+  };
+  std::vector<Sums> partial(internal::NumChunks(observations.size()));
+  internal::ForEachChunk(observations.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t c) {
+    Sums& s = partial[c];
+    for (std::size_t k = begin; k < end; ++k) {
+      const Observation& o = problem.observations[observations[k]];
+      const ControlPoint& p = problem.control_points[o.control_point];
+      const Eigen::Vector3d target_in_ecef = geolocator.LocateInEcef(o.sighting);
+      const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
+      const Eigen::Vector3d d(
+          std::remainder(target.lon_rad - p.position.lon_rad, 2 * std::numbers::pi) * geo::kDegPerRad,
+          (target.lat_rad - p.position.lat_rad) * geo::kDegPerRad, target.height_m - p.position.height_m);
+      s.sum += d;
+      s.sum_sq += d.cwiseAbs2();
+      const Eigen::Vector3d enu = frames[o.control_point].EnuFromEcef(target_in_ecef);
+      s.enu_sum += enu;
+      s.enu_sum_sq += enu.squaredNorm();
+    }
+  });
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
   Eigen::Vector3d enu_sum = Eigen::Vector3d::Zero();
   double enu_sum_sq = 0;
-  for (const std::size_t i : observations) {
-    const Observation& o = problem.observations[i];
-    const ControlPoint& p = problem.control_points[o.control_point];
-    const Eigen::Vector3d target_in_ecef = geolocator.LocateInEcef(o.sighting);
-    const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
-    const Eigen::Vector3d d(
-        std::remainder(target.lon_rad - p.position.lon_rad, 2 * std::numbers::pi) * geo::kDegPerRad,
-        (target.lat_rad - p.position.lat_rad) * geo::kDegPerRad,
-        target.height_m - p.position.height_m);
-    sum += d;
-    sum_sq += d.cwiseAbs2();
-    const Eigen::Vector3d enu = frames[o.control_point].EnuFromEcef(target_in_ecef);
-    enu_sum += enu;
-    enu_sum_sq += enu.squaredNorm();
+  for (const Sums& s : partial) {  // in chunk order: the same for any thread count
+    sum += s.sum, sum_sq += s.sum_sq, enu_sum += s.enu_sum, enu_sum_sq += s.enu_sum_sq;
   }
   const double n = static_cast<double>(stats.n);
   const Eigen::Vector3d mean = sum / n;

@@ -47,6 +47,10 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
     throw InputError(path_ + ": cannot open for reading: " + std::strerror(errno));
   }
   buffer_ = std::make_unique<char[]>(kBufferBytes);
+  if (std::filesystem::is_regular_file(path_, ec)) {
+    const auto size = std::filesystem::file_size(path_, ec);
+    if (!ec) file_size_ = static_cast<std::size_t>(size);
+  }
   bool found_header = false;
   while (ReadLine()) {
     if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.remove_prefix(3);
@@ -138,6 +142,7 @@ bool CsvReader::ReadLine() {
 }
 
 bool CsvReader::FinishLine(std::string_view line) {
+  bytes_through_line_ += line.size() + 1;  // and its line end
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   line_ = line;
   ++line_number_;

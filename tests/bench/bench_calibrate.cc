@@ -4,6 +4,8 @@
 //   build/tests/bench/bench_calibrate
 #include <benchmark/benchmark.h>
 
+#include "bench_flight.h"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -73,6 +75,27 @@ BENCHMARK(BM_CalibrateBoth)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
+// Every term of the catalogue free, on a flight that determines them all
+// (two speeds, two heights, turns; today's noise): both methods (the linear
+// one as the seed), covariance, observability and the model check.
+void BM_CalibrateEveryTerm(benchmark::State& state) {
+  const eocal::calib::CalibrationProblem problem = eocal::bench::BenchFlight(
+      static_cast<std::size_t>(state.range(0)), eocal::bench::EveryTermTruth(), eocal::bench::ModernNoise());
+  eocal::calib::CalibrateOptions options;
+  options.noise = eocal::bench::ModernNoise();
+  options.sensor.free = eocal::calib::ParameterLayout::AllTerms();
+  for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::Calibrate(problem, options));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_CalibrateEveryTerm)
+    ->Arg(260)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
+
 }  // namespace
 
 // `eocal plan` without the process around it: fly the scenario noise-free,
@@ -109,9 +132,8 @@ void BM_SightingResidualWithJacobian(benchmark::State& state) {
   for (const eocal::calib::Observation& o : problem.observations) {
     const eocal::geo::Sighting& s = o.sighting;
     const Eigen::Vector3d p = eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-    costs.emplace_back(eocal::calib::MakeSightingCost(
-        eocal::calib::SightingResidual(eocal::geo::GeometryOf(s, p), &target, Eigen::Matrix3d::Identity(), &sensor),
-        false));
+    costs.emplace_back(eocal::calib::MakeSightingCost(eocal::geo::GeometryOf(s, p), target,
+                                                      Eigen::Matrix3d::Identity(), sensor, false));
   }
   const Eigen::VectorXd at = Eigen::VectorXd::Constant(state.range(0), 1e-3);
   const double* parameters[] = {at.data()};

@@ -49,7 +49,7 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
     const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
     const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
     with_loss.AddResidualBlock(
-        MakeSightingCost(SightingResidual(geo::GeometryOf(s, p), &target, w, &sensor), false), &huber,
+        MakeSightingCost(geo::GeometryOf(s, p), target, w, sensor, false), &huber,
         at.data());
   }
   const Eigen::VectorXd prior_sigma = options.default_prior_sizes * config.free.TypicalSizes();
@@ -104,20 +104,23 @@ TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSighti
   }
 }
 
-TEST_F(BundleTest, InformationDoesNotDependOnTheNumberOfThreadsBeyondRounding) {
+TEST_F(BundleTest, InformationAndResidualsDoNotDependOnTheNumberOfThreads) {
+  // Several chunks (calib/src/parallel.h), summed in a fixed order: equal to the last bit.
   const CalibrationProblem problem =
-      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 2000), truth_, noise_, 7);
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 2000), truth_, noise_, 7);  // 12000
   const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
   BundleOptions one, two;
   two.num_threads = 2;
   const Bundle a(problem, covariances, SensorConfig{}, one), b(problem, covariances, SensorConfig{}, two);
   const std::vector<bool> all(problem.observations.size(), true);
   const Eigen::MatrixXd ia = a.Information(all, true, true), ib = b.Information(all, true, true);
-  EXPECT_LE((ia - ib).norm(), 1e-12 * ia.norm());
-  std::vector<Eigen::Vector3d> wa, ea, wb, eb;
+  EXPECT_EQ(ia, ib);
+  std::vector<double> wa, wb;
+  std::vector<Eigen::Vector3d> ea, eb;
   a.Evaluate(wa, ea);
   b.Evaluate(wb, eb);
   EXPECT_EQ(wa, wb);
+  EXPECT_EQ(ea, eb);
 }
 
 TEST_F(BundleTest, ACovarianceThatCannotBeWhitenedIsAFailureNamingTheLine) {

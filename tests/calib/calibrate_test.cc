@@ -82,6 +82,30 @@ TEST_F(Calibrate, ReportedSigmaMatchesTheSpreadOverFiftyNoiseDraws) {
   }
 }
 
+TEST_F(Calibrate, TheLinearEstimateHoldsTheTermsNotEstimatedAtTheirValues) {
+  // Noise-free sightings made with a range bias and a lever arm, both held
+  // at their true values: the paper's estimate sees the model with them and
+  // recovers the angles to its small-angle bias; were they left out, the
+  // 5 m bias and 0.5 m arm would move the angles by ~1e-3 rad.
+  geo::SensorVector truth = truth_;
+  geo::At(truth, geo::Term::kRangeBias) = 5.0;
+  geo::At(truth, geo::Term::kLeverArmX) = 0.5;
+  geo::At(truth, geo::Term::kLeverArmZ) = -0.3;
+  geo::SightingNoise no_noise;
+  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  const CalibrationProblem problem =
+      testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth, no_noise, 1);
+  CalibrateOptions options;
+  options.sensor.values = WithPaperAngles(truth, Vector5d::Zero());
+  const CalibrationResult r = eocal::calib::Calibrate(problem, options);
+  ASSERT_TRUE(r.linear);
+  for (const geo::Term t : geo::kPaperAngles) {
+    // The small-angle bias: ~|d|^2 relative, 2.7e-5 rad at 0.3 deg.
+    EXPECT_NEAR(geo::At(r.linear->values, t), geo::At(truth, t), 0.005 * kRadPerDeg) << geo::KeyOf(t);
+  }
+  EXPECT_EQ(geo::At(r.linear->values, geo::Term::kRangeBias), 5.0);
+}
+
 TEST_F(Calibrate, ThreeDegreeErrorsBiasTheLinearEstimateAndTheCrossCheckSaysSo) {
   geo::SensorVector big = geo::SensorVector::Zero();
   for (int k = 0; k < 5; ++k) geo::At(big, geo::kPaperAngles[k]) = (k % 2 ? -3 : 3) * kRadPerDeg;

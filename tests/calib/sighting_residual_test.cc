@@ -23,7 +23,7 @@ class SightingResidualTest : public ::testing::Test {
                                               const Eigen::Matrix3d& w, bool adjusted) const {
     const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
     return std::unique_ptr<ceres::CostFunction>(
-        MakeSightingCost(SightingResidual(geo::GeometryOf(s, p), &target_, w, &sensor), adjusted));
+        MakeSightingCost(geo::GeometryOf(s, p), target_, w, sensor, adjusted));
   }
 };
 

@@ -49,6 +49,15 @@ struct BundleOptions {
   double default_prior_sizes = 200;
   /// Iteration limit of the Levenberg-Marquardt solve.
   int max_iterations = 50;
+  /// Ceres' initial trust region radius (Ceres' default is 1e4). The solve
+  /// starts at the linear estimate and the problem is nearly linear, so a
+  /// larger first region lets it take Gauss-Newton steps at once: with all
+  /// 14 terms free, 1e4 takes 9 iterations where 1e5 takes 6
+  /// (tests/bench/README.md). Much larger (1e8) lets the first step run far
+  /// along a direction the flight does not determine (lever_arm_x_m against
+  /// time_offset_s at one speed), which the regularising prior then has to
+  /// pull back from a worse basin; 1e5 keeps that step bounded.
+  double initial_trust_region_radius = 1e5;
   /// Ceres' stopping tolerances: relative change of the cost, of the
   /// gradient, and of the step against the parameters. Steps below 1e-8 of
   /// the terms' size (~1e-10 rad) change nothing a user can see; stopping
@@ -57,7 +66,9 @@ struct BundleOptions {
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-8;
-  /// Threads for the residual and Jacobian evaluations.
+  /// Threads for the residual and Jacobian evaluations: Ceres' own, and
+  /// eocal's passes over the sightings (which add up per chunk of a fixed
+  /// size, in order, so that their sums do not depend on the count).
   int num_threads = 1;
 };
 
@@ -69,12 +80,36 @@ struct BundleSolveReport {
   std::string brief_report;
 };
 
+/// What every bundle over the same sightings shares, computed once: each
+/// sighting's geometry (geo::GeometryOf), the square-root information W
+/// of its covariance S (W = L^-1 with L L^T = S, lower triangular, so that
+/// W^T W = S^-1), its target; the targets' frames. A solve, its model check and an evaluation
+/// at another estimate then cost no second pass over the sightings' trigonometry.
+struct WhitenedSightings {
+  std::vector<geo::SightingGeometry<double>> geometry;
+  std::vector<Eigen::Matrix3d> sqrt_information;
+  std::vector<int> target;
+  std::vector<TargetFrame> frames;
+  bool has_motion = false;
+  /// Why they cannot be whitened (a singular covariance, naming the
+  /// sighting's line); empty when they can.
+  std::string failure;
+  std::size_t size() const { return target.size(); }
+};
+
+/// Prepares the observations of `problem` with their covariances
+/// (SightingCovariances), over `threads` threads.
+std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProblem& problem,
+                                                         const std::vector<Eigen::Matrix3d>& covariances,
+                                                         int threads = 1);
+
 class Bundle {
  public:
-  /// One residual per observation of `problem`, whitened by its covariance
-  /// (`covariances[i]`, from SightingCovariances); the free terms of
-  /// `config` start at its values. `problem`, `covariances` and `config`
-  /// need not outlive the bundle.
+  /// One residual per prepared sighting; the free terms of `config` start
+  /// at its values. `config` need not outlive the bundle.
+  Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorConfig& config,
+         const BundleOptions& options = {});
+  /// As above, preparing the observations of `problem` with `covariances`.
   Bundle(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
          const SensorConfig& config, const BundleOptions& options = {});
   ~Bundle();
@@ -83,10 +118,12 @@ class Bundle {
 
   /// Why the bundle cannot be solved (a covariance that cannot be whitened,
   /// naming the sighting's line); empty when it can.
+  /// (The sightings it was built on: shared with other bundles over them.)
+  const std::shared_ptr<const WhitenedSightings>& sightings() const { return sightings_; }
   const std::string& failure() const { return failure_; }
 
   const ParameterLayout& layout() const { return sensor_.layout; }
-  std::size_t num_observations() const { return costs_.size(); }
+  std::size_t num_observations() const { return sightings_->size(); }
   const BundleOptions& options() const { return options_; }
 
   /// Every term: the held values with the free ones' current values.
@@ -95,17 +132,19 @@ class Bundle {
   void SetValues(const geo::SensorVector& values);
 
   /// Leaves the observations marked true out of the solve (and nothing
-  /// else) until the next call; none at the start.
+  /// else) until the next call; none at the start. Their residuals stay in
+  /// the problem, reading zero (SightingCost): nothing is rebuilt.
   void SetExcluded(const std::vector<bool>& excluded);
-  const std::vector<bool>& excluded() const { return excluded_; }
+  std::vector<bool> excluded() const { return std::vector<bool>(excluded_.begin(), excluded_.end()); }
 
   /// Levenberg-Marquardt from the current values, over the observations
   /// not excluded, with the loss and the default prior.
   BundleSolveReport Solve();
 
-  /// Every observation's whitened residual r and its residual in metres
-  /// east, north, up (L r, with L L^T its covariance), at the current values.
-  void Evaluate(std::vector<Eigen::Vector3d>& whitened, std::vector<Eigen::Vector3d>& enu_m) const;
+  /// Every observation's squared whitened residual |r|^2 (its chi-square,
+  /// 3 dof) and its residual in metres east, north, up (W^-1 r), at the
+  /// current values.
+  void Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& enu_m) const;
 
   /// The information over the free terms from the observations marked in
   /// `use`: sum_i w_i J_i^T J_i of the whitened Jacobians at the current
@@ -133,21 +172,17 @@ class Bundle {
 
  private:
   void BuildCeresProblem();
-  template <typename F>
-  void ForEachObservation(const F& f) const;  // f(i), over the threads
 
   BundleOptions options_;
+  std::shared_ptr<const WhitenedSightings> sightings_;
   SensorBlock sensor_;
   Eigen::VectorXd free_;  // the free block Ceres holds
-  std::vector<TargetFrame> targets_;
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
-  std::vector<Eigen::Matrix3d> covariance_factors_;  // L with S = L L^T, per observation
+  std::unique_ptr<SightingCosts> costs_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::CostFunction> prior_;
   Eigen::VectorXd prior_information_diagonal_;  // 1 / sigma^2 of the default prior
-  std::vector<bool> excluded_;
+  std::vector<char> excluded_;  // read by the costs: char, not vector<bool>'s bits
   std::unique_ptr<ceres::Problem> ceres_problem_;  // built on the first Solve
-  std::vector<ceres::ResidualBlockId> blocks_;
   std::string failure_;
 };
 

@@ -58,6 +58,8 @@ struct CalibrateOptions {
   /// missing term is named even when the rejection hid its sightings.
   double model_failure_share = 0.2;
   LinearOptions linear;
+  /// nonlinear.num_threads is also the thread count of every other pass
+  /// over the sightings (covariances, validation, the model check).
   NonlinearOptions nonlinear;
   ObservabilityOptions observability;
 };

@@ -67,6 +67,9 @@ struct LinearOptions {
   /// the directions they span are left at zero (a minimum-norm solution)
   /// and reported as not determined.
   double rank_tolerance = 1e-9;
+  /// Threads for building X and the covariance (the result does not depend
+  /// on how many).
+  int num_threads = 1;
 };
 
 struct LinearSummary {

@@ -18,9 +18,11 @@
 // 1-sigma.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "eocal/calib/bundle.h"
 #include "eocal/calib/problem.h"
 #include "eocal/calib/sensor_config.h"
 
@@ -34,6 +36,8 @@ struct ModelCheckOptions {
   /// multiple correlation exceeds sqrt(1 - this), and the data could not
   /// tell it from them even if they called for it.
   double min_efficient_share = 1e-6;
+  /// Threads for the pass over the sightings' Jacobians.
+  int num_threads = 1;
 };
 
 /// The check of one term not estimated.
@@ -82,6 +86,10 @@ struct ModelCheck {
 ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
                       const geo::SensorVector& values, const ParameterLayout& estimated,
                       const std::vector<bool>& use, double variance_factor,
+                      const ModelCheckOptions& options = {});
+/// As above, on sightings already whitened (WhitenSightings) for a solve.
+ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
+                      const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
                       const ModelCheckOptions& options = {});
 
 /// One line for a flagged term: "time_offset_s: score 412, p < 1e-12; the

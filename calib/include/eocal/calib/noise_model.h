@@ -37,9 +37,10 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
 /// east-north-up frame, propagated with the sensor terms `at` (their held
 /// values; the installation angles are milliradians, which change the
 /// propagation by parts in a thousand and a few percent at 3 degrees, so
-/// they are taken as zero and both estimators share it).
+/// they are taken as zero and both estimators share it), over `threads` threads.
 std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
                                                  const SightingNoise& noise,
-                                                 const geo::SensorVector& at = geo::SensorVector::Zero());
+                                                 const geo::SensorVector& at = geo::SensorVector::Zero(),
+                                                 int threads = 1);
 
 }  // namespace eocal::calib

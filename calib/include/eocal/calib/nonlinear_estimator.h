@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,7 @@ struct NonlinearSummary {
   /// aside by the rejection rounds).
   std::vector<bool> used;
   int iterations = 0;
+  int rejection_rounds = 0;  ///< solves after the first, on the sightings that fit
   bool usable = false;     ///< Ceres' IsSolutionUsable(), and everything finite
   std::string failure;     ///< why not usable, or why the covariance is missing
   bool converged = false;  ///< usable, and stopped by a tolerance, not the iteration limit
@@ -100,6 +102,11 @@ struct NonlinearSummary {
 /// (SightingCovariances). `config` names the free terms and the held values.
 NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
+                                   const SensorConfig& config, const geo::SensorVector& seed,
+                                   const NonlinearOptions& options = {});
+/// As above, on sightings already whitened (WhitenSightings): a solve, its
+/// model check and another solve over the same sightings share them.
+NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings>& sightings,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options = {});
 

@@ -28,9 +28,10 @@ struct ValidationStatistics {
 };
 
 /// The statistics over `observations` (indices into problem.observations)
-/// geo-located with the sensor terms `terms` (zero: before correction).
+/// geo-located with the sensor terms `terms` (zero: before correction), over
+/// `threads` threads (the statistics do not depend on how many).
 ValidationStatistics Validate(const CalibrationProblem& problem,
                               const std::vector<std::size_t>& observations,
-                              const geo::SensorVector& terms);
+                              const geo::SensorVector& terms, int threads = 1);
 
 }  // namespace eocal::calib

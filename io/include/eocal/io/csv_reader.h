@@ -46,6 +46,11 @@ class CsvReader {
 
   /// 1-based line number of the current row (or of the header before Next()).
   std::size_t line_number() const { return line_number_; }
+  /// Bytes of the file read through the current line, and the file's size
+  /// when opened (0 when it has none, a pipe say): with the rows so far, an
+  /// estimate of how many there are, to reserve for them.
+  std::size_t bytes_through_line() const { return bytes_through_line_; }
+  std::size_t file_size() const { return file_size_; }
   /// The current row as written, without its line end.
   std::string_view row_text() const { return line_; }
   /// Field `column` of the current row (unquoted, blanks kept).
@@ -81,6 +86,7 @@ class CsvReader {
   std::string_view line_;  // into buffer_ or spill_; valid until the next ReadLine
   std::string spill_;      // a line that crosses the end of buffer_
   std::size_t line_number_ = 0;
+  std::size_t bytes_through_line_ = 0, file_size_ = 0;
   std::string header_text_;
   std::size_t header_line_number_ = 0;
   std::vector<std::string> columns_;

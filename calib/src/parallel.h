@@ -1,0 +1,38 @@
+// Passes over the sightings on several threads, with results that do not
+// depend on how many: the work is cut into chunks of a fixed size, whatever
+// the thread count, and the caller keeps one partial result per chunk and
+// adds them in chunk order. Internal to eocal::calib.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+namespace eocal::calib::internal {
+
+/// Sightings per chunk: enough that a thread's start is paid back, few
+/// enough that two threads share 10^4 sightings.
+inline constexpr std::size_t kChunkSize = 4096;
+
+inline std::size_t NumChunks(std::size_t n) { return (n + kChunkSize - 1) / kChunkSize; }
+
+/// f(begin, end, chunk) for every chunk of [0, n), on up to `threads`
+/// threads (the calling one among them), each chunk exactly once. f must
+/// not throw.
+template <typename F>
+void ForEachChunk(std::size_t n, int threads, const F& f) {
+  const std::size_t chunks = NumChunks(n);
+  const int workers = static_cast<int>(std::min<std::size_t>(std::max(threads, 1), chunks));
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t c = next++; c < chunks; c = next++) f(c * kChunkSize, std::min(n, (c + 1) * kChunkSize), c);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+}
+
+}  // namespace eocal::calib::internal
