@@ -13,6 +13,11 @@ endif()
 option(EOCAL_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(EOCAL_BUILD_BENCHMARKS "Build the benchmarks in tests/bench/ (not run by ctest)" ON)
 option(EOCAL_FUZZ "Build the libFuzzer targets of every reader (clang++; the fuzz preset)" OFF)
+# The eocal program allocates with jemalloc on transparent huge pages: a
+# 10^5-sighting calibration touches ~120 MB once, and on 4 KiB pages the
+# first-touch faults alone cost a third of the run (tests/bench/README.md).
+# OFF under the sanitizers, which bring their own allocator.
+option(EOCAL_JEMALLOC "Link the eocal program against jemalloc (libjemalloc-dev)" ON)
 
 # Every target of ours compiles warning-clean under these.
 add_library(eocal_warnings INTERFACE)
@@ -27,6 +32,10 @@ find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)       # SHA-256 of the inputs
 find_package(nlohmann_json 3 REQUIRED)
 include(cmake/eocalGeographicLib.cmake)
+if(EOCAL_JEMALLOC)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
+endif()
 include(GNUInstallDirs)
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/eocal/version.h @ONLY)

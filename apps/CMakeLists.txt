@@ -19,3 +19,7 @@ add_executable(eocal
   validate_command.cc)
 target_link_libraries(eocal PRIVATE
   eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json eocal_warnings)
+if(EOCAL_JEMALLOC)
+  target_sources(eocal PRIVATE jemalloc_options.cc)
+  target_link_libraries(eocal PRIVATE PkgConfig::JEMALLOC)
+endif()

@@ -16,6 +16,7 @@ packages=(
   libcli11-dev          # the command line
   nlohmann-json3-dev    # JSON outputs
   libssl-dev            # SHA-256 of the inputs (OpenSSL libcrypto)
+  libjemalloc-dev       # the eocal program's allocator (huge pages; EOCAL_JEMALLOC)
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev      # benchmarks in tests/bench/
   gnuplot-nox           # the reports' charts (SVG)
