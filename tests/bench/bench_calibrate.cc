@@ -60,20 +60,18 @@ eocal::calib::CalibrationProblem PaperLikeProblem(std::size_t n) {
 void BM_CalibrateBoth(benchmark::State& state) {
   const eocal::calib::CalibrationProblem problem =
       PaperLikeProblem(static_cast<std::size_t>(state.range(0)));
-  const eocal::calib::CalibrateOptions options;  // both methods, huber, covariance
+  eocal::calib::CalibrateOptions options;  // both methods, huber, covariance
+  options.nonlinear.num_threads = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::Calibrate(problem, options));
   state.SetItemsProcessed(state.iterations() * state.range(0));
-  state.SetComplexityN(state.range(0));
 }
+// Arguments: sightings, threads.
 BENCHMARK(BM_CalibrateBoth)
-    ->Arg(100)
-    ->Arg(260)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Arg(1000000)
-    ->Unit(benchmark::kMillisecond)
-    ->Complexity(benchmark::oN);
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{100, 260, 1000, 10000, 100000, 1000000}, {1}})
+    ->Args({100000, 2})
+    ->Args({1000000, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // Every term of the catalogue free, on a flight that determines them all
 // (two speeds, two heights, turns; today's noise): both methods (the linear
@@ -84,17 +82,15 @@ void BM_CalibrateEveryTerm(benchmark::State& state) {
   eocal::calib::CalibrateOptions options;
   options.noise = eocal::bench::ModernNoise();
   options.sensor.free = eocal::calib::ParameterLayout::AllTerms();
+  options.nonlinear.num_threads = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(eocal::calib::Calibrate(problem, options));
   state.SetItemsProcessed(state.iterations() * state.range(0));
-  state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_CalibrateEveryTerm)
-    ->Arg(260)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMillisecond)
-    ->Complexity(benchmark::oN);
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{260, 1000, 10000, 100000}, {1}})
+    ->Args({100000, 2})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
