@@ -4,12 +4,14 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calibration_inputs.h"
 #include "command.h"
 #include "eocal/calib/calibrate.h"
+#include "eocal/calib/term_selection.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/noise_file.h"
@@ -35,20 +37,25 @@ int RunReport(const ReportOptions& options) {
   if (motion.empty()) motion = MotionRequiredBy({}, file.values);
   const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
                                                          {.motion_required_by = motion});
-  const calib::CalibrationResult result = calib::Calibrate(inputs.problem, calibrate);
+  std::optional<calib::AutoEstimate> automatic;
+  if (EstimateAuto(options)) automatic = calib::EstimateAutomatically(inputs.problem, calibrate);
+  const calib::CalibrationResult result = automatic ? automatic->result : calib::Calibrate(inputs.problem, calibrate);
 
   CalibrationReportInput report;
   report.inputs = &inputs;
   report.result = &result;
   report.calibration = options.calibration_path.empty() ? nullptr : &file;
   report.calibration_path = options.calibration_path;
-  report.calibrate_options = calibrate;
+  report.calibrate_options = automatic ? automatic->options : calibrate;
+  report.automatic = automatic ? &*automatic : nullptr;
   std::string routes;
   for (const std::string& r : options.holdout_routes) routes += (routes.empty() ? "" : ",") + r;
   report.options = {{"method", calib::MethodName(options.method)},
                     {"loss", calib::LossName(options.loss)},
                     {"loss scale (whitened norm)", std::to_string(options.loss_scale)},
                     {"held-out routes", routes.empty() ? "none" : routes},
+                    {"estimate", EstimateAuto(options) ? "auto: " + report.calibrate_options.sensor.free.Keys()
+                                                       : report.calibrate_options.sensor.free.Keys()},
                     {"noise", options.noise_path.empty() ? "the paper's Table 1 (default)" : options.noise_path}};
   io::WriteFileAtomically(options.output_path, CalibrationReportHtml(report));
   std::cout << "report written to " << options.output_path << " (one HTML file; opens offline)\n";

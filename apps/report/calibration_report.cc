@@ -10,6 +10,8 @@
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/file_digest.h"
 #include "eocal/version.h"
+#include "../model_check_output.h"
+#include "eocal/calib/model_check.h"
 #include "gnuplot_chart.h"
 #include "html_page.h"
 
@@ -240,6 +242,70 @@ std::vector<std::string> StatisticsRow(const std::string& label, const calib::Va
           Fixed(s.mean_m, 2)};
 }
 
+// Scientific notation for p-values and scores that span many decades.
+std::string Sci(double x) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.3g", x);
+  return text;
+}
+
+// The model check: per term not estimated, T and p, or why it was not tested.
+void ModelCheckSection(HtmlPage& page, const calib::CalibrationResult& r) {
+  const calib::ModelCheck& check = r.model_check_all_sightings ? *r.model_check_all_sightings : *r.model_check;
+  page.Heading("Model check: what the model is missing");
+  page.Paragraph(
+      "For each term not estimated, the score (Lagrange-multiplier) test from the whitened residuals and "
+      "Jacobians at the solution: T is chi-square with 1 degree of freedom when the data do not call for the "
+      "term, scaled by the variance factor (" + Fixed(check.variance_factor, 3) + "). A term is flagged at p < " +
+      Sci(check.threshold_p) + " (0.001 over the " + std::to_string(check.tested) +
+      " terms tested, Bonferroni); the one-step estimate is what adding it would change. Computed on " +
+      (check.sightings == "kept" ? std::string("the sightings kept by the robust solve")
+                                 : "every sighting with the plain loss: the robust solve set aside too many "
+                                   "(a model failure, see the warnings)") +
+      ".");
+  std::vector<std::vector<std::string>> rows = {
+      {"term", "status", "score T", "p", "flagged", "one-step estimate &plusmn; 1-sigma"}};
+  for (const calib::TermCheck& t : check.terms) {
+    const geo::TermInfo& info = geo::InfoOf(t.term);
+    std::vector<std::string> row = {"<code>" + Label(t.term) + "</code>", StatusName(t.status)};
+    if (t.status == calib::TermCheck::Status::kTested) {
+      row.push_back(Sci(t.score));
+      row.push_back(Escape(calib::DescribeP(t.p_value)));
+      row.push_back(t.flagged ? "<b>yes</b>" : "no");
+      row.push_back(Fixed(t.one_step_estimate / info.internal_per_file_unit, info.decimals) + " &plusmn; " +
+                    Fixed(t.one_step_std / info.internal_per_file_unit, info.decimals));
+    } else {
+      row.insert(row.end(), {"", "", "", Escape(t.why_not_tested)});
+    }
+    rows.push_back(row);
+  }
+  if (check.terms.empty()) {
+    page.Paragraph("Every term of the model is estimated: there is nothing left to check.");
+  } else {
+    page.Table(rows);
+  }
+}
+
+// The path of --estimate auto: each term added, its score, the RMS after.
+void AutoPathSection(HtmlPage& page, const calib::AutoEstimate& a) {
+  const bool held_out = a.path.front().holdout_n > 0;
+  page.Heading("Terms chosen by --estimate auto");
+  page.Paragraph(
+      "From the five angles, the most significant flagged term was added while the data could determine it, "
+      "and the calibration solved again; the 3-D RMS after each step is on the " +
+      std::string(held_out ? "held-out routes" : "solve set") + ".");
+  std::vector<std::vector<std::string>> rows = {{"step", "term added", "score T", "p", "3-D RMS after (m)"}};
+  int step = 0;
+  for (const calib::AutoStep& s : a.path) {
+    rows.push_back({std::to_string(step++),
+                    s.start ? std::string("start: the five angles") : "<code>" + Label(s.term) + "</code>",
+                    s.start ? "" : Sci(s.score), s.start ? "" : Escape(calib::DescribeP(s.p_value)),
+                    Fixed(held_out ? s.holdout_after.rms_m : s.fit_after.rms_m, 2)});
+  }
+  page.Table(rows);
+  for (const std::string& refused : a.refused) page.Paragraph("Left out: " + Escape(refused) + ".");
+}
+
 }  // namespace
 
 std::string CalibrationReportHtml(const CalibrationReportInput& in) {
@@ -299,6 +365,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   page.Chart(CorrelationChart(correlation, file_correlation ? shown : r.chosen().layout.terms()),
              "Correlation matrix of the estimate: dark red or blue cells (|r| near 1) are pairs the flight "
              "could not separate.");
+
+  if (in.automatic) AutoPathSection(page, *in.automatic);
+  if (r.model_check) ModelCheckSection(page, r);
 
   page.Heading("Convergence");
   page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options),

@@ -7,6 +7,7 @@
 
 #include "../calibration_inputs.h"
 #include "eocal/calib/calibrate.h"
+#include "eocal/calib/term_selection.h"
 #include "eocal/io/calibration_file.h"
 
 namespace eocal::apps {
@@ -14,6 +15,8 @@ namespace eocal::apps {
 struct CalibrationReportInput {
   const CalibrationInputs* inputs = nullptr;
   const calib::CalibrationResult* result = nullptr;  ///< the solve from the data
+  /// With --estimate auto: the selection that gave `result` (its path is shown).
+  const calib::AutoEstimate* automatic = nullptr;
   /// A calibration file to show instead of the solve's estimate (its values
   /// are then "after"); the solve still gives the convergence and residuals.
   const io::CalibrationFile* calibration = nullptr;

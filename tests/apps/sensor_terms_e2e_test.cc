@@ -4,8 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <Eigen/Core>
 #include <cmath>
+#include <set>
 
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/csv_reader.h"
@@ -151,6 +154,84 @@ TEST(SensorTerms, BadTermsAndTheLatencyWithoutMotionColumnsAreBadInput) {
                                   "--calibration", dir / "late.yaml"});
   EXPECT_EQ(validate.exit_status, 2);
   EXPECT_THAT(validate.err, HasSubstr("time_offset_s is held at 0.05 s, which needs"));
+}
+
+// examples/modern_flight.yaml: today's noise, a 45 ms latency, a 1.8 m range
+// bias and a lever arm (0.45, 0, 0.3) m, flown at two speeds and two heights.
+class ModernFlight : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto sim = RunEocal({"simulate", std::string(EOCAL_SOURCE_DIR) + "/examples/modern_flight.yaml", "-o",
+                               dir_ / "flight"});
+    ASSERT_EQ(sim.exit_status, 0) << sim.err;
+  }
+  std::vector<std::string> Calibrate(const std::string& output) const {
+    return {"calibrate", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
+            dir_ / "flight/control_points.csv", "--noise",
+            std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "--holdout-routes", "V1,V2", "-o",
+            dir_ / output};
+  }
+  TempDir dir_;
+};
+
+TEST_F(ModernFlight, TheFiveAngleFileNamesTheMissingTermsAndCallsTheRejectionAModelFailure) {
+  const auto r = RunEocal(Calibrate("five.yaml"));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const YAML::Node file = YAML::LoadFile(dir_ / "five.yaml");
+  // The robust solve sets most sightings aside: the check reruns on all.
+  const YAML::Node check = file["model_check_all_sightings"];
+  ASSERT_TRUE(check) << "no model failure recorded";
+  EXPECT_EQ(check["sightings"].as<std::string>(), "all, plain loss");
+  for (const char* key : {"range_bias_m", "time_offset_s", "lever_arm_x_m", "lever_arm_z_m"}) {
+    EXPECT_TRUE(check["terms"][key]["flagged"].as<bool>()) << key;
+  }
+  for (const char* key : {"gimbal_collimation", "gimbal_axis_tilt", "lever_arm_y_m"}) {
+    EXPECT_FALSE(check["terms"][key]["flagged"].as<bool>()) << key;  // absent from the data
+  }
+  EXPECT_THAT(r.out, HasSubstr("a model failure, not outliers"));
+  EXPECT_THAT(r.out, HasSubstr("the model is missing a term (every sighting, plain loss): range_bias_m"));
+}
+
+TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePath) {
+  const auto r = RunEocal([&] {
+    auto args = Calibrate("auto.yaml");
+    args.insert(args.end(), {"--estimate", "auto"});
+    return args;
+  }());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const YAML::Node file = YAML::LoadFile(dir_ / "auto.yaml");
+  const YAML::Node truth = YAML::LoadFile(dir_ / "flight/truth.yaml");
+  const YAML::Node path = file["auto_estimate"]["path"];
+  ASSERT_TRUE(path && path.size() >= 2);
+  std::set<std::string> added;
+  for (std::size_t k = 1; k < path.size(); ++k) added.insert(path[k]["term"].as<std::string>());
+  // The latency and the range bias are large and determined; the lever arm's
+  // x and z are in the data too. Nothing absent from the data is added.
+  EXPECT_TRUE(added.count("range_bias_m") && added.count("time_offset_s")) << ::testing::PrintToString(added);
+  for (const std::string& key : added) {
+    EXPECT_NE(truth["terms"][key].as<double>(), 0.0) << key << " was added but is not in the data";
+    // Each added term within 4 of its reported sigmas of the truth.
+    EXPECT_LT(std::abs(file["terms"][key].as<double>() - truth["terms"][key].as<double>()),
+              4 * file["std"][key].as<double>())
+        << key;
+  }
+  // Held out: from ~3 m with the five angles to the noise's ~0.9 m.
+  const double first = path[0]["holdout_rms_m"].as<double>();
+  const double last = path[path.size() - 1]["holdout_rms_m"].as<double>();
+  EXPECT_LT(last, 0.4 * first) << first << " m -> " << last << " m";
+  EXPECT_EQ(file["options"]["estimate"].as<std::string>(), "auto");
+  EXPECT_THAT(r.out, HasSubstr("--estimate auto (3-D RMS after each step, held-out routes)"));
+
+  auto report = Calibrate("report.html");
+  report[0] = "report";
+  report.insert(report.end(), {"--estimate", "auto"});
+  const auto html = RunEocal(report);
+  ASSERT_EQ(html.exit_status, 0) << html.err;
+  const std::string page = ReadFile(dir_ / "report.html");
+  EXPECT_THAT(page, HasSubstr("Terms chosen by --estimate auto"));
+  EXPECT_THAT(page, HasSubstr("Model check: what the model is missing"));
+  EXPECT_THAT(page, HasSubstr("<code>time_offset_s (s)</code>"));
+  EXPECT_THAT(page, HasSubstr("<code>range_bias_m (m)</code>"));
 }
 
 }  // namespace
