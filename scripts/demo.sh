@@ -40,6 +40,27 @@ echo "== the report =="
 "$eocal" report --measurements "$out/paper_flight/measurements.csv" \
   --control-points "$out/paper_flight/control_points.csv" --holdout-routes L4,L5 \
   -o "$out/report.html"
+
+echo
+echo "== today's instruments: simulate examples/modern_flight.yaml (latency, range bias, lever arm) =="
+"$eocal" simulate "$root/examples/modern_flight.yaml" -o "$out/modern_flight"
+modern=(--measurements "$out/modern_flight/measurements.csv"
+        --control-points "$out/modern_flight/control_points.csv"
+        --noise "$root/examples/noise_modern.yaml" --holdout-routes V1,V2)
+
+echo
+echo "== the paper's five angles only: the model check names what is missing =="
+"$eocal" calibrate "${modern[@]}" -o "$out/modern_five_angles.yaml" | sed -n '/^model check/,$p'
+
+echo
+echo "== --estimate auto: the terms the data call for and determine, added one at a time =="
+"$eocal" calibrate "${modern[@]}" --estimate auto -o "$out/modern_calibration.yaml" | sed -n '1,/^fit on/p'
+"$eocal" report "${modern[@]}" --estimate auto -o "$out/modern_report.html" >/dev/null
+echo "(truth: range_bias_m 1.8, lever_arm_x_m 0.45, lever_arm_z_m 0.3, time_offset_s 0.045;"
+echo " the held-out 3-D RMS falls from ~3.2 m with five angles to ~0.87 m, the noise's own)"
+
 echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
-echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser)"
+echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"
+echo "         $out/modern_flight/, $out/modern_five_angles.yaml, $out/modern_calibration.yaml,"
+echo "         $out/modern_report.html"
