@@ -50,8 +50,8 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
       ->expected(3)
       ->delimiter(',');
   sub->add_option("--threads", options.threads,
-                  "threads for the passes over the sightings (default: one per core); the eocal sums "
-                  "do not depend on the count")
+                  "threads for the passes over the sightings (default: one per core); the results "
+                  "are the same, to the last bit, on any count")
       ->check(CLI::NonNegativeNumber);
 }
 

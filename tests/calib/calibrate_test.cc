@@ -106,6 +106,40 @@ TEST_F(Calibrate, TheLinearEstimateHoldsTheTermsNotEstimatedAtTheirValues) {
   EXPECT_EQ(geo::At(r.linear->values, geo::Term::kRangeBias), 5.0);
 }
 
+TEST_F(Calibrate, TheResultDoesNotDependOnTheNumberOfThreads) {
+  // 3 x 4096 sightings or more, so that every pass splits into several chunks
+  // and two threads really share them; half the terms free, so the solve,
+  // the information and the model check of the rest all run. Equality is exact:
+  // the chunks' partial sums are added in the same order on any thread count.
+  const CalibrationProblem problem = testing::MakeProblem(
+      cp_, testing::EveryTermPoses(frame_, /*per_line=*/800, /*per_orbit=*/400), testing::EveryTermTruth(),
+      testing::ModernNoise(), 23);
+  ASSERT_GT(problem.observations.size(), 3u * 4096u);
+  CalibrateOptions options;
+  options.noise = testing::ModernNoise();
+  options.sensor.free = ParameterLayout({geo::Term::kPosYaw, geo::Term::kPosPitch, geo::Term::kPosRoll,
+                                          geo::Term::kGimbalAzimuth, geo::Term::kGimbalPitch,
+                                          geo::Term::kRangeBias, geo::Term::kTimeOffset});
+  options.nonlinear.num_threads = 1;
+  const CalibrationResult one = eocal::calib::Calibrate(problem, options);
+  options.nonlinear.num_threads = 2;
+  const CalibrationResult two = eocal::calib::Calibrate(problem, options);
+  ASSERT_TRUE(one.nonlinear && two.nonlinear);
+  EXPECT_EQ(one.nonlinear->values, two.nonlinear->values);
+  EXPECT_EQ(one.nonlinear->covariance, two.nonlinear->covariance);
+  ASSERT_EQ(one.nonlinear_summary->outliers.size(), two.nonlinear_summary->outliers.size());
+  for (std::size_t i = 0; i < one.nonlinear_summary->outliers.size(); ++i) {
+    EXPECT_EQ(one.nonlinear_summary->outliers[i].observation, two.nonlinear_summary->outliers[i].observation);
+  }
+  ASSERT_TRUE(one.model_check && two.model_check);
+  ASSERT_EQ(one.model_check->terms.size(), two.model_check->terms.size());
+  for (std::size_t i = 0; i < one.model_check->terms.size(); ++i) {
+    EXPECT_EQ(one.model_check->terms[i].score, two.model_check->terms[i].score);
+  }
+  EXPECT_EQ(one.nonlinear->fit_after.rms_m, two.nonlinear->fit_after.rms_m);
+  EXPECT_EQ(one.warnings, two.warnings);
+}
+
 TEST_F(Calibrate, ThreeDegreeErrorsBiasTheLinearEstimateAndTheCrossCheckSaysSo) {
   geo::SensorVector big = geo::SensorVector::Zero();
   for (int k = 0; k < 5; ++k) geo::At(big, geo::kPaperAngles[k]) = (k % 2 ? -3 : 3) * kRadPerDeg;

@@ -36,6 +36,21 @@ TEST(CsvReader, SkipsCommentsBlankLinesByteOrderMarkAndCarriageReturns) {
   EXPECT_FALSE(csv.Next());
 }
 
+TEST(CsvReader, SaysHowFarThroughTheFileEachLineEnds) {
+  // What the calibration reader reserves from: the file's size, and the
+  // bytes through the current line, line ends and skipped lines included.
+  TempDir dir;
+  const std::string p = dir.Write("a.csv", "a,b\r\n# note\n1,2\n\n30,40\n");
+  CsvReader csv(p);
+  EXPECT_EQ(csv.file_size(), 23u);
+  EXPECT_EQ(csv.bytes_through_line(), 5u);  // "a,b\r\n"
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.bytes_through_line(), 16u);  // + "# note\n1,2\n"
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.bytes_through_line(), 23u);  // + "\n30,40\n"
+  EXPECT_FALSE(csv.Next());
+}
+
 TEST(CsvReader, UnquotesQuotedFieldsAndKeepsTheRowTextAsWritten) {
   TempDir dir;
   const std::string p = dir.Write("a.csv", "note,x\n\"a, \"\"quoted\"\" note\",7\n");
