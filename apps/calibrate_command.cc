@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -53,11 +54,29 @@ YAML::Node EstimateYaml(const calib::EstimateReport& r, bool with_holdout) {
   return node;
 }
 
-YAML::Node InputYaml(const std::string& path, std::size_t rows) {
+// The SHA-256 of each input, computed on a thread of its own while the
+// measurements are parsed (reading 10^6 rows is one thread's work; hashing
+// the 250 MB file after it cost 0.35 s more).
+class InputDigests {
+ public:
+  explicit InputDigests(const std::vector<std::string>& paths) {
+    for (const std::string& path : paths) {
+      if (!path.empty() && !digests_.count(path)) {
+        digests_.emplace(path, std::async(std::launch::async, [path] { return io::Sha256OfFile(path); }));
+      }
+    }
+  }
+  std::string Of(const std::string& path) const { return digests_.at(path).get(); }
+
+ private:
+  std::map<std::string, std::shared_future<std::string>> digests_;
+};
+
+YAML::Node InputYaml(const std::string& path, std::size_t rows, const InputDigests& digests) {
   YAML::Node node;
   node["path"] = path;
   node["rows"] = rows;
-  node["sha256"] = io::Sha256OfFile(path);
+  node["sha256"] = digests.Of(path);
   return node;
 }
 
@@ -213,7 +232,8 @@ io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::
 // eocal's additions: both estimates, fit and held-out statistics,
 // observability, inputs, options, version.
 YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult& r,
-                     const CalibrateCommandOptions& options, const calib::CalibrateOptions& calibrate) {
+                     const CalibrateCommandOptions& options, const calib::CalibrateOptions& calibrate,
+                     const InputDigests& digests) {
   const calib::EstimateReport& chosen = r.chosen();
   YAML::Node extra;
   extra["method_requested"] = calib::MethodName(options.method);
@@ -243,10 +263,10 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     if (r.linear) extra["holdout"]["linear"] = StatisticsYaml(r.linear->holdout_after);
     if (r.nonlinear) extra["holdout"]["nonlinear"] = StatisticsYaml(r.nonlinear->holdout_after);
   }
-  extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows);
-  extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows);
-  if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0);
-  if (!options.model_path.empty()) extra["inputs"]["model"] = InputYaml(options.model_path, 0);
+  extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows, digests);
+  extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows, digests);
+  if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0, digests);
+  if (!options.model_path.empty()) extra["inputs"]["model"] = InputYaml(options.model_path, 0, digests);
   extra["noise"] = YAML::Load(io::NoiseYamlMap(calibrate.noise));
   extra["options"]["method"] = calib::MethodName(options.method);
   extra["options"]["loss"] = calib::LossName(options.loss);
@@ -307,6 +327,8 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
   }
   calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
+  const InputDigests digests({options.measurements_path, options.control_points_path, options.noise_path,
+                              options.model_path});
   const CalibrationInputs in = ReadCalibrationInputs(
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,
@@ -318,7 +340,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   }
   const calib::CalibrationResult r = automatic ? automatic->result : calib::Calibrate(in.problem, calibrate);
   const io::CalibrationFile file = CalibrationFileOf(in, r);
-  YAML::Node extra = ExtraKeys(in, r, options, calibrate);
+  YAML::Node extra = ExtraKeys(in, r, options, calibrate, digests);
   if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
   io::WriteCalibrationFile(options.output_path, file, extra);
   if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);

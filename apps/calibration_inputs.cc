@@ -81,7 +81,11 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   std::vector<std::size_t> sightings_of(points.size(), 0);
   while (reader.Next(m)) {
     ++in.measurement_rows;
-    if (in.measurement_rows == 256) rows.reserve(ExpectedRows(reader.csv(), in.measurement_rows));
+    if (in.measurement_rows == 256) {
+      const std::size_t expected = ExpectedRows(reader.csv(), in.measurement_rows);
+      rows.reserve(expected);
+      distinct.reserve(expected);  // no rehash of a growing table
+    }
     if (m.target_id.empty()) {
       ++in.rows_without_target;
       continue;
