@@ -139,6 +139,17 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
     std::printf("\n  variance factor %.3f (%zu degrees of freedom); loss %s, scale %.2f\n",
                 r.nonlinear_summary->variance_factor, r.nonlinear_summary->degrees_of_freedom,
                 calib::LossName(options.loss), options.loss_scale);
+    if (!r.nonlinear_summary->adjusted_targets.empty()) {
+      std::printf("\n  control points adjusted (survey sigma > 0): shift from the survey +/- 1 sigma (m)\n");
+      std::printf("  %-12s %22s %22s %22s\n", "id", "east", "north", "up");
+      for (const calib::AdjustedTarget& t : r.nonlinear_summary->adjusted_targets) {
+        std::printf("  %-12s", in.problem.control_points[t.target].id.c_str());
+        for (int k = 0; k < 3; ++k) {
+          std::printf("   %8.3f +/- %-8.3f", t.shift_enu_m[k], std::sqrt(t.covariance_enu_m2(k, k)));
+        }
+        std::printf("\n");
+      }
+    }
     std::fflush(stdout);
   }
   const calib::EstimateReport& chosen = r.chosen();
@@ -229,6 +240,30 @@ io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::
   return file;
 }
 
+// The control points the bundle adjusted (survey sigma > 0): the position
+// the flight and the survey agree on, its shift from the survey east,
+// north and up, and the 1-sigma of each (INTERFACE.md section 5).
+YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::NonlinearSummary& s) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const calib::AdjustedTarget& t : s.adjusted_targets) {
+    const calib::ControlPoint& cp = in.problem.control_points[t.target];
+    const geo::Geodetic g = geo::GeodeticFromEcef(geo::EnuFrame(cp.position).EcefFromEnu(t.shift_enu_m));
+    YAML::Node node;
+    node["id"] = cp.id;
+    node["lat_deg"] = io::FormatDouble(g.lat_rad * geo::kDegPerRad);
+    node["lon_deg"] = io::FormatDouble(g.lon_rad * geo::kDegPerRad);
+    node["height_m"] = io::FormatDouble(g.height_m);
+    const char* axes[3] = {"east", "north", "up"};
+    for (int k = 0; k < 3; ++k) node[std::string("shift_") + axes[k] + "_m"] = io::FormatDouble(t.shift_enu_m[k]);
+    for (int k = 0; k < 3; ++k) {
+      node[std::string("std_") + axes[k] + "_m"] = io::FormatDouble(std::sqrt(t.covariance_enu_m2(k, k)));
+    }
+    node["survey_sigma_m"] = io::FormatDouble(cp.sigma_m);
+    list.push_back(node);
+  }
+  return list;
+}
+
 // eocal's additions: both estimates, fit and held-out statistics,
 // observability, inputs, options, version.
 YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult& r,
@@ -243,6 +278,9 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     extra["degrees_of_freedom"] = r.nonlinear_summary->degrees_of_freedom;
     extra["solver"] = r.nonlinear_summary->solver_report;
     extra["rejection_rounds"] = r.nonlinear_summary->rejection_rounds;
+  }
+  if (r.nonlinear && !r.nonlinear_summary->adjusted_targets.empty()) {
+    extra["control_points_adjusted"] = AdjustedPointsYaml(in, *r.nonlinear_summary);
   }
   if (r.model_check) extra["model_check"] = ModelCheckYaml(*r.model_check);
   if (r.model_check_all_sightings) extra["model_check_all_sightings"] = ModelCheckYaml(*r.model_check_all_sightings);

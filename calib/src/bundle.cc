@@ -4,6 +4,7 @@
 #include <ceres/solver.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -47,6 +48,7 @@ std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProble
   for (const ControlPoint& p : problem.control_points) {
     const geo::EnuFrame frame(p.position);
     w->frames.push_back({frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()});
+    w->target_sigma_m.push_back(p.sigma_m);
   }
   const std::size_t n = problem.observations.size();
   w->geometry.resize(n);
@@ -92,11 +94,34 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
   failure_ = sightings_->failure;
   const std::size_t n = failure_.empty() ? sightings_->size() : 0;
   excluded_.assign(n, 0);
-  costs_ = MakeSightingCosts(sensor_.layout.size(), /*adjusted_target=*/false, n);
+  // The targets to adjust: surveyed with a sigma, and sighted.
+  const std::size_t targets = sightings_->frames.size();
+  std::vector<std::size_t> sightings_of(targets, 0);
+  for (std::size_t i = 0; i < n; ++i) ++sightings_of[sightings_->target[i]];
+  adjusted_index_.assign(targets, -1);
+  std::size_t adjusted_sightings = 0;
+  for (std::size_t p = 0; p < targets; ++p) {
+    const double sigma = p < sightings_->target_sigma_m.size() ? sightings_->target_sigma_m[p] : 0.0;
+    if (sigma > 0 && sightings_of[p] > 0) {
+      adjusted_index_[p] = static_cast<int>(adjusted_targets_.size());
+      adjusted_targets_.push_back(static_cast<int>(p));
+      adjusted_sightings += sightings_of[p];
+      // The survey: offset ~ N(0, sigma^2 I), as the residual offset / sigma.
+      offset_priors_.push_back(std::make_unique<ceres::NormalPrior>(
+          Eigen::Matrix3d::Identity() / sigma, ceres::Vector::Zero(3)));
+    }
+  }
+  offsets_.assign(3 * adjusted_targets_.size(), 0.0);
+  costs_ = MakeSightingCosts(sensor_.layout.size(), /*adjusted_target=*/false, n - adjusted_sightings);
+  adjusted_costs_ = MakeSightingCosts(sensor_.layout.size(), /*adjusted_target=*/true, adjusted_sightings);
+  cost_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    costs_->Add(SightingResidual(&sightings_->geometry[i], &sightings_->frames[sightings_->target[i]],
-                                 &sightings_->sqrt_information[i], &sensor_),
-                &excluded_, i);
+    const int p = sightings_->target[i];
+    const SightingResidual residual(&sightings_->geometry[i], &sightings_->frames[p],
+                                    &sightings_->sqrt_information[i], &sensor_);
+    SightingCosts& store = adjusted_index_[p] < 0 ? *costs_ : *adjusted_costs_;
+    store.Add(residual, &excluded_, i);
+    cost_of_[i] = &store[store.size() - 1];
   }
   if (options_.default_prior_sizes > 0 && !sensor_.layout.empty()) {
     const Eigen::VectorXd sigma = options_.default_prior_sizes * sensor_.layout.TypicalSizes();
@@ -114,6 +139,16 @@ void Bundle::SetValues(const geo::SensorVector& values) {
   free_ = sensor_.layout.Gather(values);  // same size: the block's address is unchanged
 }
 
+void Bundle::SetOffsets(const std::vector<double>& offsets) {
+  std::copy(offsets.begin(), offsets.begin() + static_cast<std::ptrdiff_t>(offsets_.size()), offsets_.begin());
+}
+
+void Bundle::ParametersOf(std::size_t i, const double* parameters[2]) const {
+  parameters[0] = free_.data();
+  const int a = adjusted_index_[sightings_->target[i]];
+  parameters[1] = a < 0 ? nullptr : offsets_.data() + 3 * a;
+}
+
 void Bundle::SetExcluded(const std::vector<bool>& excluded) {
   for (std::size_t i = 0; i < excluded_.size(); ++i) excluded_[i] = excluded[i] ? 1 : 0;
 }
@@ -124,8 +159,19 @@ void Bundle::BuildCeresProblem() {
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres_problem_ = std::make_unique<ceres::Problem>(problem_options);
   ceres_problem_->AddParameterBlock(free_.data(), static_cast<int>(free_.size()));
-  for (std::size_t i = 0; i < costs_->size(); ++i) {
-    ceres_problem_->AddResidualBlock(&(*costs_)[i], loss_.get(), free_.data());
+  for (std::size_t a = 0; a < adjusted_targets_.size(); ++a) {
+    ceres_problem_->AddParameterBlock(offsets_.data() + 3 * a, 3);
+    ceres_problem_->AddResidualBlock(offset_priors_[a].get(), nullptr, offsets_.data() + 3 * a);
+  }
+  for (std::size_t i = 0; i < cost_of_.size(); ++i) {
+    const double* parameters[2];
+    ParametersOf(i, parameters);
+    auto* cost = const_cast<SightingCost*>(cost_of_[i]);  // Ceres evaluates it; it is not changed
+    if (parameters[1] == nullptr) {
+      ceres_problem_->AddResidualBlock(cost, loss_.get(), free_.data());
+    } else {
+      ceres_problem_->AddResidualBlock(cost, loss_.get(), free_.data(), const_cast<double*>(parameters[1]));
+    }
   }
   if (prior_) ceres_problem_->AddResidualBlock(prior_.get(), nullptr, free_.data());
 }
@@ -138,6 +184,15 @@ BundleSolveReport Bundle::Solve() {
   // One block of at most kNumTerms parameters: its normal equations are
   // small, and Ceres' Jacobi scaling evens out the terms' units.
   solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  if (!adjusted_targets_.empty()) {
+    // The targets' 3x3 blocks are eliminated first (each touches the terms
+    // alone), leaving a dense K x K reduced system: DENSE_SCHUR.
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (std::size_t a = 0; a < adjusted_targets_.size(); ++a) ordering->AddElementToGroup(offsets_.data() + 3 * a, 0);
+    ordering->AddElementToGroup(free_.data(), 1);
+    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+    solver_options.linear_solver_ordering = ordering;
+  }
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.num_threads = options_.num_threads;
   solver_options.logging_type = ceres::SILENT;
@@ -159,11 +214,12 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
   const std::size_t n = num_observations();
   whitened_squared.resize(n);
   enu_m.resize(n);
-  const double* parameters[] = {free_.data()};
   internal::ForEachChunk(n, options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       Eigen::Vector3d r;
-      (*costs_)[i].EvaluateAlways(parameters, r.data(), nullptr);
+      const double* parameters[2];
+      ParametersOf(i, parameters);
+      CostOf(i).EvaluateAlways(parameters, r.data(), nullptr);
       whitened_squared[i] = r.squaredNorm();
       // r = W e, W lower triangular.
       enu_m[i] = sightings_->sqrt_information[i].triangularView<Eigen::Lower>().solve(r);
@@ -173,28 +229,12 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
 
 void Bundle::NormalEquations(const std::vector<bool>& use, Eigen::MatrixXd& information,
                              Eigen::VectorXd& gradient) const {
-  const int k = sensor_.layout.size();
-  const std::size_t chunks = internal::NumChunks(num_observations());
-  std::vector<Eigen::MatrixXd> partial_h(chunks, Eigen::MatrixXd::Zero(k, k));
-  std::vector<Eigen::VectorXd> partial_g(chunks, Eigen::VectorXd::Zero(k));
-  const double* parameters[] = {free_.data()};
-  internal::ForEachChunk(num_observations(), options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t t) {
-    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, geo::kNumTerms> j(3, k);
-    Eigen::Vector3d r;
-    double* jacobians[] = {j.data()};
-    for (std::size_t i = begin; i < end; ++i) {
-      if (!use[i]) continue;
-      (*costs_)[i].EvaluateAlways(parameters, r.data(), jacobians);
-      partial_h[t].noalias() += j.transpose() * j;
-      partial_g[t].noalias() += j.transpose() * r;
-    }
-  });
-  information = Eigen::MatrixXd::Zero(k, k);
-  gradient = Eigen::VectorXd::Zero(k);
-  for (std::size_t t = 0; t < chunks; ++t) {  // in chunk order: the same for any thread count
-    information += partial_h[t];
-    gradient += partial_g[t];
-  }
+  std::vector<Eigen::MatrixXd> informations;
+  std::vector<Eigen::VectorXd> gradients;
+  std::vector<std::vector<TargetInformation>> targets;
+  Pass({{&use, false, true}}, informations, gradients, targets);
+  information = std::move(informations[0]);
+  gradient = std::move(gradients[0]);
 }
 
 Eigen::MatrixXd Bundle::Information(const std::vector<bool>& use, bool with_loss, bool with_prior) const {
@@ -202,45 +242,147 @@ Eigen::MatrixXd Bundle::Information(const std::vector<bool>& use, bool with_loss
 }
 
 std::vector<Eigen::MatrixXd> Bundle::Informations(const std::vector<InformationRequest>& requests) const {
+  std::vector<PassRequest> pass;
+  for (const InformationRequest& q : requests) pass.push_back({q.use, q.with_loss, false});
+  std::vector<Eigen::MatrixXd> informations;
+  std::vector<Eigen::VectorXd> gradients;
+  std::vector<std::vector<TargetInformation>> targets;
+  Pass(pass, informations, gradients, targets);
+  for (std::size_t q = 0; q < requests.size(); ++q) {
+    if (requests[q].with_prior && prior_) informations[q].diagonal() += prior_information_diagonal_;
+    if (requests[q].targets != nullptr) *requests[q].targets = std::move(targets[q]);
+  }
+  return informations;
+}
+
+namespace {
+
+// One adjusted target's share of a pass: sum over its sightings of
+// w W^T W (its information), w J_p^T J_s = -w W^T J_s, and -w W^T r.
+struct TargetSums {
+  Eigen::Matrix3d h_pp = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd h_ps;
+  Eigen::Vector3d g_p = Eigen::Vector3d::Zero();
+};
+
+// A chunk's sums over the sensor terms, and per adjusted target touched
+// (the targets in the order first met: deterministic for a chunk).
+struct ChunkSums {
+  Eigen::MatrixXd h_ss;
+  Eigen::VectorXd g_s;
+  std::vector<int> targets;
+  std::vector<TargetSums> target_sums;
+  int last = -1, last_slot = -1;
+  TargetSums& Of(int a, int k) {
+    if (a != last) {
+      const auto it = std::find(targets.begin(), targets.end(), a);
+      if (it == targets.end()) {
+        targets.push_back(a);
+        target_sums.emplace_back().h_ps = Eigen::MatrixXd::Zero(3, k);
+        last_slot = static_cast<int>(targets.size()) - 1;
+      } else {
+        last_slot = static_cast<int>(it - targets.begin());
+      }
+      last = a;
+    }
+    return target_sums[last_slot];
+  }
+};
+
+}  // namespace
+
+void Bundle::Pass(const std::vector<PassRequest>& requests, std::vector<Eigen::MatrixXd>& informations,
+                  std::vector<Eigen::VectorXd>& gradients,
+                  std::vector<std::vector<TargetInformation>>& targets) const {
   const int k = sensor_.layout.size();
   const std::size_t m = requests.size();
   const std::size_t chunks = internal::NumChunks(num_observations());
-  // partial[t * m + q]: chunk t's sum for request q (upper triangle).
-  std::vector<Eigen::MatrixXd> partial(chunks * m, Eigen::MatrixXd::Zero(k, k));
-  const double* parameters[] = {free_.data()};
+  std::vector<ChunkSums> partial(chunks * m);  // partial[t * m + q]
+  for (ChunkSums& c : partial) {
+    c.h_ss = Eigen::MatrixXd::Zero(k, k);
+    c.g_s = Eigen::VectorXd::Zero(k);
+  }
   internal::ForEachChunk(num_observations(), options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t t) {
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, geo::kNumTerms> j(3, k);
     Eigen::Vector3d r;
-    double* jacobians[] = {j.data()};
+    double* jacobians[] = {j.data(), nullptr};
     for (std::size_t i = begin; i < end; ++i) {
       bool wanted = false;
-      for (const InformationRequest& q : requests) wanted |= (*q.use)[i];
+      for (const PassRequest& q : requests) wanted |= (*q.use)[i];
       if (!wanted) continue;
-      (*costs_)[i].EvaluateAlways(parameters, r.data(), jacobians);
+      const double* parameters[2];
+      ParametersOf(i, parameters);
+      CostOf(i).EvaluateAlways(parameters, r.data(), jacobians);
       double rho[3] = {1, 0, 0};
       if (loss_) loss_->Evaluate(r.squaredNorm(), rho);
+      const int a = adjusted_index_[sightings_->target[i]];
       for (std::size_t q = 0; q < m; ++q) {
         if (!(*requests[q].use)[i]) continue;
         const double w = requests[q].with_loss && loss_ ? rho[1] : 1.0;
-        Eigen::MatrixXd& h = partial[t * m + q];
+        ChunkSums& c = partial[t * m + q];
         // J^T J of a 3-row Jacobian, upper triangle: cheaper written out
         // than a general dynamic-size product.
-        for (int a = 0; a < k; ++a) {
-          for (int b = a; b < k; ++b) {
-            h(a, b) += w * (j(0, a) * j(0, b) + j(1, a) * j(1, b) + j(2, a) * j(2, b));
+        for (int x = 0; x < k; ++x) {
+          for (int y = x; y < k; ++y) {
+            c.h_ss(x, y) += w * (j(0, x) * j(0, y) + j(1, x) * j(1, y) + j(2, x) * j(2, y));
           }
+        }
+        if (requests[q].want_gradient) c.g_s.noalias() += w * (j.transpose() * r);
+        if (a >= 0) {
+          const Eigen::Matrix3d& sqrt_information = sightings_->sqrt_information[i];
+          TargetSums& ts = c.Of(a, k);
+          ts.h_pp.noalias() += w * (sqrt_information.transpose() * sqrt_information);
+          ts.h_ps.noalias() -= w * (sqrt_information.transpose() * j);
+          if (requests[q].want_gradient) ts.g_p.noalias() -= w * (sqrt_information.transpose() * r);
         }
       }
     }
   });
-  std::vector<Eigen::MatrixXd> informations(m, Eigen::MatrixXd::Zero(k, k));
+  const std::size_t num_adjusted = adjusted_targets_.size();
+  informations.assign(m, Eigen::MatrixXd::Zero(k, k));
+  gradients.assign(m, Eigen::VectorXd::Zero(k));
+  targets.assign(m, {});
   for (std::size_t q = 0; q < m; ++q) {
-    for (std::size_t t = 0; t < chunks; ++t) informations[q] += partial[t * m + q];  // chunk order
+    std::vector<TargetSums> sums(num_adjusted);
+    for (TargetSums& ts : sums) ts.h_ps = Eigen::MatrixXd::Zero(3, k);
     Eigen::MatrixXd& h = informations[q];
+    Eigen::VectorXd& g = gradients[q];
+    for (std::size_t t = 0; t < chunks; ++t) {  // in chunk order: the same for any thread count
+      const ChunkSums& c = partial[t * m + q];
+      h += c.h_ss;
+      g += c.g_s;
+      for (std::size_t s = 0; s < c.targets.size(); ++s) {
+        TargetSums& ts = sums[c.targets[s]];
+        ts.h_pp += c.target_sums[s].h_pp;
+        ts.h_ps += c.target_sums[s].h_ps;
+        ts.g_p += c.target_sums[s].g_p;
+      }
+    }
     h.triangularView<Eigen::StrictlyLower>() = h.transpose();
-    if (requests[q].with_prior && prior_) h.diagonal() += prior_information_diagonal_;
+    // Eliminate each target: its survey prior (offset / sigma) joins its
+    // block, then S = H_ss - H_ps^T H_pp^-1 H_ps, g = g_s - H_ps^T H_pp^-1 g_p.
+    targets[q].resize(num_adjusted);
+    for (std::size_t a = 0; a < num_adjusted; ++a) {
+      TargetSums& ts = sums[a];
+      const double sigma = sightings_->target_sigma_m[adjusted_targets_[a]];
+      ts.h_pp.diagonal().array() += 1.0 / (sigma * sigma);
+      if (requests[q].want_gradient) ts.g_p += Eigen::Map<const Eigen::Vector3d>(offsets_.data() + 3 * a) / (sigma * sigma);
+      const Eigen::LLT<Eigen::Matrix3d> llt(ts.h_pp);
+      const Eigen::MatrixXd solved = llt.solve(ts.h_ps);  // H_pp^-1 H_ps
+      h.noalias() -= ts.h_ps.transpose() * solved;
+      if (requests[q].want_gradient) g.noalias() -= solved.transpose() * ts.g_p;
+      targets[q][a].h_pp = ts.h_pp;
+      targets[q][a].h_ps = std::move(ts.h_ps);
+    }
+    h = 0.5 * (h + h.transpose());
   }
-  return informations;
+}
+
+Eigen::Matrix3d TargetCovariance(const TargetInformation& target, const Eigen::MatrixXd& terms_covariance) {
+  const Eigen::Matrix3d h_pp_inverse = target.h_pp.inverse();
+  const Eigen::MatrixXd b = h_pp_inverse * target.h_ps;  // 3 x K
+  Eigen::Matrix3d c = h_pp_inverse + b * terms_covariance * b.transpose();
+  return 0.5 * (c + c.transpose());
 }
 
 }  // namespace eocal::calib

@@ -182,7 +182,8 @@ void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const 
   const double f = nonlinear.variance_factor > 0 ? nonlinear.variance_factor : 1.0;
   ModelCheckOptions check_options = options.model_check;
   check_options.num_threads = options.nonlinear.num_threads;
-  result.model_check = CheckModel(solve, chosen.values, chosen.layout, kept, f, check_options);
+  const std::vector<double> offsets = result.nonlinear ? nonlinear.target_offsets : std::vector<double>{};
+  result.model_check = CheckModel(solve, chosen.values, chosen.layout, kept, f, check_options, offsets);
 
   const double share = static_cast<double>(nonlinear.outliers.size()) / std::max<std::size_t>(1, result.solve_set.size());
   if (options.nonlinear.loss != Loss::kNone && share > options.model_failure_share) {
@@ -204,7 +205,7 @@ void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const 
       const double dof = 3.0 * all.whitened_squared.size() - options.sensor.free.size();
       result.model_check_all_sightings =
           CheckModel(solve, all.values, options.sensor.free, std::vector<bool>(solve->size(), true),
-                     dof > 0 ? chi_square / dof : 1.0, check_options);
+                     dof > 0 ? chi_square / dof : 1.0, check_options, all.target_offsets);
       result.model_check_all_sightings->sightings = "all, plain loss";
     }
   }

@@ -111,10 +111,15 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
 
   // Sandwich: d = G X^T y with G = (X^T X)^+ = V S^-2 V^T; Cov(d) = G (sum
   // X_i^T S_i X_i) G, S_i the covariance of y_i (the target's, in NED at the
-  // platform).
+  // platform), from the input noise. A control point's survey error e_p is
+  // common to its sightings: it adds G (sum_p A_p sigma_p^2 A_p^T) G, with
+  // A_p = sum over p's sightings of X_i^T N_i (N_i: its ENU to NED).
   if (covariances.empty()) return summary;  // the estimate only
   const Matrix5d g = v * inverse_singular.cwiseAbs2().asDiagonal() * v.transpose();
+  const std::size_t points = problem.control_points.size();
   std::vector<Matrix5d> partial(internal::NumChunks(n), Matrix5d::Zero());
+  std::vector<Eigen::Matrix<double, kP, 3>> partial_survey(internal::NumChunks(n) * points,
+                                                           Eigen::Matrix<double, kP, 3>::Zero());
   internal::ForEachChunk(n, options.num_threads, [&](std::size_t begin, std::size_t end, std::size_t c) {
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
@@ -124,10 +129,19 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
           frames[o.control_point].ecef_from_enu();
       const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
       partial[c].noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
+      if (problem.control_points[o.control_point].sigma_m > 0) {
+        partial_survey[c * points + o.control_point].noalias() += xi.transpose() * ned_from_enu;
+      }
     }
   });
   Matrix5d meat = Matrix5d::Zero();
   for (const Matrix5d& m : partial) meat += m;  // in chunk order: the same for any thread count
+  for (std::size_t p = 0; p < points; ++p) {
+    Eigen::Matrix<double, kP, 3> a = Eigen::Matrix<double, kP, 3>::Zero();
+    for (std::size_t c = 0; c < internal::NumChunks(n); ++c) a += partial_survey[c * points + p];
+    const double sigma = problem.control_points[p].sigma_m;
+    meat.noalias() += sigma * sigma * a * a.transpose();
+  }
   summary.covariance_rad2 = g * meat * g;
   summary.covariance_rad2 = (0.5 * (summary.covariance_rad2 + summary.covariance_rad2.transpose())).eval();
   return summary;

@@ -48,14 +48,15 @@ std::string DescribeFlag(const TermCheck& check, const ParameterLayout& estimate
 
 ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
                       const geo::SensorVector& values, const ParameterLayout& estimated,
-                      const std::vector<bool>& use, double variance_factor, const ModelCheckOptions& options) {
+                      const std::vector<bool>& use, double variance_factor, const ModelCheckOptions& options,
+                      const std::vector<double>& target_offsets) {
   return CheckModel(WhitenSightings(problem, covariances, options.num_threads), values, estimated, use,
-                    variance_factor, options);
+                    variance_factor, options, target_offsets);
 }
 
 ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
                       const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
-                      const ModelCheckOptions& options) {
+                      const ModelCheckOptions& options, const std::vector<double>& target_offsets) {
   ModelCheck check;
   check.variance_factor = variance_factor > 0 ? variance_factor : 1.0;
   // Every term's column at the solution: the normal equations over all of them.
@@ -64,8 +65,9 @@ ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings,
   plain.loss = Loss::kNone;
   plain.default_prior_sizes = 0;
   plain.num_threads = options.num_threads;
-  const Bundle bundle(sightings, SensorConfig{all, values}, plain);
+  Bundle bundle(sightings, SensorConfig{all, values}, plain);
   if (!bundle.failure().empty()) throw std::runtime_error(bundle.failure());
+  if (target_offsets.size() == bundle.offsets().size()) bundle.SetOffsets(target_offsets);
   Eigen::MatrixXd s;
   Eigen::VectorXd g;
   bundle.NormalEquations(use, s, g);

@@ -64,8 +64,7 @@ std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& probl
   internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
-      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.control_point], at, noise,
-                                             problem.control_points[o.control_point].sigma_m);
+      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.control_point], at, noise);
     }
   });
   return covariances;

@@ -104,6 +104,7 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
     for (int round = 0; round < options.outlier_rejection_rounds && !summary.outliers.empty(); ++round) {
       if ((n - summary.outliers.size()) * 3 <= static_cast<std::size_t>(k)) break;
       const geo::SensorVector before = bundle.values();
+      const std::vector<double> offsets_before = bundle.offsets();
       const std::vector<bool> excluded_before = bundle.excluded();
       const std::string report_before = summary.solver_report;
       const bool converged_before = summary.converged;
@@ -113,6 +114,7 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
       if (!summary.usable) {  // keep the last usable round: its state, evaluated again
         bundle.SetExcluded(excluded_before);
         bundle.SetValues(before);
+        bundle.SetOffsets(offsets_before);
         summary.usable = true;
         summary.converged = converged_before;
         summary.solver_report = report_before;
@@ -127,6 +129,13 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
     }
   }
   summary.values = bundle.values();
+  summary.target_offsets = bundle.offsets();
+  for (std::size_t a = 0; a < bundle.adjusted_targets().size(); ++a) {
+    AdjustedTarget t;
+    t.target = bundle.adjusted_targets()[a];
+    t.shift_enu_m = Eigen::Map<const Eigen::Vector3d>(summary.target_offsets.data() + 3 * a);
+    summary.adjusted_targets.push_back(t);
+  }
 
   // Residuals, the variance factor and the Fisher information at the
   // solution, without the loss, over the sightings kept.
@@ -142,6 +151,10 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
     kept_chi_square += summary.whitened_squared[i];
     ++kept_count;
   }
+  for (std::size_t a = 0; a < summary.adjusted_targets.size(); ++a) {
+    const double sigma = sightings->target_sigma_m[summary.adjusted_targets[a].target];
+    kept_chi_square += summary.adjusted_targets[a].shift_enu_m.squaredNorm() / (sigma * sigma);
+  }
   if (3 * kept_count > static_cast<std::size_t>(k)) {
     summary.degrees_of_freedom = 3 * kept_count - k;
     summary.variance_factor = kept_chi_square / summary.degrees_of_freedom;
@@ -150,8 +163,9 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
   // information of the solve (the sightings it used, loss and prior), from
   // one pass over the Jacobians.
   const bool covariance_wanted = summary.usable && options.compute_covariance;
+  std::vector<TargetInformation> targets;
   std::vector<Bundle::InformationRequest> requests = {{&kept, false, false}};
-  if (covariance_wanted) requests.push_back({&summary.used, true, true});
+  if (covariance_wanted) requests.push_back({&summary.used, true, true, &targets});
   const std::vector<Eigen::MatrixXd> informations = bundle.Informations(requests);
   summary.information = informations[0];
   CovarianceFromInformation(summary.information, config.free, options.null_space_tolerance,
@@ -166,6 +180,9 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
           CovarianceFromInformation(information, config.free, options.null_space_tolerance);
       summary.covariance_computed = summary.covariance.allFinite();
       if (!summary.covariance_computed) summary.failure = "the covariance could not be computed";
+      for (std::size_t a = 0; summary.covariance_computed && a < targets.size(); ++a) {
+        summary.adjusted_targets[a].covariance_enu_m2 = TargetCovariance(targets[a], summary.covariance);
+      }
     }
   }
   if (!summary.covariance_computed) summary.covariance = Eigen::MatrixXd::Zero(k, k);

@@ -26,14 +26,13 @@ class SizedSightingCost final : public SightingCost {
       if constexpr (kAdjusted) return residual_(parameters[0], parameters[1], residuals);
       return residual_(parameters[0], residuals);
     }
-    // Forward-mode: one derivative per free term (and per target coordinate).
-    using Jet = ceres::Jet<double, K + (kAdjusted ? 3 : 0)>;
+    // Forward-mode: one derivative per free term. The target's offset
+    // enters linearly, r = W (e(terms) - offset): its Jacobian is -W.
+    using Jet = ceres::Jet<double, K>;
     Jet terms[K], r[3];
     for (int k = 0; k < K; ++k) terms[k] = Jet(parameters[0][k], k);
     if constexpr (kAdjusted) {
-      Jet offset[3];
-      for (int j = 0; j < 3; ++j) offset[j] = Jet(parameters[1][j], K + j);
-      if (!residual_(terms, offset, r)) return false;
+      if (!residual_.WithOffset(terms, parameters[1], r)) return false;
     } else {
       if (!residual_(terms, r)) return false;
     }
@@ -44,7 +43,7 @@ class SizedSightingCost final : public SightingCost {
       }
       if constexpr (kAdjusted) {
         if (want_target) {
-          for (int j = 0; j < 3; ++j) jacobians[1][i * 3 + j] = r[i].v[K + j];
+          for (int j = 0; j < 3; ++j) jacobians[1][i * 3 + j] = -residual_.sqrt_information()(i, j);
         }
       }
     }

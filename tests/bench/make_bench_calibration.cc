@@ -25,11 +25,12 @@ int main(int argc, char** argv) {
         n, every_term ? eocal::bench::EveryTermTruth() : eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097),
         every_term ? eocal::bench::ModernNoise() : eocal::geo::SightingNoise());
     std::vector<eocal::io::Measurement> rows(p.observations.size());
+    const std::string solve_route = "S", validate_route = "V";  // (a const char* here trips GCC 12's -Wrestrict)
     for (std::size_t i = 0; i < rows.size(); ++i) {
       rows[i].sighting = p.observations[i].sighting;
       rows[i].target_id = "P3";
       rows[i].time_s = 0.1 * static_cast<double>(i);
-      rows[i].route = i % 10 == 9 ? "V" : "S";
+      rows[i].route = i % 10 == 9 ? validate_route : solve_route;
     }
     eocal::io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);
     eocal::io::WriteControlPoints(dir + "/control_points.csv",

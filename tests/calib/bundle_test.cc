@@ -5,6 +5,7 @@
 
 #include <ceres/covariance.h>
 #include <ceres/normal_prior.h>
+#include <ceres/solver.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -66,6 +67,105 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
   // Two factorisations of the same matrix: equal to rounding of the
   // condition number (~1e6 here, the yaw/azimuth pair) times 1e-16.
   EXPECT_LE((summary.covariance - Eigen::MatrixXd(expected)).norm(), 1e-8 * expected.norm());
+}
+
+TEST_F(BundleTest, AdjustedPointsTheSchurPathAgreesWithADenseReferenceProblem) {
+  // Two control points surveyed to 1.5 m and 0.4 m, sighted at today's noise
+  // (where the survey matters), solved by the bundle (DENSE_SCHUR, the
+  // points' blocks eliminated) and, for reference, by a problem of the
+  // test's own holding every block densely (DENSE_QR), whose covariance
+  // ceres::Covariance computes over all of them (dense SVD).
+  const geo::SightingNoise modern = testing::ModernNoise();
+  ControlPoint a = cp_, b = cp_;
+  a.id = "A", a.sigma_m = 1.5;
+  b.id = "B", b.sigma_m = 0.4;
+  b.position = geo::GeodeticFromEcef(frame_.EcefFromEnu({800, -600, 20}));
+  CalibrationProblem problem = testing::MakeProblem(a, testing::WellPosedPoses(frame_, 8), truth_, modern, 11);
+  const CalibrationProblem of_b =
+      testing::MakeProblem(b, testing::WellPosedPoses(geo::EnuFrame(b.position), 8), truth_, modern, 12);
+  problem.control_points.push_back(b);
+  for (Observation o : of_b.observations) {
+    o.control_point = 1;
+    problem.observations.push_back(o);
+  }
+  // The surveys are off by what the sigmas allow.
+  problem.control_points[0].position = geo::GeodeticFromEcef(frame_.EcefFromEnu({1.2, -0.9, 0.5}));
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, modern);
+  const SensorConfig config;  // the five angles
+  NonlinearOptions options;
+  options.outlier_rejection_rounds = 0;
+  const NonlinearSummary summary = EstimateNonlinear(problem, covariances, config, truth_, options);
+  ASSERT_TRUE(summary.usable && summary.covariance_computed);
+  ASSERT_EQ(summary.adjusted_targets.size(), 2u);
+
+  const SensorBlock sensor(config.free, config.values);
+  std::vector<TargetFrame> targets;
+  for (const ControlPoint& p : problem.control_points) {
+    const geo::EnuFrame f(p.position);
+    targets.push_back({f.ecef_from_enu().transpose(), f.origin_in_ecef_m()});
+  }
+  Eigen::VectorXd at = config.free.Gather(truth_);
+  std::vector<Eigen::Vector3d> offsets(2, Eigen::Vector3d::Zero());
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem dense(problem_options);
+  ceres::HuberLoss huber(options.loss_scale);
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    const Observation& o = problem.observations[i];
+    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariances[i]).matrixL();
+    const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+    const Eigen::Vector3d p = geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+    dense.AddResidualBlock(MakeSightingCost(geo::GeometryOf(o.sighting, p), targets[o.control_point], w, sensor, true),
+                           &huber, at.data(), offsets[o.control_point].data());
+  }
+  for (int k = 0; k < 2; ++k) {
+    dense.AddResidualBlock(new ceres::NormalPrior(Eigen::Matrix3d::Identity() / problem.control_points[k].sigma_m,
+                                                  ceres::Vector::Zero(3)),
+                           nullptr, offsets[k].data());
+  }
+  const Eigen::VectorXd prior_sigma = options.default_prior_sizes * config.free.TypicalSizes();
+  dense.AddResidualBlock(new ceres::NormalPrior(prior_sigma.cwiseInverse().asDiagonal(), ceres::Vector::Zero(5)),
+                         nullptr, at.data());
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.function_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-16;
+  ceres::Solver::Summary solved;
+  ceres::Solve(solver_options, &dense, &solved);
+  ASSERT_TRUE(solved.IsSolutionUsable()) << solved.BriefReport();
+
+  // The two solves agree to their stopping tolerances (the bundle's step
+  // tolerance, 1e-8 relative): far inside 1e-4 of a sigma.
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(summary.values[k], at[k], 1e-4 * std::sqrt(summary.covariance(k, k))) << geo::kTerms[k].key;
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LE((summary.adjusted_targets[k].shift_enu_m - offsets[k]).norm(),
+              1e-4 * std::sqrt(summary.adjusted_targets[k].covariance_enu_m2.trace()))
+        << problem.control_points[k].id;
+  }
+  // At the bundle's solution, the reference's covariance over every block
+  // against the bundle's from the reduced system: the same matrix, two
+  // factorisations, equal to rounding times the condition number.
+  const Eigen::VectorXd solution = config.free.Gather(summary.values);
+  for (int k = 0; k < 5; ++k) at[k] = solution[k];  // in place: Ceres holds the block's address
+  for (int k = 0; k < 2; ++k) offsets[k] = summary.adjusted_targets[k].shift_enu_m;
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {
+      {at.data(), at.data()}, {offsets[0].data(), offsets[0].data()}, {offsets[1].data(), offsets[1].data()}};
+  ASSERT_TRUE(covariance.Compute(blocks, &dense));
+  Eigen::Matrix<double, 5, 5, Eigen::RowMajor> expected;
+  ASSERT_TRUE(covariance.GetCovarianceBlock(at.data(), at.data(), expected.data()));
+  EXPECT_LE((summary.covariance - Eigen::MatrixXd(expected)).norm(), 1e-9 * expected.norm());
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> point;
+    ASSERT_TRUE(covariance.GetCovarianceBlock(offsets[k].data(), offsets[k].data(), point.data()));
+    EXPECT_LE((summary.adjusted_targets[k].covariance_enu_m2 - Eigen::Matrix3d(point)).norm(), 1e-9 * point.norm())
+        << problem.control_points[k].id;
+  }
 }
 
 TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSightings) {

@@ -72,6 +72,19 @@ struct BundleOptions {
   int num_threads = 1;
 };
 
+/// What the information over the sensor terms leaves of an adjusted
+/// target: its 3x3 information H_pp (sightings and survey prior) and its
+/// cross term H_ps with the free terms (3 x K). The target's covariance is
+/// H_pp^-1 + H_pp^-1 H_ps C H_ps^T H_pp^-1 for C the terms' covariance.
+struct TargetInformation {
+  Eigen::Matrix3d h_pp = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd h_ps;
+};
+
+/// The covariance (m^2, east-north-up) of an adjusted target's offset, from
+/// its information and the free terms' covariance `terms_covariance`.
+Eigen::Matrix3d TargetCovariance(const TargetInformation& target, const Eigen::MatrixXd& terms_covariance);
+
 /// What one Ceres solve did.
 struct BundleSolveReport {
   bool usable = false;     ///< Ceres' IsSolutionUsable(), and everything finite
@@ -90,6 +103,10 @@ struct WhitenedSightings {
   std::vector<Eigen::Matrix3d> sqrt_information;
   std::vector<int> target;
   std::vector<TargetFrame> frames;
+  /// Per target: the survey's 1-sigma per axis (m). A target with one > 0
+  /// is adjusted by the bundle (a block of its east-north-up offset with a
+  /// Gaussian prior of this sigma, shared by all its sightings); 0 is fixed.
+  std::vector<double> target_sigma_m;
   bool has_motion = false;
   /// Why they cannot be whitened (a singular covariance, naming the
   /// sighting's line); empty when they can.
@@ -131,6 +148,14 @@ class Bundle {
   /// Sets the free terms from `values` (held ones are kept as configured).
   void SetValues(const geo::SensorVector& values);
 
+  /// The targets the bundle adjusts (a survey sigma > 0 and at least one
+  /// sighting), as indices into the sightings' frames, in target order.
+  const std::vector<int>& adjusted_targets() const { return adjusted_targets_; }
+  /// Their east-north-up offsets from the surveyed positions (m), three per
+  /// adjusted target in that order; zero at the start.
+  const std::vector<double>& offsets() const { return offsets_; }
+  void SetOffsets(const std::vector<double>& offsets);
+
   /// Leaves the observations marked true out of the solve (and nothing
   /// else) until the next call; none at the start. Their residuals stay in
   /// the problem, reading zero (SightingCost): nothing is rebuilt.
@@ -162,9 +187,15 @@ class Bundle {
                        Eigen::VectorXd& gradient) const;
 
   /// One of several informations wanted from one pass over the Jacobians.
+  /// With adjusted targets every information is reduced to the free terms
+  /// (the Schur complement of the targets' blocks, their survey priors
+  /// included): its inverse is the terms' covariance marginal over every
+  /// target.
   struct InformationRequest {
     const std::vector<bool>* use = nullptr;  ///< the observations to sum
     bool with_loss = false, with_prior = false;
+    /// When not null: what each adjusted target keeps (adjusted_targets() order).
+    std::vector<TargetInformation>* targets = nullptr;
   };
   /// The informations of `requests`, each as Information() computes it,
   /// evaluating every Jacobian once.
@@ -172,12 +203,30 @@ class Bundle {
 
  private:
   void BuildCeresProblem();
+  // Sighting i's cost and its parameter blocks at the current values.
+  const SightingCost& CostOf(std::size_t i) const { return *cost_of_[i]; }
+  void ParametersOf(std::size_t i, const double* parameters[2]) const;
+  // Sums of one pass over the Jacobians, reduced to the free terms when
+  // targets are adjusted; `gradients` (optional) the J^T r alike.
+  struct PassRequest {
+    const std::vector<bool>* use;
+    bool with_loss;
+    bool want_gradient;
+  };
+  void Pass(const std::vector<PassRequest>& requests, std::vector<Eigen::MatrixXd>& informations,
+            std::vector<Eigen::VectorXd>& gradients, std::vector<std::vector<TargetInformation>>& targets) const;
 
   BundleOptions options_;
   std::shared_ptr<const WhitenedSightings> sightings_;
   SensorBlock sensor_;
   Eigen::VectorXd free_;  // the free block Ceres holds
-  std::unique_ptr<SightingCosts> costs_;
+  std::vector<int> adjusted_targets_;
+  std::vector<int> adjusted_index_;   // per target: its index in adjusted_targets_, or -1
+  std::vector<double> offsets_;       // 3 per adjusted target: the blocks Ceres holds
+  std::vector<std::unique_ptr<ceres::CostFunction>> offset_priors_;
+  std::unique_ptr<SightingCosts> costs_;           // sightings of fixed targets
+  std::unique_ptr<SightingCosts> adjusted_costs_;  // sightings of adjusted targets
+  std::vector<const SightingCost*> cost_of_;      // per sighting
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::CostFunction> prior_;
   Eigen::VectorXd prior_information_diagonal_;  // 1 / sigma^2 of the default prior

@@ -82,15 +82,18 @@ struct ModelCheck {
 
 /// Checks the terms not in `estimated` at `values` (the solution, every
 /// term), from the observations marked in `use`, whitened by `covariances`.
-/// `variance_factor` is the solve's (1 when unknown).
+/// `variance_factor` is the solve's (1 when unknown). With adjusted control
+/// points (survey sigma > 0) the test is on the normal equations reduced
+/// over them (Bundle::NormalEquations), at the solution's shifts
+/// `target_offsets` (NonlinearSummary::target_offsets; empty: zero).
 ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen::Matrix3d>& covariances,
                       const geo::SensorVector& values, const ParameterLayout& estimated,
                       const std::vector<bool>& use, double variance_factor,
-                      const ModelCheckOptions& options = {});
+                      const ModelCheckOptions& options = {}, const std::vector<double>& target_offsets = {});
 /// As above, on sightings already whitened (WhitenSightings) for a solve.
 ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
                       const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
-                      const ModelCheckOptions& options = {});
+                      const ModelCheckOptions& options = {}, const std::vector<double>& target_offsets = {});
 
 /// One line for a flagged term: "time_offset_s: score 412, p < 1e-12; the
 /// data call for it (about 0.0490 s): rerun with --estimate <keys>,time_offset_s".

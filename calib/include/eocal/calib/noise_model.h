@@ -38,6 +38,10 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
 /// values; the installation angles are milliradians, which change the
 /// propagation by parts in a thousand and a few percent at 3 degrees, so
 /// they are taken as zero and both estimators share it), over `threads` threads.
+/// The input noise alone: a control point's survey error is common to all
+/// its sightings, not independent per sighting, so the bundle adjusts the
+/// point (bundle.h) and the linear estimate adds it to its sandwich per
+/// point (linear_estimator.h), instead of each sighting carrying it.
 std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
                                                  const SightingNoise& noise,
                                                  const geo::SensorVector& at = geo::SensorVector::Zero(),

@@ -61,9 +61,25 @@ struct Outlier {
   double residual_m = 0;           ///< length of its 3-D residual (metres)
 };
 
+/// A control point the solve adjusted (surveyed with sigma_m > 0): its
+/// shift from the survey and how well the flight and the survey together
+/// place it.
+struct AdjustedTarget {
+  int target = 0;  ///< index into CalibrationProblem::control_points
+  Eigen::Vector3d shift_enu_m = Eigen::Vector3d::Zero();  ///< east, north, up of the surveyed position (m)
+  /// Covariance of the shift (m^2), marginal over the sensor terms; zero
+  /// when no covariance was computed.
+  Eigen::Matrix3d covariance_enu_m2 = Eigen::Matrix3d::Zero();
+};
+
 struct NonlinearSummary {
   /// Every term: the estimate of the free ones, the held values of the rest.
   geo::SensorVector values = geo::SensorVector::Zero();
+  /// The adjusted control points, in target order, and their shifts as the
+  /// bundle holds them (three per point): what an evaluation at the
+  /// solution needs beside `values`.
+  std::vector<AdjustedTarget> adjusted_targets;
+  std::vector<double> target_offsets;
   ParameterLayout layout;  ///< the free terms, the order of the matrices below
   /// Covariance of the free terms (internal units^2): the inverse of the
   /// information Ceres solves with at the solution (loss weights and the
@@ -78,8 +94,10 @@ struct NonlinearSummary {
   /// loss and the prior: the Fisher information of this geometry and noise.
   Eigen::MatrixXd information;
   /// A-posteriori variance factor: the kept sightings' whitened squared
-  /// residuals over their degrees of freedom (3 n - free terms). About 1
-  /// when the noise model fits the data.
+  /// residuals, with the adjusted points' survey priors' (|shift / sigma|^2),
+  /// over their degrees of freedom (3 n - free terms: each point's three
+  /// coordinates are matched by its prior's three). About 1 when the noise
+  /// model fits the data.
   double variance_factor = 0;
   std::size_t degrees_of_freedom = 0;
   std::vector<Outlier> outliers;  ///< ordered by observation

@@ -84,7 +84,20 @@ class SightingResidual {
     return true;
   }
 
+  /// As above with the offset held (doubles) and the terms possibly Jets:
+  /// the residual is linear in the offset, dr/d(offset) = -W exactly, so its
+  /// derivatives need no Jets of their own.
+  template <typename T>
+  bool WithOffset(const T* const free_terms, const double* offset_enu_m, T* residuals) const {
+    Eigen::Map<geo::Vector3<T>> r(residuals);
+    const Eigen::Map<const Eigen::Vector3d> offset(offset_enu_m);
+    const geo::Vector3<T> error_in_enu = ErrorInEnu(free_terms) - offset.template cast<T>();
+    r = *sqrt_information_ * error_in_enu;
+    return true;
+  }
+
   const SensorBlock& sensor() const { return *sensor_; }
+  const Eigen::Matrix3d& sqrt_information() const { return *sqrt_information_; }
 
  private:
   template <typename T>
