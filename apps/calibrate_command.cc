@@ -139,6 +139,15 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
     std::printf("\n  variance factor %.3f (%zu degrees of freedom); loss %s, scale %.2f\n",
                 r.nonlinear_summary->variance_factor, r.nonlinear_summary->degrees_of_freedom,
                 calib::LossName(options.loss), options.loss_scale);
+    const Eigen::VectorXd& share = r.nonlinear_summary->prior_share;
+    if (share.size() == layout.size() && (share.maxCoeff() > 0.01 || !options.prior_path.empty())) {
+      std::printf("  share of each term's information from a prior (%s, else the default prior):\n   ",
+                  options.prior_path.empty() ? "no --prior" : ("--prior " + options.prior_path).c_str());
+      for (int i = 0; i < layout.size(); ++i) {
+        std::printf(" %s %.2f", std::string(geo::KeyOf(layout.term(i))).c_str(), share[i]);
+      }
+      std::printf("\n");
+    }
     if (!r.nonlinear_summary->adjusted_targets.empty()) {
       std::printf("\n  control points adjusted (survey sigma > 0): shift from the survey +/- 1 sigma (m)\n");
       std::printf("  %-12s %22s %22s %22s\n", "id", "east", "north", "up");
@@ -264,6 +273,42 @@ YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::Nonlinea
   return list;
 }
 
+// The priors of the nonlinear solve, per estimated term: which (the user's
+// from --prior, or the default), its mean and std, the posterior, and the
+// share of the term's information that came from the prior (INTERFACE.md
+// section 5).
+YAML::Node PriorsYaml(const calib::NonlinearSummary& s, const calib::CalibrateOptions& calibrate) {
+  YAML::Node node;
+  const calib::ParameterLayout& layout = s.layout;
+  const calib::TermPrior user = calibrate.sensor.prior.On(layout);
+  node["default"] = io::FormatDouble(calibrate.nonlinear.default_prior_sizes) +
+                    " characteristic sizes, zero mean, on every estimated term without a prior of its own";
+  if (!calibrate.sensor.prior.empty()) node["source"] = calibrate.sensor.prior.source;
+  for (int i = 0; i < layout.size(); ++i) {
+    const geo::Term t = layout.term(i);
+    const geo::TermInfo& info = geo::InfoOf(t);
+    const double unit = info.internal_per_file_unit;
+    YAML::Node term;
+    const auto it = std::find(user.terms.begin(), user.terms.end(), t);
+    if (it != user.terms.end()) {
+      const auto a = it - user.terms.begin();
+      term["prior"] = "file";
+      term["prior_mean"] = io::FormatDouble(user.mean[a] / unit);
+      term["prior_std"] = io::FormatDouble(std::sqrt(user.covariance(a, a)) / unit);
+    } else {
+      term["prior"] = "default";
+      term["prior_mean"] = 0;
+      term["prior_std"] = io::FormatDouble(calibrate.nonlinear.default_prior_sizes * info.typical / unit);
+    }
+    term["posterior"] = io::FormatDouble(geo::At(s.values, t) / unit);
+    term["posterior_std"] = io::FormatDouble(std::sqrt(s.covariance(i, i)) / unit);
+    if (s.prior_share.size() == layout.size()) term["prior_share"] = io::FormatDouble(s.prior_share[i]);
+    term["unit"] = std::string(info.unit);
+    node["terms"][std::string(info.key)] = term;
+  }
+  return node;
+}
+
 // eocal's additions: both estimates, fit and held-out statistics,
 // observability, inputs, options, version.
 YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult& r,
@@ -282,6 +327,7 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
   if (r.nonlinear && !r.nonlinear_summary->adjusted_targets.empty()) {
     extra["control_points_adjusted"] = AdjustedPointsYaml(in, *r.nonlinear_summary);
   }
+  if (r.nonlinear) extra["priors"] = PriorsYaml(*r.nonlinear_summary, calibrate);
   if (r.model_check) extra["model_check"] = ModelCheckYaml(*r.model_check);
   if (r.model_check_all_sightings) extra["model_check_all_sightings"] = ModelCheckYaml(*r.model_check_all_sightings);
   extra["condition_number"] = io::FormatDouble(r.observability.condition_number);
@@ -305,6 +351,7 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
   extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows, digests);
   if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0, digests);
   if (!options.model_path.empty()) extra["inputs"]["model"] = InputYaml(options.model_path, 0, digests);
+  if (!options.prior_path.empty()) extra["inputs"]["prior"] = InputYaml(options.prior_path, 0, digests);
   extra["noise"] = YAML::Load(io::NoiseYamlMap(calibrate.noise));
   extra["options"]["method"] = calib::MethodName(options.method);
   extra["options"]["loss"] = calib::LossName(options.loss);
@@ -366,7 +413,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   }
   calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
   const InputDigests digests({options.measurements_path, options.control_points_path, options.noise_path,
-                              options.model_path});
+                              options.model_path, options.prior_path});
   const CalibrationInputs in = ReadCalibrationInputs(
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,

@@ -7,6 +7,7 @@
 #include "eocal/geo/input_error.h"
 #include "eocal/io/noise_file.h"
 #include "eocal/io/prior_file.h"
+#include <Eigen/Cholesky>
 #include "term_list.h"
 
 namespace eocal::apps {
@@ -43,6 +44,10 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
   sub->add_option("--model", options.model_path,
                   "a calibration, prior or truth file: the values every term not estimated is held at "
                   "(and where the estimated ones start); default 0");
+  sub->add_option("--prior", options.prior_path,
+                  "a Gaussian prior on estimated terms: an eocal-prior/1 file (a lab calibration: mean, std, "
+                  "correlation) or an earlier calibration file (its estimate, std and correlation); a key not "
+                  "estimated in this run is ignored with a warning");
   sub->add_option("--lever-arm-m", options.lever_arm_m,
                   "x,y,z: body-frame offset in metres from the POS reference point to the gimbal's centre "
                   "of rotation (overrides --model's; default 0,0,0): held, or where the solve starts "
@@ -72,6 +77,25 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
     calibrate.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));
   }
   if (!options.model_path.empty()) calibrate.sensor.values = io::ReadModelValues(options.model_path);
+  if (!options.prior_path.empty()) {
+    const io::PriorFile file = io::ReadPriorOrCalibration(options.prior_path);
+    calib::TermPrior& prior = calibrate.sensor.prior;
+    prior.source = options.prior_path;
+    prior.terms = file.keys;
+    const int m = static_cast<int>(file.keys.size());
+    prior.mean.resize(m);
+    Eigen::VectorXd std(m);
+    for (int a = 0; a < m; ++a) {
+      prior.mean[a] = geo::At(file.mean, file.keys[a]);
+      std[a] = geo::At(file.std, file.keys[a]);
+    }
+    const Eigen::MatrixXd correlation = file.correlation ? *file.correlation : Eigen::MatrixXd::Identity(m, m);
+    prior.covariance = std.asDiagonal() * correlation * std.asDiagonal();
+    if (Eigen::LLT<Eigen::MatrixXd>(correlation).info() != Eigen::Success) {
+      throw InputError(options.prior_path +
+                       ": the prior's correlation is not positive definite (no Gaussian has it)");
+    }
+  }
   if (!options.lever_arm_m.empty()) {
     geo::At(calibrate.sensor.values, geo::Term::kLeverArmX) = options.lever_arm_m[0];
     geo::At(calibrate.sensor.values, geo::Term::kLeverArmY) = options.lever_arm_m[1];
@@ -81,7 +105,7 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
 }
 
 std::vector<std::string> InputPathsOf(const SolveOptions& options) {
-  return {options.noise_path, options.model_path};
+  return {options.noise_path, options.model_path, options.prior_path};
 }
 
 }  // namespace eocal::apps

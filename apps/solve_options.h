@@ -17,6 +17,7 @@ struct SolveOptions {
   std::string noise_path;              // empty: the paper's Table 1
   std::vector<std::string> estimate;   // term keys, or {"auto"}; empty: the five angles
   std::string model_path;              // the held terms' values; empty: zero
+  std::string prior_path;              // a Gaussian prior on estimated terms; empty: none
   std::vector<double> lever_arm_m;     // x, y, z: overrides the model's lever arm
   int threads = 0;                     // 0: one per core
 };

@@ -123,11 +123,40 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
     store.Add(residual, &excluded_, i);
     cost_of_[i] = &store[store.size() - 1];
   }
-  if (options_.default_prior_sizes > 0 && !sensor_.layout.empty()) {
+  // The priors on the terms: the user's (config.prior, on the terms it
+  // covers), and the default on every other free term. One NormalPrior,
+  // residual A (x - b), with A^T A their information.
+  const int k = sensor_.layout.size();
+  const TermPrior user = config.prior.On(sensor_.layout);
+  prior_information_ = Eigen::MatrixXd::Zero(k, k);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(k);
+  std::vector<bool> covered(k, false);
+  if (!user.empty()) {
+    const int m = static_cast<int>(user.terms.size());
+    std::vector<int> at(m);
+    for (int a = 0; a < m; ++a) at[a] = sensor_.layout.IndexOf(user.terms[a]);
+    const Eigen::MatrixXd information = user.covariance.inverse();
+    for (int a = 0; a < m; ++a) {
+      covered[at[a]] = true;
+      mean[at[a]] = user.mean[a];
+      for (int b = 0; b < m; ++b) prior_information_(at[a], at[b]) = information(a, b);
+    }
+  }
+  if (options_.default_prior_sizes > 0) {
     const Eigen::VectorXd sigma = options_.default_prior_sizes * sensor_.layout.TypicalSizes();
-    prior_information_diagonal_ = sigma.cwiseAbs2().cwiseInverse();
-    const ceres::Matrix a = sigma.cwiseInverse().asDiagonal();
-    prior_ = std::make_unique<ceres::NormalPrior>(a, ceres::Vector::Zero(sensor_.layout.size()));
+    for (int i = 0; i < k; ++i) {
+      if (!covered[i]) prior_information_(i, i) = 1.0 / (sigma[i] * sigma[i]);
+    }
+  }
+  if (k > 0 && !prior_information_.isZero(0)) {
+    // A = U with U^T U = the information (upper Cholesky factor); rows of
+    // the terms without any prior are zero.
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(prior_information_);
+    const Eigen::MatrixXd a =
+        (ldlt.transpositionsP().transpose() * Eigen::MatrixXd(ldlt.matrixL()) *
+         ldlt.vectorD().cwiseMax(0.0).cwiseSqrt().asDiagonal())
+            .transpose();
+    prior_ = std::make_unique<ceres::NormalPrior>(a, mean);
   }
 }
 
@@ -195,6 +224,11 @@ BundleSolveReport Bundle::Solve() {
   }
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.num_threads = options_.num_threads;
+  // Ceres' Schur eliminator adds the points' contributions to the reduced
+  // system from several threads in whatever order they finish: the same run
+  // twice would differ in the last bits. One thread keeps every result a
+  // function of the inputs alone (eocal's own passes stay threaded).
+  if (!adjusted_targets_.empty()) solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.function_tolerance = options_.function_tolerance;
@@ -249,7 +283,7 @@ std::vector<Eigen::MatrixXd> Bundle::Informations(const std::vector<InformationR
   std::vector<std::vector<TargetInformation>> targets;
   Pass(pass, informations, gradients, targets);
   for (std::size_t q = 0; q < requests.size(); ++q) {
-    if (requests[q].with_prior && prior_) informations[q].diagonal() += prior_information_diagonal_;
+    if (requests[q].with_prior && prior_) informations[q] += prior_information_;
     if (requests[q].targets != nullptr) *requests[q].targets = std::move(targets[q]);
   }
   return informations;

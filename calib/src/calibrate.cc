@@ -282,8 +282,28 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     nonlinear_options.loss = Loss::kNone;
     nonlinear_options.max_iterations = 0;
   }
+  std::vector<std::string> prior_warnings;  // after the observability's, below
+  for (const geo::Term t : config.prior.terms) {
+    if (!free.Contains(t)) {
+      prior_warnings.push_back("the prior on " + std::string(geo::KeyOf(t)) + " (" + config.prior.source +
+                                ") is ignored: " + std::string(geo::KeyOf(t)) + " is not estimated in this run");
+    }
+  }
   NonlinearSummary nonlinear = EstimateNonlinear(whitened, config, seed, nonlinear_options);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
+  for (int i = 0; options.method != Method::kLinear && i < nonlinear.prior_share.size(); ++i) {
+    if (nonlinear.prior_share[i] > options.prior_share_warning) {
+      const geo::Term t = free.term(i);
+      prior_warnings.push_back(
+          "the std of " + std::string(geo::KeyOf(t)) + " is set by its prior (" +
+          (config.prior.On(free).terms.end() !=
+                   std::find(config.prior.On(free).terms.begin(), config.prior.On(free).terms.end(), t)
+               ? config.prior.source
+               : std::string("the default prior")) +
+          "), not measured by this flight: " + Format("%.0f", 100 * nonlinear.prior_share[i]) +
+          " % of its information came from the prior");
+    }
+  }
   if (nonlinear.usable && !nonlinear.converged && nonlinear.failure.empty() &&
       nonlinear_options.max_iterations > 0) {
     nonlinear.failure = "Ceres did not converge within " + std::to_string(options.nonlinear.max_iterations) +
@@ -314,6 +334,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
 
   std::vector<std::string>& warnings = result.warnings;
   warnings = result.observability.warnings;
+  warnings.insert(warnings.end(), prior_warnings.begin(), prior_warnings.end());
   if (!result.nonlinear_failure.empty()) {
     warnings.insert(warnings.begin(),
                     "the nonlinear estimate failed: " + result.nonlinear_failure +

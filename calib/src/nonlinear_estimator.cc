@@ -1,6 +1,7 @@
 #include "eocal/calib/nonlinear_estimator.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace eocal::calib {
@@ -25,6 +26,31 @@ Eigen::MatrixXd CovarianceFromInformation(const Eigen::MatrixXd& information,
   if (rank_deficient != nullptr) *rank_deficient = deficient;
   Eigen::MatrixXd covariance = d.asDiagonal() * scaled_covariance * d.asDiagonal();
   return 0.5 * (covariance + covariance.transpose());  // symmetric to the last bit
+}
+
+Eigen::VectorXd PriorShares(const Eigen::MatrixXd& data_information, const Eigen::MatrixXd& covariance,
+                            const ParameterLayout& layout, double null_space_tolerance) {
+  const int k = layout.size();
+  const Eigen::VectorXd d = layout.TypicalSizes();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(d.asDiagonal() * data_information * d.asDiagonal());
+  const double largest = k ? eigen.eigenvalues().maxCoeff() : 0.0;
+  Eigen::VectorXd null_component = Eigen::VectorXd::Zero(k), data_variance = Eigen::VectorXd::Zero(k);
+  for (int j = 0; j < k; ++j) {
+    const double lambda = eigen.eigenvalues()[j];
+    const Eigen::VectorXd v = eigen.eigenvectors().col(j);
+    if (lambda > null_space_tolerance * largest && lambda > 0) {
+      data_variance += (v.cwiseAbs2() / lambda).cwiseProduct(d.cwiseAbs2());
+    } else {
+      null_component += v.cwiseAbs2();
+    }
+  }
+  Eigen::VectorXd share(k);
+  for (int i = 0; i < k; ++i) {
+    share[i] = null_component[i] > 1e-6 || data_variance[i] <= 0
+                   ? 1.0
+                   : std::clamp(1.0 - covariance(i, i) / data_variance[i], 0.0, 1.0);
+  }
+  return share;
 }
 
 namespace {
@@ -165,7 +191,10 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
   const bool covariance_wanted = summary.usable && options.compute_covariance;
   std::vector<TargetInformation> targets;
   std::vector<Bundle::InformationRequest> requests = {{&kept, false, false}};
-  if (covariance_wanted) requests.push_back({&summary.used, true, true, &targets});
+  if (covariance_wanted) {
+    requests.push_back({&summary.used, true, true, &targets});
+    requests.push_back({&summary.used, true, false});  // the flight's alone: the priors' share
+  }
   const std::vector<Eigen::MatrixXd> informations = bundle.Informations(requests);
   summary.information = informations[0];
   CovarianceFromInformation(summary.information, config.free, options.null_space_tolerance,
@@ -180,6 +209,11 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
           CovarianceFromInformation(information, config.free, options.null_space_tolerance);
       summary.covariance_computed = summary.covariance.allFinite();
       if (!summary.covariance_computed) summary.failure = "the covariance could not be computed";
+      summary.prior_information = bundle.prior_information();
+      if (summary.covariance_computed) {
+        summary.prior_share =
+            PriorShares(informations[2], summary.covariance, config.free, options.null_space_tolerance);
+      }
       for (std::size_t a = 0; summary.covariance_computed && a < targets.size(); ++a) {
         summary.adjusted_targets[a].covariance_enu_m2 = TargetCovariance(targets[a], summary.covariance);
       }

@@ -81,3 +81,27 @@ Eigen::MatrixXd CorrelationOf(const Eigen::MatrixXd& covariance) {
 }
 
 }  // namespace eocal::calib
+
+namespace eocal::calib {
+
+TermPrior TermPrior::On(const ParameterLayout& layout) const {
+  std::vector<int> kept;  // positions in this prior, in layout order
+  TermPrior on;
+  on.source = source;
+  for (const geo::Term t : layout.terms()) {
+    const auto it = std::find(terms.begin(), terms.end(), t);
+    if (it == terms.end()) continue;
+    kept.push_back(static_cast<int>(it - terms.begin()));
+    on.terms.push_back(t);
+  }
+  const int m = static_cast<int>(kept.size());
+  on.mean.resize(m);
+  on.covariance.resize(m, m);
+  for (int a = 0; a < m; ++a) {
+    on.mean[a] = mean[kept[a]];
+    for (int b = 0; b < m; ++b) on.covariance(a, b) = covariance(kept[a], kept[b]);
+  }
+  return on;
+}
+
+}  // namespace eocal::calib

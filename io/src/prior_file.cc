@@ -1,5 +1,7 @@
 #include "eocal/io/prior_file.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,8 +54,40 @@ PriorFile ReadPriorFile(const std::string& path) {
         }
       }
     }
+    if (Eigen::LLT<Eigen::MatrixXd>(r).info() != Eigen::Success) {
+      file.Fail(correlation, "key 'correlation': not positive definite, so no Gaussian has it (the rows "
+                             "contradict each other)");
+    }
     prior.correlation = r;
   }
+  return prior;
+}
+
+PriorFile ReadPriorOrCalibration(const std::string& path) {
+  const YamlFile file(path);
+  const YAML::Node format = file.root()["format"];
+  const std::string kind = format && format.IsScalar() ? format.Scalar().substr(0, format.Scalar().find('/')) : "";
+  if (kind == "eocal-prior") return ReadPriorFile(path);
+  if (kind != kCalibrationKind) {
+    if (!format) file.Fail(file.root(), "missing key 'format': --prior takes a prior or calibration file");
+    file.Fail(format, "key 'format' value '" + format.Scalar() +
+                          "': --prior takes a prior or calibration file (eocal-prior or eocal-calibration)");
+  }
+  const CalibrationFile c = ReadCalibrationFile(path);
+  if (!c.std || c.estimated.empty()) {
+    file.Fail(file.root(), "the calibration has no std of its estimate, so it cannot be a prior");
+  }
+  PriorFile prior;
+  prior.keys = c.estimated;
+  for (const geo::Term t : c.estimated) {
+    geo::At(prior.mean, t) = geo::At(c.values, t);
+    geo::At(prior.std, t) = geo::At(*c.std, t);
+    if (!(geo::At(prior.std, t) > 0)) {
+      file.Fail(file.root()["std"] ? file.root()["std"] : file.root(),
+                "the std of " + std::string(geo::KeyOf(t)) + " is not > 0, so the calibration cannot be a prior");
+    }
+  }
+  if (c.correlation) prior.correlation = *c.correlation;
   return prior;
 }
 

@@ -236,3 +236,61 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+TEST(Prior, ALabPriorOrAnEarlierCalibrationIsApplied_AndTheFileSaysWhatCameFromIt) {
+  TempDir dir;
+  const std::string lab = dir.Write("lab.yaml",
+                                    "format: eocal-prior/1\n"
+                                    "mean: { pos_pitch: -0.2, gimbal_pitch: 0.1 }\n"
+                                    "std: { pos_pitch: 0.0001, gimbal_pitch: 0.0001 }\n");
+  const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                           "--prior", lab, "-o", dir / "c.yaml"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const YAML::Node file = YAML::LoadFile(dir / "c.yaml");
+  const YAML::Node pitch = file["priors"]["terms"]["pos_pitch"];
+  EXPECT_EQ(pitch["prior"].as<std::string>(), "file");
+  EXPECT_DOUBLE_EQ(pitch["prior_mean"].as<double>(), -0.2);
+  // A prior 100x tighter than the flight: it sets the estimate and the std.
+  EXPECT_NEAR(pitch["posterior"].as<double>(), -0.2, 3e-4);
+  EXPECT_GT(pitch["prior_share"].as<double>(), 0.99);
+  EXPECT_EQ(file["priors"]["terms"]["pos_yaw"]["prior"].as<std::string>(), "default");
+  EXPECT_LT(file["priors"]["terms"]["pos_roll"]["prior_share"].as<double>(), 1e-3);
+  EXPECT_EQ(file["priors"]["source"].as<std::string>(), lab);
+  EXPECT_TRUE(file["inputs"]["prior"]["sha256"]);
+  EXPECT_THAT(r.out, HasSubstr("the std of pos_pitch is set by its prior (" + lab + ")"));
+
+  // The calibration just written as the prior of the next: its estimate,
+  // std and correlation.
+  const auto again = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                               "--prior", dir / "c.yaml", "-o", dir / "d.yaml"});
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  const YAML::Node next = YAML::LoadFile(dir / "d.yaml");
+  EXPECT_EQ(next["priors"]["terms"]["pos_yaw"]["prior"].as<std::string>(), "file");
+  EXPECT_DOUBLE_EQ(next["priors"]["terms"]["pos_yaw"]["prior_std"].as<double>(),
+                   file["std"]["pos_yaw"].as<double>());
+}
+
+TEST(Prior, APriorThatIsNoGaussianOrNotAPriorIsBadInput) {
+  TempDir dir;
+  const std::string bad = dir.Write("bad.yaml",
+                                    "format: eocal-prior/1\n"
+                                    "mean: { pos_yaw: 0, gimbal_azimuth: 0, pos_roll: 0 }\n"
+                                    "std: { pos_yaw: 0.1, gimbal_azimuth: 0.1, pos_roll: 0.1 }\n"
+                                    "correlation: [[1, 0.9, -0.9], [0.9, 1, 0.9], [-0.9, 0.9, 1]]\n");
+  const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                           "--prior", bad, "-o", dir / "c.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr(bad + ":4:14: key 'correlation': not positive definite"));
+  const auto noise = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                               "--prior", std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "-o",
+                               dir / "c.yaml"});
+  EXPECT_EQ(noise.exit_status, 2);
+  EXPECT_THAT(noise.err, HasSubstr("--prior takes a prior or calibration file"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
+}
+
+}  // namespace
+}  // namespace eocal

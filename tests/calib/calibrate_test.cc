@@ -111,8 +111,12 @@ TEST_F(Calibrate, TheResultDoesNotDependOnTheNumberOfThreads) {
   // and two threads really share them; half the terms free, so the solve,
   // the information and the model check of the rest all run. Equality is exact:
   // the chunks' partial sums are added in the same order on any thread count.
+  // The point is surveyed to 0.5 m, so the bundle adjusts it: the Schur
+  // path, whose elimination Ceres could thread in any order, too.
+  ControlPoint surveyed = cp_;
+  surveyed.sigma_m = 0.5;
   const CalibrationProblem problem = testing::MakeProblem(
-      cp_, testing::EveryTermPoses(frame_, /*per_line=*/800, /*per_orbit=*/400), testing::EveryTermTruth(),
+      surveyed, testing::EveryTermPoses(frame_, /*per_line=*/800, /*per_orbit=*/400), testing::EveryTermTruth(),
       testing::ModernNoise(), 23);
   ASSERT_GT(problem.observations.size(), 3u * 4096u);
   CalibrateOptions options;
@@ -125,6 +129,8 @@ TEST_F(Calibrate, TheResultDoesNotDependOnTheNumberOfThreads) {
   options.nonlinear.num_threads = 2;
   const CalibrationResult two = eocal::calib::Calibrate(problem, options);
   ASSERT_TRUE(one.nonlinear && two.nonlinear);
+  ASSERT_EQ(one.nonlinear_summary->adjusted_targets.size(), 1u);
+  EXPECT_EQ(one.nonlinear_summary->target_offsets, two.nonlinear_summary->target_offsets);
   EXPECT_EQ(one.nonlinear->values, two.nonlinear->values);
   EXPECT_EQ(one.nonlinear->covariance, two.nonlinear->covariance);
   ASSERT_EQ(one.nonlinear_summary->outliers.size(), two.nonlinear_summary->outliers.size());

@@ -162,8 +162,13 @@ class Bundle {
   void SetExcluded(const std::vector<bool>& excluded);
   std::vector<bool> excluded() const { return std::vector<bool>(excluded_.begin(), excluded_.end()); }
 
+  /// The information of the priors on the free terms (1 / internal unit^2):
+  /// the user's (SensorConfig::prior) on the terms it covers, the default
+  /// (BundleOptions::default_prior_sizes) on the others.
+  const Eigen::MatrixXd& prior_information() const { return prior_information_; }
+
   /// Levenberg-Marquardt from the current values, over the observations
-  /// not excluded, with the loss and the default prior.
+  /// not excluded, with the loss and the priors.
   BundleSolveReport Solve();
 
   /// Every observation's squared whitened residual |r|^2 (its chi-square,
@@ -229,7 +234,7 @@ class Bundle {
   std::vector<const SightingCost*> cost_of_;      // per sighting
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::CostFunction> prior_;
-  Eigen::VectorXd prior_information_diagonal_;  // 1 / sigma^2 of the default prior
+  Eigen::MatrixXd prior_information_;  // of the default and the user's priors, over the free terms
   std::vector<char> excluded_;  // read by the costs: char, not vector<bool>'s bits
   std::unique_ptr<ceres::Problem> ceres_problem_;  // built on the first Solve
   std::string failure_;

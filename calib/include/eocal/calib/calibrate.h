@@ -57,6 +57,10 @@ struct CalibrateOptions {
   /// check also runs on every sighting with the plain loss, so that a
   /// missing term is named even when the rejection hid its sightings.
   double model_failure_share = 0.2;
+  /// A term whose share of information from its prior (NonlinearSummary::
+  /// prior_share) exceeds this gets a warning: its std is the prior's, not
+  /// the flight's.
+  double prior_share_warning = 0.5;
   LinearOptions linear;
   /// nonlinear.num_threads is also the thread count of every other pass
   /// over the sightings (covariances, validation, the model check).

@@ -93,6 +93,12 @@ struct NonlinearSummary {
   /// Whitened information sum J_i^T J_i over the sightings kept, without the
   /// loss and the prior: the Fisher information of this geometry and noise.
   Eigen::MatrixXd information;
+  /// The information of the priors (the user's and the default), and each
+  /// free term's share of its information that came from them rather than
+  /// the flight: 1 - var(with priors) / var(the flight alone), 1 where the
+  /// flight alone does not determine the term (PriorShares).
+  Eigen::MatrixXd prior_information;
+  Eigen::VectorXd prior_share;
   /// A-posteriori variance factor: the kept sightings' whitened squared
   /// residuals, with the adjusted points' survey priors' (|shift / sigma|^2),
   /// over their degrees of freedom (3 n - free terms: each point's three
@@ -127,6 +133,14 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
 NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings>& sightings,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options = {});
+
+/// Each term's share of its information that came from the prior: 1 -
+/// covariance(k, k) / C_data(k, k), C_data the inverse of `data_information`
+/// (scaled as CovarianceFromInformation does); 1 for a term with a
+/// component in the data's null space (the flight alone leaves it
+/// undetermined), 0 when the prior adds nothing.
+Eigen::VectorXd PriorShares(const Eigen::MatrixXd& data_information, const Eigen::MatrixXd& covariance,
+                            const ParameterLayout& layout, double null_space_tolerance);
 
 /// The covariance of the free terms of `layout` from their information
 /// (internal units): the pseudo-inverse of the information scaled by each

@@ -52,6 +52,19 @@ class ParameterLayout {
   std::array<int, geo::kNumTerms> index_;
 };
 
+/// A Gaussian prior on some of the terms: a lab calibration, or an earlier
+/// flight's estimate (INTERFACE.md section 5, `--prior`).
+struct TermPrior {
+  std::vector<geo::Term> terms;  ///< the keys it covers, in the order of mean and covariance
+  Eigen::VectorXd mean;          ///< internal units
+  Eigen::MatrixXd covariance;    ///< internal units^2, positive definite
+  std::string source;            ///< where it came from, for the file and the messages
+  /// The prior on the terms of `layout` it covers: the marginal (the
+  /// sub-vector and sub-matrix, a Gaussian's marginal), ordered as `layout`.
+  TermPrior On(const ParameterLayout& layout) const;
+  bool empty() const { return terms.empty(); }
+};
+
 /// What a calibration estimates and from where it starts.
 struct SensorConfig {
   /// The estimated terms (default: the paper's five angles).
@@ -60,6 +73,10 @@ struct SensorConfig {
   /// the free ones start there (the paper's angles start from the linear
   /// estimate instead, when it is computed).
   geo::SensorVector values = geo::SensorVector::Zero();
+  /// A prior on some of the estimated terms (none by default). The terms it
+  /// covers get no default prior (BundleOptions::default_prior_sizes): theirs
+  /// is this one.
+  TermPrior prior;
 };
 
 /// The square roots of the covariance's diagonal, as a SensorVector over

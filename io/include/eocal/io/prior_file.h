@@ -35,6 +35,12 @@ struct PriorFile {
 /// other than 1, not symmetric).
 PriorFile ReadPriorFile(const std::string& path);
 
+/// The prior `calibrate --prior FILE` takes: an eocal-prior/1 file as read,
+/// or a calibration file's estimate (its `estimated` keys, their values,
+/// std and correlation; a correlation of identity when the file has none).
+/// Throws InputError for any other file, or a calibration without std.
+PriorFile ReadPriorOrCalibration(const std::string& path);
+
 /// Every term's value (internal units) from a calibration file (format 1 or
 /// 2), a prior file (its means; other terms 0) or a simulation truth, by its
 /// `format`. Throws InputError for any other file, as each reader does.
