@@ -109,8 +109,14 @@ TEST(Limits, TenMillionRowsStreamInBoundedMemory) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("geolocated 10000000 sightings"));
   // Two 8192-row batches and fixed buffers: tens of MiB, whatever the size
-  // (the input alone is 390 MB).
+  // (the input alone is 390 MB). Under AddressSanitizer freed memory is held
+  // in its quarantine (256 MiB by default, quarantine_size_mb) before reuse,
+  // so there the bound is that much higher: still independent of the rows.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr long kBoundKib = (128 + 256) * 1024;
+#else
   constexpr long kBoundKib = 128 * 1024;
+#endif
   EXPECT_LT(r.max_rss_kib, kBoundKib);
   EXPECT_GT(std::filesystem::file_size(dir / "t.csv"), std::filesystem::file_size(m));
 }
