@@ -52,9 +52,12 @@ int RunSimulate(const SimulateOptions& options) {
     rows.push_back(std::move(m));
     (flight.for_validation[i] ? validate_routes : solve_routes).insert(o.route);
   }
+  // The control points as surveyed (a point with sigma_m is off by its
+  // survey error); the truth file keeps where they are.
   std::vector<io::ControlPoint> points;
-  for (const geo::ScenarioPoint& p : scenario.control_points) {
-    points.push_back({p.id, p.position, p.sigma_m, 0});
+  for (std::size_t k = 0; k < scenario.control_points.size(); ++k) {
+    const geo::ScenarioPoint& p = scenario.control_points[k];
+    points.push_back({p.id, noisy.problem.control_points[k].position, p.sigma_m, 0});
   }
   const std::string dir = options.output_dir;
   io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);
@@ -72,6 +75,21 @@ int RunSimulate(const SimulateOptions& options) {
   extra["outliers"]["lines"] = YAML::Node(YAML::NodeType::Sequence);
   for (const std::size_t i : noisy.outliers) {
     extra["outliers"]["lines"].push_back(noisy.problem.observations[i].line);
+  }
+  // Where the control points are, and what their surveys (the file) got wrong.
+  extra["control_points"] = YAML::Node(YAML::NodeType::Sequence);
+  for (std::size_t k = 0; k < scenario.control_points.size(); ++k) {
+    const geo::ScenarioPoint& p = scenario.control_points[k];
+    const Eigen::Vector3d& e = noisy.survey_errors_enu_m[k];
+    YAML::Node node;
+    node["id"] = p.id;
+    node["lat_deg"] = io::FormatDouble(p.position.lat_rad * geo::kDegPerRad);
+    node["lon_deg"] = io::FormatDouble(p.position.lon_rad * geo::kDegPerRad);
+    node["height_m"] = io::FormatDouble(p.position.height_m);
+    node["survey_error_east_m"] = io::FormatDouble(e.x());
+    node["survey_error_north_m"] = io::FormatDouble(e.y());
+    node["survey_error_up_m"] = io::FormatDouble(e.z());
+    extra["control_points"].push_back(node);
   }
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);

@@ -259,6 +259,17 @@ NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenar
       noisy.outliers.push_back(i);
     }
   }
+  // The surveys: the sightings are of the true points, the file holds
+  // where the survey put them.
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (ControlPoint& p : noisy.problem.control_points) {
+    Eigen::Vector3d error = Eigen::Vector3d::Zero();
+    if (p.sigma_m > 0) {
+      for (int k = 0; k < 3; ++k) error[k] = p.sigma_m * normal(rng);
+      p.position = geo::GeodeticFromEcef(geo::EnuFrame(p.position).EcefFromEnu(error));
+    }
+    noisy.survey_errors_enu_m.push_back(error);
+  }
   return noisy;
 }
 

@@ -116,6 +116,27 @@ TEST(AddMeasurementNoise, TheOutlierModelShortensTheStatedFractionOfRangesByTheS
   }
 }
 
+TEST(AddMeasurementNoise, APointSurveyedWithASigmaIsOffByAFreshDrawOfItEachTime) {
+  // The file's point is the truth plus the drawn error (ENU), a point with
+  // no sigma is exact, and over 400 draws each axis spreads by sigma
+  // (sample std within 4 x 1/sqrt(2 x 400) = 14 %).
+  geo::Scenario s = OneLine(10);
+  ASSERT_FALSE(s.control_points.empty());
+  s.control_points[0].sigma_m = 1.5;
+  const SimulatedFlight flight = FlyScenario(s, 5);
+  const geo::EnuFrame truth(flight.problem.control_points[0].position);
+  Eigen::Vector3d sq = Eigen::Vector3d::Zero();
+  constexpr int kDraws = 400;
+  for (int d = 0; d < kDraws; ++d) {
+    std::mt19937_64 rng(100 + d);
+    const NoisyFlight noisy = AddMeasurementNoise(flight, s, rng);
+    const Eigen::Vector3d surveyed = truth.EnuFromEcef(geo::EcefFromGeodetic(noisy.problem.control_points[0].position));
+    EXPECT_LT((surveyed - noisy.survey_errors_enu_m[0]).norm(), 1e-6);
+    sq += surveyed.cwiseAbs2() / kDraws;
+  }
+  for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(std::sqrt(sq[axis]), 1.5, 0.14 * 1.5) << axis;
+}
+
 TEST(FlyScenario, TheAttitudesRandomPartHasTheStatedSpread) {
   // A long line, sightings a correlation time apart: the reported roll's
   // sample std is its sigma within sampling error (n = 400: 3.5 % per sd).

@@ -12,6 +12,8 @@
 #include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/chi_square.h"
+#include "eocal/calib/monte_carlo.h"
+#include "eocal/io/scenario_file.h"
 
 namespace eocal::calib {
 namespace {
@@ -126,6 +128,31 @@ TEST_F(SurveyUncertainty, TheAdjustedPointsShiftIsTheSurveyErrorWithinItsStd) {
 TEST_F(SurveyUncertainty, AnExactlySurveyedPointIsNotAdjusted) {
   const Trial t = RunTrial(0.0, 0);
   EXPECT_TRUE(t.adjusted.empty());
+}
+
+}  // namespace
+}  // namespace eocal::calib
+
+namespace eocal::calib {
+namespace {
+
+TEST(SurveyUncertaintyMonteCarlo, EveryTrialDrawsItsSurveyAndTheReported95RegionHolds95Percent) {
+  // The paper's flight at today's noise, its four points surveyed to 2 m:
+  // each trial draws fresh survey errors (AddMeasurementNoise), and the
+  // Huber estimate's reported covariance is judged by its coverage. 300
+  // trials: the coverage's standard error is sqrt(0.95 x 0.05 / 300) = 1.3 %,
+  // so +/- 4.5 % is 3.5 of them; the mean Mahalanobis^2 of 5 terms has a
+  // standard error of sqrt(10 / 300) = 0.18, and +/- 0.8 is 4.4 of them.
+  geo::Scenario scenario = io::ReadScenarioFile(std::string(EOCAL_SOURCE_DIR) + "/examples/paper_flight.yaml");
+  scenario.noise = testing::ModernNoise();
+  for (geo::ScenarioPoint& p : scenario.control_points) p.sigma_m = 2.0;
+  MonteCarloOptions options;
+  options.trials = 300;
+  options.seed = 5;
+  options.convergence_points = 0;
+  const MonteCarloSummary summary = RunMonteCarlo(scenario, options);
+  EXPECT_NEAR(summary.huber_reported.coverage_95, 0.95, 0.045);
+  EXPECT_NEAR(summary.huber_reported.mean_mahalanobis2, 5.0, 0.8);
 }
 
 }  // namespace

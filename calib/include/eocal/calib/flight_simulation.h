@@ -29,10 +29,18 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed);
 /// One noisy copy of a flight: the scenario's noise on every measurement
 /// and its outlier model on the ranges.
 struct NoisyFlight {
+  /// The sightings with noise, and the control points as surveyed: a point
+  /// with sigma_m > 0 is where a survey of that sigma put it (the truth plus
+  /// a fresh N(0, sigma^2) per axis, east-north-up), as a user's file has it.
   CalibrationProblem problem;
   std::vector<std::size_t> outliers;  ///< observations whose range was shortened
+  /// Per control point: its survey error (surveyed minus true, m ENU).
+  std::vector<Eigen::Vector3d> survey_errors_enu_m;
 };
 
+/// The flight's sightings with the scenario's noise and outliers, and its
+/// control points with their survey errors, drawn from `rng` (the noise
+/// first, then the surveys, so that points without a sigma draw nothing).
 NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenario& scenario,
                                 std::mt19937_64& rng);
 
