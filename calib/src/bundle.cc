@@ -225,10 +225,12 @@ BundleSolveReport Bundle::Solve() {
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.num_threads = options_.num_threads;
   // Ceres' Schur eliminator adds the points' contributions to the reduced
-  // system from several threads in whatever order they finish: the same run
-  // twice would differ in the last bits. One thread keeps every result a
-  // function of the inputs alone (eocal's own passes stay threaded).
-  if (!adjusted_targets_.empty()) solver_options.num_threads = 1;
+  // system from several threads (one per point's rows) in whatever order
+  // they finish: with two points or more the same run twice would differ in
+  // the last bits. One thread then keeps every result a function of the
+  // inputs alone (eocal's own passes stay threaded); with one point there is
+  // one writer, and Ceres keeps its threads.
+  if (adjusted_targets_.size() > 1) solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.function_tolerance = options_.function_tolerance;

@@ -273,3 +273,26 @@ TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+TEST(CalibrateEndToEnd, TheSameInputsGiveTheSameFileByteForByte) {
+  // The example flight's two control points are surveyed (sigma_m 0.2 m),
+  // so the bundle adjusts both: Ceres' Schur elimination, threaded, would
+  // add their rows in either order and the files would differ in the last
+  // digits (seen before the bundle kept it to one thread).
+  testing::TempDir dir;
+  std::string first;
+  for (int run = 0; run < 4; ++run) {
+    const auto r = testing::RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                                      kControlPoints, "--threads", "2", "-o", dir / "c.yaml"});
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const std::string file = testing::ReadFile(dir / "c.yaml");
+    if (run == 0) first = file;
+    EXPECT_EQ(file, first) << "run " << run;
+  }
+}
+
+}  // namespace
+}  // namespace eocal
