@@ -12,7 +12,10 @@ target_link_libraries(make_bench_measurements PRIVATE eocal::geo eocal::io eocal
 add_executable(bench_calibrate bench_calibrate.cc)
 target_link_libraries(bench_calibrate PRIVATE eocal::calib eocal::io benchmark::benchmark_main eocal_warnings)
 target_compile_definitions(bench_calibrate PRIVATE EOCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_flight.h shares the tests' synthetic flights' noise (tests/calib/synthetic.h).
+target_include_directories(bench_calibrate PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # Writes a calibration flight of N sightings for timing the whole process.
 add_executable(make_bench_calibration make_bench_calibration.cc)
 target_link_libraries(make_bench_calibration PRIVATE eocal::calib eocal::io eocal_warnings)
+target_include_directories(make_bench_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 
+#include "calib/synthetic.h"
 #include "eocal/calib/problem.h"
 #include "eocal/calib/simulation.h"
 #include "eocal/geo/wgs84.h"
@@ -17,18 +18,8 @@ namespace eocal::bench {
 
 using geo::kRadPerDeg;
 
-/// Today's instruments' noise (examples/noise_modern.yaml).
-inline geo::SightingNoise ModernNoise() {
-  geo::SightingNoise n;
-  n.lat_rad = 2.7e-7 * kRadPerDeg;
-  n.lon_rad = 3.8e-7 * kRadPerDeg;
-  n.height_m = 0.05;
-  n.roll_rad = n.pitch_rad = 0.005 * kRadPerDeg;
-  n.yaw_rad = 0.008 * kRadPerDeg;
-  n.gimbal_azimuth_rad = n.gimbal_pitch_rad = 0.003 * kRadPerDeg;
-  n.range_m = 0.5;
-  return n;
-}
+/// Today's instruments' noise (examples/noise_modern.yaml): the tests' own.
+using calib::testing::ModernNoise;
 
 /// Every term non-zero, at plausible sizes.
 inline geo::SensorVector EveryTermTruth() {
