@@ -1,6 +1,7 @@
 // eocal calibrate --measurements M.csv --control-points G.csv -o calibration.yaml
 //                 [--method linear|nonlinear|both] [--loss none|huber|cauchy]
 //                 [--holdout-routes L4,L5] [--noise noise.yaml]
+//                 [--tie-targets [--targets-out T.csv]] [--geojson map.geojson]
 
 #include <cmath>
 #include <cstdio>
@@ -21,7 +22,9 @@
 #include "eocal/io/file_digest.h"
 #include "eocal/io/geojson_writer.h"
 #include "eocal/geo/geolocator.h"
+#include "eocal/geo/input_error.h"
 #include "eocal/io/noise_file.h"
+#include "eocal/io/targets_file.h"
 #include "model_check_output.h"
 #include "solve_options.h"
 #include "eocal/io/number.h"
@@ -32,9 +35,21 @@ namespace eocal::apps {
 namespace {
 
 struct CalibrateCommandOptions : SolveOptions {
-  std::string measurements_path, control_points_path, output_path, geojson_path;
+  std::string measurements_path, control_points_path, output_path, geojson_path, targets_path;
   bool ignore_unknown_targets = false;
+  bool tie_targets = false;
 };
+
+// Each target's position after the solve: a control point's surveyed (or
+// adjusted) one, a tie target's solved one, a tie target left out's placed
+// one (the sightings' mean with the seed).
+std::vector<geo::Geodetic> SolvedPositions(const CalibrationInputs& in, const calib::CalibrationResult& r) {
+  std::vector<geo::Geodetic> at;
+  for (const calib::ControlPoint& p : in.problem.control_points) at.push_back(p.position);
+  for (const calib::TiePlacement& t : r.tie_placements) at[t.target] = t.position;
+  for (const calib::TieTarget& t : r.tie_targets) at[t.target] = t.position;
+  return at;
+}
 
 // The paper's five angles of `values`, in degrees.
 YAML::Node AnglesDeg(const geo::SensorVector& values) {
@@ -118,7 +133,11 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
                   const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
   std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
   if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
-  std::cout << " (" << in.problem.control_points.size() << " control points)\n\n";
+  std::cout << " (" << in.problem.control_points.size() - in.tie_targets << " control points";
+  if (in.tie_targets > 0) {
+    std::cout << ", " << r.tie_targets.size() << " of " << in.tie_targets << " tie targets solved for";
+  }
+  std::cout << ")\n\n";
   std::printf("  %-24s", "term (unit)");
   if (r.linear) std::printf("  %-26s", "      linear +/- 1 sigma");
   if (r.nonlinear) std::printf("  %s", "   nonlinear +/- 1 sigma");
@@ -148,10 +167,12 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
       }
       std::printf("\n");
     }
-    if (!r.nonlinear_summary->adjusted_targets.empty()) {
+    const std::size_t adjusted_points = r.nonlinear_summary->adjusted_targets.size() - r.tie_targets.size();
+    if (adjusted_points > 0) {
       std::printf("\n  control points adjusted (survey sigma > 0): shift from the survey +/- 1 sigma (m)\n");
       std::printf("  %-12s %22s %22s %22s\n", "id", "east", "north", "up");
       for (const calib::AdjustedTarget& t : r.nonlinear_summary->adjusted_targets) {
+        if (in.problem.control_points[t.target].tie) continue;
         std::printf("  %-12s", in.problem.control_points[t.target].id.c_str());
         for (int k = 0; k < 3; ++k) {
           std::printf("   %8.3f +/- %-8.3f", t.shift_enu_m[k], std::sqrt(t.covariance_enu_m2(k, k)));
@@ -159,12 +180,31 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
         std::printf("\n");
       }
     }
+    if (!r.tie_targets.empty()) {
+      std::printf("\n  tie targets: position, 1-sigma east, north, up (m), sightings (outliers)%s\n",
+                  r.tie_targets.size() > 12 ? "; the first 12, all are in the calibration file" : "");
+      for (std::size_t k = 0; k < r.tie_targets.size() && k < 12; ++k) {
+        const calib::TieTarget& t = r.tie_targets[k];
+        std::printf("  %-12s %13.8f deg %14.8f deg %9.2f m   %7.3f %7.3f %7.3f   %zu (%zu)\n",
+                    in.problem.control_points[t.target].id.c_str(), t.position.lat_rad * geo::kDegPerRad,
+                    t.position.lon_rad * geo::kDegPerRad, t.position.height_m, std::sqrt(t.covariance_enu_m2(0, 0)),
+                    std::sqrt(t.covariance_enu_m2(1, 1)), std::sqrt(t.covariance_enu_m2(2, 2)), t.sightings,
+                    t.outliers);
+      }
+    }
     std::fflush(stdout);
   }
   const calib::EstimateReport& chosen = r.chosen();
-  std::cout << "\nfit on the solve set, " << r.chosen_method() << " estimate:\n"
-            << StatisticsTable(r.fit_before, chosen.fit_after);
-  if (!r.holdout_set.empty()) {
+  if (chosen.fit_after.n == 0) {
+    std::cout << "\nfit on the solve set: no sighting of a control point, nothing to compare with\n";
+  } else {
+    std::cout << "\nfit on the solve set" << (in.tie_targets > 0 ? " (the control points' sightings)" : "") << ", "
+              << r.chosen_method() << " estimate:\n"
+              << StatisticsTable(r.fit_before, chosen.fit_after);
+  }
+  if (!r.holdout_set.empty() && chosen.holdout_after.n == 0) {
+    std::cout << "\nheld-out routes: no sighting of a control point, nothing to validate against\n";
+  } else if (!r.holdout_set.empty()) {
     std::cout << "\nheld-out routes";
     for (const std::string& route : options.holdout_routes) std::cout << " " << route;
     std::cout << ", " << r.chosen_method() << " estimate:\n"
@@ -191,12 +231,23 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
               const calib::CalibrationResult& r) {
   io::GeoJsonWriter map(path);
   for (const calib::ControlPoint& p : in.problem.control_points) {
+    if (p.tie) continue;
     map.AddPoint(p.position, {{"kind", "control_point"}, {"id", p.id}, {"sigma_m", p.sigma_m}});
   }
+  for (const calib::TieTarget& t : r.tie_targets) {
+    map.AddPoint(t.position, {{"kind", "tie_target"},
+                              {"id", in.problem.control_points[t.target].id},
+                              {"std_east_m", std::sqrt(t.covariance_enu_m2(0, 0))},
+                              {"std_north_m", std::sqrt(t.covariance_enu_m2(1, 1))},
+                              {"std_up_m", std::sqrt(t.covariance_enu_m2(2, 2))},
+                              {"sightings", t.sightings}});
+  }
+  const std::vector<geo::Geodetic> positions = SolvedPositions(in, r);
   std::vector<geo::EnuFrame> frames;
-  for (const calib::ControlPoint& p : in.problem.control_points) frames.emplace_back(p.position);
-  std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out);
+  for (const geo::Geodetic& p : positions) frames.emplace_back(p);
+  std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out), solved(held_out);
   for (const std::size_t i : r.holdout_set) held_out[i] = true;
+  for (const std::size_t i : r.solve_set) solved[i] = true;
   for (const calib::Outlier& o : r.nonlinear_summary->outliers) outlier[o.observation] = true;
   const geo::Geolocator before(geo::SensorVector::Zero());
   const geo::Geolocator after(r.chosen().values);
@@ -210,7 +261,7 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
           {"row", o.line},
           {"target_id", in.problem.control_points[o.control_point].id},
           {"error_m", frames[o.control_point].EnuFromEcef(t).norm()},
-          {"set", held_out[i] ? "holdout" : "solve"},
+          {"set", held_out[i] ? "holdout" : solved[i] ? "solve" : "left_out"},
           {"outlier", outlier[i]}};
       if (!o.route.empty()) properties["route"] = o.route;
       map.AddPoint(geo::GeodeticFromEcef(t), properties);
@@ -256,6 +307,7 @@ YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::Nonlinea
   YAML::Node list(YAML::NodeType::Sequence);
   for (const calib::AdjustedTarget& t : s.adjusted_targets) {
     const calib::ControlPoint& cp = in.problem.control_points[t.target];
+    if (cp.tie) continue;
     const geo::Geodetic g = geo::GeodeticFromEcef(geo::EnuFrame(cp.position).EcefFromEnu(t.shift_enu_m));
     YAML::Node node;
     node["id"] = cp.id;
@@ -268,6 +320,50 @@ YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::Nonlinea
       node[std::string("std_") + axes[k] + "_m"] = io::FormatDouble(std::sqrt(t.covariance_enu_m2(k, k)));
     }
     node["survey_sigma_m"] = io::FormatDouble(cp.sigma_m);
+    list.push_back(node);
+  }
+  return list;
+}
+
+// The tie targets solved for: position, 1-sigma east, north, up (marginal
+// over the calibration), sightings (INTERFACE.md section 5).
+std::vector<io::TargetRow> TargetRows(const CalibrationInputs& in, const calib::CalibrationResult& r) {
+  std::vector<io::TargetRow> rows;
+  for (const calib::TieTarget& t : r.tie_targets) {
+    rows.push_back({in.problem.control_points[t.target].id, t.position,
+                    t.covariance_enu_m2.diagonal().cwiseSqrt(), t.sightings, t.outliers});
+  }
+  return rows;
+}
+
+YAML::Node TieTargetsYaml(const std::vector<io::TargetRow>& rows) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const io::TargetRow& t : rows) {
+    YAML::Node node;
+    node["id"] = t.id;
+    node["lat_deg"] = io::FormatDouble(t.position.lat_rad * geo::kDegPerRad);
+    node["lon_deg"] = io::FormatDouble(t.position.lon_rad * geo::kDegPerRad);
+    node["height_m"] = io::FormatDouble(t.position.height_m);
+    node["std_east_m"] = io::FormatDouble(t.std_enu_m.x());
+    node["std_north_m"] = io::FormatDouble(t.std_enu_m.y());
+    node["std_up_m"] = io::FormatDouble(t.std_enu_m.z());
+    node["sightings"] = t.sightings;
+    node["outliers"] = t.outliers;
+    list.push_back(node);
+  }
+  return list;
+}
+
+// The tie targets left out, each with why: nothing is dropped unsaid.
+YAML::Node LeftOutYaml(const CalibrationInputs& in, const calib::CalibrationResult& r) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const calib::TiePlacement& t : r.tie_placements) {
+    if (t.left_out.empty()) continue;
+    YAML::Node node;
+    node["id"] = in.problem.control_points[t.target].id;
+    node["sightings"] = t.sightings;
+    node["spread_deg"] = io::FormatDouble(t.spread_deg);
+    node["reason"] = t.left_out;
     list.push_back(node);
   }
   return list;
@@ -324,8 +420,13 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     extra["solver"] = r.nonlinear_summary->solver_report;
     extra["rejection_rounds"] = r.nonlinear_summary->rejection_rounds;
   }
-  if (r.nonlinear && !r.nonlinear_summary->adjusted_targets.empty()) {
+  if (r.nonlinear && r.nonlinear_summary->adjusted_targets.size() > r.tie_targets.size()) {
     extra["control_points_adjusted"] = AdjustedPointsYaml(in, *r.nonlinear_summary);
+  }
+  if (in.tie_targets > 0) {
+    extra["tie_targets"] = TieTargetsYaml(TargetRows(in, r));
+    const YAML::Node left_out = LeftOutYaml(in, r);
+    if (left_out.size() > 0) extra["tie_targets_left_out"] = left_out;
   }
   if (r.nonlinear) extra["priors"] = PriorsYaml(*r.nonlinear_summary, calibrate);
   if (r.model_check) extra["model_check"] = ModelCheckYaml(*r.model_check);
@@ -348,7 +449,9 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
     if (r.nonlinear) extra["holdout"]["nonlinear"] = StatisticsYaml(r.nonlinear->holdout_after);
   }
   extra["inputs"]["measurements"] = InputYaml(in.measurements_path, in.measurement_rows, digests);
-  extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows, digests);
+  if (!in.control_points_path.empty()) {
+    extra["inputs"]["control_points"] = InputYaml(in.control_points_path, in.control_point_rows, digests);
+  }
   if (!options.noise_path.empty()) extra["inputs"]["noise"] = InputYaml(options.noise_path, 0, digests);
   if (!options.model_path.empty()) extra["inputs"]["model"] = InputYaml(options.model_path, 0, digests);
   if (!options.prior_path.empty()) extra["inputs"]["prior"] = InputYaml(options.prior_path, 0, digests);
@@ -358,6 +461,7 @@ YAML::Node ExtraKeys(const CalibrationInputs& in, const calib::CalibrationResult
   extra["options"]["loss_scale"] = io::FormatDouble(options.loss_scale);
   extra["options"]["holdout_routes"] = YAML::Node(YAML::NodeType::Sequence);
   for (const std::string& route : options.holdout_routes) extra["options"]["holdout_routes"].push_back(route);
+  extra["options"]["tie_targets"] = options.tie_targets;
   extra["options"]["estimate"] = EstimateAuto(options) ? std::string("auto") : calibrate.sensor.free.Keys();
   extra["options"]["default_prior"] =
       io::FormatDouble(calibrate.nonlinear.default_prior_sizes) +
@@ -406,9 +510,16 @@ std::string AutoEstimateTable(const calib::AutoEstimate& a) {
 }
 
 int RunCalibrate(const CalibrateCommandOptions& options) {
-  std::vector<std::string> inputs = {options.measurements_path, options.control_points_path};
+  if (options.control_points_path.empty() && !options.tie_targets) {
+    throw InputError("--control-points is required (or --tie-targets, for a flight of tie targets alone)");
+  }
+  if (!options.targets_path.empty() && !options.tie_targets) {
+    throw InputError("--targets-out writes the tie targets: it needs --tie-targets");
+  }
+  std::vector<std::string> inputs = {options.measurements_path};
+  if (!options.control_points_path.empty()) inputs.push_back(options.control_points_path);
   for (const std::string& path : InputPathsOf(options)) inputs.push_back(path);
-  for (const std::string& output : {options.output_path, options.geojson_path}) {
+  for (const std::string& output : {options.output_path, options.geojson_path, options.targets_path}) {
     if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
   }
   calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
@@ -417,6 +528,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   const CalibrationInputs in = ReadCalibrationInputs(
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,
+       .tie_targets = options.tie_targets,
        .motion_required_by = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values)});
   std::optional<calib::AutoEstimate> automatic;
   if (EstimateAuto(options)) {
@@ -429,11 +541,15 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
   io::WriteCalibrationFile(options.output_path, file, extra);
   if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
+  if (!options.targets_path.empty()) io::WriteTargets(options.targets_path, TargetRows(in, r));
   if (automatic) std::cout << AutoEstimateTable(*automatic) << "\n";
   PrintSummary(in, r, file, options);
   if (!options.geojson_path.empty()) {
     std::cout << "map of the control points and targets written to " << options.geojson_path
               << " (GeoJSON)\n";
+  }
+  if (!options.targets_path.empty()) {
+    std::cout << r.tie_targets.size() << " tie targets written to " << options.targets_path << "\n";
   }
   if (!r.nonlinear_failure.empty()) {
     std::cout.flush();
@@ -457,14 +573,22 @@ Command AddCalibrateCommand(CLI::App& app) {
   sub->add_option("--measurements", options->measurements_path,
                   "measurements CSV; target_id names the control point of each sighting")
       ->required();
-  sub->add_option("--control-points", options->control_points_path, "control-points CSV")
-      ->required();
+  sub->add_option("--control-points", options->control_points_path,
+                  "control-points CSV (required unless --tie-targets)");
   sub->add_option("-o,--output", options->output_path, "calibration YAML to write (atomically)")
       ->required();
   AddSolveOptions(sub, *options);
-  sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
+  CLI::Option* ignore = sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
                "skip sightings whose target_id names no control point (counted in the warnings) "
                "instead of refusing the file");
+  sub->add_flag("--tie-targets", options->tie_targets,
+                "a target_id that names no control point is a tie target: an unsurveyed feature whose "
+                "position is solved for with the calibration (it needs 2 or more sightings from lines of "
+                "sight 20 deg apart; one that has not is left out with a warning)")
+      ->excludes(ignore);
+  sub->add_option("--targets-out", options->targets_path,
+                  "also write the tie targets solved for as CSV (id, lat_deg, lon_deg, height_m, std_east_m, "
+                  "std_north_m, std_up_m, sightings, outliers; atomically)");
   sub->add_option("--geojson", options->geojson_path,
                   "also write a GeoJSON map: the control points and every sighting's target "
                   "before and after correction (kind, row, target_id, route, error_m, set, "

@@ -64,7 +64,8 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   CalibrationInputs in;
   in.measurements_path = measurements_path;
   in.control_points_path = control_points_path;
-  const std::vector<io::ControlPoint> points = io::ReadControlPoints(control_points_path);
+  const std::vector<io::ControlPoint> points =
+      control_points_path.empty() ? std::vector<io::ControlPoint>{} : io::ReadControlPoints(control_points_path);
   in.control_point_rows = points.size();
   std::unordered_map<std::string, int> index_of;
   for (const io::ControlPoint& p : points) {
@@ -90,7 +91,14 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
       ++in.rows_without_target;
       continue;
     }
-    const auto it = index_of.find(m.target_id);
+    auto it = index_of.find(m.target_id);
+    if (it == index_of.end() && options.tie_targets) {
+      // A tie target: placed later, from its sightings (calib::PlaceTieTargets).
+      it = index_of.emplace(m.target_id, static_cast<int>(in.problem.control_points.size())).first;
+      in.problem.control_points.push_back({m.target_id, {}, 0.0, /*tie=*/true});
+      sightings_of.push_back(0);
+      ++in.tie_targets;
+    }
     if (it == index_of.end()) {
       auto& [rows, first] = unknown[m.target_id];
       if (rows++ == 0) first = m.line;

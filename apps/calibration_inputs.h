@@ -21,12 +21,16 @@ struct CalibrationInputs {
   std::size_t rows_with_unknown_target = 0;  ///< ignored (--ignore-unknown-targets)
   std::string unknown_targets;               ///< "P7 (12 rows, first line 57), ..."
   std::vector<std::string> points_without_sightings;
+  std::size_t tie_targets = 0;  ///< ids that name no control point (with tie_targets)
 };
 
 struct CalibrationInputOptions {
   /// Sightings whose target_id names no control point are skipped and
   /// counted instead of refused.
   bool ignore_unknown_targets = false;
+  /// Sightings whose target_id names no control point are of tie targets
+  /// (calib::ControlPoint::tie), one per id, after the control points.
+  bool tie_targets = false;
   /// Not empty: what needs the velocity and rate columns (for example
   /// "time_offset_s is estimated"); a file without them is refused.
   std::string motion_required_by;
@@ -36,7 +40,8 @@ struct CalibrationInputOptions {
 /// is estimated", "time_offset_s is held at 0.05 s"), or "" when it does not.
 std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values);
 
-/// Reads the measurements and control points. Every sighting with a
+/// Reads the measurements and control points (none when
+/// `control_points_path` is empty). Every sighting with a
 /// target_id becomes an observation. Refused (InputError): sightings of ids
 /// that name no control point (all of them named, with counts and first
 /// lines, unless ignore_unknown_targets), and a row that repeats another

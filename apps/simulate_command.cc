@@ -54,9 +54,15 @@ int RunSimulate(const SimulateOptions& options) {
   }
   // The control points as surveyed (a point with sigma_m is off by its
   // survey error); the truth file keeps where they are.
+  // Tie targets are not surveyed: they are in the truth file only.
   std::vector<io::ControlPoint> points;
+  std::size_t ties = 0;
   for (std::size_t k = 0; k < scenario.control_points.size(); ++k) {
     const geo::ScenarioPoint& p = scenario.control_points[k];
+    if (p.tie) {
+      ++ties;
+      continue;
+    }
     points.push_back({p.id, noisy.problem.control_points[k].position, p.sigma_m, 0});
   }
   const std::string dir = options.output_dir;
@@ -77,7 +83,9 @@ int RunSimulate(const SimulateOptions& options) {
     extra["outliers"]["lines"].push_back(noisy.problem.observations[i].line);
   }
   // Where the control points are, and what their surveys (the file) got wrong.
+  // and where the tie targets are.
   extra["control_points"] = YAML::Node(YAML::NodeType::Sequence);
+  if (ties > 0) extra["tie_targets"] = YAML::Node(YAML::NodeType::Sequence);
   for (std::size_t k = 0; k < scenario.control_points.size(); ++k) {
     const geo::ScenarioPoint& p = scenario.control_points[k];
     const Eigen::Vector3d& e = noisy.survey_errors_enu_m[k];
@@ -86,6 +94,10 @@ int RunSimulate(const SimulateOptions& options) {
     node["lat_deg"] = io::FormatDouble(p.position.lat_rad * geo::kDegPerRad);
     node["lon_deg"] = io::FormatDouble(p.position.lon_rad * geo::kDegPerRad);
     node["height_m"] = io::FormatDouble(p.position.height_m);
+    if (p.tie) {
+      extra["tie_targets"].push_back(node);
+      continue;
+    }
     node["survey_error_east_m"] = io::FormatDouble(e.x());
     node["survey_error_north_m"] = io::FormatDouble(e.y());
     node["survey_error_up_m"] = io::FormatDouble(e.z());
@@ -94,8 +106,9 @@ int RunSimulate(const SimulateOptions& options) {
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 
-  std::cout << "simulated " << rows.size() << " sightings of " << points.size()
-            << " control points (seed " << seed << ")";
+  std::cout << "simulated " << rows.size() << " sightings of " << points.size() << " control points";
+  if (ties > 0) std::cout << " and " << ties << " tie targets (calibrate with --tie-targets)";
+  std::cout << " (seed " << seed << ")";
   if (!validate_routes.empty()) {
     std::cout << "; validation routes:";
     for (const auto& r : validate_routes) std::cout << " " << r;

@@ -28,6 +28,7 @@ add_library(eocal_calib
   ${sighting_cost_sources}
   src/bundle.cc
   src/calibrate.cc
+  src/tie_targets.cc
   src/chi_square.cc
   src/ceres_logging.cc
   src/linear_estimator.cc

@@ -12,6 +12,7 @@ add_library(eocal_io
   src/number.cc
   src/prior_file.cc
   src/scenario_file.cc
+  src/targets_file.cc
   src/text.cc
   src/truth_file.cc
   src/yaml_reader.cc)

@@ -48,7 +48,8 @@ std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProble
   for (const ControlPoint& p : problem.control_points) {
     const geo::EnuFrame frame(p.position);
     w->frames.push_back({frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()});
-    w->target_sigma_m.push_back(p.sigma_m);
+    w->target_sigma_m.push_back(p.tie ? 0.0 : p.sigma_m);
+    w->target_is_tie.push_back(p.tie ? 1 : 0);
   }
   const std::size_t n = problem.observations.size();
   w->geometry.resize(n);
@@ -94,7 +95,7 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
   failure_ = sightings_->failure;
   const std::size_t n = failure_.empty() ? sightings_->size() : 0;
   excluded_.assign(n, 0);
-  // The targets to adjust: surveyed with a sigma, and sighted.
+  // The targets to adjust: surveyed with a sigma, or tie targets; sighted.
   const std::size_t targets = sightings_->frames.size();
   std::vector<std::size_t> sightings_of(targets, 0);
   for (std::size_t i = 0; i < n; ++i) ++sightings_of[sightings_->target[i]];
@@ -102,13 +103,16 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
   std::size_t adjusted_sightings = 0;
   for (std::size_t p = 0; p < targets; ++p) {
     const double sigma = p < sightings_->target_sigma_m.size() ? sightings_->target_sigma_m[p] : 0.0;
-    if (sigma > 0 && sightings_of[p] > 0) {
+    const bool tie = p < sightings_->target_is_tie.size() && sightings_->target_is_tie[p];
+    if ((sigma > 0 || tie) && sightings_of[p] > 0) {
       adjusted_index_[p] = static_cast<int>(adjusted_targets_.size());
       adjusted_targets_.push_back(static_cast<int>(p));
       adjusted_sightings += sightings_of[p];
       // The survey: offset ~ N(0, sigma^2 I), as the residual offset / sigma.
-      offset_priors_.push_back(std::make_unique<ceres::NormalPrior>(
-          Eigen::Matrix3d::Identity() / sigma, ceres::Vector::Zero(3)));
+      // A tie target has none.
+      offset_priors_.push_back(tie ? nullptr
+                                   : std::make_unique<ceres::NormalPrior>(Eigen::Matrix3d::Identity() / sigma,
+                                                                          ceres::Vector::Zero(3)));
     }
   }
   offsets_.assign(3 * adjusted_targets_.size(), 0.0);
@@ -190,7 +194,9 @@ void Bundle::BuildCeresProblem() {
   ceres_problem_->AddParameterBlock(free_.data(), static_cast<int>(free_.size()));
   for (std::size_t a = 0; a < adjusted_targets_.size(); ++a) {
     ceres_problem_->AddParameterBlock(offsets_.data() + 3 * a, 3);
-    ceres_problem_->AddResidualBlock(offset_priors_[a].get(), nullptr, offsets_.data() + 3 * a);
+    if (offset_priors_[a]) {
+      ceres_problem_->AddResidualBlock(offset_priors_[a].get(), nullptr, offsets_.data() + 3 * a);
+    }
   }
   for (std::size_t i = 0; i < cost_of_.size(); ++i) {
     const double* parameters[2];
@@ -209,6 +215,19 @@ BundleSolveReport Bundle::Solve() {
   BundleSolveReport report;
   if (!failure_.empty()) return report;
   if (!ceres_problem_) BuildCeresProblem();
+  // A tie target with every sighting excluded has no residual left to place
+  // it: it is held where it is until a sighting comes back.
+  std::vector<std::size_t> used_sightings(adjusted_targets_.size(), 0);
+  for (std::size_t i = 0; i < cost_of_.size(); ++i) {
+    const int a = adjusted_index_[sightings_->target[i]];
+    if (a >= 0 && !excluded_[i]) ++used_sightings[a];
+  }
+  for (std::size_t a = 0; a < adjusted_targets_.size(); ++a) {
+    double* block = offsets_.data() + 3 * a;
+    const bool held = !offset_priors_[a] && used_sightings[a] == 0;
+    if (held && !ceres_problem_->IsParameterBlockConstant(block)) ceres_problem_->SetParameterBlockConstant(block);
+    if (!held && ceres_problem_->IsParameterBlockConstant(block)) ceres_problem_->SetParameterBlockVariable(block);
+  }
   ceres::Solver::Options solver_options;
   // One block of at most kNumTerms parameters: its normal equations are
   // small, and Ceres' Jacobi scaling evens out the terms' units.
@@ -400,9 +419,15 @@ void Bundle::Pass(const std::vector<PassRequest>& requests, std::vector<Eigen::M
     targets[q].resize(num_adjusted);
     for (std::size_t a = 0; a < num_adjusted; ++a) {
       TargetSums& ts = sums[a];
-      const double sigma = sightings_->target_sigma_m[adjusted_targets_[a]];
-      ts.h_pp.diagonal().array() += 1.0 / (sigma * sigma);
-      if (requests[q].want_gradient) ts.g_p += Eigen::Map<const Eigen::Vector3d>(offsets_.data() + 3 * a) / (sigma * sigma);
+      if (offset_priors_[a]) {
+        const double sigma = sightings_->target_sigma_m[adjusted_targets_[a]];
+        ts.h_pp.diagonal().array() += 1.0 / (sigma * sigma);
+        if (requests[q].want_gradient) {
+          ts.g_p += Eigen::Map<const Eigen::Vector3d>(offsets_.data() + 3 * a) / (sigma * sigma);
+        }
+      } else if (ts.h_pp.isZero(0.0)) {
+        continue;  // a tie target none of whose sightings is used
+      }
       const Eigen::LLT<Eigen::Matrix3d> llt(ts.h_pp);
       const Eigen::MatrixXd solved = llt.solve(ts.h_ps);  // H_pp^-1 H_ps
       h.noalias() -= ts.h_ps.transpose() * solved;

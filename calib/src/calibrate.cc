@@ -58,8 +58,43 @@ CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<s
   CalibrationProblem sub;
   sub.control_points = problem.control_points;
   sub.has_motion = problem.has_motion;
+  sub.observations.reserve(set.size());
   for (const std::size_t i : set) sub.observations.push_back(problem.observations[i]);
   return sub;
+}
+
+// The sightings of `set` whose target is a control point, not a tie target.
+std::vector<std::size_t> OfControlPoints(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
+  std::vector<std::size_t> control;
+  for (const std::size_t i : set) {
+    if (!problem.control_points[problem.observations[i].control_point].tie) control.push_back(i);
+  }
+  return control;
+}
+
+// Leaves the tie targets marked left out of `set`: their sightings go.
+void RemoveLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
+                   std::vector<std::size_t>& set) {
+  std::vector<char> left_out(problem.control_points.size(), 0);
+  for (const TiePlacement& t : ties) left_out[t.target] = t.left_out.empty() ? 0 : 1;
+  std::erase_if(set, [&](std::size_t i) { return left_out[problem.observations[i].control_point] != 0; });
+}
+
+// One warning per tie target left out, the first `named` of them; then one
+// for the rest (the calibration file lists every one).
+void WarnLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
+                 std::vector<std::string>& warnings, std::size_t named = 20) {
+  std::size_t count = 0;
+  for (const TiePlacement& t : ties) {
+    if (t.left_out.empty()) continue;
+    if (++count <= named) {
+      warnings.push_back("tie target " + problem.control_points[t.target].id + " is left out: " + t.left_out);
+    }
+  }
+  if (count > named) {
+    warnings.push_back(std::to_string(count - named) + " more tie targets are left out (" + std::to_string(count) +
+                       " in all), each listed with why under tie_targets_left_out");
+  }
 }
 
 // The solve set and the held-out routes.
@@ -107,16 +142,51 @@ void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const Calibra
   }
 }
 
-EstimateReport ReportOf(const CalibrationProblem& problem, const CalibrationResult& result,
+// The validation sets: the sightings of control points (a tie target has
+// no position to validate against).
+struct ValidationSets {
+  std::vector<std::size_t> fit, holdout;
+};
+
+EstimateReport ReportOf(const CalibrationProblem& problem, const ValidationSets& sets,
                         const geo::SensorVector& values, const ParameterLayout& layout,
                         const Eigen::MatrixXd& covariance, int threads) {
   EstimateReport r;
   r.values = values;
   r.layout = layout;
   r.covariance = covariance;
-  r.fit_after = Validate(problem, result.solve_set, values, threads);
-  r.holdout_after = Validate(problem, result.holdout_set, values, threads);
+  r.fit_after = Validate(problem, sets.fit, values, threads);
+  r.holdout_after = Validate(problem, sets.holdout, values, threads);
   return r;
+}
+
+// The tie targets the nonlinear solve placed, from its offsets at the
+// placed positions of `solve`; one none of whose sightings it kept is
+// marked left out instead.
+void CollectTieTargets(const CalibrationProblem& problem, const CalibrationProblem& solve,
+                       const NonlinearSummary& nonlinear, CalibrationResult& result) {
+  std::vector<int> placement_of(solve.control_points.size(), -1);
+  for (std::size_t t = 0; t < result.tie_placements.size(); ++t) {
+    placement_of[result.tie_placements[t].target] = static_cast<int>(t);
+  }
+  std::vector<std::size_t> outliers(solve.control_points.size(), 0);
+  for (const Outlier& o : nonlinear.outliers) ++outliers[problem.observations[o.observation].control_point];
+  for (const AdjustedTarget& a : nonlinear.adjusted_targets) {
+    const ControlPoint& p = solve.control_points[a.target];
+    if (!p.tie) continue;
+    TiePlacement& placement = result.tie_placements[placement_of[a.target]];
+    if (outliers[a.target] >= placement.sightings) {
+      placement.left_out = "every one of its " + std::to_string(placement.sightings) +
+                           " sightings is an outlier to the solve (a moving target, or one id given to two features?)";
+      continue;
+    }
+    TieTarget& tie = result.tie_targets.emplace_back();
+    tie.target = a.target;
+    tie.position = geo::GeodeticFromEcef(geo::EnuFrame(p.position).EcefFromEnu(a.shift_enu_m));
+    tie.covariance_enu_m2 = a.covariance_enu_m2;  // the frame at the placed position: within 1e-5 rad of the solved one's
+    tie.sightings = placement.sightings;
+    tie.outliers = outliers[a.target];
+  }
 }
 
 void WarnVarianceFactor(const NonlinearSummary& nonlinear, const CalibrateOptions& options,
@@ -226,54 +296,100 @@ void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const 
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options) {
   CalibrationResult result;
   SplitRoutes(problem, options, result);
+  const bool has_ties = std::any_of(problem.control_points.begin(), problem.control_points.end(),
+                                    [](const ControlPoint& p) { return p.tie; });
+  if (has_ties && options.method == Method::kLinear) {
+    throw InputError("tie targets are solved for in the bundle: they need the nonlinear method (both or nonlinear)");
+  }
   RefuseUndeterminedGeometry(problem, options, result);
   const SensorConfig& config = options.sensor;
   const ParameterLayout& free = config.free;
-
-  // The solve set is a copy only when routes are held out.
-  const CalibrationProblem held_out_removed =
-      result.holdout_set.empty() ? CalibrationProblem{} : Subset(problem, result.solve_set);
-  const CalibrationProblem& solve = result.holdout_set.empty() ? problem : held_out_removed;
-  const geo::SensorVector before = geo::SensorVector::Zero();
   const int threads = options.nonlinear.num_threads;
-  result.fit_before = Validate(problem, result.solve_set, before, threads);
-  result.holdout_before = Validate(problem, result.holdout_set, before, threads);
+  const geo::SensorVector noise_at = WithPaperAngles(config.values, Vector5d::Zero());
 
-  const std::vector<Eigen::Matrix3d> covariances =
-      SightingCovariances(solve, options.noise, WithPaperAngles(config.values, Vector5d::Zero()), threads);
-  // Shared by the nonlinear solve and the model check's bundles.
-  const std::shared_ptr<const WhitenedSightings> whitened =
-      WhitenSightings(solve, covariances, options.nonlinear.num_threads);
+  // Validation is over the control points' sightings.
+  const ValidationSets validation =
+      has_ties ? ValidationSets{OfControlPoints(problem, result.solve_set), OfControlPoints(problem, result.holdout_set)}
+               : ValidationSets{result.solve_set, result.holdout_set};
+  const geo::SensorVector before = geo::SensorVector::Zero();
+  result.fit_before = Validate(problem, validation.fit, before, threads);
+  result.holdout_before = Validate(problem, validation.holdout, before, threads);
+
+  // The problem the bundle solves: a copy only when routes are held out or
+  // tie targets are placed.
+  CalibrationProblem solve_storage;
+  const CalibrationProblem* solve_problem = &problem;
+  std::vector<Eigen::Matrix3d> covariances;
+  auto build_solve_problem = [&] {
+    if (result.holdout_set.empty() && !has_ties) {
+      solve_problem = &problem;
+    } else {
+      solve_storage = Subset(problem, result.solve_set);
+      for (const TiePlacement& t : result.tie_placements) solve_storage.control_points[t.target].position = t.position;
+      solve_problem = &solve_storage;
+    }
+    covariances = SightingCovariances(*solve_problem, options.noise, noise_at, threads);
+  };
+  if (!has_ties) build_solve_problem();
 
   // The paper's linear estimate of the five angles, the other terms held:
   // the seed of the free angles, and an estimate of its own when the five
-  // angles are exactly what is estimated.
+  // angles are exactly what is estimated. With tie targets, from the
+  // control points' sightings alone, when they determine the angles.
   const bool paper_problem = free == ParameterLayout::PaperAngles();
   geo::SensorVector seed = config.values;
   bool linear_sound = false;
   const bool any_angle_free = std::any_of(geo::kPaperAngles.begin(), geo::kPaperAngles.end(),
                                           [&](geo::Term t) { return free.Contains(t); });
-  if (any_angle_free) {
+  if (any_angle_free && !(has_ties && validation.fit.empty())) {
     LinearOptions linear = options.linear;
     linear.num_threads = threads;
-    result.linear_summary = EstimateLinear(solve, covariances, linear, config.values);
-    if (result.linear_summary.rank == 0) {
+    CalibrationProblem control_only;
+    std::vector<Eigen::Matrix3d> control_covariances;
+    if (has_ties) {
+      control_only = Subset(problem, validation.fit);
+      control_covariances = SightingCovariances(control_only, options.noise, noise_at, threads);
+    }
+    result.linear_summary = has_ties ? EstimateLinear(control_only, control_covariances, linear, config.values)
+                                     : EstimateLinear(*solve_problem, covariances, linear, config.values);
+    const bool finite = result.linear_summary.angles_rad.allFinite();
+    if (!has_ties && result.linear_summary.rank == 0) {
       throw CalibrationError("the sightings determine none of the installation angles: " +
                              std::string(kWhatToFly));
     }
-    if (!result.linear_summary.angles_rad.allFinite()) {
+    if (!has_ties && !finite) {
       throw CalibrationError(
           "the linear estimate is not finite: the sightings do not determine the angles");
     }
     linear_sound = paper_problem && result.linear_summary.rank == 5 &&
-                   result.linear_summary.covariance_rad2.allFinite();
-    seed = SeedFromLinear(config, result.linear_summary.angles_rad);
+                   result.linear_summary.covariance_rad2.allFinite() && finite;
+    if (!has_ties || linear_sound) seed = SeedFromLinear(config, result.linear_summary.angles_rad);
   }
+  if (has_ties) {
+    // Placed with the seed; the ones left out take their sightings with them.
+    result.tie_placements = PlaceTieTargets(problem, result.solve_set, seed, options.tie_targets);
+    RemoveLeftOut(problem, result.tie_placements, result.solve_set);
+    RemoveLeftOut(problem, result.tie_placements, result.holdout_set);
+    if (result.solve_set.empty()) {
+      throw CalibrationError("no sighting is left to solve from: every tie target is left out (" +
+                             problem.control_points[result.tie_placements.front().target].id + ": " +
+                             result.tie_placements.front().left_out + ")");
+    }
+    RefuseUndeterminedGeometry(problem, options, result);
+    build_solve_problem();
+  }
+  const CalibrationProblem& solve = *solve_problem;
+  // Shared by the nonlinear solve and the model check's bundles.
+  const std::shared_ptr<const WhitenedSightings> whitened =
+      WhitenSightings(solve, covariances, options.nonlinear.num_threads);
+
   auto linear_report = [&] {
-    return ReportOf(problem, result, WithPaperAngles(config.values, result.linear_summary.angles_rad),
+    return ReportOf(problem, validation, WithPaperAngles(config.values, result.linear_summary.angles_rad),
                     ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2, threads);
   };
-  if (paper_problem && options.method != Method::kNonlinear) result.linear = linear_report();
+  if (paper_problem && options.method != Method::kNonlinear && (!has_ties || linear_sound)) {
+    result.linear = linear_report();
+  }
 
   // The nonlinear estimate; with the linear method alone, an evaluation at
   // the linear estimate for the observability analysis.
@@ -320,20 +436,35 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     result.nonlinear_failure = nonlinear.failure;
     if (!result.linear) result.linear = linear_report();
   } else if (options.method != Method::kLinear) {
-    result.nonlinear = ReportOf(problem, result, nonlinear.values, free, nonlinear.covariance, threads);
+    result.nonlinear = ReportOf(problem, validation, nonlinear.values, free, nonlinear.covariance, threads);
+    if (has_ties) CollectTieTargets(problem, solve, nonlinear, result);
   }
 
   // What the data determine: the nonlinear solve's information, or (linear
   // only, or failed) the linear covariance's inverse.
   const EstimateReport& chosen = result.chosen();
   const Eigen::MatrixXd information =
-      nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)
+      (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) ||
+              result.linear_summary.covariance_rad2.rows() != chosen.layout.size()
           ? nonlinear.information
           : Eigen::MatrixXd(result.linear_summary.covariance_rad2.completeOrthogonalDecomposition().pseudoInverse());
   result.observability = AnalyseObservability(information, chosen.layout, chosen.values, options.observability);
 
   std::vector<std::string>& warnings = result.warnings;
   warnings = result.observability.warnings;
+  if (has_ties) {
+    WarnLeftOut(problem, result.tie_placements, warnings);
+    if (validation.fit.empty()) {
+      warnings.push_back(
+          "no control point in the solve: the calibration rests on tie targets alone, which fix the terms only "
+          "through their sightings' disagreement (no absolute position), so nothing here is validated against "
+          "the ground; what they leave undetermined is named above" +
+          std::string(any_angle_free ? "; the paper's linear estimate needs control points and was not computed" : ""));
+    } else if (any_angle_free && !linear_sound && paper_problem) {
+      warnings.push_back("the control points' sightings alone do not determine the five angles: the paper's linear "
+                         "estimate was not computed, and the solve started from the held values");
+    }
+  }
   warnings.insert(warnings.end(), prior_warnings.begin(), prior_warnings.end());
   if (!result.nonlinear_failure.empty()) {
     warnings.insert(warnings.begin(),
@@ -352,7 +483,9 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   }
   if (result.nonlinear) {
     WarnVarianceFactor(nonlinear, options, warnings);
-    if (result.linear) CrossCheck(result, options, warnings);
+    // With tie targets the linear estimate uses the control points' sightings
+    // only: its difference from the bundle's is not on the bundle's scale.
+    if (result.linear && !has_ties) CrossCheck(result, options, warnings);
   }
   if (!nonlinear.outliers.empty() && result.nonlinear) {
     warnings.push_back(std::to_string(nonlinear.outliers.size()) + " of " +

@@ -161,7 +161,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
   CalibrationProblem& p = flight.problem;
   p.has_motion = true;
   for (const geo::ScenarioPoint& cp : scenario.control_points) {
-    p.control_points.push_back({cp.id, cp.position, cp.sigma_m});
+    p.control_points.push_back({cp.id, cp.position, cp.sigma_m, cp.tie});
   }
   std::mt19937_64 rng(seed);
   // The latency is physical: the POS record logged at a sighting holds the
@@ -264,7 +264,7 @@ NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenar
   std::normal_distribution<double> normal(0.0, 1.0);
   for (ControlPoint& p : noisy.problem.control_points) {
     Eigen::Vector3d error = Eigen::Vector3d::Zero();
-    if (p.sigma_m > 0) {
+    if (p.sigma_m > 0 && !p.tie) {
       for (int k = 0; k < 3; ++k) error[k] = p.sigma_m * normal(rng);
       p.position = geo::GeodeticFromEcef(geo::EnuFrame(p.position).EcefFromEnu(error));
     }

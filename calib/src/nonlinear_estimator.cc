@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace eocal::calib {
 
@@ -177,12 +178,23 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
     kept_chi_square += summary.whitened_squared[i];
     ++kept_count;
   }
+  // A surveyed point's prior is one more observation of its three
+  // parameters (no degree of freedom lost); a tie target's three are fitted
+  // to its sightings alone and take three.
+  std::vector<std::size_t> kept_of(sightings->frames.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) kept_of[sightings->target[i]] += kept[i] ? 1 : 0;
+  std::size_t tie_parameters = 0;
   for (std::size_t a = 0; a < summary.adjusted_targets.size(); ++a) {
-    const double sigma = sightings->target_sigma_m[summary.adjusted_targets[a].target];
+    const int target = summary.adjusted_targets[a].target;
+    if (sightings->target_is_tie[target]) {
+      tie_parameters += kept_of[target] > 0 ? 3 : 0;
+      continue;
+    }
+    const double sigma = sightings->target_sigma_m[target];
     kept_chi_square += summary.adjusted_targets[a].shift_enu_m.squaredNorm() / (sigma * sigma);
   }
-  if (3 * kept_count > static_cast<std::size_t>(k)) {
-    summary.degrees_of_freedom = 3 * kept_count - k;
+  if (3 * kept_count > static_cast<std::size_t>(k) + tie_parameters) {
+    summary.degrees_of_freedom = 3 * kept_count - k - tie_parameters;
     summary.variance_factor = kept_chi_square / summary.degrees_of_freedom;
   }
   // The Fisher information (kept sightings, no loss, no prior) and the
@@ -215,7 +227,11 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
             PriorShares(informations[2], summary.covariance, config.free, options.null_space_tolerance);
       }
       for (std::size_t a = 0; summary.covariance_computed && a < targets.size(); ++a) {
-        summary.adjusted_targets[a].covariance_enu_m2 = TargetCovariance(targets[a], summary.covariance);
+        // A tie target none of whose sightings is used is not placed: an
+        // infinite covariance says so.
+        summary.adjusted_targets[a].covariance_enu_m2 =
+            targets[a].h_pp.isZero(0.0) ? Eigen::Matrix3d::Identity() * std::numeric_limits<double>::infinity()
+                                        : TargetCovariance(targets[a], summary.covariance);
       }
     }
   }

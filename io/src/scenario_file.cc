@@ -50,7 +50,11 @@ class ScenarioReader {
 
     const YAML::Node points = file_.Require(root, "control_points");
     file_.RequireSequence(points, "key 'control_points'");
-    for (const YAML::Node& p : points) s.control_points.push_back(ReadPoint(p, s));
+    for (const YAML::Node& p : points) s.control_points.push_back(ReadPoint(p, s, false));
+    if (const YAML::Node ties = root["tie_targets"]) {
+      file_.RequireSequence(ties, "key 'tie_targets'");
+      for (const YAML::Node& p : ties) s.control_points.push_back(ReadPoint(p, s, true));
+    }
     const YAML::Node segments = file_.Require(root, "segments");
     file_.RequireSequence(segments, "key 'segments'");
     if (segments.size() == 0) file_.Fail(segments, "key 'segments': the flight needs at least one");
@@ -123,12 +127,14 @@ class ScenarioReader {
     }
   }
 
-  geo::ScenarioPoint ReadPoint(const YAML::Node& p, const geo::Scenario& s) {
-    file_.RequireMap(p, "a control point");
+  geo::ScenarioPoint ReadPoint(const YAML::Node& p, const geo::Scenario& s, bool tie) {
+    const std::string what = tie ? "a tie target" : "a control point";
+    file_.RequireMap(p, what);
     geo::ScenarioPoint point;
+    point.tie = tie;
     const YAML::Node id = file_.Require(p, "id");
     point.id = file_.String(id, "key 'id'");
-    if (point.id.empty()) file_.Fail(id, "key 'id': a control point needs an id");
+    if (point.id.empty()) file_.Fail(id, "key 'id': " + what + " needs an id");
     for (const geo::ScenarioPoint& other : s.control_points) {
       if (other.id == point.id) file_.Fail(id, "key 'id' value '" + point.id + "': duplicate id");
     }
@@ -138,7 +144,10 @@ class ScenarioReader {
     if (lon_deg < -180 || lon_deg >= 360) file_.Fail(lon, "key 'lon_deg': longitude outside [-180, 360) degrees");
     point.position = {lat_deg * kRadPerDeg, lon_deg * kRadPerDeg,
                       file_.Number(file_.Require(p, "height_m"), "key 'height_m'")};
-    if (const YAML::Node sigma = p["sigma_m"]) point.sigma_m = NonNegative(sigma, "sigma_m");
+    if (const YAML::Node sigma = p["sigma_m"]) {
+      if (tie) file_.Fail(sigma, "key 'sigma_m': a tie target is not surveyed (make it a control point)");
+      point.sigma_m = NonNegative(sigma, "sigma_m");
+    }
     return point;
   }
 
@@ -157,7 +166,9 @@ class ScenarioReader {
     seg.target = file_.String(target, "key 'target'");
     bool known = false;
     for (const geo::ScenarioPoint& p : s.control_points) known |= p.id == seg.target;
-    if (!known) file_.Fail(target, "key 'target' value '" + seg.target + "': no control point with this id");
+    if (!known) {
+      file_.Fail(target, "key 'target' value '" + seg.target + "': no control point or tie target with this id");
+    }
     seg.height_m = file_.Number(file_.Require(n, "height_m"), "key 'height_m'");
     if (const YAML::Node v = n["speed_mps"]) seg.speed_mps = Positive(v, "speed_mps");
 

@@ -33,6 +33,15 @@ TEST(ScenarioFile, ReadsThePaperFlight) {
   EXPECT_DOUBLE_EQ(s.gimbal_limits.pitch_max_rad, 110 * geo::kRadPerDeg);
 }
 
+TEST(ScenarioFile, ReadsTieTargetsAfterTheControlPointsAndLetsSegmentsSightThem) {
+  const geo::Scenario s = ReadScenarioFile(kExamples + "tie_targets.yaml");
+  ASSERT_EQ(s.control_points.size(), 14u);
+  EXPECT_FALSE(s.control_points[0].tie);
+  for (std::size_t k = 1; k < s.control_points.size(); ++k) EXPECT_TRUE(s.control_points[k].tie) << k;
+  EXPECT_EQ(s.control_points[1].id, "T01");
+  EXPECT_EQ(s.segments[2].target, "T01");
+}
+
 TEST(ScenarioFile, ReadsThePaperSimulationWithOrbits) {
   const geo::Scenario s = ReadScenarioFile(kExamples + "paper_simulation.yaml");
   int orbits = 0;
@@ -69,7 +78,19 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"UnknownTarget",
             "  - {route: L1, use: solve, target: P9, height_m: 3000, count: 5,\n"
             "     line: {from: [45, 124.9], to: [45, 125.1]}}\n",
-            ":6:37: key 'target' value 'P9': no control point with this id"},
+            ":6:37: key 'target' value 'P9': no control point or tie target with this id"},
+        Bad{"ATieTargetWithASurveySigma",
+            "  - {route: L1, use: solve, target: T1, height_m: 3000, count: 5,\n"
+            "     line: {from: [45, 124.9], to: [45, 125.1]}}\n"
+            "tie_targets:\n"
+            "  - {id: T1, lat_deg: 45, lon_deg: 125, height_m: 100, sigma_m: 1}\n",
+            ":9:65: key 'sigma_m': a tie target is not surveyed (make it a control point)"},
+        Bad{"ATieTargetWithAControlPointsId",
+            "  - {route: L1, use: solve, target: P1, height_m: 3000, count: 5,\n"
+            "     line: {from: [45, 124.9], to: [45, 125.1]}}\n"
+            "tie_targets:\n"
+            "  - {id: P1, lat_deg: 45, lon_deg: 125, height_m: 100}\n",
+            ":9:10: key 'id' value 'P1': duplicate id"},
         Bad{"BadUse",
             "  - {route: L1, use: both, target: P1, height_m: 3000, count: 5,\n"
             "     line: {from: [45, 124.9], to: [45, 125.1]}}\n",

@@ -107,6 +107,9 @@ struct WhitenedSightings {
   /// is adjusted by the bundle (a block of its east-north-up offset with a
   /// Gaussian prior of this sigma, shared by all its sightings); 0 is fixed.
   std::vector<double> target_sigma_m;
+  /// Per target: a tie target (ControlPoint::tie), adjusted with no prior:
+  /// its position comes from its sightings alone.
+  std::vector<char> target_is_tie;
   bool has_motion = false;
   /// Why they cannot be whitened (a singular covariance, naming the
   /// sighting's line); empty when they can.
@@ -148,11 +151,13 @@ class Bundle {
   /// Sets the free terms from `values` (held ones are kept as configured).
   void SetValues(const geo::SensorVector& values);
 
-  /// The targets the bundle adjusts (a survey sigma > 0 and at least one
-  /// sighting), as indices into the sightings' frames, in target order.
+  /// The targets the bundle adjusts (a survey sigma > 0 or a tie target,
+  /// and at least one sighting), as indices into the sightings' frames, in
+  /// target order.
   const std::vector<int>& adjusted_targets() const { return adjusted_targets_; }
-  /// Their east-north-up offsets from the surveyed positions (m), three per
-  /// adjusted target in that order; zero at the start.
+  /// Their east-north-up offsets from the surveyed (a tie target: the
+  /// placed) positions (m), three per adjusted target in that order; zero at
+  /// the start.
   const std::vector<double>& offsets() const { return offsets_; }
   void SetOffsets(const std::vector<double>& offsets);
 
@@ -195,7 +200,8 @@ class Bundle {
   /// With adjusted targets every information is reduced to the free terms
   /// (the Schur complement of the targets' blocks, their survey priors
   /// included): its inverse is the terms' covariance marginal over every
-  /// target.
+  /// target. A tie target none of whose sightings is used contributes
+  /// nothing (its TargetInformation stays zero).
   struct InformationRequest {
     const std::vector<bool>* use = nullptr;  ///< the observations to sum
     bool with_loss = false, with_prior = false;

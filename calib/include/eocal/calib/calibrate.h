@@ -13,6 +13,7 @@
 #include "eocal/calib/nonlinear_estimator.h"
 #include "eocal/calib/observability.h"
 #include "eocal/calib/sensor_config.h"
+#include "eocal/calib/tie_targets.h"
 #include "eocal/calib/validation.h"
 
 namespace eocal::calib {
@@ -61,6 +62,8 @@ struct CalibrateOptions {
   /// prior_share) exceeds this gets a warning: its std is the prior's, not
   /// the flight's.
   double prior_share_warning = 0.5;
+  /// Which tie targets (ControlPoint::tie) are worth their parameters.
+  TieTargetOptions tie_targets;
   LinearOptions linear;
   /// nonlinear.num_threads is also the thread count of every other pass
   /// over the sightings (covariances, validation, the model check).
@@ -82,8 +85,16 @@ struct EstimateReport {
 };
 
 struct CalibrationResult {
-  std::vector<std::size_t> solve_set;    ///< indices into problem.observations
+  /// Indices into problem.observations. The sightings of a tie target left
+  /// out are in neither set.
+  std::vector<std::size_t> solve_set;
   std::vector<std::size_t> holdout_set;
+  /// Every tie target, placed with the seed; the ones with a reason in
+  /// left_out are not solved for (a warning names each).
+  std::vector<TiePlacement> tie_placements;
+  /// The tie targets solved for, in target order (when the nonlinear
+  /// estimate is the chosen one).
+  std::vector<TieTarget> tie_targets;
   LinearSummary linear_summary;          ///< computed whenever an angle is free (the seed)
   std::optional<NonlinearSummary> nonlinear_summary;
   /// When the method asks for it and the free terms are the paper's five
@@ -109,7 +120,11 @@ struct CalibrationResult {
   const char* chosen_method() const { return nonlinear ? "nonlinear" : "linear"; }
 };
 
-/// Calibrates from `problem`. Throws CalibrationError when the solve set
+/// Calibrates from `problem`. With tie targets the paper's linear estimate
+/// (and the seed) comes from the control points' sightings alone, or is
+/// not computed when there are too few; the tie targets are placed with
+/// that seed (PlaceTieTargets) and solved for in the bundle; the
+/// validation statistics are over the control points' sightings. Throws CalibrationError when the solve set
 /// cannot determine the terms (fewer sightings than the free terms need,
 /// or fewer than 3 distinct platform poses), or when the nonlinear solve or
 /// its covariance fails and the linear estimate is not sound either (see

@@ -1,4 +1,5 @@
-// What a calibration is solved from: sightings of surveyed control points.
+// What a calibration is solved from: sightings of surveyed control points
+// and, in a bundle, of tie targets (unsurveyed features).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,11 +12,16 @@
 
 namespace eocal::calib {
 
-/// A surveyed ground control point.
+/// A surveyed ground control point, or a tie target.
 struct ControlPoint {
   std::string id;
   geo::Geodetic position;  ///< WGS-84, radians and metres
   double sigma_m = 0;      ///< 1-sigma survey uncertainty per axis (m); 0 = exact
+  /// A tie target: an unsurveyed feature whose position is estimated with
+  /// the calibration from its sightings alone. Its `position` and `sigma_m`
+  /// are not used as data: Calibrate places it from its sightings
+  /// (tie_targets.h), and the bundle solves for it with no prior.
+  bool tie = false;
 };
 
 /// One laser-ranged sighting of a control point.
@@ -28,7 +34,8 @@ struct Observation {
 };
 
 /// The sightings and the points they sight. Every observation's
-/// control_point indexes control_points.
+/// control_point indexes control_points (the control points and the tie
+/// targets alike).
 struct CalibrationProblem {
   std::vector<ControlPoint> control_points;
   std::vector<Observation> observations;

@@ -16,11 +16,14 @@
 
 namespace eocal::geo {
 
-/// A surveyed point the flight sights.
+/// A point the flight sights: a surveyed control point, or a tie target
+/// (an unsurveyed feature; its position is the truth, not given to the
+/// calibration).
 struct ScenarioPoint {
   std::string id;
   Geodetic position;
   double sigma_m = 0;  ///< 1-sigma survey uncertainty per axis (m)
+  bool tie = false;
 };
 
 /// An angle the POS reports: a mean plus a slowly varying random part, a
@@ -52,7 +55,7 @@ struct Segment {
   enum class Direction { kForward, kBackward, kBoth };  ///< lines
   std::string route;       ///< route label written to the measurements
   bool validate = false;   ///< a validation route (else: for solving)
-  std::string target;      ///< control point id
+  std::string target;      ///< control point or tie target id
   Kind kind = Kind::kLine;
   Geodetic start, end;     ///< line waypoints (heights ignored)
   Direction direction = Direction::kForward;
@@ -87,6 +90,8 @@ struct OutlierModel {
 struct Scenario {
   std::string name;
   std::uint64_t seed = 1;  ///< default seed (the command line may override it)
+  /// The control points, then the tie targets (ScenarioPoint::tie): every
+  /// point a segment may sight.
   std::vector<ScenarioPoint> control_points;
   /// The true terms (internal units); a non-zero time_offset_s is flown as a
   /// latency: each POS record holds the state that much earlier.
