@@ -23,6 +23,7 @@ class BundleTest : public ::testing::Test {
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;
+  void ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie);
 };
 
 TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
@@ -69,16 +70,18 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
   EXPECT_LE((summary.covariance - Eigen::MatrixXd(expected)).norm(), 1e-8 * expected.norm());
 }
 
-TEST_F(BundleTest, AdjustedPointsTheSchurPathAgreesWithADenseReferenceProblem) {
-  // Two control points surveyed to 1.5 m and 0.4 m, sighted at today's noise
-  // (where the survey matters), solved by the bundle (DENSE_SCHUR, the
-  // points' blocks eliminated) and, for reference, by a problem of the
-  // test's own holding every block densely (DENSE_QR), whose covariance
-  // ceres::Covariance computes over all of them (dense SVD).
+// Two points sighted at today's noise (where the survey matters): A
+// surveyed to 1.5 m, B surveyed to 0.4 m or (b_is_tie) a tie target with no
+// survey, solved by the bundle (DENSE_SCHUR, the points' blocks eliminated)
+// and, for reference, by a problem of the test's own holding every block
+// densely (DENSE_QR), whose covariance ceres::Covariance computes over all
+// of them (dense SVD).
+void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   const geo::SightingNoise modern = testing::ModernNoise();
   ControlPoint a = cp_, b = cp_;
   a.id = "A", a.sigma_m = 1.5;
   b.id = "B", b.sigma_m = 0.4;
+  b.tie = b_is_tie;
   b.position = geo::GeodeticFromEcef(frame_.EcefFromEnu({800, -600, 20}));
   CalibrationProblem problem = testing::MakeProblem(a, testing::WellPosedPoses(frame_, 8), truth_, modern, 11);
   const CalibrationProblem of_b =
@@ -118,7 +121,7 @@ TEST_F(BundleTest, AdjustedPointsTheSchurPathAgreesWithADenseReferenceProblem) {
     dense.AddResidualBlock(MakeSightingCost(geo::GeometryOf(o.sighting, p), targets[o.control_point], w, sensor, true),
                            &huber, at.data(), offsets[o.control_point].data());
   }
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < (b_is_tie ? 1 : 2); ++k) {
     dense.AddResidualBlock(new ceres::NormalPrior(Eigen::Matrix3d::Identity() / problem.control_points[k].sigma_m,
                                                   ceres::Vector::Zero(3)),
                            nullptr, offsets[k].data());
@@ -166,6 +169,14 @@ TEST_F(BundleTest, AdjustedPointsTheSchurPathAgreesWithADenseReferenceProblem) {
     EXPECT_LE((summary.adjusted_targets[k].covariance_enu_m2 - Eigen::Matrix3d(point)).norm(), 1e-9 * point.norm())
         << problem.control_points[k].id;
   }
+}
+
+TEST_F(BundleTest, AdjustedPointsTheSchurPathAgreesWithADenseReferenceProblem) {
+  ExpectTheSchurPathToAgreeWithADenseReference(/*b_is_tie=*/false);
+}
+
+TEST_F(BundleTest, ATieTargetTheSchurPathAgreesWithADenseReferenceProblem) {
+  ExpectTheSchurPathToAgreeWithADenseReference(/*b_is_tie=*/true);
 }
 
 TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSightings) {

@@ -1,0 +1,203 @@
+// Tie targets: unsurveyed features solved for with the calibration. The
+// scenario is examples/tie_targets.yaml (one control point, twelve tie
+// targets each orbited once, T13 seen from one short line), at today's
+// noise, where nothing hides a wrong covariance.
+#include "eocal/calib/tie_targets.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+#include "eocal/calib/calibrate.h"
+#include "eocal/calib/flight_simulation.h"
+#include "eocal/io/scenario_file.h"
+
+namespace eocal::calib {
+namespace {
+
+const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+
+const geo::Scenario& TieScenario() {
+  static const geo::Scenario* scenario = new geo::Scenario(io::ReadScenarioFile(kExamples + "tie_targets.yaml"));
+  return *scenario;
+}
+
+const SimulatedFlight& TieFlight() {
+  static const SimulatedFlight* flight = new SimulatedFlight(FlyScenario(TieScenario(), TieScenario().seed));
+  return *flight;
+}
+
+CalibrateOptions TieOptions() {
+  CalibrateOptions options;
+  options.noise = TieScenario().noise;
+  options.holdout_routes = {"V1"};
+  options.check_model = false;
+  return options;
+}
+
+// The index of the target named `id`.
+int TargetNamed(const CalibrationProblem& problem, const std::string& id) {
+  for (std::size_t p = 0; p < problem.control_points.size(); ++p) {
+    if (problem.control_points[p].id == id) return static_cast<int>(p);
+  }
+  return -1;
+}
+
+TEST(PlaceTieTargets, AnOrbitedTargetIsPlacedNearTheTruthAndOneSeenAlongOneLineIsLeftOutSayingWhy) {
+  const SimulatedFlight& flight = TieFlight();
+  std::vector<std::size_t> all(flight.problem.observations.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const std::vector<TiePlacement> ties = PlaceTieTargets(flight.problem, all, TieScenario().truth);
+  ASSERT_EQ(ties.size(), 13u);
+  for (const TiePlacement& t : ties) {
+    const ControlPoint& truth = flight.problem.control_points[t.target];
+    const double miss = geo::EnuFrame(truth.position).EnuFromEcef(geo::EcefFromGeodetic(t.position)).norm();
+    if (truth.id == "T13") {
+      // Three sightings from a 300 m line 4.5 km away: a few degrees apart.
+      EXPECT_LT(t.spread_deg, 20);
+      EXPECT_NE(t.left_out.find("within"), std::string::npos) << t.left_out;
+      continue;
+    }
+    EXPECT_TRUE(t.left_out.empty()) << truth.id << ": " << t.left_out;
+    EXPECT_EQ(t.sightings, 24u);
+    // An orbit sees it from every side: the spread is the cone's full angle.
+    EXPECT_GT(t.spread_deg, 60) << truth.id;
+    // With the true terms (noise free flight) the mean is the truth.
+    EXPECT_LT(miss, 1e-3) << truth.id;
+  }
+}
+
+TEST(PlaceTieTargets, ATargetSeenFromOnePoseIsLeftOutSayingSo) {
+  CalibrationProblem problem = TieFlight().problem;
+  const int t01 = TargetNamed(problem, "T01");
+  std::vector<std::size_t> set;
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    // One sighting of T01 stays in the set.
+    if (problem.observations[i].control_point != t01 || std::find_if(set.begin(), set.end(), [&](std::size_t j) {
+          return problem.observations[j].control_point == t01;
+        }) == set.end()) {
+      set.push_back(i);
+    }
+  }
+  const std::vector<TiePlacement> ties = PlaceTieTargets(problem, set, geo::SensorVector::Zero());
+  const auto it = std::find_if(ties.begin(), ties.end(), [&](const TiePlacement& t) { return t.target == t01; });
+  ASSERT_NE(it, ties.end());
+  EXPECT_EQ(it->sightings, 1u);
+  EXPECT_EQ(it->left_out.rfind("seen in 1 sighting", 0), 0u) << it->left_out;
+}
+
+TEST(TieTargets, ASingleSightingTieIsLeftOutOfTheCalibrationWithAWarningNamingIt) {
+  CalibrationProblem problem = TieFlight().problem;
+  // T01 keeps one sighting.
+  const int t01 = TargetNamed(problem, "T01");
+  bool kept = false;
+  std::erase_if(problem.observations, [&](const Observation& o) {
+    if (o.control_point != t01) return false;
+    if (!kept) return !(kept = true);
+    return true;
+  });
+  const CalibrationResult r = Calibrate(problem, TieOptions());
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned |= w.rfind("tie target T01 is left out: seen in 1 sighting", 0) == 0;
+  EXPECT_TRUE(warned);
+  for (const TieTarget& t : r.tie_targets) EXPECT_NE(t.target, t01);
+  EXPECT_EQ(r.tie_targets.size(), 11u);  // T02-T12; T13 is left out too
+  for (const std::size_t i : r.solve_set) EXPECT_NE(problem.observations[i].control_point, t01);
+}
+
+TEST(TieTargets, WithoutControlPointsTheAnglesComeFromTheTiesAndTheRunSaysSo) {
+  CalibrationProblem problem = TieFlight().problem;
+  const int a = TargetNamed(problem, "A");
+  std::erase_if(problem.observations, [&](const Observation& o) { return o.control_point == a; });
+  CalibrateOptions options = TieOptions();
+  options.holdout_routes.clear();
+  const CalibrationResult r = Calibrate(problem, options);
+  ASSERT_TRUE(r.nonlinear);
+  EXPECT_FALSE(r.linear);  // the paper's estimate needs control points
+  bool said = false;
+  for (const std::string& w : r.warnings) said |= w.rfind("no control point in the solve", 0) == 0;
+  EXPECT_TRUE(said);
+  // Noise-free sightings of the truth: the bundle recovers it, but for the
+  // default prior's pull towards zero, its share of the information (~1e-5)
+  // of the angles (~4e-3 rad): 4e-8 rad.
+  const Eigen::VectorXd error = r.nonlinear->layout.Gather(r.nonlinear->values) -
+                                r.nonlinear->layout.Gather(TieScenario().truth);
+  EXPECT_LT(error.cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// One noisy flight of the scenario, calibrated.
+struct TieTrial {
+  Eigen::VectorXd error;  // estimate - truth, the five angles (rad)
+  Eigen::MatrixXd covariance;
+  std::vector<double> tie_mahalanobis;  // per tie target: its 3-D error against its covariance
+  std::vector<double> tie_z;            // per tie target and axis: error / std
+  bool t13_left_out = false;
+};
+
+TieTrial RunTieTrial(int trial) {
+  std::mt19937_64 rng(5000 + trial);
+  const NoisyFlight noisy = AddMeasurementNoise(TieFlight(), TieScenario(), rng);
+  const CalibrationResult r = Calibrate(noisy.problem, TieOptions());
+  TieTrial t;
+  const EstimateReport& e = *r.nonlinear;
+  t.error = e.layout.Gather(e.values) - e.layout.Gather(TieScenario().truth);
+  t.covariance = e.covariance;
+  for (const TieTarget& tie : r.tie_targets) {
+    const ControlPoint& truth = TieFlight().problem.control_points[tie.target];
+    const Eigen::Vector3d d = geo::EnuFrame(truth.position).EnuFromEcef(geo::EcefFromGeodetic(tie.position));
+    t.tie_mahalanobis.push_back(d.dot(tie.covariance_enu_m2.ldlt().solve(d)));
+    for (int k = 0; k < 3; ++k) t.tie_z.push_back(d[k] / std::sqrt(tie.covariance_enu_m2(k, k)));
+  }
+  for (const TiePlacement& p : r.tie_placements) {
+    t.t13_left_out |= TieFlight().problem.control_points[p.target].id == "T13" && !p.left_out.empty();
+  }
+  return t;
+}
+
+TEST(TieTargets, TheAnglesAndTheTiePositionsScatterAsTheirCovariancesSay) {
+  // 100 trials (the issue asks for 30; 100 makes the bands tighter): the
+  // sample std's relative error is 1/sqrt(2 x 99) = 7 %, so 30 % is four of
+  // its sigmas; the mean of chi-square(5) has a standard error of
+  // sqrt(10 / 100) = 0.32 and [3.5, 7.5] is +/- 4.7 of them. Over 1200 tie
+  // positions the mean chi-square(3) has a standard error of
+  // sqrt(6 / 1200) = 0.071: [2.6, 3.4] is +/- 5.6 of them. |z| > 4 has
+  // probability 6.3e-5 per axis: 0.23 expected in 3600, and more than 2
+  // has probability 0.002.
+  constexpr int kTrials = 100;
+  std::vector<TieTrial> trials;
+  for (int t = 0; t < kTrials; ++t) trials.push_back(RunTieTrial(t));
+  const int k = static_cast<int>(trials[0].error.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(k), reported = Eigen::VectorXd::Zero(k);
+  double mahalanobis = 0, tie_mahalanobis = 0;
+  std::size_t ties = 0, beyond_four = 0;
+  for (const TieTrial& t : trials) {
+    EXPECT_TRUE(t.t13_left_out);
+    ASSERT_EQ(t.tie_mahalanobis.size(), 12u);
+    mean += t.error / kTrials;
+    reported += t.covariance.diagonal() / kTrials;
+    mahalanobis += t.error.dot(t.covariance.ldlt().solve(t.error)) / kTrials;
+    for (const double m : t.tie_mahalanobis) tie_mahalanobis += m, ++ties;
+    for (const double z : t.tie_z) beyond_four += std::abs(z) > 4;
+  }
+  for (int i = 0; i < k; ++i) {
+    double spread = 0;
+    for (const TieTrial& t : trials) spread += std::pow(t.error[i] - mean[i], 2) / (kTrials - 1);
+    const double ratio = std::sqrt(spread / reported[i]);
+    EXPECT_GT(ratio, 0.7) << "angle " << i;
+    EXPECT_LT(ratio, 1.3) << "angle " << i;
+    // No bias: the mean error within 4 of its standard errors.
+    EXPECT_LT(std::abs(mean[i]), 4 * std::sqrt(reported[i] / kTrials)) << "angle " << i;
+  }
+  EXPECT_GT(mahalanobis, 3.5);
+  EXPECT_LT(mahalanobis, 7.5);
+  tie_mahalanobis /= static_cast<double>(ties);
+  EXPECT_GT(tie_mahalanobis, 2.6);
+  EXPECT_LT(tie_mahalanobis, 3.4);
+  EXPECT_LE(beyond_four, 2u);
+}
+
+}  // namespace
+}  // namespace eocal::calib
+
