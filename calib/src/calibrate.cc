@@ -429,9 +429,18 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
                                 (!nonlinear.usable || !nonlinear.converged || !nonlinear.covariance_computed);
   if (nonlinear_failed) {
     if (!linear_sound) {
+      // A solve that wanders along a direction the sightings do not
+      // determine fails to converge: say which, from its information.
+      std::string undetermined;
+      if (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) {
+        const Observability o = AnalyseObservability(nonlinear.information, free, nonlinear.values, options.observability);
+        for (const std::string& w : o.warnings) undetermined += "; " + w;
+      }
       throw CalibrationError("the nonlinear solve failed (" + nonlinear.failure + ")" +
                              (paper_problem ? " and the linear estimate is not sound either"
-                                            : ", and the linear method cannot estimate " + free.Keys()));
+                                            : ", and the linear method cannot estimate " + free.Keys()) +
+                             (undetermined.empty() ? std::string()
+                                                   : "; the sightings do not determine every term" + undetermined));
     }
     result.nonlinear_failure = nonlinear.failure;
     if (!result.linear) result.linear = linear_report();

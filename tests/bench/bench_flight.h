@@ -5,7 +5,9 @@
 // today's noise. bench_calibrate and make_bench_calibration share it.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 #include <random>
 
@@ -73,6 +75,65 @@ inline calib::CalibrationProblem BenchFlight(std::size_t n, const geo::SensorVec
     // As a POS logs it: yaw in [0, 360) deg.
     o.sighting.yaw_rad = std::fmod(o.sighting.yaw_rad + 4 * std::numbers::pi, 2 * std::numbers::pi);
     o.control_point = 0;
+    o.line = i + 2;
+    p.observations.push_back(o);
+  }
+  return p;
+}
+
+/// n sightings of tie targets, a hundred each, on a grid 200 m apart, and of
+/// three fixed control points (1 % of the sightings, at least ten each),
+/// with the sensor terms `truth` and `noise`. Each target's sightings are
+/// one orbit of it (2 or 4 km radius, 2.5 or 4.5 km up, banked 25 deg),
+/// flown one target after another, as a tracker logs them. The tie targets come after the
+/// control points, at their true positions (calib::Calibrate places them).
+inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::SensorVector& truth,
+                                                      const geo::SightingNoise& noise) {
+  calib::CalibrationProblem p;
+  p.has_motion = true;
+  const geo::Geodetic origin{44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155};
+  const geo::EnuFrame frame(origin);
+  const std::size_t per_control_point = std::max<std::size_t>(10, n / 300);
+  const std::size_t ties = std::max<std::size_t>(1, (n - std::min(n, 3 * per_control_point)) / 100);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ties))));
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d enu(-3000.0 + 3000 * c, c == 1 ? 3000 : -3000, 150);
+    p.control_points.push_back({"P" + std::to_string(c + 1), geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0});
+  }
+  for (std::size_t t = 0; t < ties; ++t) {
+    const Eigen::Vector3d enu(200.0 * static_cast<double>(t % side), 200.0 * static_cast<double>(t / side),
+                              140 + 30 * std::sin(0.7 * static_cast<double>(t)));
+    calib::ControlPoint tie{"T" + std::to_string(t + 1), geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0};
+    tie.tie = true;
+    p.control_points.push_back(tie);
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const std::size_t targets = p.control_points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // The control points' sightings first, then each tie target's in turn.
+    const std::size_t target = i < 3 * per_control_point ? i / per_control_point
+                                                         : std::min(targets - 1, 3 + (i - 3 * per_control_point) / 100);
+    const geo::EnuFrame at(p.control_points[target].position);
+    // Orbits of 2 and 4 km radius, 2.5 and 4.5 km up, target by target: the
+    // gimbal's pitch varies, so that it is told from the POS yaw.
+    const double t = std::numbers::pi * u(rng), speed = 60;
+    const double radius = target % 2 ? 4000 : 2000, up = (target / 2) % 2 ? 4500 : 2500;
+    const Eigen::Vector3d enu(radius * std::sin(t), radius * std::cos(t), up);
+    const geo::Geodetic g = geo::GeodeticFromEcef(at.EcefFromEnu(enu));
+    geo::Sighting pose;
+    pose.lat_rad = g.lat_rad, pose.lon_rad = g.lon_rad, pose.height_m = g.height_m;
+    const double yaw_deg = t / kRadPerDeg + 90;
+    pose.roll_rad = 25 * kRadPerDeg, pose.pitch_rad = 1.5 * kRadPerDeg;
+    pose.yaw_rad = std::fmod(yaw_deg + 720, 360) * kRadPerDeg;
+    pose.vel_north_mps = speed * std::cos(yaw_deg * kRadPerDeg);
+    pose.vel_east_mps = speed * std::sin(yaw_deg * kRadPerDeg);
+    pose.yaw_rate_rps = speed / radius;
+    calib::Observation o;
+    o.sighting = calib::SightingOf(pose, at.origin_in_ecef_m(), truth);
+    calib::AddNoise(noise, rng, o.sighting);
+    o.sighting.yaw_rad = std::fmod(o.sighting.yaw_rad + 4 * std::numbers::pi, 2 * std::numbers::pi);
+    o.control_point = static_cast<int>(target);
     o.line = i + 2;
     p.observations.push_back(o);
   }

@@ -2,9 +2,11 @@
 // DIR/measurements.csv (with the motion columns) and DIR/control_points.csv,
 // for timing the whole `eocal calibrate` process (calibrate_process.sh).
 // Table 1 noise and the paper's angles, or with --every-term today's noise
-// and every term non-zero.
+// and every term non-zero, or with --tie-targets today's noise and the
+// paper's angles over N/100 tie targets and three control points
+// (bench_flight.h: TieTargetBenchFlight).
 //
-//   make_bench_calibration N DIR [--every-term]
+//   make_bench_calibration N DIR [--every-term | --tie-targets]
 #include <iostream>
 #include <string>
 
@@ -13,28 +15,37 @@
 #include "eocal/io/measurements.h"
 
 int main(int argc, char** argv) {
-  if (argc < 3 || argc > 4 || (argc == 4 && std::string(argv[3]) != "--every-term")) {
-    std::cerr << "usage: make_bench_calibration N DIR [--every-term]\n";
+  const std::string mode = argc == 4 ? argv[3] : "";
+  if (argc < 3 || argc > 4 || (argc == 4 && mode != "--every-term" && mode != "--tie-targets")) {
+    std::cerr << "usage: make_bench_calibration N DIR [--every-term | --tie-targets]\n";
     return 2;
   }
   const std::size_t n = std::stoul(argv[1]);
   const std::string dir = argv[2];
-  const bool every_term = argc == 4;
+  const bool every_term = mode == "--every-term", tie_targets = mode == "--tie-targets";
   try {
-    const eocal::calib::CalibrationProblem p = eocal::bench::BenchFlight(
-        n, every_term ? eocal::bench::EveryTermTruth() : eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097),
-        every_term ? eocal::bench::ModernNoise() : eocal::geo::SightingNoise());
+    const eocal::geo::SensorVector angles = eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
+    const eocal::calib::CalibrationProblem p =
+        tie_targets ? eocal::bench::TieTargetBenchFlight(n, angles, eocal::bench::ModernNoise())
+                    : eocal::bench::BenchFlight(n, every_term ? eocal::bench::EveryTermTruth() : angles,
+                                                every_term ? eocal::bench::ModernNoise() : eocal::geo::SightingNoise());
     std::vector<eocal::io::Measurement> rows(p.observations.size());
     const std::string solve_route = "S", validate_route = "V";  // (a const char* here trips GCC 12's -Wrestrict)
     for (std::size_t i = 0; i < rows.size(); ++i) {
       rows[i].sighting = p.observations[i].sighting;
-      rows[i].target_id = "P3";
+      rows[i].target_id = p.control_points[p.observations[i].control_point].id;
       rows[i].time_s = 0.1 * static_cast<double>(i);
-      rows[i].route = i % 10 == 9 ? validate_route : solve_route;
+      // Every tenth of the control points' sightings is held out; the tie
+      // targets' are all solved from.
+      const bool tie = p.control_points[p.observations[i].control_point].tie;
+      rows[i].route = i % 10 == 9 && !tie ? validate_route : solve_route;
     }
     eocal::io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);
-    eocal::io::WriteControlPoints(dir + "/control_points.csv",
-                                  {{"P3", p.control_points[0].position, p.control_points[0].sigma_m, 0}});
+    std::vector<eocal::io::ControlPoint> points;
+    for (const eocal::calib::ControlPoint& c : p.control_points) {
+      if (!c.tie) points.push_back({c.id, c.position, c.sigma_m, 0});
+    }
+    eocal::io::WriteControlPoints(dir + "/control_points.csv", points);
   } catch (const std::exception& e) {
     std::cerr << "make_bench_calibration: " << e.what() << "\n";
     return 1;

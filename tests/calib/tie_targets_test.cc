@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/flight_simulation.h"
 #include "eocal/io/scenario_file.h"
@@ -125,6 +126,81 @@ TEST(TieTargets, WithoutControlPointsTheAnglesComeFromTheTiesAndTheRunSaysSo) {
   const Eigen::VectorXd error = r.nonlinear->layout.Gather(r.nonlinear->values) -
                                 r.nonlinear->layout.Gather(TieScenario().truth);
   EXPECT_LT(error.cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// Six tie targets 1 km apart and no control point, each sighted from
+// `poses` (relative to it); the five angles and the lever arm estimated.
+CalibrationResult TiesAloneWithTheLeverArm(std::vector<geo::Sighting> (*poses)(const geo::EnuFrame&)) {
+  const ControlPoint origin = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(origin.position);
+  CalibrationProblem problem;
+  problem.has_motion = true;
+  geo::SensorVector truth = testing::PaperTable1Errors();
+  geo::At(truth, geo::Term::kLeverArmX) = 0.4;
+  geo::At(truth, geo::Term::kLeverArmZ) = 0.3;
+  for (int t = 0; t < 6; ++t) {
+    ControlPoint tie = origin;
+    tie.id = "T" + std::to_string(t + 1);
+    tie.position = geo::GeodeticFromEcef(frame.EcefFromEnu({1000.0 * (t % 3), 1000.0 * (t / 3), 10.0 * t}));
+    tie.tie = true;
+    const CalibrationProblem one = testing::MakeProblem(tie, poses(geo::EnuFrame(tie.position)), truth,
+                                                        testing::ModernNoise(), 40 + t);
+    problem.control_points.push_back(tie);
+    for (Observation o : one.observations) {
+      o.control_point = t;
+      problem.observations.push_back(o);
+    }
+  }
+  CalibrateOptions options;
+  options.noise = testing::ModernNoise();
+  options.check_model = false;
+  options.sensor.free = ParameterLayout({geo::Term::kPosYaw, geo::Term::kPosPitch, geo::Term::kPosRoll,
+                                         geo::Term::kGimbalAzimuth, geo::Term::kGimbalPitch, geo::Term::kLeverArmX,
+                                         geo::Term::kLeverArmY, geo::Term::kLeverArmZ});
+  return Calibrate(problem, options);
+}
+
+// Lines east and west of the target, both flown north, level: one heading.
+std::vector<geo::Sighting> BothSidesOneHeading(const geo::EnuFrame& frame) {
+  std::vector<geo::Sighting> poses;
+  for (int k = 0; k < 30; ++k) {
+    const double along = -5000 + 10000.0 * (k + 0.5) / 30;
+    poses.push_back(testing::PoseAt(frame, 2500, along, 3000, 0, 1.5, 0));
+    poses.push_back(testing::PoseAt(frame, -2500, along, 3000, 0, 1.5, 0));
+  }
+  return poses;
+}
+
+std::vector<geo::Sighting> WellPosed(const geo::EnuFrame& frame) { return testing::WellPosedPoses(frame, 10); }
+
+TEST(TieTargets, FlownInOneHeadingTheLeverArmIsACommonShiftOfTheTiesAndIsNamedAsNotDetermined) {
+  // In one heading and level, a lever arm is the same east-north-up offset
+  // of every sighting: every tie target takes it up, and the sightings say
+  // nothing about it. The solve then wanders along that valley (and the
+  // angles' own in one heading) and does not converge: the failure names
+  // the terms. Flown in four headings and orbits, the lever arm turns with
+  // the aircraft and is determined.
+  auto lever_arm_keys_in = [](const std::string& text) {
+    int named = 0;
+    for (const char* key : {"lever_arm_x_m", "lever_arm_y_m", "lever_arm_z_m"}) named += text.find(key) != std::string::npos;
+    return named;
+  };
+  std::string said;
+  try {
+    for (const std::string& w : TiesAloneWithTheLeverArm(&BothSidesOneHeading).warnings) said += w + "\n";
+  } catch (const CalibrationError& e) {
+    said = e.what();
+    EXPECT_NE(said.find("the sightings do not determine every term"), std::string::npos) << said;
+  }
+  EXPECT_EQ(lever_arm_keys_in(said), 3) << said;
+  const CalibrationResult well_posed = TiesAloneWithTheLeverArm(&WellPosed);
+  std::string warnings;
+  for (const std::string& w : well_posed.warnings) warnings += w + "\n";
+  EXPECT_EQ(lever_arm_keys_in(warnings), 0) << warnings;
+  // And it recovers the lever arm within 4 sigma (noise only; no survey).
+  const geo::SensorVector std = well_posed.nonlinear->Std();
+  EXPECT_NEAR(geo::At(well_posed.nonlinear->values, geo::Term::kLeverArmX), 0.4, 4 * geo::At(std, geo::Term::kLeverArmX));
+  EXPECT_NEAR(geo::At(well_posed.nonlinear->values, geo::Term::kLeverArmZ), 0.3, 4 * geo::At(std, geo::Term::kLeverArmZ));
 }
 
 // One noisy flight of the scenario, calibrated.
