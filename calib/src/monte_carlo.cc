@@ -15,13 +15,14 @@
 #include "eocal/calib/linear_estimator.h"
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/observability.h"
+#include "eocal/calib/tie_targets.h"
 
 namespace eocal::calib {
 namespace {
 
 struct TrialResult {
   geo::SensorVector linear, nonlinear, huber;
-  bool nonlinear_ok = false, huber_ok = false;
+  bool linear_ok = true, nonlinear_ok = false, huber_ok = false;
   Eigen::MatrixXd huber_covariance;  // empty when not computed
   ValidationStatistics before, after_linear, after_nonlinear, after_huber;
   std::vector<geo::SensorVector> convergence;  // linear estimate at each point
@@ -43,6 +44,7 @@ struct Study {
   const SimulatedFlight& flight;
   const SensorConfig& sensor;
   bool paper_problem;
+  bool has_ties;  // the scenario has tie targets
   std::vector<std::size_t> solve_set, stats_set, checkpoints;
   std::uint64_t seed;
 };
@@ -52,16 +54,43 @@ TrialResult RunTrial(const Study& study, int trial) {
                     static_cast<std::uint32_t>(trial)};
   std::mt19937_64 rng(seq);
   const NoisyFlight noisy = AddMeasurementNoise(study.flight, study.scenario, rng);
-  const CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
+  CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
   const SensorConfig& sensor = study.sensor;
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(
-      solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
 
   TrialResult r;
-  // The paper's estimate with the terms not estimated held, as calibrate does.
-  const Vector5d linear_angles = EstimateLinear(solve, std::vector<Eigen::Matrix3d>{}, {}, sensor.values).angles_rad;
+  // The paper's estimate with the terms not estimated held, as calibrate
+  // does: from the control points' sightings alone when there are tie
+  // targets (their positions are not known to the calibration).
+  CalibrationProblem control_only;
+  if (study.has_ties) {
+    control_only.control_points = solve.control_points;
+    for (const Observation& o : solve.observations) {
+      if (!solve.control_points[o.control_point].tie) control_only.observations.push_back(o);
+    }
+  }
+  const LinearSummary linear =
+      study.has_ties && control_only.observations.empty()
+          ? LinearSummary{}
+          : EstimateLinear(study.has_ties ? control_only : solve, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
+  // (Without tie targets every trial's linear estimate counts, as it always has.)
+  r.linear_ok = !study.has_ties || (linear.rank == 5 && linear.angles_rad.allFinite());
+  const Vector5d linear_angles = r.linear_ok ? linear.angles_rad : Vector5d::Zero();
   r.linear = WithPaperAngles(sensor.values, linear_angles);
-  const geo::SensorVector seed = SeedFromLinear(sensor, linear_angles);
+  const geo::SensorVector seed = r.linear_ok || !study.has_ties ? SeedFromLinear(sensor, linear_angles) : sensor.values;
+  if (study.has_ties) {
+    // Placed from their sightings with the seed, as calibrate places them;
+    // the ones left out leave the solve.
+    std::vector<std::size_t> all(solve.observations.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    std::vector<char> left_out(solve.control_points.size(), 0);
+    for (const TiePlacement& t : PlaceTieTargets(solve, all, seed)) {
+      solve.control_points[t.target].position = t.position;
+      left_out[t.target] = t.left_out.empty() ? 0 : 1;
+    }
+    std::erase_if(solve.observations, [&](const Observation& o) { return left_out[o.control_point] != 0; });
+  }
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(
+      solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
   NonlinearOptions options;
   options.compute_covariance = false;
   options.loss = Loss::kNone;
@@ -130,7 +159,9 @@ void Accumulate(const ValidationStatistics& x, double w, ValidationStatistics& s
 MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloOptions& options) {
   const SimulatedFlight flight = FlyScenario(scenario, options.seed);
   const ParameterLayout& layout = options.sensor.free;
-  Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(),
+  const bool has_ties = std::any_of(flight.problem.control_points.begin(), flight.problem.control_points.end(),
+                                    [](const ControlPoint& p) { return p.tie; });
+  Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(), has_ties,
               ObservationsFor(flight, false), ObservationsFor(flight, true), {}, options.seed};
   MonteCarloSummary summary;
   summary.trials = options.trials;
@@ -154,7 +185,9 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   summary.crlb_std =
       AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();
 
-  if (study.paper_problem) {
+  // The convergence curve is the paper's linear estimate over the flight so
+  // far: not drawn with tie targets, which it has no place for.
+  if (study.paper_problem && !study.has_ties) {
     for (int k = 1; k <= options.convergence_points; ++k) {
       const std::size_t n = study.solve_set.size() * k / options.convergence_points;
       if (n >= 3) study.checkpoints.push_back(n);
@@ -192,14 +225,14 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   // Aggregate in trial order: the same figures whatever the thread count.
   const Eigen::VectorXd truth = layout.Gather(scenario.truth);
   std::vector<Eigen::VectorXd> linear, nonlinear, huber;
-  int nonlinear_failures = 0, huber_failures = 0;
+  int linear_failures = 0, nonlinear_failures = 0, huber_failures = 0;
   const double w = 1.0 / options.trials;
   const double chi2_95 = layout.empty() ? 0 : ChiSquareQuantileAbove(0.05, layout.size());
   ReportedUncertainty& reported = summary.huber_reported;
   reported.mean_std = Eigen::VectorXd::Zero(layout.size());
   int with_covariance = 0;
   for (const TrialResult& r : results) {
-    linear.push_back(layout.Gather(r.linear));
+    if (r.linear_ok) linear.push_back(layout.Gather(r.linear)); else ++linear_failures;
     if (r.nonlinear_ok) nonlinear.push_back(layout.Gather(r.nonlinear)); else ++nonlinear_failures;
     if (r.huber_ok) huber.push_back(layout.Gather(r.huber)); else ++huber_failures;
     if (r.huber_ok && r.huber_covariance.size() > 0) {
@@ -222,7 +255,7 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   }
   summary.nonlinear_estimates = nonlinear;
   summary.huber_estimates = huber;
-  if (study.paper_problem) summary.linear = Statistics(linear, truth, 0);
+  if (study.paper_problem && !linear.empty()) summary.linear = Statistics(linear, truth, linear_failures);
   summary.nonlinear = Statistics(nonlinear, truth, nonlinear_failures);
   summary.nonlinear_huber = Statistics(huber, truth, huber_failures);
   for (std::size_t k = 0; k < summary.convergence_sightings.size(); ++k) {

@@ -13,6 +13,7 @@
 #include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/flight_simulation.h"
+#include "eocal/calib/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
 
 namespace eocal::calib {
@@ -272,6 +273,31 @@ TEST(TieTargets, TheAnglesAndTheTiePositionsScatterAsTheirCovariancesSay) {
   EXPECT_GT(tie_mahalanobis, 2.6);
   EXPECT_LT(tie_mahalanobis, 3.4);
   EXPECT_LE(beyond_four, 2u);
+}
+
+TEST(TieTargets, TheMonteCarloPlacesThemAsCalibrateDoesMeetsTheBoundAndCoversNinetyFivePercent) {
+  // 200 trials: RMSE's sampling error is 1/sqrt(2 x 200) = 5 %, so a band of
+  // +/- 20 % around the bound is four of it; the coverage's binomial
+  // standard error is sqrt(0.95 x 0.05 / 200) = 0.015, [0.9, 0.99] is
+  // -3.3 to +2.6 of it.
+  MonteCarloOptions options;
+  options.trials = 200;
+  options.seed = 3;
+  const MonteCarloSummary mc = RunMonteCarlo(TieScenario(), options);
+  ASSERT_TRUE(mc.linear);
+  for (int i = 0; i < 5; ++i) {
+    const double ratio = mc.nonlinear_huber.rmse[i] / mc.crlb_std[i];
+    EXPECT_GT(ratio, 0.8) << i;
+    EXPECT_LT(ratio, 1.2) << i;
+  }
+  EXPECT_GT(mc.huber_reported.coverage_95, 0.9);
+  EXPECT_LT(mc.huber_reported.coverage_95, 0.99);
+  // The paper's estimate knows no tie target: from A's 40 sightings alone
+  // its yaw is several times worse than the bundle's. (Given the tie
+  // targets' true positions, as the Monte Carlo once did, it came out
+  // better than the bound.)
+  EXPECT_GT(mc.linear->rmse[0], 2 * mc.nonlinear_huber.rmse[0]);
+  EXPECT_GT(mc.linear->rmse[0], mc.crlb_std[0]);
 }
 
 }  // namespace
