@@ -14,6 +14,7 @@
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/flight_simulation.h"
 #include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/term_selection.h"
 #include "eocal/io/scenario_file.h"
 
 namespace eocal::calib {
@@ -273,6 +274,29 @@ TEST(TieTargets, TheAnglesAndTheTiePositionsScatterAsTheirCovariancesSay) {
   EXPECT_GT(tie_mahalanobis, 2.6);
   EXPECT_LT(tie_mahalanobis, 3.4);
   EXPECT_LE(beyond_four, 2u);
+}
+
+TEST(TieTargets, AutoFindsARangeBiasAndALatencyInTheBundleAndRecoversThem) {
+  // The tie-target flight with a 1.8 m range bias and a 45 ms latency
+  // (orbits of two radii and heights separate them from the angles):
+  // --estimate auto adds exactly these two and the bundle recovers both
+  // within 4 sigma.
+  geo::Scenario scenario = TieScenario();
+  geo::At(scenario.truth, geo::Term::kRangeBias) = 1.8;
+  geo::At(scenario.truth, geo::Term::kTimeOffset) = 0.045;
+  const SimulatedFlight flight = FlyScenario(scenario, scenario.seed);
+  std::mt19937_64 rng(9);
+  const NoisyFlight noisy = AddMeasurementNoise(flight, scenario, rng);
+  const AutoEstimate a = EstimateAutomatically(noisy.problem, TieOptions());
+  const EstimateReport& e = a.result.chosen();
+  ASSERT_EQ(e.layout.size(), 7);
+  EXPECT_TRUE(e.layout.Contains(geo::Term::kRangeBias));
+  EXPECT_TRUE(e.layout.Contains(geo::Term::kTimeOffset));
+  const geo::SensorVector std = e.Std();
+  for (const geo::Term t : e.layout.terms()) {
+    EXPECT_NEAR(geo::At(e.values, t), geo::At(scenario.truth, t), 4 * geo::At(std, t)) << geo::KeyOf(t);
+  }
+  EXPECT_EQ(a.result.tie_targets.size(), 12u);
 }
 
 TEST(TieTargets, TheMonteCarloPlacesThemAsCalibrateDoesMeetsTheBoundAndCoversNinetyFivePercent) {
