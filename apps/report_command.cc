@@ -12,6 +12,7 @@
 #include "command.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/term_selection.h"
+#include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/noise_file.h"
@@ -23,11 +24,15 @@ namespace {
 
 struct ReportOptions : SolveOptions {
   std::string measurements_path, control_points_path, calibration_path, output_path;
+  bool tie_targets = false;
 };
 
 int RunReport(const ReportOptions& options) {
-  std::vector<std::string> input_paths = {options.measurements_path, options.control_points_path,
-                                          options.calibration_path};
+  if (options.control_points_path.empty() && !options.tie_targets) {
+    throw InputError("--control-points is required (or --tie-targets, for a flight of tie targets alone)");
+  }
+  std::vector<std::string> input_paths = {options.measurements_path, options.calibration_path};
+  if (!options.control_points_path.empty()) input_paths.push_back(options.control_points_path);
   for (const std::string& path : InputPathsOf(options)) input_paths.push_back(path);
   io::RefuseOutputOverInput(options.output_path, input_paths);
   io::CalibrationFile file;
@@ -36,7 +41,7 @@ int RunReport(const ReportOptions& options) {
   std::string motion = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values);
   if (motion.empty()) motion = MotionRequiredBy({}, file.values);
   const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                                                         {.motion_required_by = motion});
+                                                         {.tie_targets = options.tie_targets, .motion_required_by = motion});
   std::optional<calib::AutoEstimate> automatic;
   if (EstimateAuto(options)) automatic = calib::EstimateAutomatically(inputs.problem, calibrate);
   const calib::CalibrationResult result = automatic ? automatic->result : calib::Calibrate(inputs.problem, calibrate);
@@ -71,7 +76,10 @@ Command AddReportCommand(CLI::App& app) {
       "Write one self-contained HTML page of a calibration: estimates, correlations, warnings,\n"
       "convergence, error box plots and scatter before/after, residuals, statistics, inputs.");
   sub->add_option("--measurements", options->measurements_path, "measurements CSV (with target_id)")->required();
-  sub->add_option("--control-points", options->control_points_path, "control-points CSV")->required();
+  sub->add_option("--control-points", options->control_points_path,
+                  "control-points CSV (required unless --tie-targets)");
+  sub->add_flag("--tie-targets", options->tie_targets,
+                "a target_id that names no control point is a tie target, solved for (as calibrate --tie-targets)");
   sub->add_option("--calibration", options->calibration_path,
                   "show this calibration file's estimate (else the one solved from the data)");
   sub->add_option("-o,--output", options->output_path, "the HTML page to write")->required();

@@ -79,10 +79,30 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
   const std::vector<std::size_t> ordered = InTimeOrder(p, solve);
   const calib::SensorConfig& sensor = options.sensor;
   constexpr int kPoints = 12;
+  const bool has_ties = std::any_of(p.control_points.begin(), p.control_points.end(),
+                                    [](const calib::ControlPoint& cp) { return cp.tie; });
   for (int k = 1; k <= kPoints; ++k) {
     const std::size_t n = ordered.size() * k / kPoints;
     if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
     const calib::CalibrationProblem prefix = Subset(p, ordered, n);
+    if (has_ties) {
+      // Tie targets are placed from the sightings so far: the whole
+      // calibration of the prefix (a prefix that determines nothing yet is
+      // skipped).
+      calib::CalibrateOptions prefix_options = options;
+      prefix_options.holdout_routes.clear();
+      prefix_options.check_model = false;
+      prefix_options.method = calib::Method::kBoth;
+      try {
+        const calib::CalibrationResult r = calib::Calibrate(prefix, prefix_options);
+        if (!r.nonlinear) continue;
+        c.sightings.push_back(n);
+        c.linear.push_back(r.linear ? r.linear->values : r.nonlinear->values);
+        c.nonlinear.push_back(r.nonlinear->values);
+      } catch (const calib::CalibrationError&) {
+      }
+      continue;
+    }
     const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(
         prefix, options.noise, calib::WithPaperAngles(sensor.values, calib::Vector5d::Zero()));
     const calib::LinearSummary linear =
@@ -176,8 +196,13 @@ std::string BoxPlotChart(const std::vector<std::pair<std::string, std::vector<st
 
 std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
   std::ostringstream s;
-  const int n = static_cast<int>(std::min<std::size_t>(p.control_points.size(), 4));
-  for (int c = 0; c < n; ++c) {
+  // The first four control points (tie targets have no surveyed position).
+  std::vector<int> shown;
+  for (std::size_t c = 0; c < p.control_points.size() && shown.size() < 4; ++c) {
+    if (!p.control_points[c].tie) shown.push_back(static_cast<int>(c));
+  }
+  const int n = static_cast<int>(shown.size());
+  for (const int c : shown) {
     s << "$b" << c << " << EOD\n";
     for (std::size_t i = 0; i < p.observations.size(); ++i) {
       if (p.observations[i].control_point == c) s << e.before[i].x() << " " << e.before[i].y() << "\n";
@@ -191,7 +216,7 @@ std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
   s << "set multiplot layout " << (n > 2 ? 2 : 1) << "," << (n > 1 ? 2 : 1)
     << " title 'geo-located points around each control point (m east, m north)'\n"
     << "set size ratio -1\nset grid\nset key top left font ',9'\n";
-  for (int c = 0; c < n; ++c) {
+  for (const int c : shown) {
     s << "set title '" << p.control_points[c].id << "'\n"
       << "plot $b" << c << " using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'before', "
       << "$a" << c << " using 1:2 with points pt 7 ps 0.35 lc '#1f77b4' title 'after', "
@@ -286,6 +311,80 @@ void ModelCheckSection(HtmlPage& page, const calib::CalibrationResult& r) {
   }
 }
 
+// The bundle's points: the adjusted control points, the tie targets solved
+// for and the ones left out; and each term's prior and how much of it the
+// flight kept.
+void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, const calib::CalibrationResult& r) {
+  const calib::NonlinearSummary& s = *r.nonlinear_summary;
+  std::vector<std::vector<std::string>> adjusted = {
+      {"control point", "shift east (m)", "shift north (m)", "shift up (m)", "survey sigma (m)"}};
+  for (const calib::AdjustedTarget& t : s.adjusted_targets) {
+    if (p.control_points[t.target].tie) continue;
+    std::vector<std::string> row = {Escape(p.control_points[t.target].id)};
+    for (int k = 0; k < 3; ++k) {
+      row.push_back(Fixed(t.shift_enu_m[k], 3) + " &plusmn; " + Fixed(std::sqrt(t.covariance_enu_m2(k, k)), 3));
+    }
+    row.push_back(Fixed(p.control_points[t.target].sigma_m, 3));
+    adjusted.push_back(row);
+  }
+  const bool any_left_out = std::any_of(r.tie_placements.begin(), r.tie_placements.end(),
+                                        [](const calib::TiePlacement& t) { return !t.left_out.empty(); });
+  if (adjusted.size() > 1 || !r.tie_targets.empty() || any_left_out) {
+    page.Heading("The bundle's points");
+    if (adjusted.size() > 1) {
+      page.Paragraph("Control points surveyed with a sigma are parameters of the solve, with their survey as a "
+                     "prior: the shift the flight and the survey agree on (1-sigma, marginal over the terms).");
+      page.Table(adjusted);
+    }
+    if (!r.tie_targets.empty()) {
+      page.Paragraph("Tie targets (unsurveyed features solved for with the calibration): position, 1-sigma east, "
+                     "north and up (their sightings' noise and the calibration's uncertainty), sightings and "
+                     "outliers." +
+                     std::string(r.tie_targets.size() > 50 ? " The first 50; the calibration file lists all." : ""));
+      std::vector<std::vector<std::string>> ties = {
+          {"tie target", "lat (deg)", "lon (deg)", "height (m)", "std east (m)", "std north (m)", "std up (m)",
+           "sightings (outliers)"}};
+      for (std::size_t k = 0; k < r.tie_targets.size() && k < 50; ++k) {
+        const calib::TieTarget& t = r.tie_targets[k];
+        ties.push_back({Escape(p.control_points[t.target].id), Fixed(t.position.lat_rad * geo::kDegPerRad, 8),
+                        Fixed(t.position.lon_rad * geo::kDegPerRad, 8), Fixed(t.position.height_m, 2),
+                        Fixed(std::sqrt(t.covariance_enu_m2(0, 0)), 3), Fixed(std::sqrt(t.covariance_enu_m2(1, 1)), 3),
+                        Fixed(std::sqrt(t.covariance_enu_m2(2, 2)), 3),
+                        std::to_string(t.sightings) + " (" + std::to_string(t.outliers) + ")"});
+      }
+      page.Table(ties);
+    }
+    if (any_left_out) {
+      std::vector<std::vector<std::string>> left = {{"tie target left out", "sightings", "spread (deg)", "why"}};
+      for (const calib::TiePlacement& t : r.tie_placements) {
+        if (t.left_out.empty()) continue;
+        left.push_back({Escape(p.control_points[t.target].id), std::to_string(t.sightings), Fixed(t.spread_deg, 1),
+                        Escape(t.left_out)});
+      }
+      page.Table(left);
+    }
+  }
+  if (s.prior_share.size() == s.layout.size() && s.covariance.rows() == s.layout.size()) {
+    page.Heading("Priors: what the flight measured");
+    page.Paragraph("Each term's prior (a --prior file's, or the solve's weak default), its posterior, and the "
+                   "share of its information that came from the prior: near 0, the flight measured the term; "
+                   "near 1, its std is the prior's.");
+    std::vector<std::vector<std::string>> priors = {{"term", "prior", "prior std", "posterior &plusmn; 1-sigma",
+                                                     "prior share"}};
+    for (int i = 0; i < s.layout.size(); ++i) {
+      const geo::Term t = s.layout.term(i);
+      const int d = geo::InfoOf(t).decimals;
+      const double information = s.prior_information.rows() == s.layout.size() ? s.prior_information(i, i) : 0;
+      priors.push_back({"<code>" + Label(t) + "</code>", s.prior_share[i] > 0.5 ? "<b>sets the std</b>" : "",
+                        information > 0 ? Fixed(InFileUnits(t, 1 / std::sqrt(information)), d) : "none",
+                        Fixed(InFileUnits(t, geo::At(s.values, t)), d) + " &plusmn; " +
+                            Fixed(InFileUnits(t, std::sqrt(s.covariance(i, i))), d),
+                        Sci(s.prior_share[i])});
+    }
+    page.Table(priors);
+  }
+}
+
 // The path of --estimate auto: each term added, its score, the RMS after.
 void AutoPathSection(HtmlPage& page, const calib::AutoEstimate& a) {
   const bool held_out = a.path.front().holdout_n > 0;
@@ -309,15 +408,37 @@ void AutoPathSection(HtmlPage& page, const calib::AutoEstimate& a) {
 }  // namespace
 
 std::string CalibrationReportHtml(const CalibrationReportInput& in) {
-  const calib::CalibrationProblem& p = in.inputs->problem;
   const calib::CalibrationResult& r = *in.result;
+  // The problem with each tie target at its solved position (placed, when
+  // left out): what the errors of its sightings are measured from.
+  calib::CalibrationProblem solved_positions;
+  const bool has_ties = in.inputs->tie_targets > 0;
+  if (has_ties) {
+    solved_positions = in.inputs->problem;
+    for (const calib::TiePlacement& t : r.tie_placements) solved_positions.control_points[t.target].position = t.position;
+    for (const calib::TieTarget& t : r.tie_targets) solved_positions.control_points[t.target].position = t.position;
+  }
+  const calib::CalibrationProblem& p = has_ties ? solved_positions : in.inputs->problem;
+  // Errors against the ground: the control points' sightings.
+  auto of_control_points = [&](const std::vector<std::size_t>& set) {
+    std::vector<std::size_t> control;
+    for (const std::size_t i : set) {
+      if (!p.control_points[p.observations[i].control_point].tie) control.push_back(i);
+    }
+    return control;
+  };
+  const std::vector<std::size_t> control_solve = of_control_points(r.solve_set);
+  const std::vector<std::size_t> control_holdout = of_control_points(r.holdout_set);
   const bool from_file = in.calibration != nullptr;
   const geo::SensorVector after = from_file ? in.calibration->values : r.chosen().values;
 
   HtmlPage page("eocal calibration report");
   page.Paragraph("Measurements <code>" + Escape(in.inputs->measurements_path) + "</code>, control points <code>" +
-                 Escape(in.inputs->control_points_path) + "</code>: " + std::to_string(r.solve_set.size()) +
-                 " sightings solved" +
+                 Escape(in.inputs->control_points_path.empty() ? std::string("(none)") : in.inputs->control_points_path) +
+                 "</code>: " + std::to_string(r.solve_set.size()) + " sightings solved" +
+                 (has_ties ? ", " + std::to_string(r.tie_targets.size()) + " of " +
+                                 std::to_string(in.inputs->tie_targets) + " tie targets solved for"
+                           : std::string()) +
                  (r.holdout_set.empty() ? std::string() : ", " + std::to_string(r.holdout_set.size()) + " held out") +
                  ". " +
                  (from_file ? "Corrected with <code>" + Escape(in.calibration_path) + "</code>."
@@ -368,6 +489,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
 
   if (in.automatic) AutoPathSection(page, *in.automatic);
   if (r.model_check) ModelCheckSection(page, r);
+  if (r.nonlinear_summary && r.nonlinear) PointsAndPriorsSection(page, p, r);
 
   page.Heading("Convergence");
   page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options),
@@ -378,9 +500,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
 
   page.Heading("Geo-location errors before and after correction");
   const Errors errors = ComputeErrors(p, after);
-  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups = {{"solve", r.solve_set}};
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups = {{"solve", control_solve}};
   std::map<std::string, std::vector<std::size_t>> by_route;
-  for (const std::size_t i : r.holdout_set) by_route[p.observations[i].route].push_back(i);
+  for (const std::size_t i : control_holdout) by_route[p.observations[i].route].push_back(i);
   for (const auto& [route, set] : by_route) groups.push_back({"held-out " + route, set});
   page.Chart(BoxPlotChart(groups, errors),
              "Box plots of the longitude, latitude and altitude errors (target minus control point, metres "
@@ -401,10 +523,10 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                                                   "3-D |mean| (m)"}};
   std::vector<std::size_t> all_holdout = r.holdout_set;
   stats.push_back(StatisticsRow("solve, before", r.fit_before));
-  stats.push_back(StatisticsRow("solve, after", calib::Validate(p, r.solve_set, after)));
-  if (!r.holdout_set.empty()) {
+  stats.push_back(StatisticsRow("solve, after", calib::Validate(p, control_solve, after)));
+  if (!control_holdout.empty()) {
     stats.push_back(StatisticsRow("held out, before", r.holdout_before));
-    stats.push_back(StatisticsRow("held out, after", calib::Validate(p, r.holdout_set, after)));
+    stats.push_back(StatisticsRow("held out, after", calib::Validate(p, control_holdout, after)));
   }
   page.Table(stats);
 
@@ -412,9 +534,11 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   std::vector<std::vector<std::string>> inputs = {{"input", "rows", "SHA-256"}};
   inputs.push_back({"<code>" + Escape(in.inputs->measurements_path) + "</code>", std::to_string(in.inputs->measurement_rows),
                     "<span class=\"small\">" + io::Sha256OfFile(in.inputs->measurements_path) + "</span>"});
-  inputs.push_back({"<code>" + Escape(in.inputs->control_points_path) + "</code>",
-                    std::to_string(in.inputs->control_point_rows),
-                    "<span class=\"small\">" + io::Sha256OfFile(in.inputs->control_points_path) + "</span>"});
+  if (!in.inputs->control_points_path.empty()) {
+    inputs.push_back({"<code>" + Escape(in.inputs->control_points_path) + "</code>",
+                      std::to_string(in.inputs->control_point_rows),
+                      "<span class=\"small\">" + io::Sha256OfFile(in.inputs->control_points_path) + "</span>"});
+  }
   if (from_file) {
     inputs.push_back({"<code>" + Escape(in.calibration_path) + "</code>", "",
                       "<span class=\"small\">" + io::Sha256OfFile(in.calibration_path) + "</span>"});

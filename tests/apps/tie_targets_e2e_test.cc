@@ -109,6 +109,22 @@ TEST_F(TieTargetFlight, TheFileListsEachSolvedTieNearItsTruthAndTheOneLeftOutWit
   EXPECT_EQ(left_out_sightings, 2 * 3);  // T13's 3 sightings, before and after
 }
 
+TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShares) {
+  const auto r = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
+                           dir_ / "flight/control_points.csv", "--noise", kExamples + "noise_modern.yaml",
+                           "--holdout-routes", "V1", "--tie-targets", "-o", dir_ / "report.html"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string html = ReadFile(dir_ / "report.html");
+  EXPECT_THAT(html, HasSubstr("12 of 13 tie targets solved for"));
+  EXPECT_THAT(html, HasSubstr("The bundle's points"));
+  for (const char* id : {"<td>T01</td>", "<td>T12</td>", "<td>T13</td>", "<td>A</td>"}) EXPECT_THAT(html, HasSubstr(id));
+  EXPECT_THAT(html, HasSubstr("Priors: what the flight measured"));
+  // Without the flag the tie targets' ids are bad input, as for calibrate.
+  const auto bad = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
+                             dir_ / "flight/control_points.csv", "-o", dir_ / "r2.html"});
+  EXPECT_EQ(bad.exit_status, 2);
+}
+
 TEST_F(TieTargetFlight, TargetsOutWithoutTieTargetsAndNoControlPointsWithoutThemAreBadInput) {
   auto args = Calibrate("c.yaml");
   args.insert(args.end(), {"--targets-out", dir_ / "t.csv"});
