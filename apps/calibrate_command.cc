@@ -133,7 +133,8 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
                   const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
   std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
   if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
-  std::cout << " (" << in.problem.control_points.size() - in.tie_targets << " control points";
+  const std::size_t control_points = in.problem.control_points.size() - in.tie_targets;
+  std::cout << " (" << control_points << (control_points == 1 ? " control point" : " control points");
   if (in.tie_targets > 0) {
     std::cout << ", " << r.tie_targets.size() << " of " << in.tie_targets << " tie targets solved for";
   }

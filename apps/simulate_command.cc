@@ -106,7 +106,8 @@ int RunSimulate(const SimulateOptions& options) {
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 
-  std::cout << "simulated " << rows.size() << " sightings of " << points.size() << " control points";
+  std::cout << "simulated " << rows.size() << " sightings of " << points.size()
+            << (points.size() == 1 ? " control point" : " control points");
   if (ties > 0) std::cout << " and " << ties << " tie targets (calibrate with --tie-targets)";
   std::cout << " (seed " << seed << ")";
   if (!validate_routes.empty()) {

@@ -60,7 +60,20 @@ echo "(truth: range_bias_m 1.8, lever_arm_x_m 0.45, lever_arm_z_m 0.3, time_offs
 echo " the held-out 3-D RMS falls from ~3.2 m with five angles to ~0.87 m, the noise's own)"
 
 echo
+echo "== one surveyed point and twelve tie targets: simulate examples/tie_targets.yaml =="
+"$eocal" simulate "$root/examples/tie_targets.yaml" -o "$out/tie_targets"
+ties=(--measurements "$out/tie_targets/measurements.csv"
+      --control-points "$out/tie_targets/control_points.csv"
+      --noise "$root/examples/noise_modern.yaml" --holdout-routes V1 --tie-targets)
+"$eocal" calibrate "${ties[@]}" --targets-out "$out/tie_targets/targets.csv" \
+  -o "$out/tie_calibration.yaml" | sed -n '1,/^outliers/p;/^warnings/,$p'
+"$eocal" report "${ties[@]}" -o "$out/tie_report.html" >/dev/null
+echo "(truth: the five angles as above; the tie targets' true positions are in"
+echo " $out/tie_targets/truth.yaml; T13, seen from one short line, is left out)"
+
+echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
 echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"
 echo "         $out/modern_flight/, $out/modern_five_angles.yaml, $out/modern_calibration.yaml,"
-echo "         $out/modern_report.html"
+echo "         $out/modern_report.html; $out/tie_targets/, $out/tie_calibration.yaml,"
+echo "         $out/tie_targets/targets.csv, $out/tie_report.html"
