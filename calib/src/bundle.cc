@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "parallel.h"
 
@@ -321,22 +322,36 @@ struct TargetSums {
 };
 
 // A chunk's sums over the sensor terms, and per adjusted target touched
-// (the targets in the order first met: deterministic for a chunk).
+// (the targets in the order first met: deterministic for a chunk). A
+// chunk's sightings are mostly of a few targets in runs (a tracker holds
+// one target, then the next), so the last one is remembered and a short
+// list searched; past 16 targets (sightings of many tie targets
+// interleaved) a hash map finds the slot.
 struct ChunkSums {
   Eigen::MatrixXd h_ss;
   Eigen::VectorXd g_s;
   std::vector<int> targets;
   std::vector<TargetSums> target_sums;
+  std::unordered_map<int, int> slot_of;  // filled from the 17th target on
   int last = -1, last_slot = -1;
   TargetSums& Of(int a, int k) {
     if (a != last) {
-      const auto it = std::find(targets.begin(), targets.end(), a);
-      if (it == targets.end()) {
+      last_slot = -1;
+      if (slot_of.empty()) {
+        const auto it = std::find(targets.begin(), targets.end(), a);
+        if (it != targets.end()) last_slot = static_cast<int>(it - targets.begin());
+      } else if (const auto it = slot_of.find(a); it != slot_of.end()) {
+        last_slot = it->second;
+      }
+      if (last_slot < 0) {
+        last_slot = static_cast<int>(targets.size());
         targets.push_back(a);
         target_sums.emplace_back().h_ps = Eigen::MatrixXd::Zero(3, k);
-        last_slot = static_cast<int>(targets.size()) - 1;
-      } else {
-        last_slot = static_cast<int>(it - targets.begin());
+        if (targets.size() == 17) {
+          for (int s = 0; s < 17; ++s) slot_of.emplace(targets[s], s);
+        } else if (targets.size() > 17) {
+          slot_of.emplace(a, last_slot);
+        }
       }
       last = a;
     }

@@ -205,6 +205,55 @@ TEST(TieTargets, FlownInOneHeadingTheLeverArmIsACommonShiftOfTheTiesAndIsNamedAs
   EXPECT_NEAR(geo::At(well_posed.nonlinear->values, geo::Term::kLeverArmZ), 0.3, 4 * geo::At(std, geo::Term::kLeverArmZ));
 }
 
+TEST(TieTargets, SightingsOfManyTieTargetsInterleavedGiveTheSameCalibrationAsInRuns) {
+  // 20 tie targets and 300 sightings each, in runs (a tracker holding one
+  // target after another: at most 15 targets per 4096-sighting chunk of a
+  // pass) and interleaved round-robin (all 20 in every chunk, past the 16
+  // the pass searches by list before it keeps a hash map). The sums differ
+  // in order only: estimates, covariance and tie positions agree to 1e-9
+  // of their sigmas.
+  const ControlPoint origin = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(origin.position);
+  CalibrationProblem runs;
+  runs.has_motion = true;
+  for (int t = 0; t < 20; ++t) {
+    ControlPoint tie = origin;
+    tie.id = "T" + std::to_string(t + 1);
+    tie.position = geo::GeodeticFromEcef(frame.EcefFromEnu({700.0 * (t % 5), 700.0 * (t / 5), 5.0 * t}));
+    tie.tie = true;
+    const CalibrationProblem one = testing::MakeProblem(tie, testing::WellPosedPoses(geo::EnuFrame(tie.position), 50),
+                                                        testing::PaperTable1Errors(), testing::ModernNoise(), 70 + t);
+    runs.control_points.push_back(tie);
+    for (Observation o : one.observations) {
+      o.control_point = t;
+      runs.observations.push_back(o);
+    }
+  }
+  CalibrationProblem interleaved = runs;
+  interleaved.observations.clear();
+  const std::size_t per_tie = 300;
+  for (std::size_t k = 0; k < per_tie; ++k) {
+    for (std::size_t t = 0; t < 20; ++t) interleaved.observations.push_back(runs.observations[t * per_tie + k]);
+  }
+  CalibrateOptions options;
+  options.noise = testing::ModernNoise();
+  options.check_model = false;
+  const CalibrationResult a = Calibrate(runs, options), b = Calibrate(interleaved, options);
+  ASSERT_TRUE(a.nonlinear && b.nonlinear);
+  ASSERT_EQ(a.tie_targets.size(), 20u);
+  ASSERT_EQ(b.tie_targets.size(), 20u);
+  const Eigen::VectorXd sigma = a.nonlinear->covariance.diagonal().cwiseSqrt();
+  const Eigen::VectorXd da = a.nonlinear->layout.Gather(a.nonlinear->values) - b.nonlinear->layout.Gather(b.nonlinear->values);
+  EXPECT_LT(da.cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((a.nonlinear->covariance - b.nonlinear->covariance).norm(), 1e-9 * a.nonlinear->covariance.norm());
+  for (std::size_t t = 0; t < 20; ++t) {
+    const Eigen::Vector3d d = geo::EcefFromGeodetic(a.tie_targets[t].position) - geo::EcefFromGeodetic(b.tie_targets[t].position);
+    EXPECT_LT(d.norm(), 1e-6 * std::sqrt(a.tie_targets[t].covariance_enu_m2.trace())) << t;
+    EXPECT_LT((a.tie_targets[t].covariance_enu_m2 - b.tie_targets[t].covariance_enu_m2).norm(),
+              1e-9 * a.tie_targets[t].covariance_enu_m2.norm()) << t;
+  }
+}
+
 // One noisy flight of the scenario, calibrated.
 struct TieTrial {
   Eigen::VectorXd error;  // estimate - truth, the five angles (rad)
