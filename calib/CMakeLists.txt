@@ -43,6 +43,7 @@ add_library(eocal_calib
   src/observability.cc
   src/sensor_config.cc
   src/sighting_residual.cc
+  src/target_uncertainty.cc
   src/term_selection.cc
   src/simulation.cc
   src/validation.cc)

@@ -1,0 +1,61 @@
+// How well a calibrated sighting places its target: the input noise
+// propagated through the model (the propagation the estimator whitens
+// with, noise_model.h), plus the calibration's covariance propagated the
+// same way, and the figures a user reads off it (sigma per axis, CE90,
+// LE90; circular_error.h).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "eocal/calib/noise_model.h"
+#include "eocal/calib/sensor_config.h"
+#include "eocal/geo/sensor_model.h"
+#include "eocal/geo/sighting.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::calib {
+
+/// A target's 1-sigma per east-north-up axis (m), CE90 and LE90 (m).
+struct TargetErrorFigures {
+  Eigen::Vector3d sigma_enu_m = Eigen::Vector3d::Zero();
+  double ce90_m = 0, le90_m = 0;
+};
+
+/// The figures of an east-north-up covariance (m^2).
+TargetErrorFigures ErrorFiguresOf(const Eigen::Matrix3d& covariance_enu_m2);
+
+class TargetUncertainty {
+ public:
+  /// `values`: every term of the calibration; `noise`: the sightings' input
+  /// noise; `estimated` and `covariance` (internal units^2, in `estimated`'s
+  /// order): the calibration's estimate and its covariance, or empty for a
+  /// calibration that has none (a format 1 file without std, or none).
+  TargetUncertainty(const geo::SensorVector& values, const SightingNoise& noise,
+                    const ParameterLayout& estimated = {}, const Eigen::MatrixXd& covariance = {});
+
+  /// The two parts of the covariance (m^2) of the target of `s`, in the
+  /// east-north-up frame `frame`: the input noise's (independent per
+  /// sighting) and the calibration's (common to every sighting it
+  /// corrects).
+  struct Parts {
+    Eigen::Matrix3d noise = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d calibration = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d total() const { return noise + calibration; }
+  };
+  Parts CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
+
+  /// The 3 x K Jacobian (m per internal unit) of the target's east-north-up
+  /// position in `frame` with respect to the estimated terms.
+  Eigen::MatrixXd TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
+
+  bool has_calibration_covariance() const { return covariance_.size() > 0; }
+
+ private:
+  geo::SensorVector values_;
+  Eigen::Matrix<double, 9, 1> noise_variance_;
+  ParameterLayout estimated_;
+  Eigen::MatrixXd covariance_;
+  geo::TermSet active_;  // the terms the chain must carry: non-zero or estimated
+};
+
+}  // namespace eocal::calib

@@ -1,0 +1,125 @@
+// Per-target uncertainty: a sighting geo-located with a calibration is off
+// by its own noise and by the calibration's error, common to every sighting
+// it corrects. Over flights whose calibration error is drawn from its
+// covariance, 90 % of the targets fall within CE90 and within LE90.
+#include "eocal/calib/target_uncertainty.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+#include "calib/synthetic.h"
+#include "eocal/calib/calibrate.h"
+#include "eocal/calib/simulation.h"
+#include "eocal/geo/geolocator.h"
+
+namespace eocal::calib {
+namespace {
+
+// A calibration of nine terms (the five angles, range bias, latency, lever
+// arm x and z) from a short flight with the paper's Table 1 noise, used on
+// sightings at today's noise: its covariance is then a good part of a
+// target's error (at today's noise on both, a few percent).
+struct Calibration {
+  ParameterLayout layout;
+  Eigen::MatrixXd covariance;
+  geo::SensorVector truth;
+};
+
+const Calibration& ShortFlightCalibration() {
+  static const Calibration* c = [] {
+    const ControlPoint point = testing::PaperSimulationPoint();
+    geo::SensorVector truth = testing::EveryTermTruth();
+    for (const geo::Term t : {geo::Term::kGimbalPitchIndex, geo::Term::kGimbalCollimation,
+                              geo::Term::kGimbalAxisTilt, geo::Term::kRangeScale, geo::Term::kLeverArmY}) {
+      geo::At(truth, t) = 0;
+    }
+    const CalibrationProblem problem = testing::MakeProblem(
+        point, testing::EveryTermPoses(geo::EnuFrame(point.position), 3, 6), truth, geo::SightingNoise(), 17);
+    CalibrateOptions options;
+    options.check_model = false;
+    options.sensor.free = ParameterLayout({geo::Term::kPosYaw, geo::Term::kPosPitch, geo::Term::kPosRoll,
+                                           geo::Term::kGimbalAzimuth, geo::Term::kGimbalPitch, geo::Term::kRangeBias,
+                                           geo::Term::kTimeOffset, geo::Term::kLeverArmX, geo::Term::kLeverArmZ});
+    const CalibrationResult r = Calibrate(problem, options);
+    return new Calibration{r.nonlinear->layout, r.nonlinear->covariance, truth};
+  }();
+  return *c;
+}
+
+TEST(TargetUncertainty, NinetyPercentOfTargetsFallWithinCe90AndLe90WhenTheCalibrationErrorIsDrawnFromItsCovariance) {
+  // 3000 flights, each with a calibration error drawn from the covariance
+  // and five sightings of a new target 2-6 km away with fresh noise: 15,000
+  // targets, the five of a flight sharing its calibration error. The
+  // binomial standard error of the fraction is at most sqrt(0.09 / 3000) =
+  // 0.55 % (if the five moved as one), so +/- 2 % is 3.6 of them.
+  const Calibration& c = ShortFlightCalibration();
+  const Eigen::MatrixXd l = c.covariance.llt().matrixL();
+  const geo::SightingNoise noise = testing::ModernNoise();
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u(-1, 1);
+  constexpr int kFlights = 3000, kPerFlight = 5;
+  int within_ce90 = 0, within_le90 = 0, within_noise_only_ce90 = 0;
+  double calibration_share = 0;
+  const ControlPoint origin = testing::PaperSimulationPoint();
+  for (int f = 0; f < kFlights; ++f) {
+    Eigen::VectorXd z(c.layout.size());
+    for (int k = 0; k < z.size(); ++k) z[k] = n01(rng);
+    const geo::SensorVector calibrated = c.layout.Scatter(c.layout.Gather(c.truth) + l * z, c.truth);
+    const geo::Geolocator geolocator(calibrated);
+    const TargetUncertainty uncertainty(calibrated, noise, c.layout, c.covariance);
+    for (int k = 0; k < kPerFlight; ++k) {
+      ControlPoint target = origin;
+      target.position = geo::GeodeticFromEcef(geo::EnuFrame(origin.position).EcefFromEnu({5000 * u(rng), 5000 * u(rng), 0}));
+      const geo::EnuFrame frame(target.position);
+      const double heading = 180 * u(rng), distance = 2000 + 2000 * std::abs(u(rng));
+      const geo::Sighting pose = testing::MovingPose(
+          frame, distance * std::sin(heading * geo::kRadPerDeg), distance * std::cos(heading * geo::kRadPerDeg),
+          2000 + 1500 * std::abs(u(rng)), 2 * u(rng), 1.5, heading + 90, 60, heading + 90, 0, 0);
+      geo::Sighting s = SightingOf(pose, geo::EcefFromGeodetic(target.position), c.truth);
+      AddNoise(noise, rng, s);
+      const Eigen::Vector3d error = frame.EnuFromEcef(geolocator.LocateInEcef(s));
+      const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
+      const TargetErrorFigures figures = ErrorFiguresOf(parts.total());
+      within_ce90 += error.head<2>().norm() <= figures.ce90_m;
+      within_le90 += std::abs(error.z()) <= figures.le90_m;
+      within_noise_only_ce90 += error.head<2>().norm() <= ErrorFiguresOf(parts.noise).ce90_m;
+      calibration_share += parts.calibration.trace() / parts.total().trace() / (kFlights * kPerFlight);
+    }
+  }
+  const double n = kFlights * kPerFlight;
+  EXPECT_NEAR(within_ce90 / n, 0.90, 0.02);
+  EXPECT_NEAR(within_le90 / n, 0.90, 0.02);
+  // The calibration's part matters here: without it the CE90 holds far less.
+  EXPECT_GT(calibration_share, 0.2);
+  EXPECT_LT(within_noise_only_ce90 / n, 0.85);
+}
+
+TEST(TargetUncertainty, TheTermsJacobianIsTheModelsDerivative) {
+  // Against central differences of the geolocated target, term by term.
+  const Calibration& c = ShortFlightCalibration();
+  const ControlPoint origin = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(origin.position);
+  const geo::Sighting pose = testing::MovingPose(frame, 2500, -3000, 3000, 3, 1.5, 40, 70, 40, 0, 0);
+  const geo::Sighting s = SightingOf(pose, frame.origin_in_ecef_m(), c.truth);
+  const TargetUncertainty uncertainty(c.truth, testing::ModernNoise(), c.layout, c.covariance);
+  const Eigen::MatrixXd j = uncertainty.TermsJacobianInEnu(s, frame);
+  for (int i = 0; i < c.layout.size(); ++i) {
+    // A step of a hundredth of the term's size: rounding in the 6e6 m ECEF
+    // coordinates (1e-9 m) over 2h, and the truncation (h^2), are ~1e-8 of
+    // the derivative.
+    const double h = 1e-2 * geo::InfoOf(c.layout.term(i)).typical;
+    geo::SensorVector plus = c.truth, minus = c.truth;
+    geo::At(plus, c.layout.term(i)) += h;
+    geo::At(minus, c.layout.term(i)) -= h;
+    const Eigen::Vector3d d = (frame.EnuFromEcef(geo::Geolocator(plus).LocateInEcef(s)) -
+                               frame.EnuFromEcef(geo::Geolocator(minus).LocateInEcef(s))) / (2 * h);
+    EXPECT_LT((j.col(i) - d).norm(), 1e-6 * d.norm() + 1e-9) << geo::KeyOf(c.layout.term(i));
+  }
+}
+
+}  // namespace
+}  // namespace eocal::calib
