@@ -7,11 +7,15 @@
 #include <vector>
 
 #include "command.h"
+#include "eocal/calib/sensor_config.h"
+#include "eocal/calib/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
+#include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/control_points.h"
 #include "eocal/io/geolocate_file.h"
+#include "eocal/io/noise_file.h"
 
 namespace eocal::apps {
 namespace {
@@ -23,6 +27,8 @@ struct GeolocateOptions {
   std::string output_path;
   std::string geojson_path;  // empty: no map export
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
+  bool uncertainty = false;         // append sigma_*_m, ce90_m, le90_m
+  std::string noise_path;           // empty: the paper's Table 1
 };
 
 int RunGeolocate(const GeolocateOptions& options) {
@@ -43,10 +49,39 @@ int RunGeolocate(const GeolocateOptions& options) {
     }
     control_points = io::ReadControlPoints(options.control_points_path);
   }
+  if (!options.noise_path.empty() && !options.uncertainty) {
+    throw InputError("--noise is the input noise of --uncertainty: it needs --uncertainty");
+  }
   const geo::Geolocator geolocator(calibration.values);
+  // The calibration's covariance from its std and correlation (a format 1
+  // file without std has none: the noise alone).
+  calib::ParameterLayout estimated;
+  Eigen::MatrixXd covariance;
+  if (calibration.std && !calibration.estimated.empty()) {
+    estimated = calib::ParameterLayout(calibration.estimated);
+    const Eigen::VectorXd sigma = estimated.Gather(*calibration.std);
+    const Eigen::MatrixXd correlation =
+        calibration.correlation && calibration.correlation->rows() == estimated.size()
+            ? *calibration.correlation
+            : Eigen::MatrixXd(Eigen::MatrixXd::Identity(estimated.size(), estimated.size()));
+    covariance = sigma.asDiagonal() * correlation * sigma.asDiagonal();
+  }
+  std::optional<calib::TargetUncertainty> target_uncertainty;
+  io::RowUncertainty uncertainty;
+  if (options.uncertainty) {
+    const geo::SightingNoise noise =
+        options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
+    target_uncertainty.emplace(calibration.values, noise, estimated, covariance);
+    uncertainty = [&](const geo::Sighting& s, const Eigen::Vector3d& target_in_ecef) {
+      const geo::EnuFrame frame(geo::GeodeticFromEcef(target_in_ecef));
+      const calib::TargetErrorFigures f =
+          calib::ErrorFiguresOf(target_uncertainty->CovarianceInEnu(s, frame).total());
+      return std::array<double, 5>{f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m};
+    };
+  }
   const io::GeolocateFileSummary summary =
       io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
-                        options.geojson_path);
+                        options.geojson_path, uncertainty);
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")
@@ -61,6 +96,14 @@ int RunGeolocate(const GeolocateOptions& options) {
                 << " (first: '" << summary.first_unknown_target
                 << "'); their error columns are empty\n";
     }
+  }
+  if (options.uncertainty) {
+    std::cout << "each target's 1-sigma east, north, up, CE90 and LE90 (m): the input noise ("
+              << (options.noise_path.empty() ? std::string("the paper's Table 1") : options.noise_path) << ")"
+              << (target_uncertainty->has_calibration_covariance()
+                      ? " and the calibration's covariance (" + estimated.Keys() + ")"
+                      : std::string(" alone (no calibration covariance)"))
+              << "\n";
   }
   if (!options.geojson_path.empty()) {
     std::cout << "map of the targets written to " << options.geojson_path << " (GeoJSON)\n";
@@ -98,6 +141,12 @@ Command AddGeolocateCommand(CLI::App& app) {
                   "gimbal's centre of rotation (overrides the calibration's; default 0,0,0)")
       ->expected(3)
       ->delimiter(',');
+  sub->add_flag("--uncertainty", options->uncertainty,
+                "append sigma_east_m, sigma_north_m, sigma_up_m, ce90_m, le90_m after the target columns: the "
+                "input noise propagated through the model, plus the calibration's covariance when the file has "
+                "one (CE90 exact for an elliptical error)");
+  sub->add_option("--noise", options->noise_path,
+                  "noise YAML (format eocal-noise/1) for --uncertainty (default: the paper's Table 1)");
   return {sub, [options] { return RunGeolocate(*options); }};
 }
 

@@ -64,8 +64,10 @@ void ReadBatch(MeasurementReader& reader, bool keep_target_ids, bool keep_labels
 class BatchWriter {
  public:
   BatchWriter(const geo::Geolocator& geolocator, const std::vector<ControlPoint>& control_points,
-              AtomicOutputFile& out, GeoJsonWriter* geojson, GeolocateFileSummary& summary)
+              const RowUncertainty& uncertainty, AtomicOutputFile& out, GeoJsonWriter* geojson,
+              GeolocateFileSummary& summary)
       : geolocator_(geolocator),
+        uncertainty_(uncertainty),
         with_errors_(!control_points.empty()),
         out_(out),
         geojson_(geojson),
@@ -76,9 +78,28 @@ class BatchWriter {
   // Geo-locates and writes every row of `batch`, in order.
   void Write(const RowBatch& batch) {
     text_.clear();
+    targets_.resize(batch.size());
+    if (uncertainty_) {
+      // The uncertainty costs several times the rest of a row: its rows are
+      // split between this thread and one more (the reader thread is
+      // parsing the next batch meanwhile).
+      columns_.resize(batch.size());
+      auto compute = [&](std::size_t from, std::size_t to) {
+        for (std::size_t i = from; i < to; ++i) {
+          targets_[i] = geolocator_.LocateInEcef(batch.sightings[i]);
+          columns_[i] = uncertainty_(batch.sightings[i], targets_[i]);
+        }
+      };
+      const std::size_t half = batch.size() / 2;
+      std::future<void> first = std::async(std::launch::async, compute, 0, half);
+      compute(half, batch.size());
+      first.get();
+    } else {
+      for (std::size_t i = 0; i < batch.size(); ++i) targets_[i] = geolocator_.LocateInEcef(batch.sightings[i]);
+    }
     std::size_t begin = 0;
     for (std::size_t i = 0; i < batch.size(); ++i) {
-      const Eigen::Vector3d target_in_ecef = geolocator_.LocateInEcef(batch.sightings[i]);
+      const Eigen::Vector3d& target_in_ecef = targets_[i];
       const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
       text_.append(batch.text, begin, batch.ends[i] - begin);
       begin = batch.ends[i];
@@ -88,6 +109,14 @@ class BatchWriter {
       AppendDouble(target.lon_rad * kDegPerRad, text_);
       text_.push_back(',');
       AppendDouble(target.height_m, text_);
+      double ce90_m = -1;
+      if (uncertainty_) {
+        for (const double v : columns_[i]) {
+          text_.push_back(',');
+          AppendDouble(v, text_);
+        }
+        ce90_m = columns_[i][3];
+      }
       const double error_m =
           with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef) : -1.0;
       text_.push_back('\n');
@@ -96,6 +125,7 @@ class BatchWriter {
         if (!batch.target_ids[i].empty()) properties["target_id"] = batch.target_ids[i];
         if (!batch.routes[i].empty()) properties["route"] = batch.routes[i];
         if (error_m >= 0) properties["error_m"] = error_m;
+        if (ce90_m >= 0) properties["ce90_m"] = ce90_m;
         geojson_->AddPoint(target, properties);
       }
     }
@@ -124,12 +154,15 @@ class BatchWriter {
   }
 
   const geo::Geolocator& geolocator_;
+  const RowUncertainty& uncertainty_;
   const bool with_errors_;
   std::unordered_map<std::string, geo::EnuFrame> frames_;
   AtomicOutputFile& out_;
   GeoJsonWriter* geojson_;
   GeolocateFileSummary& summary_;
   std::string text_;
+  std::vector<Eigen::Vector3d> targets_;            // of the batch being written
+  std::vector<std::array<double, 5>> columns_;     // its uncertainty columns
 };
 
 }  // namespace
@@ -138,7 +171,8 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
                                    const geo::Geolocator& geolocator,
                                    const std::vector<ControlPoint>& control_points,
-                                   const std::string& geojson_path) {
+                                   const std::string& geojson_path,
+                                   const RowUncertainty& uncertainty) {
   RefuseOutputOverInput(output_path, {measurements_path});
   if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
   MeasurementReader reader(measurements_path);
@@ -146,6 +180,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
     RequireMotionColumns(reader, "the calibration's time_offset_s is " + FormatDouble(dt) + " s");
   }
   std::vector<const char*> appended(std::begin(kTargetColumns), std::end(kTargetColumns));
+  if (uncertainty) appended.insert(appended.end(), std::begin(kUncertaintyColumns), std::end(kUncertaintyColumns));
   if (!control_points.empty()) {
     appended.insert(appended.end(), std::begin(kErrorColumns), std::end(kErrorColumns));
   }
@@ -165,7 +200,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
 
   std::optional<GeoJsonWriter> geojson;
   if (!geojson_path.empty()) geojson.emplace(geojson_path);
-  BatchWriter writer(geolocator, control_points, out, geojson ? &*geojson : nullptr, summary);
+  BatchWriter writer(geolocator, control_points, uncertainty, out, geojson ? &*geojson : nullptr, summary);
   RowBatch batches[2];
   int next = 0;
   // Destroyed first: if reading throws, the writer thread finishes before

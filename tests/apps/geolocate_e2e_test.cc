@@ -163,5 +163,64 @@ TEST(GeolocateEndToEnd, GeoJsonOverTheInputIsRefused) {
   EXPECT_EQ(testing::ReadFile(copy), testing::ReadFile(kMeasurements));
 }
 
+TEST(GeolocateEndToEnd, UncertaintyColumnsFollowTheTargetAndNinetyPercentOfTargetsFallWithinCe90AndLe90) {
+  // The example flight (Table 1 noise) with its true calibration: the error
+  // of each sighting is its noise, whose CE90 and LE90 hold 90 % of them.
+  // 160 sightings: the binomial standard error is 2.4 %, the band 3.5 of it.
+  TempDir dir;
+  const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", kTruth, "--control-points",
+                           kControlPoints, "--uncertainty", "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("the input noise (the paper's Table 1) alone (no calibration covariance)"));
+  io::CsvReader csv(dir / "t.csv");
+  const int height = csv.RequireColumn("target_height_m");
+  const int se = csv.RequireColumn("sigma_east_m"), sn = csv.RequireColumn("sigma_north_m"),
+            su = csv.RequireColumn("sigma_up_m"), ce = csv.RequireColumn("ce90_m"), le = csv.RequireColumn("le90_m");
+  const int ee = csv.RequireColumn("error_east_m"), en = csv.RequireColumn("error_north_m"),
+            eu = csv.RequireColumn("error_up_m");
+  EXPECT_EQ(se, height + 1);  // right after the target columns, before the errors
+  EXPECT_EQ(ee, le + 1);
+  int rows = 0, within_ce90 = 0, within_le90 = 0;
+  while (csv.Next()) {
+    ++rows;
+    const double major = std::max(csv.Number(se), csv.Number(sn));
+    // Between the line's and the circle's radius of the larger sigma.
+    EXPECT_GE(csv.Number(ce), 1.6448 * major);
+    EXPECT_LE(csv.Number(ce), 2.1460 * major);
+    EXPECT_NEAR(csv.Number(le), 1.6448536269514722 * csv.Number(su), 1e-12 * csv.Number(le));
+    within_ce90 += std::hypot(csv.Number(ee), csv.Number(en)) <= csv.Number(ce);
+    within_le90 += std::abs(csv.Number(eu)) <= csv.Number(le);
+  }
+  ASSERT_EQ(rows, 160);
+  EXPECT_NEAR(within_ce90 / 160.0, 0.90, 3.5 * std::sqrt(0.09 / 160));
+  EXPECT_NEAR(within_le90 / 160.0, 0.90, 3.5 * std::sqrt(0.09 / 160));
+}
+
+TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
+  TempDir dir;
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints, "-o",
+                      dir / "c.yaml"})
+                .exit_status,
+            0);
+  for (const auto& [calibration, out] : {std::pair{kTruth, "truth.csv"}, std::pair{dir / "c.yaml", "cal.csv"}}) {
+    const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", calibration,
+                             "--uncertainty", "-o", dir / out});
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+  io::CsvReader a(dir / "truth.csv"), b(dir / "cal.csv");
+  const int ce_a = a.RequireColumn("ce90_m"), ce_b = b.RequireColumn("ce90_m");
+  int larger = 0;
+  while (a.Next() && b.Next()) {
+    EXPECT_GE(b.Number(ce_b), a.Number(ce_a) * (1 - 1e-6));
+    larger += b.Number(ce_b) > a.Number(ce_a) * 1.001;
+  }
+  EXPECT_EQ(larger, 160);
+  // --noise without --uncertainty is a mistake, said so.
+  const auto bad = RunEocal({"geolocate", "--measurements", kMeasurements, "--noise",
+                             std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "-o", dir / "x.csv"});
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--noise is the input noise of --uncertainty"));
+}
+
 }  // namespace
 }  // namespace eocal

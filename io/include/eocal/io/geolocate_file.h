@@ -2,9 +2,13 @@
 // geo-located targets out.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/control_points.h"
@@ -19,6 +23,18 @@ inline constexpr const char* kTargetColumns[] = {"target_lat_deg", "target_lon_d
 /// the target minus the control point its row names, in metres, in the
 /// control point's local east-north-up frame.
 inline constexpr const char* kErrorColumns[] = {"error_east_m", "error_north_m", "error_up_m"};
+
+/// The columns `geolocate --uncertainty` appends, right after
+/// kTargetColumns: the target's 1-sigma east, north and up (m, in its own
+/// east-north-up frame), CE90 and LE90 (m).
+inline constexpr const char* kUncertaintyColumns[] = {"sigma_east_m", "sigma_north_m", "sigma_up_m", "ce90_m",
+                                                      "le90_m"};
+
+/// The kUncertaintyColumns of the target of `s` geo-located at
+/// `target_in_ecef` (computed by the caller: io has no noise model).
+/// Called from two threads at once: it must be thread-safe.
+using RowUncertainty =
+    std::function<std::array<double, 5>(const geo::Sighting& s, const Eigen::Vector3d& target_in_ecef)>;
 
 struct GeolocateFileSummary {
   std::size_t rows = 0;  ///< data rows read and written
@@ -44,10 +60,14 @@ struct GeolocateFileSummary {
 /// GeoJSON points with properties row (the line), target_id and route (when
 /// the file has them) and error_m (the 3-D error, when a control point is
 /// known).
+///
+/// When `uncertainty` is set, the kUncertaintyColumns follow the target
+/// columns (before the error columns), and the GeoJSON points get ce90_m.
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
                                    const geo::Geolocator& geolocator,
                                    const std::vector<ControlPoint>& control_points = {},
-                                   const std::string& geojson_path = "");
+                                   const std::string& geojson_path = "",
+                                   const RowUncertainty& uncertainty = {});
 
 }  // namespace eocal::io
