@@ -3,6 +3,7 @@ add_executable(eocal
   main.cc
   calibrate_command.cc
   calibration_inputs.cc
+  compare_command.cc
   geolocate_command.cc
   model_check_output.cc
   montecarlo_command.cc

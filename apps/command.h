@@ -25,5 +25,7 @@ Command AddMonteCarloCommand(CLI::App& app);
 Command AddPlanCommand(CLI::App& app);
 /// `eocal report`.
 Command AddReportCommand(CLI::App& app);
+/// eocal compare: two calibrations, the drift between them (compare_command.cc).
+Command AddCompareCommand(CLI::App& app);
 
 }  // namespace eocal::apps

@@ -31,6 +31,7 @@ add_library(eocal_calib
   src/tie_targets.cc
   src/chi_square.cc
   src/circular_error.cc
+  src/compare.cc
   src/ceres_logging.cc
   src/linear_estimator.cc
   src/model_check.cc

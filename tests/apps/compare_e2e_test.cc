@@ -1,0 +1,58 @@
+// eocal compare through the program (INTERFACE.md section 6).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+
+class CompareFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const auto& [name, extra] : {std::pair{"five.yaml", ""}, std::pair{"bias.yaml", "range_bias_m"}}) {
+      std::vector<std::string> args = {"calibrate", "--measurements", kFlight + "/measurements.csv",
+                                       "--control-points", kFlight + "/control_points.csv", "-o", dir_ / name};
+      if (*extra) args.insert(args.end(), {"--estimate", extra});
+      ASSERT_EQ(RunEocal(args).exit_status, 0) << name;
+    }
+  }
+  TempDir dir_;
+};
+
+TEST_F(CompareFiles, ACalibrationAgainstItselfDiffersByNothingAndTheJsonSaysSo) {
+  const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "five.yaml", "--json", dir_ / "c.json"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("no difference beyond their uncertainty"));
+  std::ifstream in(dir_ / "c.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["dof"], 5);
+  EXPECT_EQ(j["keys"].size(), 5u);
+  EXPECT_DOUBLE_EQ(j["chi2"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["p_value"].get<double>(), 1.0);
+  EXPECT_FALSE(j["significant"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["target_shift_m"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["difference"]["pos_yaw"].get<double>(), 0.0);
+  EXPECT_GT(j["std"]["pos_yaw"].get<double>(), 0.0);
+}
+
+TEST_F(CompareFiles, FilesThatShareNoEstimatedKeyOrHaveNoStdAreBadInput) {
+  const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("they share no estimated key"));
+  const auto no_std = RunEocal({"compare", kFlight + "/calibration_truth.yaml", dir_ / "five.yaml"});
+  EXPECT_EQ(no_std.exit_status, 2);
+  EXPECT_THAT(no_std.err, HasSubstr("has no std of its estimate"));
+}
+
+}  // namespace
+}  // namespace eocal

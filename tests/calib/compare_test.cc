@@ -1,0 +1,93 @@
+// Calibration drift: pairs of calibrations of one platform from independent
+// flights differ only by their noise (the chi-square is significant at 1 %
+// in about 1 % of pairs), and a real shift of one angle is found.
+#include "eocal/calib/compare.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "calib/synthetic.h"
+#include "eocal/calib/calibrate.h"
+
+namespace eocal::calib {
+namespace {
+
+// The five angles from one noisy flight of 60 sightings at today's noise.
+CalibrationEstimate Calibrated(const geo::SensorVector& truth, std::uint64_t seed) {
+  const ControlPoint point = testing::PaperSimulationPoint();
+  const CalibrationProblem problem = testing::MakeProblem(point, testing::WellPosedPoses(geo::EnuFrame(point.position), 10),
+                                                          truth, testing::ModernNoise(), seed);
+  CalibrateOptions options;
+  options.noise = testing::ModernNoise();
+  options.check_model = false;
+  options.method = Method::kNonlinear;
+  const CalibrationResult r = Calibrate(problem, options);
+  return {r.nonlinear->values, r.nonlinear->layout, r.nonlinear->covariance};
+}
+
+TEST(CompareCalibrations, PairsFromOneTruthAreSignificantInAtMostTwoPercentOf500) {
+  // Honest covariances: 1 % expected; the binomial standard error over 500
+  // pairs is 0.44 %, so 2 % is 2.2 of them above.
+  const geo::SensorVector truth = testing::PaperTable1Errors();
+  int significant = 0;
+  double mean_chi2 = 0;
+  for (int pair = 0; pair < 500; ++pair) {
+    const Comparison c = CompareCalibrations(Calibrated(truth, 10000 + 2 * pair), Calibrated(truth, 10001 + 2 * pair));
+    ASSERT_EQ(c.dof, 5);
+    significant += c.significant;
+    mean_chi2 += c.chi2 / 500;
+  }
+  EXPECT_LE(significant, 10);
+  // And the chi-square has its mean, 5 (standard error sqrt(10 / 500) = 0.14).
+  EXPECT_NEAR(mean_chi2, 5, 4 * 0.14);
+}
+
+TEST(CompareCalibrations, AFourSigmaShiftInOneAngleIsFound) {
+  // pos_pitch moved by 4 standard deviations of the difference: the
+  // chi-square (5 dof, non-centrality 16) passes the 1 % point in 74 % of
+  // pairs (0.044 standard error over 100: the band is 3.1 of it below), and
+  // the term's own z is beyond 2.58 in 92 %.
+  const geo::SensorVector truth = testing::PaperTable1Errors();
+  const CalibrationEstimate first = Calibrated(truth, 1), second = Calibrated(truth, 2);
+  const double sigma = CompareCalibrations(first, second).terms[1].std;  // pos_pitch
+  ASSERT_EQ(CompareCalibrations(first, second).terms[1].term, geo::Term::kPosPitch);
+  geo::SensorVector shifted = truth;
+  geo::At(shifted, geo::Term::kPosPitch) += 4 * sigma;
+  int significant = 0, term_beyond = 0;
+  for (int pair = 0; pair < 100; ++pair) {
+    const Comparison c = CompareCalibrations(Calibrated(truth, 20000 + pair), Calibrated(shifted, 30000 + pair));
+    significant += c.significant;
+    term_beyond += std::abs(c.terms[1].difference / c.terms[1].std) > 2.576;
+    // The shift moves a target at 5 km by about 5 km x 4 sigma.
+    EXPECT_GT(c.target_shift_m, 0);
+  }
+  EXPECT_GE(significant, 60);
+  EXPECT_GE(term_beyond, 80);
+}
+
+TEST(CompareCalibrations, TheTargetShiftOfOneAngleIsTheRangeTimesTheAngle) {
+  // 0.01 deg of POS pitch moves a target 5 km away by about 5000 x 1.7e-4 =
+  // 0.87 m (the most, where the line of sight is across the axis).
+  CalibrationEstimate a, b;
+  a.layout = b.layout = ParameterLayout::PaperAngles();
+  a.covariance = b.covariance = Eigen::MatrixXd::Identity(5, 5) * 1e-8;
+  geo::At(b.values, geo::Term::kPosPitch) = 0.01 * geo::kRadPerDeg;
+  const Comparison c = CompareCalibrations(a, b);
+  EXPECT_NEAR(c.target_shift_m, 5000 * 0.01 * geo::kRadPerDeg, 0.01);
+  EXPECT_NEAR(c.terms[1].difference, 0.01 * geo::kRadPerDeg, 1e-15);
+  EXPECT_NEAR(c.terms[1].std, std::sqrt(2e-8), 1e-15);
+}
+
+TEST(CompareCalibrations, CalibrationsThatShareNoTermCannotBeCompared) {
+  CalibrationEstimate a, b;
+  a.layout = ParameterLayout({geo::Term::kRangeBias});
+  a.covariance = Eigen::MatrixXd::Identity(1, 1);
+  b.layout = ParameterLayout({geo::Term::kTimeOffset});
+  b.covariance = Eigen::MatrixXd::Identity(1, 1);
+  EXPECT_THROW(CompareCalibrations(a, b), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace eocal::calib
