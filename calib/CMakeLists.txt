@@ -34,6 +34,7 @@ add_library(eocal_calib
   src/compare.cc
   src/ceres_logging.cc
   src/linear_estimator.cc
+  src/locate.cc
   src/model_check.cc
   src/noise_model.cc
   src/fisher_information.cc

@@ -12,6 +12,7 @@
 
 #include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
+#include "eocal/calib/locate.h"
 #include "eocal/calib/simulation.h"
 #include "eocal/geo/geolocator.h"
 
@@ -119,6 +120,106 @@ TEST(TargetUncertainty, TheTermsJacobianIsTheModelsDerivative) {
                                frame.EnuFromEcef(geo::Geolocator(minus).LocateInEcef(s))) / (2 * h);
     EXPECT_LT((j.col(i) - d).norm(), 1e-6 * d.norm() + 1e-9) << geo::KeyOf(c.layout.term(i));
   }
+}
+
+// n sightings of `target` from random poses 2-4 km away, 2-3.5 km up, with
+// the terms `truth` and fresh noise; the target moving by `drift_m` east
+// over them (0: stationary).
+std::vector<geo::Sighting> SightingsOf(const geo::Geodetic& target, const geo::SensorVector& truth, int n,
+                                       std::mt19937_64& rng, double drift_m = 0) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  const geo::EnuFrame frame(target);
+  std::vector<geo::Sighting> out;
+  for (int k = 0; k < n; ++k) {
+    const double heading = 180 * u(rng), distance = 2000 + 2000 * std::abs(u(rng));
+    const geo::Sighting pose = testing::MovingPose(
+        frame, distance * std::sin(heading * geo::kRadPerDeg), distance * std::cos(heading * geo::kRadPerDeg),
+        2000 + 1500 * std::abs(u(rng)), 2 * u(rng), 1.5, heading + 90, 60, heading + 90, 0, 0);
+    const Eigen::Vector3d at = frame.EcefFromEnu({drift_m * k / std::max(1, n - 1), 0, 0});
+    geo::Sighting s = SightingOf(pose, at, truth);
+    AddNoise(testing::ModernNoise(), rng, s);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(LocateTargets, NinetyPercentOfTargetsLocatedFromFiftySightingsFallWithinTheirCe90AndLe90) {
+  // 1000 flights, each with a calibration error drawn from the covariance
+  // and one target sighted 50 times: the binomial standard error is 0.95 %,
+  // and +/- 3 % is 3.2 of it. With the calibration's share left out (the
+  // noise averaged over 50 sightings alone), far fewer would be.
+  const Calibration& c = ShortFlightCalibration();
+  const Eigen::MatrixXd l = c.covariance.llt().matrixL();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  const geo::Geodetic target = testing::PaperSimulationPoint().position;
+  int within_ce90 = 0, within_le90 = 0, within_noise_only = 0;
+  constexpr int kFlights = 1000;
+  for (int f = 0; f < kFlights; ++f) {
+    Eigen::VectorXd z(c.layout.size());
+    for (int k = 0; k < z.size(); ++k) z[k] = n01(rng);
+    const geo::SensorVector calibrated = c.layout.Scatter(c.layout.Gather(c.truth) + l * z, c.truth);
+    const std::vector<geo::Sighting> sightings = SightingsOf(target, c.truth, 50, rng);
+    const std::vector<LocatedTarget> located =
+        LocateTargets(sightings, std::vector<int>(50, 0), 1, geo::Geolocator(calibrated),
+                      TargetUncertainty(calibrated, testing::ModernNoise(), c.layout, c.covariance));
+    const LocatedTarget& t = located[0];
+    ASSERT_EQ(t.sightings, 50u);
+    const Eigen::Vector3d error = geo::EnuFrame(t.position).EnuFromEcef(geo::EcefFromGeodetic(target));
+    const TargetErrorFigures figures = ErrorFiguresOf(t.covariance());
+    within_ce90 += error.head<2>().norm() <= figures.ce90_m;
+    within_le90 += std::abs(error.z()) <= figures.le90_m;
+    within_noise_only += error.head<2>().norm() <= ErrorFiguresOf(t.noise_covariance).ce90_m;
+  }
+  EXPECT_NEAR(within_ce90 / static_cast<double>(kFlights), 0.90, 0.03);
+  EXPECT_NEAR(within_le90 / static_cast<double>(kFlights), 0.90, 0.03);
+  EXPECT_LT(within_noise_only / static_cast<double>(kFlights), 0.5);
+}
+
+TEST(LocateTargets, TheCalibrationsShareDoesNotShrinkWithTheNumberOfSightings) {
+  // 200 sightings average the noise 20 times further down than 10 do; the
+  // calibration's part stays (it changes only with the geometry drawn).
+  const Calibration& c = ShortFlightCalibration();
+  const TargetUncertainty uncertainty(c.truth, testing::ModernNoise(), c.layout, c.covariance);
+  const geo::Geodetic target = testing::PaperSimulationPoint().position;
+  std::mt19937_64 rng(12);
+  const std::vector<geo::Sighting> few = SightingsOf(target, c.truth, 10, rng), many = SightingsOf(target, c.truth, 200, rng);
+  const LocatedTarget a = LocateTargets(few, std::vector<int>(10, 0), 1, geo::Geolocator(c.truth), uncertainty)[0];
+  const LocatedTarget b = LocateTargets(many, std::vector<int>(200, 0), 1, geo::Geolocator(c.truth), uncertainty)[0];
+  EXPECT_NEAR(b.noise_covariance.trace() / a.noise_covariance.trace(), 10.0 / 200, 0.5 * 10.0 / 200);
+  EXPECT_GT(b.calibration_covariance.trace(), 0.5 * a.calibration_covariance.trace());
+  EXPECT_GT(b.calibration_covariance.trace(), 10 * b.noise_covariance.trace());  // 200 sightings: the calibration sets it
+}
+
+TEST(LocateTargets, AMovingTargetFailsTheConsistencyTestAndAStationaryOneRarelyDoes) {
+  // 300 stationary targets of 20 sightings: p < 0.001 in 0.1 % of them
+  // (0.3 expected; more than 3 has probability 4e-4). One drifting 20 m
+  // over its sightings (the noise is ~0.5 m) fails it.
+  const Calibration& c = ShortFlightCalibration();
+  const TargetUncertainty uncertainty(c.truth, testing::ModernNoise());
+  const geo::Geolocator geolocator(c.truth);
+  std::mt19937_64 rng(13);
+  const geo::Geodetic target = testing::PaperSimulationPoint().position;
+  std::vector<geo::Sighting> all;
+  std::vector<int> target_of;
+  for (int t = 0; t < 300; ++t) {
+    for (const geo::Sighting& s : SightingsOf(target, c.truth, 20, rng)) all.push_back(s), target_of.push_back(t);
+  }
+  for (const geo::Sighting& s : SightingsOf(target, c.truth, 20, rng, 20.0)) all.push_back(s), target_of.push_back(300);
+  const std::vector<LocatedTarget> located = LocateTargets(all, target_of, 301, geolocator, uncertainty, 2);
+  int failing = 0;
+  double mean_chi2_per_dof = 0;
+  for (int t = 0; t < 300; ++t) {
+    failing += located[t].p_value < 0.001;
+    mean_chi2_per_dof += located[t].chi2 / located[t].dof / 300;
+  }
+  EXPECT_LE(failing, 3);
+  EXPECT_NEAR(mean_chi2_per_dof, 1.0, 4 * std::sqrt(2.0 / (57 * 300)));
+  EXPECT_LT(located[300].p_value, 1e-6);
+  // Threads do not change the answer.
+  const std::vector<LocatedTarget> one = LocateTargets(all, target_of, 301, geolocator, uncertainty, 1);
+  EXPECT_EQ(one[17].chi2, located[17].chi2);
+  EXPECT_EQ(one[17].position.lat_rad, located[17].position.lat_rad);
 }
 
 }  // namespace

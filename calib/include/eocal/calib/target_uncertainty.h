@@ -49,6 +49,8 @@ class TargetUncertainty {
   Eigen::MatrixXd TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
 
   bool has_calibration_covariance() const { return covariance_.size() > 0; }
+  /// The calibration's covariance (internal units^2, the estimated terms' order).
+  const Eigen::MatrixXd& covariance() const { return covariance_; }
 
  private:
   geo::SensorVector values_;
