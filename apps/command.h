@@ -27,5 +27,7 @@ Command AddPlanCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
 /// eocal compare: two calibrations, the drift between them (compare_command.cc).
 Command AddCompareCommand(CLI::App& app);
+/// eocal locate: stationary targets from all their sightings (locate_command.cc).
+Command AddLocateCommand(CLI::App& app);
 
 }  // namespace eocal::apps

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "calibration_covariance.h"
 #include "command.h"
 #include "eocal/calib/compare.h"
 #include "eocal/calib/model_check.h"
@@ -35,14 +36,11 @@ calib::CalibrationEstimate EstimateOf(const std::string& path) {
   if (!file.std || file.estimated.empty()) {
     throw InputError(path + ": has no std of its estimate (a format 1 file without one): nothing to compare with");
   }
+  const FileCovariance covariance = CovarianceOf(file);
   calib::CalibrationEstimate e;
   e.values = file.values;
-  e.layout = calib::ParameterLayout(file.estimated);
-  const Eigen::VectorXd sigma = e.layout.Gather(*file.std);
-  const Eigen::MatrixXd correlation = file.correlation && file.correlation->rows() == e.layout.size()
-                                          ? *file.correlation
-                                          : Eigen::MatrixXd(Eigen::MatrixXd::Identity(e.layout.size(), e.layout.size()));
-  e.covariance = sigma.asDiagonal() * correlation * sigma.asDiagonal();
+  e.layout = covariance.layout;
+  e.covariance = covariance.covariance;
   return e;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration_covariance.h"
 #include "command.h"
 #include "eocal/calib/sensor_config.h"
 #include "eocal/calib/target_uncertainty.h"
@@ -55,17 +56,9 @@ int RunGeolocate(const GeolocateOptions& options) {
   const geo::Geolocator geolocator(calibration.values);
   // The calibration's covariance from its std and correlation (a format 1
   // file without std has none: the noise alone).
-  calib::ParameterLayout estimated;
-  Eigen::MatrixXd covariance;
-  if (calibration.std && !calibration.estimated.empty()) {
-    estimated = calib::ParameterLayout(calibration.estimated);
-    const Eigen::VectorXd sigma = estimated.Gather(*calibration.std);
-    const Eigen::MatrixXd correlation =
-        calibration.correlation && calibration.correlation->rows() == estimated.size()
-            ? *calibration.correlation
-            : Eigen::MatrixXd(Eigen::MatrixXd::Identity(estimated.size(), estimated.size()));
-    covariance = sigma.asDiagonal() * correlation * sigma.asDiagonal();
-  }
+  const FileCovariance file_covariance = CovarianceOf(calibration);
+  const calib::ParameterLayout& estimated = file_covariance.layout;
+  const Eigen::MatrixXd& covariance = file_covariance.covariance;
   std::optional<calib::TargetUncertainty> target_uncertainty;
   io::RowUncertainty uncertainty;
   if (options.uncertainty) {

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   commands.push_back(eocal::apps::AddMonteCarloCommand(app));
   commands.push_back(eocal::apps::AddPlanCommand(app));
   commands.push_back(eocal::apps::AddReportCommand(app));
+  commands.push_back(eocal::apps::AddLocateCommand(app));
   commands.push_back(eocal::apps::AddCompareCommand(app));
 
   try {

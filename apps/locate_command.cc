@@ -1,0 +1,205 @@
+// eocal locate --measurements M.csv [--calibration C.yaml] -o targets.csv
+//              [--noise noise.yaml] [--control-points G.csv] [--geojson map.geojson]
+//
+// Stationary targets (INTERFACE.md section 6): one row per target_id, its
+// position from all its sightings with the calibration held, its
+// uncertainty (the sightings' noise averaged, the calibration's added once)
+// and whether its sightings agree with one point.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "calibration_covariance.h"
+#include "command.h"
+#include "eocal/calib/locate.h"
+#include "eocal/calib/model_check.h"
+#include "eocal/calib/target_uncertainty.h"
+#include "eocal/geo/input_error.h"
+#include "eocal/geo/units.h"
+#include "eocal/io/atomic_file.h"
+#include "eocal/io/calibration_file.h"
+#include "eocal/io/control_points.h"
+#include "eocal/io/geojson_writer.h"
+#include "eocal/io/measurements.h"
+#include "eocal/io/noise_file.h"
+#include "eocal/io/number.h"
+#include "eocal/io/text.h"
+
+namespace eocal::apps {
+namespace {
+
+struct LocateOptions {
+  std::string measurements_path, calibration_path, output_path, noise_path, control_points_path, geojson_path;
+  int threads = 0;
+};
+
+// A target whose sightings disagree with one point at this p is named.
+constexpr double kInconsistentP = 0.001;
+
+int RunLocate(const LocateOptions& options) {
+  std::vector<std::string> inputs = {options.measurements_path};
+  for (const std::string& p : {options.calibration_path, options.noise_path, options.control_points_path}) {
+    if (!p.empty()) inputs.push_back(p);
+  }
+  for (const std::string& output : {options.output_path, options.geojson_path}) {
+    if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
+  }
+  io::CalibrationFile calibration;  // all zero: before correction
+  if (!options.calibration_path.empty()) calibration = io::ReadCalibrationFile(options.calibration_path);
+  const geo::SightingNoise noise =
+      options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
+  std::unordered_map<std::string, geo::EnuFrame> control_frames;
+  if (!options.control_points_path.empty()) {
+    for (const io::ControlPoint& p : io::ReadControlPoints(options.control_points_path)) {
+      control_frames.emplace(p.id, geo::EnuFrame(p.position));
+    }
+  }
+
+  // Every sighting with a target_id, grouped by it in order of first sight.
+  io::MeasurementReader reader(options.measurements_path, {.require_target_id = true});
+  if (const double dt = geo::At(calibration.values, geo::Term::kTimeOffset); dt != 0) {
+    io::RequireMotionColumns(reader, "the calibration's time_offset_s is " + io::FormatDouble(dt) + " s");
+  }
+  std::vector<geo::Sighting> sightings;
+  std::vector<int> target_of;
+  std::vector<std::string> ids;
+  std::unordered_map<std::string, int> index_of;
+  std::size_t without_id = 0;
+  io::Measurement m;
+  while (reader.Next(m)) {
+    if (m.target_id.empty()) {
+      ++without_id;
+      continue;
+    }
+    const auto [it, inserted] = index_of.emplace(m.target_id, static_cast<int>(ids.size()));
+    if (inserted) ids.push_back(m.target_id);
+    sightings.push_back(m.sighting);
+    target_of.push_back(it->second);
+  }
+  reader.CheckAnglesLookLikeDegrees();
+  if (ids.empty()) throw InputError(options.measurements_path + ": no sighting has a target_id: nothing to locate");
+
+  const FileCovariance file_covariance = CovarianceOf(calibration);
+  const calib::TargetUncertainty uncertainty(calibration.values, noise, file_covariance.layout,
+                                             file_covariance.covariance);
+  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::vector<calib::LocatedTarget> located = calib::LocateTargets(
+      sightings, target_of, static_cast<int>(ids.size()), geo::Geolocator(calibration.values), uncertainty, threads);
+
+  const bool with_errors = !control_frames.empty();
+  io::AtomicOutputFile out(options.output_path);
+  out.Write(std::string("target_id,lat_deg,lon_deg,height_m,sigma_east_m,sigma_north_m,sigma_up_m,ce90_m,le90_m,sightings") +
+            (with_errors ? ",error_east_m,error_north_m,error_up_m" : "") + ",chi2,chi2_dof,p_value,calibration_share\n");
+  std::optional<io::GeoJsonWriter> map;
+  if (!options.geojson_path.empty()) map.emplace(options.geojson_path);
+  std::vector<std::string> inconsistent;
+  std::size_t with_control_point = 0, calibration_bound = 0;
+  std::string row;
+  for (std::size_t t = 0; t < ids.size(); ++t) {
+    const calib::LocatedTarget& target = located[t];
+    const calib::TargetErrorFigures f = calib::ErrorFiguresOf(target.covariance());
+    const double share = target.covariance().trace() > 0
+                             ? target.calibration_covariance.trace() / target.covariance().trace()
+                             : 0.0;
+    calibration_bound += share > 0.5;
+    row.clear();
+    io::AppendCsvField(ids[t], row);
+    for (const double v : {target.position.lat_rad * geo::kDegPerRad, target.position.lon_rad * geo::kDegPerRad,
+                           target.position.height_m, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m,
+                           f.le90_m}) {
+      row.push_back(',');
+      io::AppendDouble(v, row);
+    }
+    row += ',' + std::to_string(target.sightings);
+    double error_m = -1;
+    if (with_errors) {
+      const auto frame = control_frames.find(ids[t]);
+      if (frame == control_frames.end()) {
+        row += ",,,";
+      } else {
+        const Eigen::Vector3d e = frame->second.EnuFromEcef(geo::EcefFromGeodetic(target.position));
+        for (int k = 0; k < 3; ++k) {
+          row.push_back(',');
+          io::AppendDouble(e[k], row);
+        }
+        error_m = e.norm();
+        ++with_control_point;
+      }
+    }
+    for (const double v : {target.chi2, static_cast<double>(target.dof), target.p_value, share}) {
+      row.push_back(',');
+      io::AppendDouble(v, row);
+    }
+    row.push_back('\n');
+    out.Write(row);
+    if (target.dof > 0 && target.p_value < kInconsistentP) {
+      inconsistent.push_back(ids[t] + " (" + std::to_string(target.sightings) + " sightings, chi-square " +
+                             io::FormatDouble(std::round(target.chi2 * 10) / 10) + " for " + std::to_string(target.dof) +
+                             " dof, " + calib::DescribeP(target.p_value) + ")");
+    }
+    if (map) {
+      nlohmann::json properties = {{"target_id", ids[t]}, {"ce90_m", f.ce90_m}, {"le90_m", f.le90_m},
+                                   {"sightings", target.sightings}, {"p_value", target.p_value}};
+      if (error_m >= 0) properties["error_m"] = error_m;
+      map->AddPoint(target.position, properties);
+    }
+  }
+  out.Commit();
+  if (map) map->Commit();
+
+  std::cout << "located " << ids.size() << " targets from " << sightings.size() << " sightings"
+            << (options.calibration_path.empty() ? std::string(" before correction (no calibration)")
+                                                 : " with the calibration " + options.calibration_path)
+            << " -> " << options.output_path << "\n";
+  if (without_id > 0) std::cout << without_id << " sightings have no target_id and were not used\n";
+  if (file_covariance.layout.size() > 0) {
+    std::cout << "each target's uncertainty is its sightings' noise, averaged over them, plus the calibration's ("
+              << file_covariance.layout.Keys()
+              << "), common to all its sightings: more sightings do not reduce that part; it is more than half of "
+                 "the variance for "
+              << calibration_bound << " of " << ids.size() << " targets (calibration_share)\n";
+  } else {
+    std::cout << "the calibration has no covariance: each target's uncertainty is its sightings' noise alone\n";
+  }
+  if (with_errors) std::cout << with_control_point << " targets name a control point (error columns)\n";
+  for (std::size_t k = 0; k < inconsistent.size() && k < 20; ++k) {
+    std::cout << "warning: target " << inconsistent[k]
+              << ": its sightings do not agree with one point (a moving target, or one id given to two features?)\n";
+  }
+  if (inconsistent.size() > 20) {
+    std::cout << "warning: " << inconsistent.size() - 20 << " more targets fail the consistency test (p_value < 0.001 "
+              << "in the file)\n";
+  }
+  if (map) std::cout << "map of the located targets written to " << options.geojson_path << " (GeoJSON)\n";
+  return 0;
+}
+
+}  // namespace
+
+Command AddLocateCommand(CLI::App& app) {
+  auto options = std::make_shared<LocateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "locate",
+      "Locate stationary targets: one row per target_id, its position by weighted least squares from all its\n"
+      "sightings with the calibration held, its 1-sigma, CE90 and LE90 (the sightings' noise averaged plus the\n"
+      "calibration's covariance, which does not shrink with more sightings), and a chi-square of whether its\n"
+      "sightings agree with one point.");
+  sub->add_option("--measurements", options->measurements_path, "measurements CSV with target_id")->required();
+  sub->add_option("--calibration", options->calibration_path,
+                  "calibration YAML (every term applied; its std and correlation give the calibration's share)");
+  sub->add_option("-o,--output", options->output_path, "targets CSV to write (atomically)")->required();
+  sub->add_option("--noise", options->noise_path, "noise YAML (default: the paper's Table 1)");
+  sub->add_option("--control-points", options->control_points_path,
+                  "control-points CSV: error_east_m, error_north_m, error_up_m for the ids that name one");
+  sub->add_option("--geojson", options->geojson_path, "also write the located targets as GeoJSON, with ce90_m");
+  sub->add_option("--threads", options->threads, "threads (default: one per core); the file is the same on any");
+  return {sub, [options] { return RunLocate(*options); }};
+}
+
+}  // namespace eocal::apps

@@ -1,0 +1,73 @@
+// eocal locate through the program (INTERFACE.md section 6).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eocal/io/csv_reader.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunEocal;
+using testing::TempDir;
+
+const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+
+TEST(LocateEndToEnd, OneRowPerTargetWithinItsUncertaintyOfTheControlPointItNames) {
+  // The example flight's two points, 80 sightings each, located with a
+  // calibration solved from the same flight. Each lies within 4 sigma per
+  // axis of its control point (6 values: 0.04 % chance of a miss).
+  TempDir dir;
+  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kFlight + "/measurements.csv", "--control-points",
+                      kFlight + "/control_points.csv", "-o", dir / "c.yaml"})
+                .exit_status,
+            0);
+  const auto r = RunEocal({"locate", "--measurements", kFlight + "/measurements.csv", "--calibration", dir / "c.yaml",
+                           "--control-points", kFlight + "/control_points.csv", "-o", dir / "t.csv", "--geojson",
+                           dir / "t.geojson"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("located 2 targets from 160 sightings"));
+  EXPECT_THAT(r.out, HasSubstr("more sightings do not reduce that part"));
+  io::CsvReader csv(dir / "t.csv");
+  EXPECT_EQ(csv.header_text().rfind("target_id,lat_deg,lon_deg,height_m,sigma_east_m,sigma_north_m,sigma_up_m,ce90_m,"
+                                    "le90_m,sightings,error_east_m,error_north_m,error_up_m",
+                                    0),
+            0u);
+  const int sightings = csv.RequireColumn("sightings"), share = csv.RequireColumn("calibration_share");
+  const int sigma[3] = {csv.RequireColumn("sigma_east_m"), csv.RequireColumn("sigma_north_m"),
+                        csv.RequireColumn("sigma_up_m")};
+  const int error[3] = {csv.RequireColumn("error_east_m"), csv.RequireColumn("error_north_m"),
+                        csv.RequireColumn("error_up_m")};
+  int rows = 0;
+  while (csv.Next()) {
+    ++rows;
+    EXPECT_EQ(csv.Number(sightings), 80);
+    EXPECT_GT(csv.Number(share), 0);
+    EXPECT_LT(csv.Number(share), 1);
+    for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(csv.Number(error[k])), 4 * csv.Number(sigma[k])) << k;
+  }
+  EXPECT_EQ(rows, 2);
+  std::ifstream in(dir / "t.geojson");
+  const nlohmann::json map = nlohmann::json::parse(in);
+  ASSERT_EQ(map["features"].size(), 2u);
+  EXPECT_GT(map["features"][0]["properties"]["ce90_m"].get<double>(), 0);
+}
+
+TEST(LocateEndToEnd, AFileWithoutTargetIdsIsBadInputAndWritesNothing) {
+  TempDir dir;
+  const std::string no_ids = dir.Write("m.csv",
+                                       "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+                                       "gimbal_pitch_deg,range_m\n45,125,3000,0,0,0,0,30,3400\n");
+  const auto r = RunEocal({"locate", "--measurements", no_ids, "-o", dir / "t.csv"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("target_id"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+}
+
+}  // namespace
+}  // namespace eocal
