@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.h"
+#include "eocal/calib/target_uncertainty.h"
 #include "term_list.h"
 #include "eocal/calib/flight_plan.h"
 #include "eocal/io/atomic_file.h"
@@ -41,6 +42,20 @@ int RunPlan(const PlanOptions& options) {
     std::printf("  %-16s %9.*f %s\n", std::string(info.key).c_str(), info.decimals,
                 plan.predicted_std[i] / info.internal_per_file_unit, std::string(info.unit).c_str());
   }
+  // What the planned calibration will give a target: one sighting at the
+  // scenario's noise, the calibration's error at the bound.
+  const calib::TargetUncertainty uncertainty(scenario.truth, scenario.noise, layout,
+                                             plan.observability.covariance);
+  std::vector<calib::PredictedTargetError> predicted;
+  for (const double range_m : {2000.0, 5000.0, 10000.0}) predicted.push_back(calib::PredictTargetError(uncertainty, range_m));
+  std::printf("\n  predicted target error, one sighting at the scenario's noise, level, gimbal pitch 45 deg (the\n"
+              "  worst heading and gimbal azimuth); the calibration's part alone is the floor for a stationary\n"
+              "  target however often it is sighted\n");
+  std::printf("  %-12s %10s %10s %18s %18s\n", "slant range", "CE90", "LE90", "calibration CE90", "calibration LE90");
+  for (const calib::PredictedTargetError& p : predicted) {
+    std::printf("  %9.0f m %8.2f m %8.2f m %16.3f m %16.3f m\n", p.range_m, p.ce90_m, p.le90_m, p.calibration_ce90_m,
+                p.calibration_le90_m);
+  }
   std::printf("\n  correlation\n  %-16s", "");
   for (const geo::Term t : layout.terms()) std::printf(" %8.8s", std::string(geo::KeyOf(t)).c_str());
   std::printf("\n");
@@ -71,6 +86,14 @@ int RunPlan(const PlanOptions& options) {
       nlohmann::json row = nlohmann::json::array();
       for (int j = 0; j < layout.size(); ++j) row.push_back(plan.correlation(i, j));
       json["correlation"].push_back(row);
+    }
+    json["predicted_target_error"] = nlohmann::json::array();
+    for (const calib::PredictedTargetError& p : predicted) {
+      json["predicted_target_error"].push_back({{"range_m", p.range_m},
+                                                {"ce90_m", p.ce90_m},
+                                                {"le90_m", p.le90_m},
+                                                {"calibration_ce90_m", p.calibration_ce90_m},
+                                                {"calibration_le90_m", p.calibration_le90_m}});
     }
     json["warnings"] = plan.observability.warnings;
     json["hints"] = plan.hints;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "eocal/calib/chi_square.h"
+#include "eocal/calib/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
@@ -51,20 +52,12 @@ Comparison CompareCalibrations(const CalibrationEstimate& a, const CalibrationEs
   c.p_value = ChiSquareSurvival(c.chi2, c.dof);
   c.significant = c.p_value < options.significance;
 
-  // The reference sighting: a level platform above a target at 45 deg of
-  // latitude, the line of sight `gimbal_pitch_deg` off nadir.
+  // The reference sighting (target_uncertainty.h), at every heading and
+  // gimbal azimuth of the grid.
   const geo::Geolocator with_a(a.values), with_b(b.values);
-  const double pitch = options.gimbal_pitch_deg * geo::kRadPerDeg;
   for (double heading = 0; heading < 360 - 1e-9; heading += options.grid_deg) {
     for (double azimuth = -180; azimuth < 180 - 1e-9; azimuth += options.grid_deg) {
-      geo::Sighting s;
-      s.lat_rad = 45 * geo::kRadPerDeg;
-      s.lon_rad = 125 * geo::kRadPerDeg;
-      s.height_m = options.range_m * std::cos(pitch);
-      s.yaw_rad = heading * geo::kRadPerDeg;
-      s.gimbal_azimuth_rad = azimuth * geo::kRadPerDeg;
-      s.gimbal_pitch_rad = pitch;
-      s.range_m = options.range_m;
+      const geo::Sighting s = ReferenceSighting(options.range_m, options.gimbal_pitch_deg, heading, azimuth);
       const double shift = (with_b.LocateInEcef(s) - with_a.LocateInEcef(s)).norm();
       if (shift > c.target_shift_m) {
         c.target_shift_m = shift;

@@ -3,7 +3,12 @@
 #include <ceres/jet.h>
 
 #include "eocal/calib/circular_error.h"
+#include "eocal/geo/geolocator.h"
 #include "eocal/geo/model.h"
+#include "eocal/geo/units.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace eocal::calib {
 
@@ -46,6 +51,39 @@ TargetUncertainty::Parts TargetUncertainty::CovarianceInEnu(const geo::Sighting&
     parts.calibration = a * covariance_ * a.transpose();
   }
   return parts;
+}
+
+geo::Sighting ReferenceSighting(double range_m, double gimbal_pitch_deg, double heading_deg,
+                                double gimbal_azimuth_deg) {
+  geo::Sighting s;
+  s.lat_rad = 45 * geo::kRadPerDeg;
+  s.lon_rad = 125 * geo::kRadPerDeg;
+  s.height_m = range_m * std::cos(gimbal_pitch_deg * geo::kRadPerDeg);
+  s.yaw_rad = heading_deg * geo::kRadPerDeg;
+  s.gimbal_azimuth_rad = gimbal_azimuth_deg * geo::kRadPerDeg;
+  s.gimbal_pitch_rad = gimbal_pitch_deg * geo::kRadPerDeg;
+  s.range_m = range_m;
+  return s;
+}
+
+PredictedTargetError PredictTargetError(const TargetUncertainty& uncertainty, double range_m,
+                                        double gimbal_pitch_deg, double grid_deg) {
+  PredictedTargetError p;
+  p.range_m = range_m;
+  const geo::Geolocator geolocator(uncertainty.values());
+  for (double heading = 0; heading < 360 - 1e-9; heading += grid_deg) {
+    for (double azimuth = -180; azimuth < 180 - 1e-9; azimuth += grid_deg) {
+      const geo::Sighting s = ReferenceSighting(range_m, gimbal_pitch_deg, heading, azimuth);
+      const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(s)));
+      const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
+      const TargetErrorFigures all = ErrorFiguresOf(parts.total()), calibration = ErrorFiguresOf(parts.calibration);
+      p.ce90_m = std::max(p.ce90_m, all.ce90_m);
+      p.le90_m = std::max(p.le90_m, all.le90_m);
+      p.calibration_ce90_m = std::max(p.calibration_ce90_m, calibration.ce90_m);
+      p.calibration_le90_m = std::max(p.calibration_le90_m, calibration.le90_m);
+    }
+  }
+  return p;
 }
 
 }  // namespace eocal::calib

@@ -118,6 +118,20 @@ TEST(PlanEndToEnd, JsonHoldsPredictedStdCorrelationAndWarnings) {
   EXPECT_EQ(j["correlation"][0].size(), 5u);
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), HasSubstr("pos_yaw and gimbal_azimuth"));
+  // The CE90 the planned calibration gives at 2, 5 and 10 km: growing with
+  // range, the calibration's part below the whole, and for angles alone in
+  // proportion to the range (a small-angle error moves the target by range x
+  // angle: 10 km over 2 km is 5, within a few percent for the Earth's
+  // curvature and the heights).
+  const nlohmann::json& predicted = j["predicted_target_error"];
+  ASSERT_EQ(predicted.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LE(predicted[k]["calibration_ce90_m"].get<double>(), predicted[k]["ce90_m"].get<double>());
+    if (k > 0) EXPECT_GT(predicted[k]["ce90_m"].get<double>(), predicted[k - 1]["ce90_m"].get<double>());
+  }
+  EXPECT_EQ(predicted[2]["range_m"].get<double>(), 10000);
+  EXPECT_NEAR(predicted[2]["calibration_ce90_m"].get<double>() / predicted[0]["calibration_ce90_m"].get<double>(), 5.0,
+              0.15);
 }
 
 TEST(SimulationEndToEnd, ABadScenarioIsExitTwoNamingWhere) {

@@ -49,6 +49,7 @@ class TargetUncertainty {
   Eigen::MatrixXd TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
 
   bool has_calibration_covariance() const { return covariance_.size() > 0; }
+  const geo::SensorVector& values() const { return values_; }
   /// The calibration's covariance (internal units^2, the estimated terms' order).
   const Eigen::MatrixXd& covariance() const { return covariance_; }
 
@@ -59,5 +60,27 @@ class TargetUncertainty {
   Eigen::MatrixXd covariance_;
   geo::TermSet active_;  // the terms the chain must carry: non-zero or estimated
 };
+
+/// The reference sighting of plan and compare: a level platform (roll and
+/// pitch 0) at 45 deg of latitude, `range_m` from its target along a line of
+/// sight `gimbal_pitch_deg` off nadir, at the heading and gimbal azimuth
+/// given (deg).
+geo::Sighting ReferenceSighting(double range_m, double gimbal_pitch_deg, double heading_deg,
+                                double gimbal_azimuth_deg);
+
+/// What one sighting at a slant range will give: the largest CE90 and LE90
+/// over headings and gimbal azimuths (the noise and the calibration), and
+/// those of the calibration's part alone (the floor no number of sightings
+/// of a stationary target goes below).
+struct PredictedTargetError {
+  double range_m = 0;
+  double ce90_m = 0, le90_m = 0;
+  double calibration_ce90_m = 0, calibration_le90_m = 0;
+};
+
+/// The reference sighting at `range_m`, over headings and gimbal azimuths on
+/// a `grid_deg` grid.
+PredictedTargetError PredictTargetError(const TargetUncertainty& uncertainty, double range_m,
+                                        double gimbal_pitch_deg = 45, double grid_deg = 15);
 
 }  // namespace eocal::calib
