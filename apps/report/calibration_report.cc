@@ -7,9 +7,11 @@
 #include <sstream>
 
 #include "eocal/calib/noise_model.h"
+#include "eocal/calib/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/file_digest.h"
 #include "eocal/version.h"
+#include "../calibration_covariance.h"
 #include "../model_check_output.h"
 #include "eocal/calib/model_check.h"
 #include "gnuplot_chart.h"
@@ -252,6 +254,56 @@ std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<
   }
   s << "unset multiplot\n";
   return RenderSvg(s.str(), kWidth, 330);
+}
+
+// The held-out targets' horizontal and vertical errors after correction
+// against slant range, with each one's predicted CE90 and LE90 (the
+// noise and the calibration's covariance, target_uncertainty.h) and the
+// errors' own 90th percentile per range bin: where the dots run above the
+// curve, the stated uncertainty is optimistic.
+std::string Ce90Chart(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set, const Errors& e,
+                      const calib::TargetUncertainty& uncertainty, const geo::SensorVector& after) {
+  const geo::Geolocator geolocator(after);
+  struct Row {
+    double range, horizontal, vertical, ce90, le90;
+  };
+  std::vector<Row> rows;
+  for (const std::size_t i : set) {
+    const geo::Sighting& s = p.observations[i].sighting;
+    const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(s)));
+    const calib::TargetErrorFigures f = calib::ErrorFiguresOf(uncertainty.CovarianceInEnu(s, frame).total());
+    rows.push_back({s.range_m, e.after[i].head<2>().norm(), std::abs(e.after[i].z()), f.ce90_m, f.le90_m});
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.range < b.range; });
+  // The 90th percentile of each bin of 20 or more errors, at its mean range.
+  const std::size_t per_bin = std::max<std::size_t>(20, rows.size() / 8);
+  std::ostringstream s;
+  s << "$r << EOD\n";
+  for (const Row& r : rows) s << r.range << " " << r.horizontal << " " << r.vertical << " " << r.ce90 << " " << r.le90 << "\n";
+  s << "EOD\n$q << EOD\n";
+  for (std::size_t begin = 0; begin + per_bin <= rows.size(); begin += per_bin) {
+    std::vector<double> h, v;
+    double range = 0;
+    for (std::size_t k = begin; k < begin + per_bin; ++k) {
+      h.push_back(rows[k].horizontal), v.push_back(rows[k].vertical), range += rows[k].range / per_bin;
+    }
+    const std::size_t q = static_cast<std::size_t>(std::ceil(0.9 * per_bin)) - 1;
+    std::nth_element(h.begin(), h.begin() + q, h.end());
+    std::nth_element(v.begin(), v.begin() + q, v.end());
+    s << range << " " << h[q] << " " << v[q] << "\n";
+  }
+  s << "EOD\nset multiplot layout 1,2 title 'held-out targets after correction: error against slant range (m)'\n"
+    << "set grid\nset key top left font ',9'\nset xlabel 'slant range (m)'\nset xtics rotate by -30 font ',8'\n"
+    << "set ylabel 'horizontal error (m)'\n"
+    << "plot $r using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'error', "
+    << "$r using 1:4 with lines lw 2 lc '#1f77b4' title 'predicted CE90', "
+    << "$q using 1:2 with points pt 5 ps 0.9 lc '#d62728' title '90th percentile'\n"
+    << "set ylabel 'vertical error (m)'\n"
+    << "plot $r using 1:3 with points pt 7 ps 0.35 lc '#aaaaaa' title 'error', "
+    << "$r using 1:5 with lines lw 2 lc '#1f77b4' title 'predicted LE90', "
+    << "$q using 1:3 with points pt 5 ps 0.9 lc '#d62728' title '90th percentile'\n"
+    << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, 360);
 }
 
 std::vector<std::string> StatisticsRow(const std::string& label, const calib::ValidationStatistics& s) {
@@ -515,6 +567,28 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                "Whitened residuals of the solve set against gimbal azimuth, gimbal pitch and range, at the "
                "nonlinear solution: a trend left in any of them is systematic error the estimated terms do not "
                "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof).");
+  }
+
+  if (!control_holdout.empty()) {
+    // The uncertainty the calibration states for each held-out target: the
+    // sightings' noise and the calibration's covariance.
+    const calib::EstimateReport* stated = from_file ? nullptr : &r.chosen();
+    calib::ParameterLayout layout;
+    Eigen::MatrixXd covariance;
+    if (stated != nullptr) {
+      layout = stated->layout;
+      covariance = stated->covariance;
+    } else {
+      const FileCovariance file = CovarianceOf(*in.calibration);
+      layout = file.layout;
+      covariance = file.covariance;
+    }
+    const calib::TargetUncertainty uncertainty(after, in.calibrate_options.noise, layout, covariance);
+    page.Chart(Ce90Chart(p, control_holdout, errors, uncertainty, after),
+               "CE90 and LE90 of the held-out targets after correction against slant range: each target's error "
+               "(grey), the CE90 and LE90 the calibration predicts for it (its sightings' noise and the "
+               "calibration's covariance; blue) and the errors' own 90th percentile per range bin (red). Red above "
+               "blue: the stated uncertainty is optimistic.");
   }
 
   page.Heading("Statistics (the paper's tables 2 and 6)");
