@@ -119,6 +119,7 @@ TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShar
   EXPECT_THAT(html, HasSubstr("The bundle's points"));
   for (const char* id : {"<td>T01</td>", "<td>T12</td>", "<td>T13</td>", "<td>A</td>"}) EXPECT_THAT(html, HasSubstr(id));
   EXPECT_THAT(html, HasSubstr("Priors: what the flight measured"));
+  EXPECT_THAT(html, HasSubstr("CE90 and LE90 of the held-out targets after correction"));  // V1 over A
   // Without the flag the tie targets' ids are bad input, as for calibrate.
   const auto bad = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
                              dir_ / "flight/control_points.csv", "-o", dir_ / "r2.html"});
