@@ -3,7 +3,10 @@
 # 10^4, 10^5 and 10^6 rows: the rate should be flat (past a fixed ~40 ms of
 # start-up and page faults) and the memory constant.
 #
-#   bash tests/bench/geolocate_file.sh [BUILD_DIR] [WORK_DIR]
+#   bash tests/bench/geolocate_file.sh [BUILD_DIR] [WORK_DIR] [--uncertainty]
+#
+# --uncertainty: with the five sigma, CE90 and LE90 columns, under a
+# calibration that has a covariance (solved here from examples/flight).
 #
 # BUILD_DIR defaults to build/, WORK_DIR to a fresh temporary folder (the
 # 10^6-row input and output take about 430 MB there). Each size runs five
@@ -15,6 +18,15 @@ work=${2:-$(mktemp -d)}
 eocal="$build/apps/eocal"
 make_rows="$build/tests/bench/make_bench_measurements"
 calibration="$(dirname "$0")/../../examples/flight/calibration_truth.yaml"
+mode=${3:-}
+extra=()
+if [[ "$mode" == "--uncertainty" ]]; then
+  flight="$(dirname "$0")/../../examples/flight"
+  "$eocal" calibrate --measurements "$flight/measurements.csv" --control-points "$flight/control_points.csv" \
+    -o "$work/calibration.yaml" >/dev/null
+  calibration="$work/calibration.yaml"
+  extra=(--uncertainty)
+fi
 
 printf '%-9s %-8s %-10s %-14s %s\n' rows run wall_s rows_per_s peak_rss_MiB
 for rows in 10000 100000 1000000; do
@@ -24,7 +36,7 @@ for rows in 10000 100000 1000000; do
     rm -f "$work/t$rows.csv"
     /usr/bin/time -f '%e %M' -o "$work/time" \
       "$eocal" geolocate --measurements "$work/m$rows.csv" --calibration "$calibration" \
-      -o "$work/t$rows.csv" >/dev/null
+      -o "$work/t$rows.csv" "${extra[@]}" >/dev/null
     read -r wall kib <"$work/time"
     echo "$wall" >>"$work/walls"
     awk -v r="$rows" -v run="$run" -v w="$wall" -v k="$kib" \
