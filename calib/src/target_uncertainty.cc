@@ -30,15 +30,32 @@ TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const Sigh
   for (const geo::Term t : estimated_.terms()) active_[geo::IndexOf(t)] = true;
 }
 
-Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
-  using Jet = ceres::Jet<double, geo::kNumTerms>;
-  Eigen::Matrix<Jet, geo::kNumTerms, 1> terms = values_.cast<Jet>();
-  for (int i = 0; i < estimated_.size(); ++i) terms[geo::IndexOf(estimated_.term(i))].v[i] = 1;
-  const geo::SensorModelT<Jet> model(terms, active_);
+namespace {
+
+// The 3 x K Jacobian of the target in ECEF with respect to the terms of
+// `estimated`, by Jets of N >= K derivatives (the smallest of a few sizes:
+// a Jet's cost grows with N).
+template <int N>
+Eigen::MatrixXd TermsJacobianInEcef(const geo::Sighting& s, const geo::SensorVector& values,
+                                    const ParameterLayout& estimated, const geo::TermSet& active) {
+  using Jet = ceres::Jet<double, N>;
+  Eigen::Matrix<Jet, geo::kNumTerms, 1> terms = values.cast<Jet>();
+  for (int i = 0; i < estimated.size(); ++i) terms[geo::IndexOf(estimated.term(i))].v[i] = 1;
+  const geo::SensorModelT<Jet> model(terms, active);
   const Eigen::Vector3d platform = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
   const geo::Vector3<Jet> target = geo::TargetInEcef(geo::GeometryOf(s, platform), model);
-  Eigen::MatrixXd j(3, estimated_.size());
-  for (int k = 0; k < 3; ++k) j.row(k) = target[k].v.head(estimated_.size()).transpose();
+  Eigen::MatrixXd j(3, estimated.size());
+  for (int k = 0; k < 3; ++k) j.row(k) = target[k].v.head(estimated.size()).transpose();
+  return j;
+}
+
+}  // namespace
+
+Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
+  const int k = estimated_.size();
+  const Eigen::MatrixXd j = k <= 5   ? TermsJacobianInEcef<5>(s, values_, estimated_, active_)
+                            : k <= 9 ? TermsJacobianInEcef<9>(s, values_, estimated_, active_)
+                                     : TermsJacobianInEcef<geo::kNumTerms>(s, values_, estimated_, active_);
   return frame.ecef_from_enu().transpose() * j;
 }
 

@@ -22,7 +22,9 @@ Geodetic GeodeticFromEcef(const Eigen::Vector3d& ecef_m) {
 }
 
 EnuFrame::EnuFrame(const Geodetic& origin) {
-  std::vector<double> rotation(9);  // row-major, ENU -> ECEF
+  // Row-major, ENU -> ECEF. GeographicLib takes a vector; one per thread
+  // saves an allocation per frame (a frame per sighting in the hot loops).
+  thread_local std::vector<double> rotation(9);
   GeographicLib::Geocentric::WGS84().Forward(
       origin.lat_rad * kDegPerRad, origin.lon_rad * kDegPerRad, origin.height_m,
       origin_in_ecef_m_.x(), origin_in_ecef_m_.y(), origin_in_ecef_m_.z(), rotation);
