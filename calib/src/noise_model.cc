@@ -8,6 +8,7 @@
 #include "eocal/geo/model.h"
 
 #include "parallel.h"
+#include "target_jacobian_impl.h"
 
 namespace eocal::calib {
 
@@ -15,32 +16,8 @@ Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::SensorVector& terms) {
   using Jet = ceres::Jet<double, 9>;
-  geo::SightingT<Jet> sj = s.Cast<Jet>();
-  Jet* const fields[9] = {&sj.lat_rad,   &sj.lon_rad,   &sj.height_m,
-                          &sj.roll_rad,  &sj.pitch_rad, &sj.yaw_rad,
-                          &sj.gimbal_azimuth_rad, &sj.gimbal_pitch_rad, &sj.range_m};
-  for (int i = 0; i < 9; ++i) fields[i]->v[i] = 1;
-
-  // The platform position and its derivatives with respect to latitude,
-  // longitude and height: along the local north, east and up axes, scaled by
-  // the meridional and transverse radii of curvature (GeographicLib).
-  const geo::Geodetic platform{s.lat_rad, s.lon_rad, s.height_m};
-  const geo::EnuFrame at_platform(platform);
-  const Eigen::Matrix3d& ecef_from_enu = at_platform.ecef_from_enu();
-  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
-  const double lat_deg = s.lat_rad * geo::kDegPerRad;
-  const double meridional_m = wgs84.MeridionalCurvatureRadius(lat_deg) + s.height_m;
-  const double transverse_m =
-      (wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad);
-  geo::Vector3<Jet> platform_in_ecef;
-  for (int k = 0; k < 3; ++k) {
-    platform_in_ecef[k] = Jet(at_platform.origin_in_ecef_m()[k]);
-    platform_in_ecef[k].v[0] = meridional_m * ecef_from_enu(k, 1);
-    platform_in_ecef[k].v[1] = transverse_m * ecef_from_enu(k, 0);
-    platform_in_ecef[k].v[2] = ecef_from_enu(k, 2);
-  }
-  const geo::SensorModelT<Jet> model(terms.cast<Jet>().eval(), geo::NonzeroTerms(terms));
-  const geo::Vector3<Jet> target = geo::TargetInEcef(sj, platform_in_ecef, model);
+  const geo::Vector3<Jet> target = internal::TargetInEcefWithMeasurementDerivatives<9>(
+      s, terms.cast<Jet>().eval(), geo::NonzeroTerms(terms));
   Eigen::Matrix<double, 3, 9> target_jacobian_in_ecef;
   for (int k = 0; k < 3; ++k) target_jacobian_in_ecef.row(k) = target[k].v.transpose();
   return frame.ecef_from_enu().transpose() * target_jacobian_in_ecef;

@@ -6,6 +6,7 @@
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/model.h"
 #include "eocal/geo/units.h"
+#include "target_jacobian_impl.h"
 
 #include <algorithm>
 #include <cmath>
@@ -59,14 +60,51 @@ Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, co
   return frame.ecef_from_enu().transpose() * j;
 }
 
+namespace {
+
+// Both Jacobians of the target (ENU in `frame`) in one pass through the
+// model: the nine measurements' (derivatives 0-8) and the estimated terms'
+// (9 on), N = 9 + at least their number.
+template <int N>
+void BothJacobians(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::SensorVector& values,
+                   const ParameterLayout& estimated, const geo::TermSet& active, Eigen::Matrix<double, 3, 9>& measurements,
+                   Eigen::MatrixXd& terms_jacobian) {
+  using Jet = ceres::Jet<double, N>;
+  Eigen::Matrix<Jet, geo::kNumTerms, 1> terms = values.cast<Jet>();
+  for (int i = 0; i < estimated.size(); ++i) terms[geo::IndexOf(estimated.term(i))].v[9 + i] = 1;
+  const geo::Vector3<Jet> target = internal::TargetInEcefWithMeasurementDerivatives<N>(s, terms, active);
+  Eigen::Matrix<double, 3, 9> m;
+  Eigen::MatrixXd t(3, estimated.size());
+  for (int k = 0; k < 3; ++k) {
+    m.row(k) = target[k].v.template head<9>().transpose();
+    t.row(k) = target[k].v.segment(9, estimated.size()).transpose();
+  }
+  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
+  measurements = enu_from_ecef * m;
+  terms_jacobian = enu_from_ecef * t;
+}
+
+}  // namespace
+
 TargetUncertainty::Parts TargetUncertainty::CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
   Parts parts;
-  const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, values_);
-  parts.noise = j * noise_variance_.asDiagonal() * j.transpose();
-  if (has_calibration_covariance()) {
-    const Eigen::MatrixXd a = TermsJacobianInEnu(s, frame);
-    parts.calibration = a * covariance_ * a.transpose();
+  if (!has_calibration_covariance()) {
+    const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, values_);
+    parts.noise = j * noise_variance_.asDiagonal() * j.transpose();
+    return parts;
   }
+  Eigen::Matrix<double, 3, 9> j;
+  Eigen::MatrixXd a;
+  const int k = estimated_.size();
+  if (k <= 5) {
+    BothJacobians<14>(s, frame, values_, estimated_, active_, j, a);
+  } else if (k <= 9) {
+    BothJacobians<18>(s, frame, values_, estimated_, active_, j, a);
+  } else {
+    BothJacobians<9 + geo::kNumTerms>(s, frame, values_, estimated_, active_, j, a);
+  }
+  parts.noise = j * noise_variance_.asDiagonal() * j.transpose();
+  parts.calibration = a * covariance_ * a.transpose();
   return parts;
 }
 

@@ -120,6 +120,13 @@ TEST(TargetUncertainty, TheTermsJacobianIsTheModelsDerivative) {
                                frame.EnuFromEcef(geo::Geolocator(minus).LocateInEcef(s))) / (2 * h);
     EXPECT_LT((j.col(i) - d).norm(), 1e-6 * d.norm() + 1e-9) << geo::KeyOf(c.layout.term(i));
   }
+  // The one-pass covariance is the estimator's noise propagation plus
+  // A C A^T with this Jacobian.
+  const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
+  const Eigen::Matrix3d noise = TargetCovarianceInEnu(s, frame, c.truth, testing::ModernNoise());
+  EXPECT_LT((parts.noise - noise).norm(), 1e-12 * noise.norm());
+  const Eigen::Matrix3d calibration = j * c.covariance * j.transpose();
+  EXPECT_LT((parts.calibration - calibration).norm(), 1e-12 * calibration.norm());
 }
 
 // n sightings of `target` from random poses 2-4 km away, 2-3.5 km up, with
