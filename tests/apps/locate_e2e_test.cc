@@ -69,5 +69,35 @@ TEST(LocateEndToEnd, AFileWithoutTargetIdsIsBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
 }
 
+TEST(LocateEndToEnd, ATargetWhoseSightingsDriftApartIsNamedInAWarning) {
+  // The example flight with P3's ranges lengthened by up to 100 m over its
+  // sightings (Table 1's range noise is 5 m), located with the true
+  // calibration: P3's sightings no longer agree with one point, P1's still
+  // do. (Without a calibration both fail: the installation errors move each
+  // sighting differently.)
+  TempDir dir;
+  std::ifstream in(kFlight + "/measurements.csv");
+  std::string line, out;
+  std::getline(in, line);
+  out += line + "\n";
+  int k = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("P3,", 0) == 0) {
+      const std::size_t comma = line.rfind(',');
+      const double range = std::stod(line.substr(comma + 1)) + 100.0 * k++ / 79;
+      line = line.substr(0, comma + 1) + std::to_string(range);
+    }
+    out += line + "\n";
+  }
+  ASSERT_EQ(k, 80);
+  const std::string drifting = dir.Write("m.csv", out);
+  const auto r = RunEocal({"locate", "--measurements", drifting, "--calibration", kFlight + "/calibration_truth.yaml",
+                           "-o", dir / "t.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("warning: target P3 (80 sightings"));
+  EXPECT_THAT(r.out, HasSubstr("do not agree with one point"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("warning: target P1")));
+}
+
 }  // namespace
 }  // namespace eocal
