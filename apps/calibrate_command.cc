@@ -40,16 +40,6 @@ struct CalibrateCommandOptions : SolveOptions {
   bool tie_targets = false;
 };
 
-// Each target's position after the solve: a control point's surveyed (or
-// adjusted) one, a tie target's solved one, a tie target left out's placed
-// one (the sightings' mean with the seed).
-std::vector<geo::Geodetic> SolvedPositions(const CalibrationInputs& in, const calib::CalibrationResult& r) {
-  std::vector<geo::Geodetic> at;
-  for (const calib::ControlPoint& p : in.problem.control_points) at.push_back(p.position);
-  for (const calib::TiePlacement& t : r.tie_placements) at[t.target] = t.position;
-  for (const calib::TieTarget& t : r.tie_targets) at[t.target] = t.position;
-  return at;
-}
 
 // The paper's five angles of `values`, in degrees.
 YAML::Node AnglesDeg(const geo::SensorVector& values) {
@@ -243,7 +233,7 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
                               {"std_up_m", std::sqrt(t.covariance_enu_m2(2, 2))},
                               {"sightings", t.sightings}});
   }
-  const std::vector<geo::Geodetic> positions = SolvedPositions(in, r);
+  const std::vector<geo::Geodetic> positions = calib::TargetPositions(in.problem, r);
   std::vector<geo::EnuFrame> frames;
   for (const geo::Geodetic& p : positions) frames.emplace_back(p);
   std::vector<bool> held_out(in.problem.observations.size(), false), outlier(held_out), solved(held_out);

@@ -467,20 +467,13 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   const bool has_ties = in.inputs->tie_targets > 0;
   if (has_ties) {
     solved_positions = in.inputs->problem;
-    for (const calib::TiePlacement& t : r.tie_placements) solved_positions.control_points[t.target].position = t.position;
-    for (const calib::TieTarget& t : r.tie_targets) solved_positions.control_points[t.target].position = t.position;
+    const std::vector<geo::Geodetic> positions = calib::TargetPositions(solved_positions, r);
+    for (std::size_t t = 0; t < positions.size(); ++t) solved_positions.control_points[t].position = positions[t];
   }
   const calib::CalibrationProblem& p = has_ties ? solved_positions : in.inputs->problem;
   // Errors against the ground: the control points' sightings.
-  auto of_control_points = [&](const std::vector<std::size_t>& set) {
-    std::vector<std::size_t> control;
-    for (const std::size_t i : set) {
-      if (!p.control_points[p.observations[i].control_point].tie) control.push_back(i);
-    }
-    return control;
-  };
-  const std::vector<std::size_t> control_solve = of_control_points(r.solve_set);
-  const std::vector<std::size_t> control_holdout = of_control_points(r.holdout_set);
+  const std::vector<std::size_t> control_solve = calib::ControlPointSightings(p, r.solve_set);
+  const std::vector<std::size_t> control_holdout = calib::ControlPointSightings(p, r.holdout_set);
   const bool from_file = in.calibration != nullptr;
   const geo::SensorVector after = from_file ? in.calibration->values : r.chosen().values;
 

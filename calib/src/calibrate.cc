@@ -63,15 +63,6 @@ CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<s
   return sub;
 }
 
-// The sightings of `set` whose target is a control point, not a tie target.
-std::vector<std::size_t> OfControlPoints(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
-  std::vector<std::size_t> control;
-  for (const std::size_t i : set) {
-    if (!problem.control_points[problem.observations[i].control_point].tie) control.push_back(i);
-  }
-  return control;
-}
-
 // Leaves the tie targets marked left out of `set`: their sightings go.
 void RemoveLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
                    std::vector<std::size_t>& set) {
@@ -293,6 +284,22 @@ void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const 
 
 }  // namespace
 
+std::vector<std::size_t> ControlPointSightings(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
+  std::vector<std::size_t> control;
+  for (const std::size_t i : set) {
+    if (!problem.control_points[problem.observations[i].control_point].tie) control.push_back(i);
+  }
+  return control;
+}
+
+std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, const CalibrationResult& result) {
+  std::vector<geo::Geodetic> at;
+  for (const ControlPoint& p : problem.control_points) at.push_back(p.position);
+  for (const TiePlacement& t : result.tie_placements) at[t.target] = t.position;
+  for (const TieTarget& t : result.tie_targets) at[t.target] = t.position;
+  return at;
+}
+
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options) {
   CalibrationResult result;
   SplitRoutes(problem, options, result);
@@ -309,7 +316,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
 
   // Validation is over the control points' sightings.
   const ValidationSets validation =
-      has_ties ? ValidationSets{OfControlPoints(problem, result.solve_set), OfControlPoints(problem, result.holdout_set)}
+      has_ties ? ValidationSets{ControlPointSightings(problem, result.solve_set), ControlPointSightings(problem, result.holdout_set)}
                : ValidationSets{result.solve_set, result.holdout_set};
   const geo::SensorVector before = geo::SensorVector::Zero();
   result.fit_before = Validate(problem, validation.fit, before, threads);

@@ -120,6 +120,14 @@ struct CalibrationResult {
   const char* chosen_method() const { return nonlinear ? "nonlinear" : "linear"; }
 };
 
+/// The sightings of `set` (indices into problem.observations) whose target
+/// is a control point, not a tie target: what validation compares with.
+std::vector<std::size_t> ControlPointSightings(const CalibrationProblem& problem, const std::vector<std::size_t>& set);
+
+/// Each target's position after `result`: a control point's as given, a
+/// tie target's solved one (its placed one when it was left out).
+std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, const CalibrationResult& result);
+
 /// Calibrates from `problem`. With tie targets the paper's linear estimate
 /// (and the seed) comes from the control points' sightings alone, or is
 /// not computed when there are too few; the tie targets are placed with
