@@ -27,7 +27,7 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   const bool with_calibration = uncertainty.has_calibration_covariance();
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  Eigen::MatrixXd wj;
+  TargetUncertainty::TermsJacobian wj(3, 0);
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Matrix3d> weights;
   points.reserve(indices.size());
@@ -35,14 +35,14 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   for (const std::size_t i : indices) {
     const geo::Sighting& s = sightings[i];
     const Eigen::Vector3d p = frame.EnuFromEcef(geolocator.LocateInEcef(s));
-    const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
-    const Eigen::Matrix3d w = parts.noise.llt().solve(Eigen::Matrix3d::Identity());
+    const TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s, frame);
+    const Eigen::Matrix3d noise = j.noise_scaled * j.noise_scaled.transpose();
+    const Eigen::Matrix3d w = noise.llt().solve(Eigen::Matrix3d::Identity());
     h += w;
     b += w * p;
     if (with_calibration) {
-      const Eigen::MatrixXd j = uncertainty.TermsJacobianInEnu(s, frame);
-      if (wj.size() == 0) wj = Eigen::MatrixXd::Zero(3, j.cols());
-      wj += w * j;
+      if (wj.cols() == 0) wj = TargetUncertainty::TermsJacobian::Zero(3, j.terms.cols());
+      wj += w * j.terms;
     }
     points.push_back(p);
     weights.push_back(w);
@@ -61,8 +61,8 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   const Eigen::Matrix3d noise = llt.solve(Eigen::Matrix3d::Identity());
   t.noise_covariance = r * noise * r.transpose();
   if (with_calibration) {
-    const Eigen::MatrixXd a = llt.solve(wj);
-    t.calibration_covariance = r * (a * uncertainty.covariance() * a.transpose()) * r.transpose();
+    const TargetUncertainty::TermsJacobian a = llt.solve(wj);
+    t.calibration_covariance = r * uncertainty.CalibrationCovarianceOf(a) * r.transpose();
   }
   return t;
 }

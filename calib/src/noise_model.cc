@@ -12,15 +12,14 @@
 
 namespace eocal::calib {
 
-Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
+// Flattened: GCC otherwise leaves Eigen's small loops over a Jet's
+// derivatives as calls, which cost more than the arithmetic.
+[[gnu::flatten]] Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::SensorVector& terms) {
-  using Jet = ceres::Jet<double, 9>;
-  const geo::Vector3<Jet> target = internal::TargetInEcefWithMeasurementDerivatives<9>(
-      s, terms.cast<Jet>().eval(), geo::NonzeroTerms(terms));
-  Eigen::Matrix<double, 3, 9> target_jacobian_in_ecef;
-  for (int k = 0; k < 3; ++k) target_jacobian_in_ecef.row(k) = target[k].v.transpose();
-  return frame.ecef_from_enu().transpose() * target_jacobian_in_ecef;
+  return frame.ecef_from_enu().transpose() *
+         internal::MeasurementsJacobianInEcef(s, internal::GeometryPieces(s),
+                                              internal::MeasurementJetModel(terms, geo::NonzeroTerms(terms)));
 }
 
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,

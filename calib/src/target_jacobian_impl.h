@@ -1,8 +1,28 @@
-// The target's ECEF position as Jets whose first nine derivatives are with
-// respect to the sighting's nine measurements (SightingT order): shared by
-// the noise propagation (noise_model.cc, N = 9) and the per-target
-// uncertainty (target_uncertainty.cc), which puts the calibration's terms'
-// derivatives after them in one pass through the model.
+// The target's Jacobians, by Jets through the one model (model.h), in two
+// passes: with respect to the sighting's nine measurements (the noise
+// propagation of noise_model.cc, which the estimator whitens with, and of
+// target_uncertainty.cc), and with respect to a calibration's terms
+// (target_uncertainty.cc). Derivatives in SightingT order: latitude,
+// longitude, height, roll, pitch, yaw, gimbal azimuth, gimbal pitch, range.
+//
+// What makes them cheap enough for `geolocate --uncertainty` (a Jet's cost
+// grows with its number of derivatives, and the rotations' trigonometry and
+// products are most of the arithmetic):
+//  - the chain ends target = platform + ecef_from_ned(B, L) * offset_in_ned
+//    (model.h's TargetInEcef), and the offset does not depend on the
+//    platform's latitude, longitude or height. So the Jets of the
+//    measurements carry only the six the offset depends on, through
+//    model.h's TargetOffsetInNed; the platform's three derivatives come from
+//    the radii of curvature and from ecef_from_ned's derivative applied to
+//    the offset;
+//  - the geometry (model.h's SightingGeometry) is built from the model's
+//    own functions in small Jets, each carrying only the measurements it
+//    depends on (three for the attitude, two for the line of sight), then
+//    widened;
+//  - the terms' Jacobian runs the chain with the geometry in doubles and
+//    only the terms as Jets;
+//  - the model (SensorModelT of Jets) is built once per calibration by the
+//    caller: its rotations do not depend on the sighting.
 #pragma once
 
 #include <ceres/jet.h>
@@ -16,39 +36,132 @@
 
 namespace eocal::calib::internal {
 
-/// `terms`: the sensor terms as Jets (derivatives from 9 on, or none);
-/// `active`: the terms the chain carries.
-template <int N>
-geo::Vector3<ceres::Jet<double, N>> TargetInEcefWithMeasurementDerivatives(
-    const geo::Sighting& s, const Eigen::Matrix<ceres::Jet<double, N>, geo::kNumTerms, 1>& terms,
-    const geo::TermSet& active) {
-  static_assert(N >= 9, "the first nine derivatives are the measurements'");
-  using Jet = ceres::Jet<double, N>;
-  geo::SightingT<Jet> sj = s.Cast<Jet>();
-  Jet* const fields[9] = {&sj.lat_rad,   &sj.lon_rad,   &sj.height_m,
-                          &sj.roll_rad,  &sj.pitch_rad, &sj.yaw_rad,
-                          &sj.gimbal_azimuth_rad, &sj.gimbal_pitch_rad, &sj.range_m};
-  for (int i = 0; i < 9; ++i) fields[i]->v[i] = 1;
+/// The Jets of the measurements: the six the offset in NED depends on.
+inline constexpr int kOffsetMeasurements = 6;  // roll, pitch, yaw, gimbal azimuth and pitch, range
+using MeasurementJet = ceres::Jet<double, kOffsetMeasurements>;
 
-  // The platform position and its derivatives with respect to latitude,
-  // longitude and height: along the local north, east and up axes, scaled by
-  // the meridional and transverse radii of curvature (GeographicLib).
-  const geo::Geodetic platform{s.lat_rad, s.lon_rad, s.height_m};
-  const geo::EnuFrame at_platform(platform);
-  const Eigen::Matrix3d& ecef_from_enu = at_platform.ecef_from_enu();
+/// `x` as a Jet of N derivatives: its M derivatives in slots first..first+M-1.
+template <int N, int M>
+ceres::Jet<double, N> Widened(const ceres::Jet<double, M>& x, int first) {
+  ceres::Jet<double, N> y(x.a);
+  y.v.template segment<M>(first) = x.v;
+  return y;
+}
+
+template <int N, int M, int R, int C>
+Eigen::Matrix<ceres::Jet<double, N>, R, C> Widened(
+    const Eigen::Matrix<ceres::Jet<double, M>, R, C>& x, int first) {
+  Eigen::Matrix<ceres::Jet<double, N>, R, C> y;
+  for (int i = 0; i < R * C; ++i) y(i) = Widened<N>(x(i), first);
+  return y;
+}
+
+/// The model of `values` (only `active` applied) in measurement Jets: a
+/// constant, built once per calibration.
+inline geo::SensorModelT<MeasurementJet> MeasurementJetModel(const geo::SensorVector& values,
+                                                             const geo::TermSet& active) {
+  return geo::SensorModelT<MeasurementJet>(values.cast<MeasurementJet>().eval(), active);
+}
+
+/// What a sighting's measurements fix before any term applies (model.h's
+/// SightingGeometry), computed once for both passes: the rotations in small
+/// Jets of the measurements each depends on.
+struct GeometryPieces {
+  geo::Matrix3<ceres::Jet<double, 2>> ecef_from_ned;      ///< derivatives: latitude, longitude
+  geo::Matrix3<ceres::Jet<double, 3>> ned_from_body;      ///< roll, pitch, yaw
+  geo::Vector3<ceres::Jet<double, 2>> view_axis_in_body;  ///< gimbal azimuth, pitch
+  Eigen::Vector3d platform_in_ecef_m;
+
+  explicit GeometryPieces(const geo::Sighting& s)
+      : ecef_from_ned(geo::EcefFromNed(ceres::Jet<double, 2>(s.lat_rad, 0),
+                                       ceres::Jet<double, 2>(s.lon_rad, 1))),
+        ned_from_body(geo::NedFromBody(ceres::Jet<double, 3>(s.roll_rad, 0),
+                                       ceres::Jet<double, 3>(s.pitch_rad, 1),
+                                       ceres::Jet<double, 3>(s.yaw_rad, 2))),
+        view_axis_in_body(geo::ViewAxisInBody(ceres::Jet<double, 2>(s.gimbal_azimuth_rad, 0),
+                                              ceres::Jet<double, 2>(s.gimbal_pitch_rad, 1))),
+        platform_in_ecef_m(geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m})) {}
+
+  /// The geometry in doubles: GeometryOf(s, platform), from the Jets' values.
+  geo::SightingGeometry<double> Values(const geo::Sighting& s) const {
+    geo::SightingGeometry<double> g;
+    g.platform_in_ecef_m = platform_in_ecef_m;
+    for (int i = 0; i < 9; ++i) {
+      g.ecef_from_ned(i) = ecef_from_ned(i).a;
+      g.ned_from_body(i) = ned_from_body(i).a;
+    }
+    for (int i = 0; i < 3; ++i) g.view_axis_in_body[i] = view_axis_in_body[i].a;
+    g.measured = s;
+    return g;
+  }
+};
+
+/// The 3 x 9 Jacobian (m per internal unit) of the target of `s` in ECEF
+/// with respect to its nine measurements, under `model`
+/// (MeasurementJetModel); `pieces` are GeometryPieces(s).
+inline Eigen::Matrix<double, 3, 9> MeasurementsJacobianInEcef(
+    const geo::Sighting& s, const GeometryPieces& pieces,
+    const geo::SensorModelT<MeasurementJet>& model) {
+  using Jet = MeasurementJet;
+  // The geometry with derivatives 0-2: roll, pitch, yaw; 3-4: gimbal
+  // azimuth and pitch; 5: range.
+  geo::SightingGeometry<Jet> g;
+  g.measured = s.Cast<Jet>();
+  g.measured.roll_rad.v[0] = 1;
+  g.measured.pitch_rad.v[1] = 1;
+  g.measured.yaw_rad.v[2] = 1;
+  g.measured.gimbal_azimuth_rad.v[3] = 1;
+  g.measured.gimbal_pitch_rad.v[4] = 1;
+  g.measured.range_m.v[5] = 1;
+  g.ned_from_body = Widened<kOffsetMeasurements>(pieces.ned_from_body, 0);
+  g.view_axis_in_body = Widened<kOffsetMeasurements>(pieces.view_axis_in_body, 3);
+  Eigen::Matrix3d ecef_from_ned;
+  for (int i = 0; i < 9; ++i) ecef_from_ned(i) = pieces.ecef_from_ned(i).a;
+  g.ecef_from_ned = ecef_from_ned.cast<Jet>();
+  g.platform_in_ecef_m = pieces.platform_in_ecef_m.cast<Jet>();
+
+  const geo::Vector3<Jet> offset = geo::TargetOffsetInNed(g, model);
+  Eigen::Vector3d offset_value;
+  Eigen::Matrix<double, 3, kOffsetMeasurements> offset_jacobian;
+  for (int k = 0; k < 3; ++k) {
+    offset_value[k] = offset[k].a;
+    offset_jacobian.row(k) = offset[k].v.transpose();
+  }
+
+  // target = platform + ecef_from_ned * offset. The platform moves along
+  // the local north, east and up axes (ecef_from_ned's columns, up = -down)
+  // by the meridional and the transverse radius of curvature (GeographicLib)
+  // at its height; ecef_from_ned turns with latitude and longitude.
   const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
   const double lat_deg = s.lat_rad * geo::kDegPerRad;
   const double meridional_m = wgs84.MeridionalCurvatureRadius(lat_deg) + s.height_m;
-  const double transverse_m = (wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad);
-  geo::Vector3<Jet> platform_in_ecef;
+  const double transverse_m =
+      (wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad);
+  Eigen::Matrix<double, 3, 9> j;
   for (int k = 0; k < 3; ++k) {
-    platform_in_ecef[k] = Jet(at_platform.origin_in_ecef_m()[k]);
-    platform_in_ecef[k].v[0] = meridional_m * ecef_from_enu(k, 1);
-    platform_in_ecef[k].v[1] = transverse_m * ecef_from_enu(k, 0);
-    platform_in_ecef[k].v[2] = ecef_from_enu(k, 2);
+    double turn_lat = 0, turn_lon = 0;
+    for (int m = 0; m < 3; ++m) {
+      turn_lat += pieces.ecef_from_ned(k, m).v[0] * offset_value[m];
+      turn_lon += pieces.ecef_from_ned(k, m).v[1] * offset_value[m];
+    }
+    j(k, 0) = meridional_m * ecef_from_ned(k, 0) + turn_lat;
+    j(k, 1) = transverse_m * ecef_from_ned(k, 1) + turn_lon;
+    j(k, 2) = -ecef_from_ned(k, 2);
   }
-  const geo::SensorModelT<Jet> model(terms, active);
-  return geo::TargetInEcef(sj, platform_in_ecef, model);
+  j.rightCols<kOffsetMeasurements>() = ecef_from_ned * offset_jacobian;
+  return j;
+}
+
+/// The 3 x N Jacobian (m per internal unit) of the target in ECEF, of
+/// geometry `g` (GeometryPieces::Values), with respect to what `model`'s N
+/// derivatives are seeded with (the estimated terms), the measurements held.
+template <int N>
+Eigen::Matrix<double, 3, N> TermsJacobianInEcef(
+    const geo::SightingGeometry<double>& g, const geo::SensorModelT<ceres::Jet<double, N>>& model) {
+  const geo::Vector3<ceres::Jet<double, N>> target = geo::TargetInEcef(g, model);
+  Eigen::Matrix<double, 3, N> j;
+  for (int k = 0; k < 3; ++k) j.row(k) = target[k].v.transpose();
+  return j;
 }
 
 }  // namespace eocal::calib::internal

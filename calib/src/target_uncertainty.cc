@@ -9,6 +9,7 @@
 #include "target_jacobian_impl.h"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 
 namespace eocal::calib {
@@ -21,91 +22,109 @@ TargetErrorFigures ErrorFiguresOf(const Eigen::Matrix3d& covariance_enu_m2) {
   return f;
 }
 
-TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const SightingNoise& noise,
-                                     const ParameterLayout& estimated, const Eigen::MatrixXd& covariance)
-    : values_(values),
-      noise_variance_(noise.AsVector().cwiseAbs2()),
-      estimated_(estimated),
-      covariance_(covariance.rows() == estimated.size() && estimated.size() > 0 ? covariance : Eigen::MatrixXd()),
-      active_(geo::NonzeroTerms(values)) {
-  for (const geo::Term t : estimated_.terms()) active_[geo::IndexOf(t)] = true;
-}
+// The chain with the calibration's terms as Jets, built once: one model in
+// the measurements' Jets, one whose derivatives are the estimated terms'
+// (internal::MeasurementsJacobianInEcef, internal::TermsJacobianInEcef).
+struct TargetUncertainty::Chain {
+  virtual ~Chain() = default;
+  /// The 3 x 9 Jacobian with respect to the measurements and the 3 x K one
+  /// with respect to the estimated terms, of the target in ECEF.
+  virtual void JacobiansInEcef(const geo::Sighting& s, Eigen::Matrix<double, 3, 9>& measurements,
+                               TermsJacobian& terms) const = 0;
+};
 
 namespace {
 
-// The 3 x K Jacobian of the target in ECEF with respect to the terms of
-// `estimated`, by Jets of N >= K derivatives (the smallest of a few sizes:
-// a Jet's cost grows with N).
+// N >= the number of estimated terms, the smallest of a few sizes (a Jet's
+// cost grows with N; even sizes fill Eigen's two-double packets: five terms
+// run faster as six); with none, N = 1 and no terms' pass.
 template <int N>
-Eigen::MatrixXd TermsJacobianInEcef(const geo::Sighting& s, const geo::SensorVector& values,
-                                    const ParameterLayout& estimated, const geo::TermSet& active) {
+class ChainOfSize final : public TargetUncertainty::Chain {
+ public:
   using Jet = ceres::Jet<double, N>;
-  Eigen::Matrix<Jet, geo::kNumTerms, 1> terms = values.cast<Jet>();
-  for (int i = 0; i < estimated.size(); ++i) terms[geo::IndexOf(estimated.term(i))].v[i] = 1;
-  const geo::SensorModelT<Jet> model(terms, active);
-  const Eigen::Vector3d platform = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-  const geo::Vector3<Jet> target = geo::TargetInEcef(geo::GeometryOf(s, platform), model);
-  Eigen::MatrixXd j(3, estimated.size());
-  for (int k = 0; k < 3; ++k) j.row(k) = target[k].v.head(estimated.size()).transpose();
+  ChainOfSize(const geo::SensorVector& values, const ParameterLayout& estimated, const geo::TermSet& active)
+      : terms_(estimated.size()),
+        measurements_model_(internal::MeasurementJetModel(values, active)),
+        terms_model_(Seeded(values, estimated), active) {}
+
+  // Flattened: GCC otherwise leaves Eigen's small loops over a Jet's
+  // derivatives as calls, which cost more than the arithmetic.
+  [[gnu::flatten]] void JacobiansInEcef(const geo::Sighting& s, Eigen::Matrix<double, 3, 9>& measurements,
+                                        TargetUncertainty::TermsJacobian& terms) const override {
+    const internal::GeometryPieces pieces(s);
+    measurements = internal::MeasurementsJacobianInEcef(s, pieces, measurements_model_);
+    if (terms_ > 0) {
+      terms = internal::TermsJacobianInEcef<N>(pieces.Values(s), terms_model_).leftCols(terms_);
+    } else {
+      terms.resize(3, 0);
+    }
+  }
+
+ private:
+  static geo::SensorVectorT<Jet> Seeded(const geo::SensorVector& values, const ParameterLayout& estimated) {
+    geo::SensorVectorT<Jet> terms = values.cast<Jet>();
+    for (int i = 0; i < estimated.size(); ++i) terms[geo::IndexOf(estimated.term(i))].v[i] = 1;
+    return terms;
+  }
+
+  int terms_;
+  geo::SensorModelT<internal::MeasurementJet> measurements_model_;
+  geo::SensorModelT<Jet> terms_model_;
+};
+
+std::shared_ptr<const TargetUncertainty::Chain> ChainFor(const geo::SensorVector& values,
+                                                         const ParameterLayout& estimated,
+                                                         const geo::TermSet& active) {
+  const int k = estimated.size();
+  if (k == 0) return std::make_shared<ChainOfSize<1>>(values, estimated, active);
+  if (k <= 6) return std::make_shared<ChainOfSize<6>>(values, estimated, active);
+  if (k <= 10) return std::make_shared<ChainOfSize<10>>(values, estimated, active);
+  return std::make_shared<ChainOfSize<geo::kNumTerms>>(values, estimated, active);
+}
+
+}  // namespace
+
+TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const SightingNoise& noise,
+                                     const ParameterLayout& estimated, const Eigen::MatrixXd& covariance)
+    : values_(values), noise_sigma_(noise.AsVector()) {
+  if (covariance.rows() == estimated.size() && estimated.size() > 0) {
+    estimated_ = estimated;
+    covariance_ = covariance;
+    bounded_covariance_ = covariance;
+  }
+  // The chain carries the terms that are non-zero or estimated.
+  geo::TermSet active = geo::NonzeroTerms(values);
+  for (const geo::Term t : estimated_.terms()) active[geo::IndexOf(t)] = true;
+  chain_ = ChainFor(values_, estimated_, active);
+}
+
+TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighting& s,
+                                                               const geo::EnuFrame& frame) const {
+  Eigen::Matrix<double, 3, 9> measurements;
+  TermsJacobian terms;
+  chain_->JacobiansInEcef(s, measurements, terms);
+  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
+  Jacobians j;
+  j.noise_scaled = enu_from_ecef * measurements * noise_sigma_.asDiagonal();
+  j.terms = enu_from_ecef * terms;
   return j;
 }
 
-}  // namespace
-
-Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
-  const int k = estimated_.size();
-  const Eigen::MatrixXd j = k <= 5   ? TermsJacobianInEcef<5>(s, values_, estimated_, active_)
-                            : k <= 9 ? TermsJacobianInEcef<9>(s, values_, estimated_, active_)
-                                     : TermsJacobianInEcef<geo::kNumTerms>(s, values_, estimated_, active_);
-  return frame.ecef_from_enu().transpose() * j;
+Eigen::Matrix3d TargetUncertainty::CalibrationCovarianceOf(const TermsJacobian& terms) const {
+  if (!has_calibration_covariance()) return Eigen::Matrix3d::Zero();
+  return terms * bounded_covariance_ * terms.transpose();
 }
-
-namespace {
-
-// Both Jacobians of the target (ENU in `frame`) in one pass through the
-// model: the nine measurements' (derivatives 0-8) and the estimated terms'
-// (9 on), N = 9 + at least their number.
-template <int N>
-void BothJacobians(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::SensorVector& values,
-                   const ParameterLayout& estimated, const geo::TermSet& active, Eigen::Matrix<double, 3, 9>& measurements,
-                   Eigen::MatrixXd& terms_jacobian) {
-  using Jet = ceres::Jet<double, N>;
-  Eigen::Matrix<Jet, geo::kNumTerms, 1> terms = values.cast<Jet>();
-  for (int i = 0; i < estimated.size(); ++i) terms[geo::IndexOf(estimated.term(i))].v[9 + i] = 1;
-  const geo::Vector3<Jet> target = internal::TargetInEcefWithMeasurementDerivatives<N>(s, terms, active);
-  Eigen::Matrix<double, 3, 9> m;
-  Eigen::MatrixXd t(3, estimated.size());
-  for (int k = 0; k < 3; ++k) {
-    m.row(k) = target[k].v.template head<9>().transpose();
-    t.row(k) = target[k].v.segment(9, estimated.size()).transpose();
-  }
-  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
-  measurements = enu_from_ecef * m;
-  terms_jacobian = enu_from_ecef * t;
-}
-
-}  // namespace
 
 TargetUncertainty::Parts TargetUncertainty::CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
+  const Jacobians j = JacobiansInEnu(s, frame);
   Parts parts;
-  if (!has_calibration_covariance()) {
-    const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, values_);
-    parts.noise = j * noise_variance_.asDiagonal() * j.transpose();
-    return parts;
-  }
-  Eigen::Matrix<double, 3, 9> j;
-  Eigen::MatrixXd a;
-  const int k = estimated_.size();
-  if (k <= 5) {
-    BothJacobians<14>(s, frame, values_, estimated_, active_, j, a);
-  } else if (k <= 9) {
-    BothJacobians<18>(s, frame, values_, estimated_, active_, j, a);
-  } else {
-    BothJacobians<9 + geo::kNumTerms>(s, frame, values_, estimated_, active_, j, a);
-  }
-  parts.noise = j * noise_variance_.asDiagonal() * j.transpose();
-  parts.calibration = a * covariance_ * a.transpose();
+  parts.noise = j.noise_scaled * j.noise_scaled.transpose();
+  parts.calibration = CalibrationCovarianceOf(j.terms);
   return parts;
+}
+
+Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
+  return JacobiansInEnu(s, frame).terms;
 }
 
 geo::Sighting ReferenceSighting(double range_m, double gimbal_pitch_deg, double heading_deg,

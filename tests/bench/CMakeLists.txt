@@ -19,3 +19,6 @@ target_include_directories(bench_calibrate PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_executable(make_bench_calibration make_bench_calibration.cc)
 target_link_libraries(make_bench_calibration PRIVATE eocal::calib eocal::io eocal_warnings)
 target_include_directories(make_bench_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+add_executable(bench_target_uncertainty bench_target_uncertainty.cc)
+target_link_libraries(bench_target_uncertainty PRIVATE eocal::calib benchmark::benchmark_main eocal_warnings)

@@ -3,36 +3,18 @@
 //   build/tests/bench/bench_model
 #include <benchmark/benchmark.h>
 
-#include <numbers>
-#include <random>
 #include <vector>
 
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/model.h"
 #include "eocal/geo/wgs84.h"
+#include "bench_sightings.h"
 
 namespace {
 
 using eocal::geo::Sighting;
-constexpr double kRad = std::numbers::pi / 180;
 
-std::vector<Sighting> MakeSightings(std::size_t n) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Sighting> s(n);
-  for (Sighting& x : s) {
-    x = {(44.95 + 0.05 * u(rng)) * kRad,
-         (124.58 + 0.07 * u(rng)) * kRad,
-         3155 + 500 * u(rng),
-         2 * kRad * u(rng),
-         2 * kRad * u(rng),
-         180 * kRad * u(rng),
-         180 * kRad * u(rng),
-         (45 + 30 * u(rng)) * kRad,
-         5000 + 1000 * u(rng)};
-  }
-  return s;
-}
+using eocal::bench::MakeSightings;
 
 eocal::geo::SensorVector PaperErrors() {
   return eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
@@ -100,33 +101,89 @@ TEST(TargetUncertainty, NinetyPercentOfTargetsFallWithinCe90AndLe90WhenTheCalibr
 }
 
 TEST(TargetUncertainty, TheTermsJacobianIsTheModelsDerivative) {
-  // Against central differences of the geolocated target, term by term.
+  // Against central differences of the geolocated target, term by term: the
+  // short flight's nine terms (latency among them: the attitude recomputed
+  // from the measurements) and the five angles alone (the sighting's
+  // precomputed attitude).
   const Calibration& c = ShortFlightCalibration();
   const ControlPoint origin = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(origin.position);
   const geo::Sighting pose = testing::MovingPose(frame, 2500, -3000, 3000, 3, 1.5, 40, 70, 40, 0, 0);
-  const geo::Sighting s = SightingOf(pose, frame.origin_in_ecef_m(), c.truth);
-  const TargetUncertainty uncertainty(c.truth, testing::ModernNoise(), c.layout, c.covariance);
-  const Eigen::MatrixXd j = uncertainty.TermsJacobianInEnu(s, frame);
-  for (int i = 0; i < c.layout.size(); ++i) {
-    // A step of a hundredth of the term's size: rounding in the 6e6 m ECEF
-    // coordinates (1e-9 m) over 2h, and the truncation (h^2), are ~1e-8 of
-    // the derivative.
-    const double h = 1e-2 * geo::InfoOf(c.layout.term(i)).typical;
-    geo::SensorVector plus = c.truth, minus = c.truth;
-    geo::At(plus, c.layout.term(i)) += h;
-    geo::At(minus, c.layout.term(i)) -= h;
-    const Eigen::Vector3d d = (frame.EnuFromEcef(geo::Geolocator(plus).LocateInEcef(s)) -
-                               frame.EnuFromEcef(geo::Geolocator(minus).LocateInEcef(s))) / (2 * h);
-    EXPECT_LT((j.col(i) - d).norm(), 1e-6 * d.norm() + 1e-9) << geo::KeyOf(c.layout.term(i));
+  const ParameterLayout five = ParameterLayout::PaperAngles();
+  const Eigen::MatrixXd five_covariance = five.TypicalSizes().cwiseAbs2().asDiagonal();
+  const geo::SensorVector five_truth = geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
+  for (const auto& [layout, covariance, truth] :
+       {std::tuple(c.layout, c.covariance, c.truth), std::tuple(five, five_covariance, five_truth)}) {
+    const geo::Sighting s = SightingOf(pose, frame.origin_in_ecef_m(), truth);
+    const TargetUncertainty uncertainty(truth, testing::ModernNoise(), layout, covariance);
+    const Eigen::MatrixXd j = uncertainty.TermsJacobianInEnu(s, frame);
+    ASSERT_EQ(j.cols(), layout.size());
+    for (int i = 0; i < layout.size(); ++i) {
+      // A step of a hundredth of the term's size: rounding in the 6e6 m ECEF
+      // coordinates (1e-9 m) over 2h, and the truncation (h^2), are ~1e-8 of
+      // the derivative.
+      const double h = 1e-2 * geo::InfoOf(layout.term(i)).typical;
+      geo::SensorVector plus = truth, minus = truth;
+      geo::At(plus, layout.term(i)) += h;
+      geo::At(minus, layout.term(i)) -= h;
+      const Eigen::Vector3d d = (frame.EnuFromEcef(geo::Geolocator(plus).LocateInEcef(s)) -
+                                 frame.EnuFromEcef(geo::Geolocator(minus).LocateInEcef(s))) / (2 * h);
+      EXPECT_LT((j.col(i) - d).norm(), 1e-6 * d.norm() + 1e-9) << geo::KeyOf(layout.term(i));
+    }
+    // The one-pass covariance is the estimator's noise propagation plus
+    // A C A^T with this Jacobian.
+    const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
+    const Eigen::Matrix3d noise = TargetCovarianceInEnu(s, frame, truth, testing::ModernNoise());
+    EXPECT_LT((parts.noise - noise).norm(), 1e-12 * noise.norm());
+    const Eigen::Matrix3d calibration = j * covariance * j.transpose();
+    EXPECT_LT((parts.calibration - calibration).norm(), 1e-12 * calibration.norm());
   }
-  // The one-pass covariance is the estimator's noise propagation plus
-  // A C A^T with this Jacobian.
-  const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, frame);
-  const Eigen::Matrix3d noise = TargetCovarianceInEnu(s, frame, c.truth, testing::ModernNoise());
-  EXPECT_LT((parts.noise - noise).norm(), 1e-12 * noise.norm());
-  const Eigen::Matrix3d calibration = j * c.covariance * j.transpose();
-  EXPECT_LT((parts.calibration - calibration).norm(), 1e-12 * calibration.norm());
+}
+
+TEST(TargetUncertainty, TheMeasurementsJacobianIsTheModelsDerivativeOnEveryBranchOfTheChain) {
+  // Against central differences of the geo-located target, measurement by
+  // measurement, the platform moving and turning, on both branches of the
+  // chain: every term of the catalogue non-zero (latency, axis errors and
+  // lever arm: the attitude and the line of sight recomputed from the
+  // measurements) and the five angles with a range bias only (the
+  // sighting's precomputed attitude and line of sight). Steps: 1e-7 rad of
+  // latitude and longitude (0.6 m), 0.01 m of height and range, 1e-6 rad of
+  // attitude and gimbal angle; the truncation (h^2 times a third
+  // derivative of at most range * 1) is below 1e-9 of each derivative,
+  // rounding in the 6e6 m ECEF coordinates (1e-9 m over 2h) below 1e-7 of it.
+  const ControlPoint origin = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(origin.position);
+  geo::SensorVector five_angles = geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
+  geo::At(five_angles, geo::Term::kRangeBias) = 1.5;
+  const geo::SightingNoise noise = testing::ModernNoise();
+  const Eigen::Matrix<double, 9, 1> sigma = noise.AsVector();
+  const Eigen::Matrix<double, 9, 1> step = (Eigen::Matrix<double, 9, 1>() << 1e-7, 1e-7, 1e-2, 1e-6, 1e-6, 1e-6,
+                                            1e-6, 1e-6, 1e-2).finished();
+  for (const geo::SensorVector& truth : {testing::EveryTermTruth(), five_angles}) {
+    const geo::Sighting pose = testing::MovingPose(frame, -3200, 2100, 2800, 4, 1.5, 130, 70, 125, 2, 3);
+    const geo::Sighting s = SightingOf(pose, frame.origin_in_ecef_m(), truth);
+    const geo::Geolocator geolocator(truth);
+    // With no calibration covariance and with one of every term: the
+    // measurements' part is the same chain.
+    const Eigen::MatrixXd covariance = ParameterLayout::AllTerms().TypicalSizes().cwiseAbs2().asDiagonal();
+    for (const TargetUncertainty& uncertainty :
+         {TargetUncertainty(truth, noise), TargetUncertainty(truth, noise, ParameterLayout::AllTerms(), covariance)}) {
+      const TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s, frame);
+      for (int i = 0; i < 9; ++i) {
+        auto moved = [&](double by) {
+          geo::Sighting m = s;
+          double* const fields[9] = {&m.lat_rad, &m.lon_rad, &m.height_m, &m.roll_rad, &m.pitch_rad,
+                                     &m.yaw_rad, &m.gimbal_azimuth_rad, &m.gimbal_pitch_rad, &m.range_m};
+          *fields[i] += by;
+          return frame.EnuFromEcef(geolocator.LocateInEcef(m));
+        };
+        const Eigen::Vector3d d = (moved(step[i]) - moved(-step[i])) / (2 * step[i]);
+        EXPECT_LT((j.noise_scaled.col(i) / sigma[i] - d).norm(), 1e-6 * d.norm() + 1e-9)
+            << "measurement " << i << (uncertainty.has_calibration_covariance() ? ", with" : ", without")
+            << " a covariance, latency " << geo::At(truth, geo::Term::kTimeOffset);
+      }
+    }
+  }
 }
 
 // n sightings of `target` from random poses 2-4 km away, 2-3.5 km up, with

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/sensor_config.h"
@@ -44,21 +45,44 @@ class TargetUncertainty {
   };
   Parts CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
 
+  /// A 3 x K matrix of at most kNumTerms columns (no heap allocation).
+  using TermsJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, geo::kNumTerms>;
+  /// The two Jacobians of the target's east-north-up position in `frame`,
+  /// from one pass through the model.
+  struct Jacobians {
+    /// With respect to the nine measurements (SightingT order), each column
+    /// times that measurement's noise sigma (m): noise_scaled *
+    /// noise_scaled^T is the noise's covariance.
+    Eigen::Matrix<double, 3, 9> noise_scaled;
+    /// With respect to the estimated terms (m per internal unit), 3 x K; no
+    /// columns without a calibration covariance.
+    TermsJacobian terms;
+  };
+  Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
+
   /// The 3 x K Jacobian (m per internal unit) of the target's east-north-up
-  /// position in `frame` with respect to the estimated terms.
+  /// position in `frame` with respect to the estimated terms (JacobiansInEnu's
+  /// `terms`; no columns without a calibration covariance).
   Eigen::MatrixXd TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
 
   bool has_calibration_covariance() const { return covariance_.size() > 0; }
   const geo::SensorVector& values() const { return values_; }
   /// The calibration's covariance (internal units^2, the estimated terms' order).
   const Eigen::MatrixXd& covariance() const { return covariance_; }
+  /// The part of the calibration's covariance of `terms` (3 x K, as
+  /// JacobiansInEnu gives): terms * C * terms^T (m^2).
+  Eigen::Matrix3d CalibrationCovarianceOf(const TermsJacobian& terms) const;
+
+  /// The model's chain as Jets, built once (target_uncertainty.cc).
+  struct Chain;
 
  private:
   geo::SensorVector values_;
-  Eigen::Matrix<double, 9, 1> noise_variance_;
+  Eigen::Matrix<double, 9, 1> noise_sigma_;  // internal units, SightingT order
   ParameterLayout estimated_;
   Eigen::MatrixXd covariance_;
-  geo::TermSet active_;  // the terms the chain must carry: non-zero or estimated
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, geo::kNumTerms, geo::kNumTerms> bounded_covariance_;
+  std::shared_ptr<const Chain> chain_;  // immutable: shared by copies and threads
 };
 
 /// The reference sighting of plan and compare: a level platform (roll and
