@@ -113,8 +113,10 @@ double CircularErrorRadius(double sigma_major, double sigma_minor, double probab
 }
 
 Eigen::Vector2d PrincipalSigmas(const Eigen::Matrix2d& covariance) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(0.5 * (covariance + covariance.transpose()),
-                                                              Eigen::EigenvaluesOnly);
+  // Eigen's closed form for a 2 x 2 (the iterative solver costs several
+  // times as much, and this runs once per row of geolocate --uncertainty).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
+  eigen.computeDirect(0.5 * (covariance + covariance.transpose()), Eigen::EigenvaluesOnly);
   const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);
   return {std::sqrt(v[1]), std::sqrt(v[0])};
 }
