@@ -65,8 +65,8 @@ int RunGeolocate(const GeolocateOptions& options) {
     const geo::SightingNoise noise =
         options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
     target_uncertainty.emplace(calibration.values, noise, estimated, covariance);
-    uncertainty = [&](const geo::Sighting& s, const Eigen::Vector3d& target_in_ecef) {
-      const geo::EnuFrame frame(geo::GeodeticFromEcef(target_in_ecef));
+    uncertainty = [&](const geo::Sighting& s, const geo::Geodetic& target) {
+      const geo::EnuFrame frame(target);
       const calib::TargetErrorFigures f =
           calib::ErrorFiguresOf(target_uncertainty->CovarianceInEnu(s, frame).total());
       return std::array<double, 5>{f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m};

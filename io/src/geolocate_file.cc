@@ -1,6 +1,13 @@
 #include "eocal/io/geolocate_file.h"
 
-#include <future>
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <utility>
 #include <optional>
 #include <unordered_map>
 
@@ -18,12 +25,17 @@ using geo::kRadPerDeg;
 
 namespace {
 
-// Rows travel in batches through two threads: one reads and parses a batch
-// while the other geo-locates, formats and writes the batch before (the two
-// halves cost about the same; tests/bench/README.md has the figures). Two
-// batches of this many rows are all the memory the job needs, whatever the
-// file's size.
+// Rows travel in batches of this many. Two threads share the work: the
+// calling one reads and parses a batch while a helper geo-locates and
+// formats the one before; then the calling one joins the helper on the
+// rest of that batch, hands it the next, and writes the finished batch out.
+// Two batches are all the memory the job needs, whatever the file's size.
 constexpr std::size_t kRowsPerBatch = 8192;
+// A batch is geo-located and formatted in chunks of this many rows, each
+// into its own text, taken by whichever thread is free: small enough for
+// two threads to balance (the uncertainty columns cost several times the
+// rest of a row), large enough that taking one costs nothing.
+constexpr std::size_t kRowsPerChunk = 512;
 
 struct RowBatch {
   std::string text;               // the rows as written, back to back
@@ -61,8 +73,89 @@ void ReadBatch(MeasurementReader& reader, bool keep_target_ids, bool keep_labels
   }
 }
 
+// A thread that stays for the whole file and runs the work it is handed
+// beside the calling thread (a thread per batch costs milliseconds to start
+// on a busy machine).
+class HelperThread {
+ public:
+  HelperThread() : thread_([this] { Run(); }) {}
+  // Finishes the work in hand, if any, then stops.
+  ~HelperThread() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  HelperThread(const HelperThread&) = delete;
+  HelperThread& operator=(const HelperThread&) = delete;
+
+  // Runs `work` on the helper; returns at once. The previous work must be
+  // finished (Wait).
+  void Start(std::function<void()> work) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      work_ = std::move(work);
+      busy_ = true;
+    }
+    wake_.notify_all();
+  }
+  // Waits until the work Start gave is done; rethrows its exception, if any.
+  void Wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return !busy_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  void Run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stop_ || work_; });
+      if (stop_) return;
+      const std::function<void()> work = std::exchange(work_, nullptr);
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      error_ = error;
+      busy_ = false;
+      done_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::function<void()> work_;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts once the rest is built
+};
+
 class BatchWriter {
  public:
+  // The text and the counts of a chunk of rows. A cache line each: two
+  // threads append to neighbouring chunks.
+  struct alignas(64) Rows {
+    std::string text;
+    std::size_t with_control_point = 0;
+    std::size_t with_unknown_target = 0;
+    std::string first_unknown_target;
+  };
+  // What a batch becomes before it is written out.
+  struct Written {
+    std::vector<Rows> chunks;
+    std::atomic<std::size_t> next_chunk{0};
+    // Only for GeoJSON, per row (each chunk writes its own rows).
+    std::vector<geo::Geodetic> targets;
+    std::vector<double> errors_m, ce90_m;
+  };
+
   BatchWriter(const geo::Geolocator& geolocator, const std::vector<ControlPoint>& control_points,
               const RowUncertainty& uncertainty, AtomicOutputFile& out, GeoJsonWriter* geojson,
               GeolocateFileSummary& summary)
@@ -75,81 +168,101 @@ class BatchWriter {
     for (const ControlPoint& p : control_points) frames_.emplace(p.id, geo::EnuFrame(p.position));
   }
 
-  // Geo-locates and writes every row of `batch`, in order.
-  void Write(const RowBatch& batch) {
-    text_.clear();
-    targets_.resize(batch.size());
-    if (uncertainty_) {
-      // The uncertainty costs several times the rest of a row: its rows are
-      // split between this thread and one more (the reader thread is
-      // parsing the next batch meanwhile).
-      columns_.resize(batch.size());
-      auto compute = [&](std::size_t from, std::size_t to) {
-        for (std::size_t i = from; i < to; ++i) {
-          targets_[i] = geolocator_.LocateInEcef(batch.sightings[i]);
-          columns_[i] = uncertainty_(batch.sightings[i], targets_[i]);
-        }
-      };
-      const std::size_t half = batch.size() / 2;
-      std::future<void> first = std::async(std::launch::async, compute, 0, half);
-      compute(half, batch.size());
-      first.get();
-    } else {
-      for (std::size_t i = 0; i < batch.size(); ++i) targets_[i] = geolocator_.LocateInEcef(batch.sightings[i]);
+  // Readies `written` for `batch`: before any thread computes it.
+  void Begin(const RowBatch& batch, Written& written) const {
+    const std::size_t n = batch.size();
+    written.chunks.resize((n + kRowsPerChunk - 1) / kRowsPerChunk);
+    written.next_chunk = 0;
+    if (geojson_ != nullptr) {
+      written.targets.resize(n);
+      written.errors_m.resize(n);
+      written.ce90_m.resize(n);
     }
-    std::size_t begin = 0;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      const Eigen::Vector3d& target_in_ecef = targets_[i];
-      const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
-      text_.append(batch.text, begin, batch.ends[i] - begin);
-      begin = batch.ends[i];
-      text_.push_back(',');
-      AppendDouble(target.lat_rad * kDegPerRad, text_);
-      text_.push_back(',');
-      AppendDouble(target.lon_rad * kDegPerRad, text_);
-      text_.push_back(',');
-      AppendDouble(target.height_m, text_);
-      double ce90_m = -1;
-      if (uncertainty_) {
-        for (const double v : columns_[i]) {
-          text_.push_back(',');
-          AppendDouble(v, text_);
-        }
-        ce90_m = columns_[i][3];
+  }
+
+  // Geo-locates and formats the chunks of `batch` that no other thread has
+  // taken; several threads at once.
+  void Compute(const RowBatch& batch, Written& written) const {
+    const std::size_t n = batch.size();
+    for (std::size_t c; (c = written.next_chunk++) < written.chunks.size();) {
+      WriteRows(batch, c * kRowsPerChunk, std::min(n, (c + 1) * kRowsPerChunk), written);
+    }
+  }
+
+  // Writes the computed `batch` out, in order.
+  void Output(const RowBatch& batch, const Written& written) {
+    for (const Rows& rows : written.chunks) {
+      out_.Write(rows.text);
+      summary_.rows_with_control_point += rows.with_control_point;
+      if (rows.with_unknown_target > 0 && summary_.rows_with_unknown_target == 0) {
+        summary_.first_unknown_target = rows.first_unknown_target;
       }
-      const double error_m =
-          with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef) : -1.0;
-      text_.push_back('\n');
-      if (geojson_ != nullptr) {
+      summary_.rows_with_unknown_target += rows.with_unknown_target;
+    }
+    if (geojson_ != nullptr) {
+      for (std::size_t i = 0; i < batch.size(); ++i) {
         nlohmann::json properties = {{"row", batch.lines[i]}};
         if (!batch.target_ids[i].empty()) properties["target_id"] = batch.target_ids[i];
         if (!batch.routes[i].empty()) properties["route"] = batch.routes[i];
-        if (error_m >= 0) properties["error_m"] = error_m;
-        if (ce90_m >= 0) properties["ce90_m"] = ce90_m;
-        geojson_->AddPoint(target, properties);
+        if (written.errors_m[i] >= 0) properties["error_m"] = written.errors_m[i];
+        if (written.ce90_m[i] >= 0) properties["ce90_m"] = written.ce90_m[i];
+        geojson_->AddPoint(written.targets[i], properties);
       }
     }
-    out_.Write(text_);
     summary_.rows += batch.size();
   }
 
  private:
+  // Geo-locates rows [from, to) of `batch` and formats them into their chunk.
+  void WriteRows(const RowBatch& batch, std::size_t from, std::size_t to, Written& written) const {
+    Rows& rows = written.chunks[from / kRowsPerChunk];
+    rows.text.clear();
+    rows.with_control_point = rows.with_unknown_target = 0;
+    std::size_t begin = from == 0 ? 0 : batch.ends[from - 1];
+    for (std::size_t i = from; i < to; ++i) {
+      const Eigen::Vector3d target_in_ecef = geolocator_.LocateInEcef(batch.sightings[i]);
+      const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
+      rows.text.append(batch.text, begin, batch.ends[i] - begin);
+      begin = batch.ends[i];
+      rows.text.push_back(',');
+      AppendDouble(target.lat_rad * kDegPerRad, rows.text);
+      rows.text.push_back(',');
+      AppendDouble(target.lon_rad * kDegPerRad, rows.text);
+      rows.text.push_back(',');
+      AppendDouble(target.height_m, rows.text);
+      double ce90_m = -1;
+      if (uncertainty_) {
+        const std::array<double, 5> columns = uncertainty_(batch.sightings[i], target);
+        for (const double v : columns) {
+          rows.text.push_back(',');
+          AppendDouble(v, rows.text);
+        }
+        ce90_m = columns[3];
+      }
+      const double error_m = with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef, rows) : -1.0;
+      rows.text.push_back('\n');
+      if (geojson_ != nullptr) {
+        written.targets[i] = target;
+        written.errors_m[i] = error_m;
+        written.ce90_m[i] = ce90_m;
+      }
+    }
+  }
+
   // Appends the error columns; returns the 3-D error (m), or -1 if unknown.
-  double AppendError(const std::string& target_id, const Eigen::Vector3d& target_in_ecef) {
+  double AppendError(const std::string& target_id, const Eigen::Vector3d& target_in_ecef, Rows& rows) const {
     const auto frame = frames_.find(target_id);
     if (frame == frames_.end()) {
-      text_.append(",,,");
-      if (!target_id.empty() && summary_.rows_with_unknown_target++ == 0) {
-        summary_.first_unknown_target = target_id;
-      }
+      rows.text.append(",,,");
+      if (!target_id.empty() && rows.with_unknown_target++ == 0) rows.first_unknown_target = target_id;
       return -1;
     }
     const Eigen::Vector3d error_enu = frame->second.EnuFromEcef(target_in_ecef);
     for (int axis = 0; axis < 3; ++axis) {
-      text_.push_back(',');
-      AppendDouble(error_enu[axis], text_);
+      rows.text.push_back(',');
+      AppendDouble(error_enu[axis], rows.text);
     }
-    ++summary_.rows_with_control_point;
+    ++rows.with_control_point;
     return error_enu.norm();
   }
 
@@ -160,9 +273,6 @@ class BatchWriter {
   AtomicOutputFile& out_;
   GeoJsonWriter* geojson_;
   GeolocateFileSummary& summary_;
-  std::string text_;
-  std::vector<Eigen::Vector3d> targets_;            // of the batch being written
-  std::vector<std::array<double, 5>> columns_;     // its uncertainty columns
 };
 
 }  // namespace
@@ -201,18 +311,27 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
   std::optional<GeoJsonWriter> geojson;
   if (!geojson_path.empty()) geojson.emplace(geojson_path);
   BatchWriter writer(geolocator, control_points, uncertainty, out, geojson ? &*geojson : nullptr, summary);
+  const bool keep_target_ids = !control_points.empty(), keep_labels = geojson.has_value();
   RowBatch batches[2];
-  int next = 0;
-  // Destroyed first: if reading throws, the writer thread finishes before
-  // the batches, the writer and the output file go away.
-  std::future<void> writing;
-  for (;;) {
-    ReadBatch(reader, !control_points.empty(), geojson.has_value(), batches[next]);
-    if (writing.valid()) writing.get();  // rethrows the writer's error, if any
-    if (batches[next].size() == 0) break;
-    writing =
-        std::async(std::launch::async, [&writer, &batch = batches[next]] { writer.Write(batch); });
-    next ^= 1;
+  BatchWriter::Written written[2];
+  // Destroyed first: if reading throws, the helper finishes the batch in
+  // hand before the batches, the writer and the output file go away.
+  HelperThread helper;
+  auto start = [&](int k) {
+    writer.Begin(batches[k], written[k]);
+    helper.Start([&writer, &batch = batches[k], &w = written[k]] { writer.Compute(batch, w); });
+  };
+  int current = 0;
+  ReadBatch(reader, keep_target_ids, keep_labels, batches[current]);
+  if (batches[current].size() > 0) start(current);
+  while (batches[current].size() > 0) {
+    const int next = current ^ 1;
+    ReadBatch(reader, keep_target_ids, keep_labels, batches[next]);
+    writer.Compute(batches[current], written[current]);  // what the helper has not taken
+    helper.Wait();  // rethrows the helper's error, if any
+    if (batches[next].size() > 0) start(next);
+    writer.Output(batches[current], written[current]);
+    current = next;
   }
   reader.CheckAnglesLookLikeDegrees();  // before anything is moved into place
   out.Commit();

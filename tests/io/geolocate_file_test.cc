@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <stdexcept>
 #include <numbers>
 
 #include "eocal/io/csv_reader.h"
@@ -76,6 +78,89 @@ TEST(GeolocateFile, RefusesAnInputThatAlreadyHasTargetColumns) {
                                    "target_lat_deg\n");
   EXPECT_THAT(InputErrorOf([&] { GeolocateFile(in, dir / "t.csv", geo::Geolocator()); }),
               HasSubstr("already has a 'target_lat_deg' column"));
+}
+
+
+// A file of `rows` sightings over several batches and chunks: row i has
+// note r<i>, a range of 3000 + i m, and target_id P for every third row,
+// Q<i> (no such point) for every seventh, none otherwise; `bad_row`, if
+// given, has a negative range.
+std::string ManyRows(int rows, int bad_row = -1) {
+  std::string text = "note,target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
+                     "gimbal_pitch_deg,range_m\n";
+  for (int i = 0; i < rows; ++i) {
+    const std::string id = i % 3 == 0 ? "P" : i % 7 == 0 ? "Q" + std::to_string(i) : "";
+    text += "r" + std::to_string(i) + "," + id + ",44.95,124.58,3155,0,0," + std::to_string(i % 360) + ",0,30," +
+            std::to_string(i == bad_row ? -1 : 3000 + i) + "\n";
+  }
+  return text;
+}
+
+TEST(GeolocateFile, ManyBatchesComeOutInInputOrderEachRowWithItsOwnColumnsAndCounts) {
+  // 20,000 rows: two full batches of 8192 and a part one, in chunks shared
+  // by two threads. The uncertainty columns echo the row's range, so a row
+  // written with another row's columns shows.
+  TempDir dir;
+  constexpr int kRows = 20000;
+  const std::string in = dir.Write("m.csv", ManyRows(kRows));
+  const std::vector<ControlPoint> points = {{"P", {44.95 * std::numbers::pi / 180, 124.58 * std::numbers::pi / 180, 0}}};
+  const RowUncertainty echo = [](const geo::Sighting& s, const geo::Geodetic&) {
+    return std::array<double, 5>{s.range_m, 1, 2, 3, 4};
+  };
+  const GeolocateFileSummary summary =
+      GeolocateFile(in, dir / "t.csv", geo::Geolocator(), points, dir / "t.geojson", echo);
+  EXPECT_EQ(summary.rows, static_cast<std::size_t>(kRows));
+  std::size_t with_point = 0, unknown = 0;
+  for (int i = 0; i < kRows; ++i) {
+    with_point += i % 3 == 0;
+    unknown += i % 3 != 0 && i % 7 == 0;
+  }
+  EXPECT_EQ(summary.rows_with_control_point, with_point);
+  EXPECT_EQ(summary.rows_with_unknown_target, unknown);
+  EXPECT_EQ(summary.first_unknown_target, "Q7");  // the first in file order
+
+  CsvReader out(dir / "t.csv");
+  const std::size_t sigma_east = out.RequireColumn("sigma_east_m"), error_east = out.RequireColumn("error_east_m");
+  for (int i = 0; i < kRows; ++i) {
+    ASSERT_TRUE(out.Next()) << "row " << i;
+    ASSERT_EQ(out.field(0), "r" + std::to_string(i));
+    ASSERT_EQ(out.Number(sigma_east), 3000 + i) << "row " << i;
+    ASSERT_EQ(out.field(error_east).empty(), i % 3 != 0) << "row " << i;
+  }
+  EXPECT_FALSE(out.Next());
+  const std::string geojson = ReadFile(dir / "t.geojson");
+  int features = 0;
+  for (std::size_t at = 0; (at = geojson.find("\"Feature\"", at)) != std::string::npos; ++at) ++features;
+  EXPECT_EQ(features, kRows);
+  EXPECT_THAT(geojson, HasSubstr("\"row\":20001"));
+}
+
+TEST(GeolocateFile, ABadRowInALaterBatchOrAFailingUncertaintyLeavesNoOutput) {
+  TempDir dir;
+  const std::string out = dir.Write("t.csv", "yesterday's targets\n");
+  // Row 19,000 (line 19,002) is read while the helper thread works on the
+  // batch before.
+  const std::string bad = dir.Write("bad.csv", ManyRows(20000, 19000));
+  EXPECT_THAT(InputErrorOf([&] { GeolocateFile(bad, out, geo::Geolocator()); }), HasSubstr(bad + ":19002:"));
+  EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
+  // An error inside the work of either thread comes out as itself.
+  const std::string good = dir.Write("good.csv", ManyRows(20000));
+  const RowUncertainty failing = [](const geo::Sighting& s, const geo::Geodetic&) -> std::array<double, 5> {
+    if (s.range_m == 3000 + 12345) throw std::runtime_error("no covariance for row 12345");
+    return {0, 0, 0, 0, 0};
+  };
+  EXPECT_THROW(
+      {
+        try {
+          GeolocateFile(good, out, geo::Geolocator(), {}, "", failing);
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "no covariance for row 12345");
+          throw;
+        }
+      },
+      std::runtime_error);
+  EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 3);
 }
 
 }  // namespace

@@ -30,11 +30,10 @@ inline constexpr const char* kErrorColumns[] = {"error_east_m", "error_north_m",
 inline constexpr const char* kUncertaintyColumns[] = {"sigma_east_m", "sigma_north_m", "sigma_up_m", "ce90_m",
                                                       "le90_m"};
 
-/// The kUncertaintyColumns of the target of `s` geo-located at
-/// `target_in_ecef` (computed by the caller: io has no noise model).
-/// Called from two threads at once: it must be thread-safe.
-using RowUncertainty =
-    std::function<std::array<double, 5>(const geo::Sighting& s, const Eigen::Vector3d& target_in_ecef)>;
+/// The kUncertaintyColumns of the target of `s` geo-located at `target`
+/// (computed by the caller: io has no noise model). Called from two threads
+/// at once: it must be thread-safe.
+using RowUncertainty = std::function<std::array<double, 5>(const geo::Sighting& s, const geo::Geodetic& target)>;
 
 struct GeolocateFileSummary {
   std::size_t rows = 0;  ///< data rows read and written
