@@ -130,13 +130,16 @@ inline Eigen::Matrix<double, 3, 9> MeasurementsJacobianInEcef(
 
   // target = platform + ecef_from_ned * offset. The platform moves along
   // the local north, east and up axes (ecef_from_ned's columns, up = -down)
-  // by the meridional and the transverse radius of curvature (GeographicLib)
-  // at its height; ecef_from_ned turns with latitude and longitude.
+  // by the meridional radius of curvature M = a (1 - e^2) / W^3 and the
+  // transverse one N = a / W, W = sqrt(1 - e^2 sin^2 B), at its height
+  // (GeographicLib's WGS-84 constants; sin B and cos B are ecef_from_ned's
+  // -(2,2) and (2,0)); ecef_from_ned turns with latitude and longitude.
   const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
-  const double lat_deg = s.lat_rad * geo::kDegPerRad;
-  const double meridional_m = wgs84.MeridionalCurvatureRadius(lat_deg) + s.height_m;
-  const double transverse_m =
-      (wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad);
+  const double a = wgs84.EquatorialRadius(), e2 = wgs84.EccentricitySq();
+  const double sin_lat = -ecef_from_ned(2, 2), cos_lat = ecef_from_ned(2, 0);
+  const double w = std::sqrt(1 - e2 * sin_lat * sin_lat);
+  const double meridional_m = a * (1 - e2) / (w * w * w) + s.height_m;
+  const double transverse_m = (a / w + s.height_m) * cos_lat;
   Eigen::Matrix<double, 3, 9> j;
   for (int k = 0; k < 3; ++k) {
     double turn_lat = 0, turn_lon = 0;
