@@ -65,11 +65,12 @@ int RunGeolocate(const GeolocateOptions& options) {
     const geo::SightingNoise noise =
         options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
     target_uncertainty.emplace(calibration.values, noise, estimated, covariance);
-    uncertainty = [&](const geo::Sighting& s, const geo::Geodetic& target) {
-      const geo::EnuFrame frame(target);
-      const calib::TargetErrorFigures f =
-          calib::ErrorFiguresOf(target_uncertainty->CovarianceInEnu(s, frame).total());
-      return std::array<double, 5>{f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m};
+    uncertainty = [&](const geo::Sighting& s) {
+      const calib::TargetUncertainty::Located located = target_uncertainty->LocateWithUncertainty(s, geolocator);
+      const calib::TargetErrorFigures f = calib::ErrorFiguresOf(located.covariance.total());
+      return io::LocatedWithUncertainty{
+          located.target_in_ecef_m, located.target,
+          {f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m}};
     };
   }
   const io::GeolocateFileSummary summary =

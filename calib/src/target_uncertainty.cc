@@ -29,8 +29,8 @@ struct TargetUncertainty::Chain {
   virtual ~Chain() = default;
   /// The 3 x 9 Jacobian with respect to the measurements and the 3 x K one
   /// with respect to the estimated terms, of the target in ECEF.
-  virtual void JacobiansInEcef(const geo::Sighting& s, Eigen::Matrix<double, 3, 9>& measurements,
-                               TermsJacobian& terms) const = 0;
+  virtual void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
+                               Eigen::Matrix<double, 3, 9>& measurements, TermsJacobian& terms) const = 0;
 };
 
 namespace {
@@ -49,9 +49,9 @@ class ChainOfSize final : public TargetUncertainty::Chain {
 
   // Flattened: GCC otherwise leaves Eigen's small loops over a Jet's
   // derivatives as calls, which cost more than the arithmetic.
-  [[gnu::flatten]] void JacobiansInEcef(const geo::Sighting& s, Eigen::Matrix<double, 3, 9>& measurements,
+  [[gnu::flatten]] void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
+                                        Eigen::Matrix<double, 3, 9>& measurements,
                                         TargetUncertainty::TermsJacobian& terms) const override {
-    const internal::GeometryPieces pieces(s);
     measurements = internal::MeasurementsJacobianInEcef(s, pieces, measurements_model_);
     if (terms_ > 0) {
       terms = internal::TermsJacobianInEcef<N>(pieces.Values(s), terms_model_).leftCols(terms_);
@@ -98,16 +98,39 @@ TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const Sigh
   chain_ = ChainFor(values_, estimated_, active);
 }
 
+namespace {
+
+TargetUncertainty::Jacobians InEnu(const Eigen::Matrix<double, 3, 9>& measurements,
+                                   const TargetUncertainty::TermsJacobian& terms,
+                                   const Eigen::Matrix<double, 9, 1>& noise_sigma, const geo::EnuFrame& frame) {
+  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
+  TargetUncertainty::Jacobians j;
+  j.noise_scaled = enu_from_ecef * measurements * noise_sigma.asDiagonal();
+  j.terms = enu_from_ecef * terms;
+  return j;
+}
+
+}  // namespace
+
 TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighting& s,
                                                                const geo::EnuFrame& frame) const {
   Eigen::Matrix<double, 3, 9> measurements;
   TermsJacobian terms;
-  chain_->JacobiansInEcef(s, measurements, terms);
-  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
-  Jacobians j;
-  j.noise_scaled = enu_from_ecef * measurements * noise_sigma_.asDiagonal();
-  j.terms = enu_from_ecef * terms;
-  return j;
+  chain_->JacobiansInEcef(s, internal::GeometryPieces(s), measurements, terms);
+  return InEnu(measurements, terms, noise_sigma_, frame);
+}
+
+TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::Sighting& s,
+                                                                    const geo::Geolocator& geolocator) const {
+  const internal::GeometryPieces pieces(s);
+  Located located;
+  located.target_in_ecef_m = geolocator.LocateInEcef(pieces.Values(s));
+  const geo::EnuFrame frame = geo::EnuFrame::AtEcef(located.target_in_ecef_m, located.target);
+  Eigen::Matrix<double, 3, 9> measurements;
+  TermsJacobian terms;
+  chain_->JacobiansInEcef(s, pieces, measurements, terms);
+  located.covariance = PartsOf(InEnu(measurements, terms, noise_sigma_, frame));
+  return located;
 }
 
 Eigen::Matrix3d TargetUncertainty::CalibrationCovarianceOf(const TermsJacobian& terms) const {
@@ -115,12 +138,15 @@ Eigen::Matrix3d TargetUncertainty::CalibrationCovarianceOf(const TermsJacobian& 
   return terms * bounded_covariance_ * terms.transpose();
 }
 
-TargetUncertainty::Parts TargetUncertainty::CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
-  const Jacobians j = JacobiansInEnu(s, frame);
+TargetUncertainty::Parts TargetUncertainty::PartsOf(const Jacobians& j) const {
   Parts parts;
   parts.noise = j.noise_scaled * j.noise_scaled.transpose();
   parts.calibration = CalibrationCovarianceOf(j.terms);
   return parts;
+}
+
+TargetUncertainty::Parts TargetUncertainty::CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {
+  return PartsOf(JacobiansInEnu(s, frame));
 }
 
 Eigen::MatrixXd TargetUncertainty::TermsJacobianInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const {

@@ -31,6 +31,19 @@ EnuFrame::EnuFrame(const Geodetic& origin) {
   ecef_from_enu_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
 }
 
+EnuFrame EnuFrame::AtEcef(const Eigen::Vector3d& origin_in_ecef_m, Geodetic& geodetic) {
+  thread_local std::vector<double> rotation(9);
+  double lat_deg, lon_deg;
+  GeographicLib::Geocentric::WGS84().Reverse(origin_in_ecef_m.x(), origin_in_ecef_m.y(), origin_in_ecef_m.z(),
+                                             lat_deg, lon_deg, geodetic.height_m, rotation);
+  geodetic.lat_rad = lat_deg * kRadPerDeg;
+  geodetic.lon_rad = lon_deg * kRadPerDeg;
+  EnuFrame frame;
+  frame.origin_in_ecef_m_ = origin_in_ecef_m;
+  frame.ecef_from_enu_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
+  return frame;
+}
+
 Eigen::Vector3d EnuFrame::EnuFromEcef(const Eigen::Vector3d& ecef_m) const {
   return ecef_from_enu_.transpose() * (ecef_m - origin_in_ecef_m_);
 }

@@ -220,8 +220,15 @@ class BatchWriter {
     rows.with_control_point = rows.with_unknown_target = 0;
     std::size_t begin = from == 0 ? 0 : batch.ends[from - 1];
     for (std::size_t i = from; i < to; ++i) {
-      const Eigen::Vector3d target_in_ecef = geolocator_.LocateInEcef(batch.sightings[i]);
-      const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
+      LocatedWithUncertainty located;
+      if (uncertainty_) {
+        located = uncertainty_(batch.sightings[i]);
+      } else {
+        located.target_in_ecef_m = geolocator_.LocateInEcef(batch.sightings[i]);
+        located.target = geo::GeodeticFromEcef(located.target_in_ecef_m);
+      }
+      const Eigen::Vector3d& target_in_ecef = located.target_in_ecef_m;
+      const geo::Geodetic& target = located.target;
       rows.text.append(batch.text, begin, batch.ends[i] - begin);
       begin = batch.ends[i];
       rows.text.push_back(',');
@@ -232,12 +239,11 @@ class BatchWriter {
       AppendDouble(target.height_m, rows.text);
       double ce90_m = -1;
       if (uncertainty_) {
-        const std::array<double, 5> columns = uncertainty_(batch.sightings[i], target);
-        for (const double v : columns) {
+        for (const double v : located.columns) {
           rows.text.push_back(',');
           AppendDouble(v, rows.text);
         }
-        ce90_m = columns[3];
+        ce90_m = located.columns[3];
       }
       const double error_m = with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef, rows) : -1.0;
       rows.text.push_back('\n');

@@ -215,6 +215,21 @@ TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
     larger += b.Number(ce_b) > a.Number(ce_a) * 1.001;
   }
   EXPECT_EQ(larger, 160);
+  // The target columns are the same, to the byte, with and without
+  // --uncertainty (which computes the target with its covariance).
+  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "c.yaml", "-o",
+                      dir / "plain.csv"})
+                .exit_status,
+            0);
+  io::CsvReader plain(dir / "plain.csv"), with(dir / "cal.csv");
+  const int lat = plain.RequireColumn("target_lat_deg");
+  ASSERT_EQ(with.RequireColumn("target_lat_deg"), lat);
+  int rows = 0;
+  while (plain.Next() && with.Next()) {
+    ++rows;
+    for (int k = lat; k < lat + 3; ++k) ASSERT_EQ(plain.field(k), with.field(k)) << "row " << rows;
+  }
+  EXPECT_EQ(rows, 160);
   // --noise without --uncertainty is a mistake, said so.
   const auto bad = RunEocal({"geolocate", "--measurements", kMeasurements, "--noise",
                              std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "-o", dir / "x.csv"});

@@ -186,6 +186,36 @@ TEST(TargetUncertainty, TheMeasurementsJacobianIsTheModelsDerivativeOnEveryBranc
   }
 }
 
+TEST(TargetUncertainty, LocatingWithTheUncertaintyPlacesTheTargetToTheBitAsTheGeolocatorDoes) {
+  // The row of geolocate --uncertainty computes the sighting's geometry once
+  // for the target and its covariance: the target must not move by a bit,
+  // whatever terms are estimated (some at exactly zero) or applied.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const geo::EnuFrame frame(testing::PaperSimulationPoint().position);
+  const Eigen::MatrixXd covariance = ParameterLayout::AllTerms().TypicalSizes().cwiseAbs2().asDiagonal();
+  for (const geo::SensorVector& values : {testing::EveryTermTruth(), geo::SensorVector(geo::SensorVector::Zero())}) {
+    const geo::Geolocator geolocator(values);
+    const TargetUncertainty uncertainty(values, testing::ModernNoise(), ParameterLayout::AllTerms(), covariance);
+    for (int k = 0; k < 2000; ++k) {
+      const double heading = 180 * u(rng);
+      const geo::Sighting pose = testing::MovingPose(frame, 4000 * u(rng), 4000 * u(rng), 2500 + 1000 * u(rng),
+                                                     5 * u(rng), 2 * u(rng), heading, 60, heading, 2 * u(rng), u(rng));
+      const geo::Sighting s = SightingOf(pose, frame.EcefFromEnu({500 * u(rng), 500 * u(rng), 0}), values);
+      const TargetUncertainty::Located located = uncertainty.LocateWithUncertainty(s, geolocator);
+      const Eigen::Vector3d target = geolocator.LocateInEcef(s);
+      ASSERT_EQ(located.target_in_ecef_m, target) << "sighting " << k;
+      const geo::Geodetic geodetic = geo::GeodeticFromEcef(target);
+      ASSERT_EQ(located.target.lat_rad, geodetic.lat_rad);
+      ASSERT_EQ(located.target.lon_rad, geodetic.lon_rad);
+      ASSERT_EQ(located.target.height_m, geodetic.height_m);
+      // Its covariance is the one in the frame at the target.
+      const TargetUncertainty::Parts parts = uncertainty.CovarianceInEnu(s, geo::EnuFrame(geodetic));
+      ASSERT_LT((located.covariance.total() - parts.total()).norm(), 1e-12 * parts.total().norm());
+    }
+  }
+}
+
 // n sightings of `target` from random poses 2-4 km away, 2-3.5 km up, with
 // the terms `truth` and fresh noise; the target moving by `drift_m` east
 // over them (0: stationary).

@@ -60,6 +60,20 @@ TEST(Wgs84, EnuFrameAgreesWithGeographicLibLocalCartesian) {
   EXPECT_LT((frame.EcefFromEnu(enu) - EcefFromGeodetic(point)).norm(), 1e-8);
 }
 
+TEST(Wgs84, TheFrameAtAnEcefPointIsTheFrameAtItsGeodeticPosition) {
+  for (const Eigen::Vector3d& ecef : {EcefFromGeodetic({0.7845, 2.1744, 155.0}), EcefFromGeodetic({-1.2, -3.1, 9000.0}),
+                                      EcefFromGeodetic({1.5707, 0.3, -50.0})}) {
+    Geodetic geodetic;
+    const EnuFrame frame = EnuFrame::AtEcef(ecef, geodetic);
+    const Geodetic expected = GeodeticFromEcef(ecef);
+    EXPECT_EQ(geodetic.lat_rad, expected.lat_rad);
+    EXPECT_EQ(geodetic.lon_rad, expected.lon_rad);
+    EXPECT_EQ(geodetic.height_m, expected.height_m);
+    EXPECT_EQ(frame.origin_in_ecef_m(), ecef);
+    EXPECT_LT((frame.ecef_from_enu() - EnuFrame(expected).ecef_from_enu()).norm(), 1e-15);
+  }
+}
+
 TEST(Wgs84, NedAxesOfTheModelAreGeographicLibsEnuAxes) {
   // eq. (5)'s ecef_from_ned must be the ellipsoid's local frame: north =
   // ENU y, east = ENU x, down = -ENU z.

@@ -104,11 +104,13 @@ TEST(GeolocateFile, ManyBatchesComeOutInInputOrderEachRowWithItsOwnColumnsAndCou
   constexpr int kRows = 20000;
   const std::string in = dir.Write("m.csv", ManyRows(kRows));
   const std::vector<ControlPoint> points = {{"P", {44.95 * std::numbers::pi / 180, 124.58 * std::numbers::pi / 180, 0}}};
-  const RowUncertainty echo = [](const geo::Sighting& s, const geo::Geodetic&) {
-    return std::array<double, 5>{s.range_m, 1, 2, 3, 4};
+  const geo::Geolocator geolocator;
+  const RowUncertainty echo = [&](const geo::Sighting& s) {
+    const Eigen::Vector3d target = geolocator.LocateInEcef(s);
+    return LocatedWithUncertainty{target, geo::GeodeticFromEcef(target), {s.range_m, 1, 2, 3, 4}};
   };
   const GeolocateFileSummary summary =
-      GeolocateFile(in, dir / "t.csv", geo::Geolocator(), points, dir / "t.geojson", echo);
+      GeolocateFile(in, dir / "t.csv", geolocator, points, dir / "t.geojson", echo);
   EXPECT_EQ(summary.rows, static_cast<std::size_t>(kRows));
   std::size_t with_point = 0, unknown = 0;
   for (int i = 0; i < kRows; ++i) {
@@ -145,9 +147,9 @@ TEST(GeolocateFile, ABadRowInALaterBatchOrAFailingUncertaintyLeavesNoOutput) {
   EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
   // An error inside the work of either thread comes out as itself.
   const std::string good = dir.Write("good.csv", ManyRows(20000));
-  const RowUncertainty failing = [](const geo::Sighting& s, const geo::Geodetic&) -> std::array<double, 5> {
+  const RowUncertainty failing = [](const geo::Sighting& s) -> LocatedWithUncertainty {
     if (s.range_m == 3000 + 12345) throw std::runtime_error("no covariance for row 12345");
-    return {0, 0, 0, 0, 0};
+    return {};
   };
   EXPECT_THROW(
       {

@@ -10,6 +10,7 @@
 
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/sensor_config.h"
+#include "eocal/geo/geolocator.h"
 #include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting.h"
 #include "eocal/geo/wgs84.h"
@@ -45,6 +46,19 @@ class TargetUncertainty {
   };
   Parts CovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
 
+  /// The target of `s` as `geolocator` places it (to the bit what its
+  /// LocateInEcef gives), its geodetic coordinates, and the two parts of its
+  /// covariance in the east-north-up frame at it: what one row of
+  /// `geolocate --uncertainty` needs, with the sighting's geometry and the
+  /// target's geodetic conversion computed once. `geolocator` must hold
+  /// this calibration's values.
+  struct Located {
+    Eigen::Vector3d target_in_ecef_m;
+    geo::Geodetic target;
+    Parts covariance;
+  };
+  Located LocateWithUncertainty(const geo::Sighting& s, const geo::Geolocator& geolocator) const;
+
   /// A 3 x K matrix of at most kNumTerms columns (no heap allocation).
   using TermsJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, geo::kNumTerms>;
   /// The two Jacobians of the target's east-north-up position in `frame`,
@@ -77,6 +91,8 @@ class TargetUncertainty {
   struct Chain;
 
  private:
+  Parts PartsOf(const Jacobians& j) const;
+
   geo::SensorVector values_;
   Eigen::Matrix<double, 9, 1> noise_sigma_;  // internal units, SightingT order
   ParameterLayout estimated_;

@@ -25,6 +25,11 @@ class Geolocator {
   /// The target of `s` in ECEF (metres).
   Eigen::Vector3d LocateInEcef(const Sighting& s) const;
 
+  /// The target of the sighting whose geometry is `g` (GeometryOf): to the
+  /// bit what LocateInEcef(sighting) gives, for a caller that has the
+  /// geometry already.
+  Eigen::Vector3d LocateInEcef(const SightingGeometry<double>& g) const { return TargetInEcef(g, model_); }
+
   /// The target of `s` in WGS-84 geodetic coordinates.
   Geodetic Locate(const Sighting& s) const;
 

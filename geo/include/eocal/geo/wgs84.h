@@ -33,6 +33,10 @@ Geodetic GeodeticFromEcef(const Eigen::Vector3d& ecef_m);
 class EnuFrame {
  public:
   explicit EnuFrame(const Geodetic& origin);
+  /// The frame at an ECEF point, and (in `geodetic`) the point's geodetic
+  /// coordinates, from one reverse conversion: GeodeticFromEcef's, which
+  /// gives the rotation too.
+  static EnuFrame AtEcef(const Eigen::Vector3d& origin_in_ecef_m, Geodetic& geodetic);
 
   /// East, north, up (metres) of an ECEF position.
   Eigen::Vector3d EnuFromEcef(const Eigen::Vector3d& ecef_m) const;
@@ -44,6 +48,7 @@ class EnuFrame {
   const Eigen::Vector3d& origin_in_ecef_m() const { return origin_in_ecef_m_; }
 
  private:
+  EnuFrame() = default;
   Eigen::Vector3d origin_in_ecef_m_;
   Eigen::Matrix3d ecef_from_enu_;
 };

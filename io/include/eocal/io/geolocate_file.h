@@ -30,10 +30,19 @@ inline constexpr const char* kErrorColumns[] = {"error_east_m", "error_north_m",
 inline constexpr const char* kUncertaintyColumns[] = {"sigma_east_m", "sigma_north_m", "sigma_up_m", "ce90_m",
                                                       "le90_m"};
 
-/// The kUncertaintyColumns of the target of `s` geo-located at `target`
-/// (computed by the caller: io has no noise model). Called from two threads
-/// at once: it must be thread-safe.
-using RowUncertainty = std::function<std::array<double, 5>(const geo::Sighting& s, const geo::Geodetic& target)>;
+/// A row geo-located with its uncertainty: the target (ECEF and geodetic)
+/// and its kUncertaintyColumns.
+struct LocatedWithUncertainty {
+  Eigen::Vector3d target_in_ecef_m;
+  geo::Geodetic target;
+  std::array<double, 5> columns;
+};
+/// Geo-locates `s` with the uncertainty columns, in one computation (the
+/// caller's: io has no noise model). Its target must be, to the bit, what
+/// the GeolocateFile's geolocator gives: the target columns do not depend
+/// on --uncertainty. Called from two threads at once: it must be
+/// thread-safe.
+using RowUncertainty = std::function<LocatedWithUncertainty(const geo::Sighting& s)>;
 
 struct GeolocateFileSummary {
   std::size_t rows = 0;  ///< data rows read and written
