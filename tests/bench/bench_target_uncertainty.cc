@@ -73,17 +73,16 @@ void BM_Ce90(benchmark::State& state) {
 BENCHMARK(BM_Ce90);
 
 // The whole row as geolocate --uncertainty computes it, five angles with a
-// covariance: locate, the target's frame, both covariances, the figures.
+// covariance: the target, its geodetic position and frame, both
+// covariances (LocateWithUncertainty), the figures.
 void BM_UncertaintyRow(benchmark::State& state) {
   const std::vector<Sighting> sightings = MakeSightings(kBatch);
   const eocal::calib::TargetUncertainty uncertainty = UncertaintyOf(5);
   const eocal::geo::Geolocator geolocator(uncertainty.values());
   for (auto _ : state) {
     for (const Sighting& s : sightings) {
-      const Eigen::Vector3d target = geolocator.LocateInEcef(s);
-      const eocal::geo::EnuFrame frame(eocal::geo::GeodeticFromEcef(target));
-      benchmark::DoNotOptimize(
-          eocal::calib::ErrorFiguresOf(uncertainty.CovarianceInEnu(s, frame).total()));
+      const eocal::calib::TargetUncertainty::Located located = uncertainty.LocateWithUncertainty(s, geolocator);
+      benchmark::DoNotOptimize(eocal::calib::ErrorFiguresOf(located.covariance.total()));
     }
   }
   state.SetItemsProcessed(state.iterations() * kBatch);
