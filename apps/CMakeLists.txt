@@ -6,6 +6,7 @@ add_executable(eocal
   compare_command.cc
   geolocate_command.cc
   locate_command.cc
+  sightings_command.cc
   model_check_output.cc
   montecarlo_command.cc
   plan_command.cc

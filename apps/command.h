@@ -29,5 +29,7 @@ Command AddReportCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
 /// eocal locate: stationary targets from all their sightings (locate_command.cc).
 Command AddLocateCommand(CLI::App& app);
+/// eocal sightings: a trajectory joined with events (sightings_command.cc).
+Command AddSightingsCommand(CLI::App& app);
 
 }  // namespace eocal::apps

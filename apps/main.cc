@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   commands.push_back(eocal::apps::AddReportCommand(app));
   commands.push_back(eocal::apps::AddLocateCommand(app));
   commands.push_back(eocal::apps::AddCompareCommand(app));
+  commands.push_back(eocal::apps::AddSightingsCommand(app));
 
   try {
     app.parse(argc, argv);

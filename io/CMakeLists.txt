@@ -12,8 +12,10 @@ add_library(eocal_io
   src/number.cc
   src/prior_file.cc
   src/scenario_file.cc
+  src/sightings_file.cc
   src/targets_file.cc
   src/text.cc
+  src/trajectory_file.cc
   src/truth_file.cc
   src/yaml_reader.cc)
 add_library(eocal::io ALIAS eocal_io)

@@ -1,0 +1,90 @@
+// eocal sightings end to end: a trajectory and events in, a measurements
+// file that the other commands read out; bad input is exit 2 in one line.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "eocal/io/csv_reader.h"
+#include "eocal/io/number.h"
+#include "testing/run_program.h"
+
+namespace eocal {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunEocal;
+using testing::TempDir;
+
+// 20 s at 50 Hz of a level flight heading 80 deg at 60 m/s, with a gap of
+// the POS's between 10 and 10.4 s.
+std::string Trajectory() {
+  std::string text = "time_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg\n";
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k / 50.0;
+    if (t > 10 && t < 10.4) continue;
+    const double north = 60 * std::cos(80 * std::numbers::pi / 180) * t, east = 60 * std::sin(80 * std::numbers::pi / 180) * t;
+    for (const double v : {t, 44.95 + north / 111132.0, 124.58 + east / 78847.0, 3000.0, 1.0, 2.0}) {
+      io::AppendDouble(v, text);
+      text.push_back(',');
+    }
+    text += "80\n";
+  }
+  return text;
+}
+
+TEST(SightingsEndToEnd, JoinsEventsIntoAMeasurementsFileThatGeolocateReads) {
+  TempDir dir;
+  const std::string trajectory = dir.Write("t.csv", Trajectory());
+  const std::string events = dir.Write(
+      "e.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m,target_id\n2.51,85,38,4800,A\n15,90,40,5000,A\n");
+  const auto r = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("joined 2 of 2 events with 982 trajectory records (CSV)"));
+  io::CsvReader m(dir / "m.csv");
+  ASSERT_TRUE(m.Next());
+  EXPECT_EQ(m.field(0), "2.51");
+  EXPECT_NEAR(m.Number(m.RequireColumn("yaw_deg")), 80, 1e-9);
+  // The trajectory's metres per degree are round figures (0.2 % off the
+  // ellipsoid's at 45 deg), so is the speed it implies.
+  EXPECT_NEAR(m.Number(m.RequireColumn("vel_east_mps")), 60 * std::sin(80 * std::numbers::pi / 180), 0.3);
+  const auto g = RunEocal({"geolocate", "--measurements", dir / "m.csv", "-o", dir / "targets.csv"});
+  EXPECT_EQ(g.exit_status, 0) << g.err;
+  // Events out of time order: their rows keep it, and a warning says that
+  // the other commands need them sorted.
+  const std::string unsorted = dir.Write(
+      "u.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n15,90,40,5000\n2.51,85,38,4800\n");
+  const auto u = RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "u_m.csv"});
+  ASSERT_EQ(u.exit_status, 0) << u.err;
+  EXPECT_THAT(u.err, HasSubstr("warning: " + unsorted + ":3: the events are not in time order"));
+  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}).exit_status, 2);
+}
+
+TEST(SightingsEndToEnd, AnEventInAGapIsExitTwoInOneLineOrWithSkipGapsAWarning) {
+  TempDir dir;
+  const std::string trajectory = dir.Write("t.csv", Trajectory());
+  const std::string events =
+      dir.Write("e.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n3,90,40,5000\n10.2,90,40,5000\n");
+  const auto bad = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv"});
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_THAT(bad.err, HasSubstr(events + ":3: event at 10.2 s falls in a 0.4 s gap"));
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.csv"));
+  const auto skip =
+      RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv", "--skip-gaps"});
+  EXPECT_EQ(skip.exit_status, 0) << skip.err;
+  EXPECT_THAT(skip.out, HasSubstr("joined 1 of 2 events"));
+  EXPECT_THAT(skip.err, HasSubstr("warning: 1 events fall in trajectory gaps longer than 0.1 s and were left out "
+                                  "(--skip-gaps); lines of " + events + ": 3"));
+  const auto format = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "x.csv",
+                                "--trajectory-format", "xyz"});
+  EXPECT_EQ(format.exit_status, 2);
+  EXPECT_THAT(format.err, HasSubstr("--trajectory-format 'xyz': must be csv, sbet or detect"));
+}
+
+}  // namespace
+}  // namespace eocal
