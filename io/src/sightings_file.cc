@@ -39,7 +39,18 @@ Events ReadEvents(const std::string& path) {
             pitch = csv.RequireColumn("gimbal_pitch_deg"), range = csv.RequireColumn("range_m");
   Events e;
   e.header_text = csv.header_text();
+  // Reserved from the file's size (and, after a thousand rows, its rows'):
+  // grown by doubling instead, 10^6 events would take up to twice their
+  // memory.
+  e.text.reserve(csv.file_size());
   while (csv.Next()) {
+    if (e.size() == 1000 && csv.bytes_through_line() > 0) {
+      const auto rows = static_cast<std::size_t>(1.02 * static_cast<double>(csv.file_size()) * 1000.0 /
+                                                 static_cast<double>(csv.bytes_through_line()));
+      e.ends.reserve(rows);
+      e.times_s.reserve(rows);
+      e.lines.reserve(rows);
+    }
     e.times_s.push_back(csv.Number(time));
     if (std::abs(csv.Number(azimuth)) > 360) csv.Fail(azimuth, "gimbal azimuth beyond +/-360 degrees");
     if (std::abs(csv.Number(pitch)) > 180) csv.Fail(pitch, "gimbal pitch beyond +/-180 degrees");
@@ -150,8 +161,28 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t i, std::size_t j) { return events.times_s[i] < events.times_s[j]; });
-  std::vector<std::array<double, 12>> columns(events.size());
+  // Events in time order (the usual case) are written as they are joined;
+  // others are kept (96 bytes each) and written in their order at the end.
+  const bool in_order = summary.first_line_back_in_time == 0;
+  std::vector<std::array<double, 12>> columns(in_order ? 0 : events.size());
   std::vector<bool> skipped(events.size(), false);
+  AtomicOutputFile out(output_path);
+  std::string text = events.header_text;
+  for (const char* column : kSightingsColumns) text.append(",").append(column);
+  text.push_back('\n');
+  auto write_row = [&](std::size_t i, const std::array<double, 12>& values) {
+    text.append(events.text, i == 0 ? 0 : events.ends[i - 1], events.ends[i] - (i == 0 ? 0 : events.ends[i - 1]));
+    for (const double v : values) {
+      text.push_back(',');
+      AppendDouble(v, text);
+    }
+    text.push_back('\n');
+    ++summary.written;
+    if (text.size() > (1 << 20)) {
+      out.Write(text);
+      text.clear();
+    }
+  };
   if (!events.times_s.empty()) {
     Window window(reader);
     for (const std::size_t i : order) {
@@ -173,13 +204,16 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
           continue;
         }
         throw InputError(event + " falls in a " + FormatDouble(std::round(gap_s * 1e6) / 1e6) +
-                         " s gap of the trajectory, between " +
-                         reader.Where(window.a().position) + " (" + FormatDouble(window.a().pose.time_s) +
-                         " s) and " + reader.Where(window.b().position) + " (" +
-                         FormatDouble(window.b().pose.time_s) + " s), longer than --max-gap-s " +
+                         " s gap of the trajectory, between " + reader.Where(window.a().position) + " (" +
+                         FormatDouble(window.a().pose.time_s) + " s) and " + reader.Where(window.b().position) +
+                         " (" + FormatDouble(window.b().pose.time_s) + " s), longer than --max-gap-s " +
                          FormatDouble(options.max_gap_s) + " s; --skip-gaps leaves such events out");
       }
-      columns[i] = ColumnsOf(window.At(t));
+      if (in_order) {
+        write_row(i, ColumnsOf(window.At(t)));
+      } else {
+        columns[i] = ColumnsOf(window.At(t));
+      }
     }
     // Read to the end: a record that goes back in time, a NaN or a
     // truncation after the last event is still bad input.
@@ -188,29 +222,11 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
     }
   }
   summary.records = reader.records();
-
-  AtomicOutputFile out(output_path);
-  std::string text = events.header_text;
-  for (const char* column : kSightingsColumns) text.append(",").append(column);
-  text.push_back('\n');
-  std::size_t begin = 0;
   for (std::size_t i = 0; i < events.size(); ++i) {
-    const std::size_t end = events.ends[i];
     if (skipped[i]) {
       summary.skipped_lines.push_back(events.lines[i]);
-    } else {
-      text.append(events.text, begin, end - begin);
-      for (const double v : columns[i]) {
-        text.push_back(',');
-        AppendDouble(v, text);
-      }
-      text.push_back('\n');
-      ++summary.written;
-    }
-    begin = end;
-    if (text.size() > (1 << 20)) {
-      out.Write(text);
-      text.clear();
+    } else if (!in_order) {
+      write_row(i, columns[i]);
     }
   }
   out.Write(text);

@@ -22,3 +22,7 @@ target_include_directories(make_bench_calibration PRIVATE ${PROJECT_SOURCE_DIR}/
 
 add_executable(bench_target_uncertainty bench_target_uncertainty.cc)
 target_link_libraries(bench_target_uncertainty PRIVATE eocal::calib benchmark::benchmark_main eocal_warnings)
+
+# Writes a 200 Hz SBET and events over it for timing `eocal sightings`.
+add_executable(make_bench_trajectory make_bench_trajectory.cc)
+target_link_libraries(make_bench_trajectory PRIVATE eocal::geo eocal::io eocal_warnings)

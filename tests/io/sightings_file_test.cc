@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -135,6 +136,31 @@ TEST(WriteSightings, EventsInAnyOrderComeOutInTheirOwnOrderAtTheTrajectorysState
     EXPECT_NEAR(out.Number(yaw_rate), 3, 1e-3);
   }
   EXPECT_FALSE(out.Next());
+}
+
+TEST(WriteSightings, EventsInTimeOrderWrittenAsTheyAreJoinedMatchTheSameEventsInReverse) {
+  // In time order the rows are written as they are joined (nothing kept);
+  // reversed they are kept and written at the end: the same values.
+  TempDir dir;
+  std::vector<double> times = ShuffledEventTimes(500);
+  std::sort(times.begin(), times.end());
+  const std::vector<double> reversed(times.rbegin(), times.rend());
+  const std::string trajectory = dir.Write("t.out", TrajectorySbet(RecordTimes()));
+  WriteSightings(trajectory, dir.Write("sorted.csv", EventsCsv(times)), dir / "a.csv");
+  WriteSightings(trajectory, dir.Write("reversed.csv", EventsCsv(reversed)), dir / "b.csv");
+  std::vector<std::string> a, b;
+  for (const auto& [path, rows] : {std::pair{dir / "a.csv", &a}, std::pair{dir / "b.csv", &b}}) {
+    CsvReader csv(path);
+    const int first = csv.RequireColumn("lat_deg");
+    while (csv.Next()) {
+      std::string values;
+      for (int k = first; k < first + 12; ++k) values.append(csv.field(k)).append(",");
+      rows->push_back(values);
+    }
+  }
+  ASSERT_EQ(a.size(), 500u);
+  ASSERT_EQ(b.size(), 500u);
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[a.size() - 1 - k]) << "event " << k;
 }
 
 TEST(WriteSightings, AnSbetAndACsvOfTheSameTrajectoryGiveTheSameSightings) {
