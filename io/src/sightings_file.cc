@@ -187,14 +187,14 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
     Window window(reader);
     for (const std::size_t i : order) {
       const double t = events.times_s[i];
-      const std::string event = events_path + ":" + std::to_string(events.lines[i]) + ": event at " +
-                                FormatDouble(t) + " s";
+      // Named only when refused: this loop runs once per event.
+      auto event = [&] { return events_path + ":" + std::to_string(events.lines[i]) + ": event at " + FormatDouble(t) + " s"; };
       if (t < window.first_time_s()) {
-        throw InputError(event + " is before the trajectory's first record (" + reader.Where(window.a().position) +
+        throw InputError(event() + " is before the trajectory's first record (" + reader.Where(window.a().position) +
                          ", " + FormatDouble(window.first_time_s()) + " s)");
       }
       if (!window.Reach(t)) {
-        throw InputError(event + " is after the trajectory's last record (" + reader.Where(window.b().position) +
+        throw InputError(event() + " is after the trajectory's last record (" + reader.Where(window.b().position) +
                          ", " + FormatDouble(window.b().pose.time_s) + " s)");
       }
       const double gap_s = window.b().pose.time_s - window.a().pose.time_s;
@@ -203,7 +203,7 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
           skipped[i] = true;
           continue;
         }
-        throw InputError(event + " falls in a " + FormatDouble(std::round(gap_s * 1e6) / 1e6) +
+        throw InputError(event() + " falls in a " + FormatDouble(std::round(gap_s * 1e6) / 1e6) +
                          " s gap of the trajectory, between " + reader.Where(window.a().position) + " (" +
                          FormatDouble(window.a().pose.time_s) + " s) and " + reader.Where(window.b().position) +
                          " (" + FormatDouble(window.b().pose.time_s) + " s), longer than --max-gap-s " +
