@@ -9,15 +9,30 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "eocal/geo/input_error.h"
 
 namespace eocal::fuzz {
 
+// A file this process removes when it exits, so that fuzzing leaves no litter
+// in /tmp (libFuzzer ends a bounded run with exit(), which runs this).
+class ScratchFile {
+ public:
+  explicit ScratchFile(std::string path) : path_(std::move(path)) {}
+  ~ScratchFile() { std::remove(path_.c_str()); }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 // A file of this process's own, rewritten for every input.
 inline const std::string& InputPath() {
-  static const std::string path = "/tmp/eocal-fuzz-" + std::to_string(getpid());
-  return path;
+  static const ScratchFile file("/tmp/eocal-fuzz-" + std::to_string(getpid()));
+  return file.path();
 }
 
 template <typename Read>
