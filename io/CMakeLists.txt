@@ -6,6 +6,7 @@ add_library(eocal_io
   src/file_digest.cc
   src/geojson_writer.cc
   src/csv_reader.cc
+  src/events_file.cc
   src/geolocate_file.cc
   src/measurements.cc
   src/noise_file.cc
@@ -16,6 +17,7 @@ add_library(eocal_io
   src/targets_file.cc
   src/text.cc
   src/trajectory_file.cc
+  src/trajectory_writer.cc
   src/truth_file.cc
   src/yaml_reader.cc)
 add_library(eocal::io ALIAS eocal_io)

@@ -38,7 +38,13 @@ double WrappedToTurn(double rad) {
   return x >= 2 * std::numbers::pi ? 0.0 : x;
 }
 
-// Whether the file's first line is text naming a time_s column.
+// Whether the file starts with a line of text that can be a CSV header: no
+// control bytes, and a comment, a time_s column or the seven columns' six
+// commas. An SBET's first record is binary: its doubles hold zero bytes
+// (the velocities, accelerations and rates, and the low bytes of round
+// values) within its first 136 bytes, and the chance that its bytes up to a
+// newline are all printable and hold six commas is nil. A CSV that merely
+// lacks a column is then CSV, and its missing column is what is reported.
 bool LooksLikeCsv(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw InputError(path + ": cannot open for reading: " + std::strerror(errno));
@@ -46,14 +52,15 @@ bool LooksLikeCsv(const std::string& path) {
   const std::size_t n = std::fread(head, 1, sizeof head, f);
   std::fclose(f);
   const std::string_view text(head, n);
-  const std::string_view first_line = text.substr(0, text.find('\n'));
+  std::string_view first_line = text.substr(0, text.find('\n'));
+  if (!first_line.empty() && first_line.back() == '\r') first_line.remove_suffix(1);
   for (const char c : first_line) {
-    if (c == '\r' || c == '\t') continue;
-    if (static_cast<unsigned char>(c) < 0x20) return false;  // binary
+    if (c == '\t') continue;
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;  // binary
   }
-  // A header (possibly after comment lines, which this does not look past:
-  // those are CSV too).
-  return text.find("time_s") != std::string_view::npos || (!first_line.empty() && first_line[0] == '#');
+  if (first_line.empty()) return false;
+  return first_line[0] == '#' || first_line.find("time_s") != std::string_view::npos ||
+         std::count(first_line.begin(), first_line.end(), ',') >= 6;
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 // spread over it in time order, for timing `eocal sightings`.
 //
 //   make_bench_trajectory N_RECORDS M_EVENTS OUT.sbet OUT_EVENTS.csv
-#include <bit>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -13,20 +12,19 @@
 #include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/number.h"
+#include "eocal/io/trajectory_writer.h"
 
 int main(int argc, char** argv) {
   if (argc != 5) {
     std::cerr << "usage: make_bench_trajectory N_RECORDS M_EVENTS OUT.sbet OUT_EVENTS.csv\n";
     return 2;
   }
-  static_assert(std::endian::native == std::endian::little, "writes the SBET's little-endian doubles as they are");
   const long records = std::stol(argv[1]), events = std::stol(argv[2]);
   constexpr double kHz = 200, kSpeed = 70, kRadius = 865, kLat0 = 44.95 * eocal::geo::kRadPerDeg,
                    kLon0 = 124.58 * eocal::geo::kRadPerDeg;
   // One lap: two 10 km legs and two half circles.
   constexpr double kLeg = 10000, kLap = 2 * kLeg + 2 * std::numbers::pi * kRadius;
-  eocal::io::AtomicOutputFile sbet(argv[3]);
-  std::string bytes;
+  eocal::io::TrajectoryWriter sbet(argv[3], eocal::io::TrajectoryFormat::kSbet, {.sbet_wander_rad = 0.2});
   for (long k = 0; k < records; ++k) {
     const double t = static_cast<double>(k) / kHz, s = std::fmod(kSpeed * t, kLap);
     double north, east, heading, roll = 0;
@@ -41,16 +39,9 @@ int main(int argc, char** argv) {
       const double a = (s - 2 * kLeg - std::numbers::pi * kRadius) / kRadius;
       north = -kRadius * std::sin(a), east = kRadius * (1 + std::cos(a)), heading = std::numbers::pi + a, roll = 0.5236;
     }
-    const double wander = 0.2;
-    const double record[17] = {t, kLat0 + north / 6367000, kLon0 + east / (6388000 * std::cos(kLat0)), 3000, 0, 0, 0,
-                               roll, 0.02, std::fmod(heading + wander, 2 * std::numbers::pi), wander, 0, 0, 0, 0, 0, 0};
-    bytes.append(reinterpret_cast<const char*>(record), sizeof record);
-    if (bytes.size() > (1 << 20)) {
-      sbet.Write(bytes);
-      bytes.clear();
-    }
+    sbet.Append({t, {kLat0 + north / 6367000, kLon0 + east / (6388000 * std::cos(kLat0)), 3000}, roll, 0.02,
+                 std::fmod(heading, 2 * std::numbers::pi)});
   }
-  sbet.Write(bytes);
   sbet.Commit();
 
   std::mt19937_64 rng(2);

@@ -31,8 +31,9 @@ inline constexpr std::size_t kSbetRecordBytes = 17 * 8;
 
 class TrajectoryReader {
  public:
-  /// Opens `path` read-only. kDetect: a file whose first line is text naming
-  /// a time_s column is CSV, anything else SBET. Throws InputError for an
+  /// Opens `path` read-only. kDetect: a file whose first line is text that
+  /// can be a header (a comment, a time_s column, or six commas) is CSV,
+  /// anything else SBET. Throws InputError for an
   /// SBET whose size is not a whole number of records (a truncated file),
   /// a CSV without the columns, or a file that cannot be opened.
   explicit TrajectoryReader(std::string path, TrajectoryFormat format = TrajectoryFormat::kDetect);
