@@ -143,8 +143,12 @@ geo::Sighting StateAt(const Path& path, double s, const AttitudeSample& a, doubl
   state.yaw_rad = std::fmod(std::fmod(at.track_rad + a.crab, two_pi) + two_pi, two_pi);
   state.roll_rad = a.roll;
   state.pitch_rad = a.pitch;
-  // The velocity is along the track (the path's frame is a tangent plane at
-  // its reference point; over a few km its axes turn by arc-seconds), level.
+  // The velocity is along the track in the path's frame, a tangent plane at
+  // its reference point, and level. Its azimuth is off the local one by the
+  // meridians' convergence, (distance / R) tan(lat): 0.14 deg at the end of
+  // a 15 km line at 45 deg, 0.17 m/s at 70 m/s, which a 50 ms latency turns
+  // into 9 mm. (The yaw is the plane's track plus the crab: the geometry,
+  // not an approximation.)
   state.vel_north_mps = speed_mps * std::cos(at.track_rad);
   state.vel_east_mps = speed_mps * std::sin(at.track_rad);
   state.vel_down_mps = 0;
@@ -156,7 +160,7 @@ geo::Sighting StateAt(const Path& path, double s, const AttitudeSample& a, doubl
 
 }  // namespace
 
-SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
+SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, const FlightOptions& options) {
   SimulatedFlight flight;
   CalibrationProblem& p = flight.problem;
   p.has_motion = true;
@@ -202,6 +206,22 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed) {
         pitch_x[k] = pitch.At(t);
       }
       const SmoothAngle crab_t(t0, h, crab_x), roll_t(t0, h, roll_x), pitch_t(t0, h, pitch_x);
+      if (options.trajectory_rate_hz > 0) {
+        // The true state on a grid of times k / rate, from the margin before
+        // the path to the margin after it, each record after the last one.
+        const double margin = std::min(options.trajectory_margin_s, 0.5 * scenario.turn_s);
+        const double rate = options.trajectory_rate_hz;
+        const double end_s = time_s + path.length_m / speed + margin;
+        for (double k = std::ceil((time_s - margin) * rate);; ++k) {
+          const double t = k / rate;
+          if (t > end_s) break;
+          if (!flight.trajectory.empty() && t <= flight.trajectory.back().time_s) continue;
+          const AttitudeSample a{crab_t.At(t), roll_t.At(t), pitch_t.At(t), 0, 0, 0};
+          const geo::Sighting state = StateAt(path, speed * (t - time_s), a, seg.height_m, speed);
+          flight.trajectory.push_back({t, {state.lat_rad, state.lon_rad, state.height_m}, state.roll_rad,
+                                       state.pitch_rad, state.yaw_rad});
+        }
+      }
       for (int k = 0; k < n; ++k) {
         const double s = (k + 0.5) * step_m;
         const double t = time_s + s / speed;

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "calib/synthetic.h"
 #include "eocal/geo/geolocator.h"
+#include "eocal/geo/trajectory.h"
 #include "eocal/geo/units.h"
 
 namespace eocal::calib {
@@ -225,8 +228,117 @@ TEST(FlyScenario, ALatencyIsFlownAsTheStateThatMuchEarlierAndTheModelUndoesItToS
     const geo::EnuFrame frame(s.control_points[0].position);
     for (const Observation& o : flight.problem.observations) {
       EXPECT_LT(frame.EnuFromEcef(truth.LocateInEcef(o.sighting)).norm(), 0.10) << (orbit ? "orbit" : "line");
-      if (!orbit) EXPECT_GT(frame.EnuFromEcef(ignoring_it.LocateInEcef(o.sighting)).norm(), 2.0);
+      if (!orbit) {
+        EXPECT_GT(frame.EnuFromEcef(ignoring_it.LocateInEcef(o.sighting)).norm(), 2.0);
+      }
     }
+  }
+}
+
+// An orbit of the point then a line past it, 50 ms of latency: what
+// `simulate --raw` flies.
+geo::Scenario OrbitThenLine() {
+  geo::Scenario s = OneOrbit(70);
+  geo::Segment line = OneLine(60).segments[0];
+  line.attitude = s.segments[0].attitude;
+  line.route = std::string("L2");
+  s.segments.push_back(line);
+  s.truth = testing::EveryTermTruth();
+  return s;
+}
+
+TEST(FlyScenario, TheTrajectoryIsTheFlownStateOnAGridOfTimesAroundEachPathAndChangesNoSighting) {
+  const geo::Scenario s = OrbitThenLine();
+  const SimulatedFlight without = FlyScenario(s, 5);
+  FlightOptions options;
+  options.trajectory_rate_hz = 50;
+  const SimulatedFlight flight = FlyScenario(s, 5, options);
+  EXPECT_TRUE(without.trajectory.empty());
+  // Asking for the trajectory draws nothing more: the same sightings, bit for bit.
+  ASSERT_EQ(flight.problem.observations.size(), without.problem.observations.size());
+  for (std::size_t i = 0; i < flight.problem.observations.size(); ++i) {
+    EXPECT_EQ(flight.problem.observations[i].sighting.roll_rad, without.problem.observations[i].sighting.roll_rad);
+    EXPECT_EQ(flight.problem.observations[i].sighting.range_m, without.problem.observations[i].sighting.range_m);
+  }
+  // Records every 1/50 s on a grid, strictly forward, with one gap: the turn
+  // between the orbit and the line (turn_s, less the two margins).
+  const std::vector<geo::PoseRecord>& t = flight.trajectory;
+  ASSERT_GT(t.size(), 100u);
+  int gaps = 0;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    ASSERT_GT(t[k].time_s, t[k - 1].time_s);
+    EXPECT_DOUBLE_EQ(t[k].time_s * 50, std::round(t[k].time_s * 50));
+    if (t[k].time_s - t[k - 1].time_s > 0.03) {
+      ++gaps;
+      EXPECT_NEAR(t[k].time_s - t[k - 1].time_s, s.turn_s - 2 * options.trajectory_margin_s, 0.03);
+    }
+  }
+  EXPECT_EQ(gaps, 1);
+  EXPECT_LE(t.front().time_s, -options.trajectory_margin_s + 0.02);
+}
+
+TEST(FlyScenario, TheTrajectoryInterpolatedAtEachEventsStampIsTheStateTheSightingLogged) {
+  // An event is stamped dt = time_offset_s before its sighting; the POS
+  // state there, interpolated from the 50 Hz records as `eocal sightings`
+  // does, must be the state the simulator logged for that sighting, to the
+  // interpolants' errors at h = 0.02 s:
+  // - position: a cubic, h^4 terms: micrometres;
+  // - attitude: slerp is linear in the rotation between two records, so each
+  //   angle errs by up to h^2 / 8 max|theta''| over the interval (the
+  //   coupling of the axes is second order in the small steps, ~1e-9 rad).
+  //   theta'' is linear within the interval (the wander is a cubic spline
+  //   between draws 3 s apart), so its largest value there is at an end, and
+  //   the records' second differences give it: a bound from the flight
+  //   itself, up to ~3e-7 rad here (1.5 mm at 5 km);
+  // - the angles' rates: the derivative of a cubic through the records,
+  //   h^2 terms of the wander's third derivative: 1e-6 rad/s allowed;
+  // - velocity: the simulator flies each path in the tangent plane at its
+  //   reference point and logs the speed along the plane's track, whose
+  //   azimuth is off the local one by the meridians' convergence, up to
+  //   (L / R) tan(lat) = 15.8 km / 6371 km at 45 deg = 2.5e-3 rad at the far
+  //   end of the line: 0.17 m/s at 70 m/s (9 mm over the 50 ms latency).
+  //   The interpolated velocity is the positions' true derivative.
+  const geo::Scenario s = OrbitThenLine();
+  FlightOptions options;
+  options.trajectory_rate_hz = 50;
+  const SimulatedFlight flight = FlyScenario(s, 5, options);
+  const std::vector<geo::PoseRecord>& t = flight.trajectory;
+  const double latency_s = geo::At(s.truth, geo::Term::kTimeOffset);
+  ASSERT_EQ(latency_s, 0.05);
+  for (const Observation& o : flight.problem.observations) {
+    const double stamp = o.time_s - latency_s;
+    const auto after = std::upper_bound(t.begin(), t.end(), stamp,
+                                        [](double x, const geo::PoseRecord& r) { return x < r.time_s; });
+    ASSERT_TRUE(after != t.begin() && after != t.end()) << stamp;
+    const std::size_t k = after - t.begin();  // t[k - 1] <= stamp < t[k]
+    ASSERT_LT(t[k].time_s - t[k - 1].time_s, 0.03) << "in the turn's gap: " << stamp;
+    const geo::InterpolatedPose p = geo::InterpolatePose(k >= 2 ? &t[k - 2] : nullptr, t[k - 1], t[k],
+                                                         k + 1 < t.size() ? &t[k + 1] : nullptr, stamp);
+    const geo::Sighting& logged = o.sighting;
+    const Eigen::Vector3d at = geo::EcefFromGeodetic(p.position);
+    EXPECT_LT((at - geo::EcefFromGeodetic({logged.lat_rad, logged.lon_rad, logged.height_m})).norm(), 1e-4);
+    ASSERT_TRUE(k >= 2 && k + 1 < t.size());
+    auto bound = [&](auto angle) {
+      double curvature = 0;  // max |theta''| at t[k - 1] and t[k]
+      for (const std::size_t j : {k - 1, k}) {
+        const double d2 = std::remainder(angle(t[j + 1]) - 2 * angle(t[j]) + angle(t[j - 1]), 2 * std::numbers::pi);
+        curvature = std::max(curvature, std::abs(d2) / (0.02 * 0.02));
+      }
+      // 10 % more where a knot of the spline falls in the interval: theta''
+      // jumps there, and the second differences straddle it.
+      return 1.1 * 0.02 * 0.02 / 8 * curvature + 2e-9;
+    };
+    EXPECT_NEAR(p.roll_rad, logged.roll_rad, bound([](const geo::PoseRecord& r) { return r.roll_rad; }));
+    EXPECT_NEAR(p.pitch_rad, logged.pitch_rad, bound([](const geo::PoseRecord& r) { return r.pitch_rad; }));
+    EXPECT_NEAR(std::remainder(p.yaw_rad - logged.yaw_rad, 2 * std::numbers::pi), 0,
+                bound([](const geo::PoseRecord& r) { return r.yaw_rad; }));
+    const double convergence = 70 * (15.8e3 / 6371e3) * std::tan(45 * kRadPerDeg);
+    EXPECT_NEAR(p.vel_ned_mps.x(), logged.vel_north_mps, convergence);
+    EXPECT_NEAR(p.vel_ned_mps.y(), logged.vel_east_mps, convergence);
+    EXPECT_NEAR(p.vel_ned_mps.z(), logged.vel_down_mps, 1e-3);
+    EXPECT_NEAR(p.euler_rates_rps.x(), logged.roll_rate_rps, 1e-6);
+    EXPECT_NEAR(p.euler_rates_rps.y(), logged.pitch_rate_rps, 1e-6);
+    EXPECT_NEAR(p.euler_rates_rps.z(), logged.yaw_rate_rps, 1e-6);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "eocal/calib/problem.h"
 #include "eocal/geo/scenario.h"
+#include "eocal/geo/trajectory.h"
 
 namespace eocal::calib {
 
@@ -19,12 +20,28 @@ struct SimulatedFlight {
   CalibrationProblem problem;          ///< observations in time order
   std::vector<bool> for_validation;    ///< per observation: on a validation route
   std::size_t dropped_by_gimbal_limits = 0;
+  /// The true POS trajectory (FlightOptions::trajectory_rate_hz > 0): the
+  /// state the aircraft was in, without the POS's noise, at times k / rate
+  /// along each line and orbit and `trajectory_margin_s` beyond its ends.
+  /// Between two of them (the turn) there are no records.
+  std::vector<geo::PoseRecord> trajectory;
+};
+
+struct FlightOptions {
+  /// Records per second of SimulatedFlight::trajectory; 0: none.
+  double trajectory_rate_hz = 0;
+  /// How far before and after each line or orbit the trajectory goes, so
+  /// that an event stamped a latency early still lies between two records.
+  /// At most half the scenario's turn_s, so that the records of one line
+  /// never overlap the next's.
+  double trajectory_margin_s = 2;
 };
 
 /// Flies `scenario`; `seed` draws the attitude's random part. Observations
 /// are numbered line = index + 2, as in the measurements file simulate
-/// writes.
-SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed);
+/// writes. The observations do not depend on `options`.
+SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed,
+                            const FlightOptions& options = {});
 
 /// One noisy copy of a flight: the scenario's noise on every measurement
 /// and its outlier model on the ranges.
