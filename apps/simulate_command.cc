@@ -1,4 +1,5 @@
-// eocal simulate SCENARIO.yaml -o DIR [--seed N]
+// eocal simulate SCENARIO.yaml -o DIR [--seed N] [--raw [--trajectory-format csv|sbet]
+//                [--trajectory-rate-hz R]]
 
 #include <filesystem>
 #include <iostream>
@@ -11,10 +12,14 @@
 #include "command.h"
 #include "eocal/calib/flight_simulation.h"
 #include "eocal/geo/input_error.h"
+#include "eocal/io/atomic_file.h"
 #include "eocal/io/control_points.h"
+#include "eocal/io/events_file.h"
 #include "eocal/io/measurements.h"
+#include "eocal/io/noise_file.h"
 #include "eocal/io/number.h"
 #include "eocal/io/scenario_file.h"
+#include "eocal/io/trajectory_writer.h"
 #include "eocal/io/truth_file.h"
 #include "eocal/version.h"
 
@@ -24,7 +29,55 @@ namespace {
 struct SimulateOptions {
   std::string scenario_path, output_dir;
   std::optional<std::uint64_t> seed;
+  /// Also the raw logs: the POS trajectory and the gimbal and laser events.
+  bool raw = false;
+  std::string trajectory_format = "csv";
+  double trajectory_rate_hz = 50;
 };
+
+// The raw logs of the flight (INTERFACE.md section 7): the true trajectory
+// and the events, stamped in the POS's time: a latency dt means the POS
+// state at an event's stamp is the one dt before the gimbal and laser read,
+// so each event is stamped dt before its sighting. Returns the files'
+// names, for the summary; adds what they are to `truth`.
+std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo::Scenario& scenario,
+                                      const calib::SimulatedFlight& flight, const calib::NoisyFlight& noisy,
+                                      YAML::Node& truth) {
+  const bool sbet = options.trajectory_format == "sbet";
+  const std::string trajectory_name = sbet ? "trajectory.sbet" : "trajectory.csv";
+  io::TrajectoryWriter trajectory(options.output_dir + "/" + trajectory_name,
+                                  sbet ? io::TrajectoryFormat::kSbet : io::TrajectoryFormat::kCsv);
+  for (const geo::PoseRecord& r : flight.trajectory) trajectory.Append(r);
+  trajectory.Commit();
+  const double latency_s = geo::At(scenario.truth, geo::Term::kTimeOffset);
+  std::vector<io::Event> events;
+  events.reserve(noisy.problem.observations.size());
+  for (const calib::Observation& o : noisy.problem.observations) {
+    events.push_back({o.time_s - latency_s, o.sighting.gimbal_azimuth_rad, o.sighting.gimbal_pitch_rad,
+                      o.sighting.range_m, noisy.problem.control_points[o.control_point].id, o.route});
+  }
+  io::WriteEvents(options.output_dir + "/events.csv", events);
+  // The noise in these logs, for calibrate --noise: the scenario's gimbal
+  // and laser noise, none on the POS (the trajectory is the true one).
+  geo::SightingNoise noise = scenario.noise;
+  noise.lat_rad = noise.lon_rad = noise.height_m = 0;
+  noise.roll_rad = noise.pitch_rad = noise.yaw_rad = 0;
+  io::WriteFileAtomically(options.output_dir + "/raw_noise.yaml",
+                          "# The noise of events.csv joined with " + trajectory_name +
+                              " (eocal simulate --raw): the\n# scenario's gimbal and laser noise; the "
+                              "trajectory is the true one, without the POS's.\nformat: " +
+                              std::string(io::kNoiseFormat) + "\nnoise: " + io::NoiseYamlMap(noise) + "\n");
+  YAML::Node raw;
+  raw["trajectory"] = trajectory_name;
+  raw["trajectory_rate_hz"] = io::FormatDouble(options.trajectory_rate_hz);
+  raw["trajectory_records"] = flight.trajectory.size();
+  raw["events"] = "events.csv";
+  raw["noise"] = "raw_noise.yaml";
+  raw["event_time"] = "sighting time_s - time_offset_s (the POS state at an event's stamp is the latency's earlier one)";
+  raw["trajectory_noise"] = "none: the true state (the events carry the gimbal's and the laser's noise and outliers)";
+  truth["raw_logs"] = raw;
+  return {trajectory_name, "events.csv", "raw_noise.yaml"};
+}
 
 int RunSimulate(const SimulateOptions& options) {
   const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
@@ -34,7 +87,9 @@ int RunSimulate(const SimulateOptions& options) {
   if (ec || !std::filesystem::is_directory(options.output_dir)) {
     throw InputError(options.output_dir + ": cannot create the output folder: " + ec.message());
   }
-  const calib::SimulatedFlight flight = calib::FlyScenario(scenario, seed);
+  calib::FlightOptions flight_options;
+  if (options.raw) flight_options.trajectory_rate_hz = options.trajectory_rate_hz;
+  const calib::SimulatedFlight flight = calib::FlyScenario(scenario, seed, flight_options);
   // Noise from a stream of its own, so that the same seed gives the same files.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), 0x5eedu};
   std::mt19937_64 rng(seq);
@@ -103,6 +158,8 @@ int RunSimulate(const SimulateOptions& options) {
     node["survey_error_up_m"] = io::FormatDouble(e.z());
     extra["control_points"].push_back(node);
   }
+  std::vector<std::string> raw_files;
+  if (options.raw) raw_files = WriteRawLogs(options, scenario, flight, noisy, extra);
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 
@@ -123,7 +180,16 @@ int RunSimulate(const SimulateOptions& options) {
     std::cout << noisy.outliers.size() << " ranges were replaced by a nearer return (lines in truth.yaml)\n";
   }
   std::cout << "wrote " << dir << "/measurements.csv, " << dir << "/control_points.csv, " << dir
-            << "/truth.yaml\n";
+            << "/truth.yaml";
+  for (const std::string& f : raw_files) std::cout << ", " << dir << "/" << f;
+  std::cout << "\n";
+  if (options.raw) {
+    std::cout << "raw logs: " << flight.trajectory.size() << " trajectory records at "
+              << io::FormatDouble(options.trajectory_rate_hz) << " Hz (the true state, no POS noise) and "
+              << rows.size() << " events; join them with eocal sightings --trajectory " << dir << "/"
+              << raw_files[0] << " --events " << dir << "/events.csv -o M.csv, and calibrate M.csv with --noise "
+              << dir << "/raw_noise.yaml\n";
+  }
   return 0;
 }
 
@@ -143,6 +209,19 @@ Command AddSimulateCommand(CLI::App& app) {
       ->required();
   sub->add_option("--seed", options->seed,
                   "random seed (default: the scenario's); the same seed gives identical files");
+  CLI::Option* raw = sub->add_flag("--raw", options->raw,
+                "also write the raw logs eocal sightings joins: the true POS trajectory (trajectory.csv\n"
+                "or trajectory.sbet, without the POS's noise) and the gimbal and laser events\n"
+                "(events.csv, stamped in the POS's time: time_offset_s before each sighting), and\n"
+                "their noise (raw_noise.yaml: the gimbal's and the laser's)");
+  sub->add_option("--trajectory-format", options->trajectory_format, "with --raw: csv (default) or sbet")
+      ->check(CLI::IsMember({"csv", "sbet"}))
+      ->needs(raw);
+  sub->add_option("--trajectory-rate-hz", options->trajectory_rate_hz,
+                  "with --raw: trajectory records per second (default 50; 20 to 1000, so that the\n"
+                  "records are closer than eocal sightings' default --max-gap-s of 0.1 s)")
+      ->check(CLI::Range(20.0, 1000.0))
+      ->needs(raw);
   return {sub, [options] { return RunSimulate(*options); }};
 }
 

@@ -60,6 +60,17 @@ echo "(truth: range_bias_m 1.8, lever_arm_x_m 0.45, lever_arm_z_m 0.3, time_offs
 echo " the held-out 3-D RMS falls from ~3.2 m with five angles to ~0.87 m, the noise's own)"
 
 echo
+echo "== the same flight from its raw logs: a 50 Hz SBET and the gimbal and laser events =="
+raw="$out/modern_raw"
+"$eocal" simulate "$root/examples/modern_flight.yaml" -o "$raw" --raw --trajectory-format sbet | tail -1
+"$eocal" sightings --trajectory "$raw/trajectory.sbet" --events "$raw/events.csv" -o "$raw/joined.csv"
+"$eocal" calibrate --measurements "$raw/joined.csv" --control-points "$raw/control_points.csv" \
+  --noise "$raw/raw_noise.yaml" --holdout-routes V1,V2 --estimate auto \
+  -o "$out/modern_raw_calibration.yaml" | sed -n '1,/^  time_offset_s/p'
+echo "(truth as above; the simulated POS is exact, so the held-out RMS is the gimbal's"
+echo " and the laser's noise alone)"
+
+echo
 echo "== one surveyed point and twelve tie targets: simulate examples/tie_targets.yaml =="
 "$eocal" simulate "$root/examples/tie_targets.yaml" -o "$out/tie_targets"
 ties=(--measurements "$out/tie_targets/measurements.csv"
@@ -75,5 +86,6 @@ echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
 echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"
 echo "         $out/modern_flight/, $out/modern_five_angles.yaml, $out/modern_calibration.yaml,"
-echo "         $out/modern_report.html; $out/tie_targets/, $out/tie_calibration.yaml,"
+echo "         $out/modern_report.html; $out/modern_raw/, $out/modern_raw_calibration.yaml;"
+echo "         $out/tie_targets/, $out/tie_calibration.yaml,"
 echo "         $out/tie_targets/targets.csv, $out/tie_report.html"
