@@ -65,7 +65,7 @@ ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings,
   plain.loss = Loss::kNone;
   plain.default_prior_sizes = 0;
   plain.num_threads = options.num_threads;
-  Bundle bundle(sightings, SensorConfig{all, values}, plain);
+  Bundle bundle(sightings, SensorConfig{all, values, {}}, plain);
   if (!bundle.failure().empty()) throw std::runtime_error(bundle.failure());
   if (target_offsets.size() == bundle.offsets().size()) bundle.SetOffsets(target_offsets);
   Eigen::MatrixXd s;

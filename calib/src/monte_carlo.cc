@@ -177,7 +177,7 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
 
   // The bound: the noise-free solve set at the truth.
   const CalibrationProblem truth_solve = Select(flight.problem, study.solve_set, study.solve_set.size());
-  SensorConfig at_truth{layout, scenario.truth};
+  SensorConfig at_truth{layout, scenario.truth, {}};
   const Eigen::MatrixXd information = FisherInformation(
       truth_solve,
       SightingCovariances(truth_solve, scenario.noise, WithPaperAngles(options.sensor.values, Vector5d::Zero())),

@@ -55,7 +55,9 @@ TEST(CalibrationFile, ReadsTheContractsExample) {
   EXPECT_EQ(c.format, 1);
   EXPECT_EQ(c.estimated, std::vector<geo::Term>(geo::kPaperAngles.begin(), geo::kPaperAngles.end()));
   for (const geo::TermInfo& t : geo::kTerms) {
-    if (!t.paper_angle) EXPECT_EQ(geo::At(c.values, t.term), 0.0) << t.key;
+    if (!t.paper_angle) {
+      EXPECT_EQ(geo::At(c.values, t.term), 0.0) << t.key;
+    }
   }
 }
 

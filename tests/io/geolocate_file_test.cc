@@ -103,7 +103,7 @@ TEST(GeolocateFile, ManyBatchesComeOutInInputOrderEachRowWithItsOwnColumnsAndCou
   TempDir dir;
   constexpr int kRows = 20000;
   const std::string in = dir.Write("m.csv", ManyRows(kRows));
-  const std::vector<ControlPoint> points = {{"P", {44.95 * std::numbers::pi / 180, 124.58 * std::numbers::pi / 180, 0}}};
+  const std::vector<ControlPoint> points = {{"P", {44.95 * std::numbers::pi / 180, 124.58 * std::numbers::pi / 180, 0}, {}, 0}};
   const geo::Geolocator geolocator;
   const RowUncertainty echo = [&](const geo::Sighting& s) {
     const Eigen::Vector3d target = geolocator.LocateInEcef(s);

@@ -85,7 +85,9 @@ std::string TrajectorySbet(const std::vector<double>& times) {
 std::string EventsCsv(const std::vector<double>& times) {
   std::string text = "note,time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m,target_id\n";
   for (std::size_t i = 0; i < times.size(); ++i) {
-    text += "e" + std::to_string(i) + ",";
+    text += 'e';  // (not "e" + to_string: GCC 12 warns falsely, -Wrestrict)
+    text += std::to_string(i);
+    text += ',';
     AppendDouble(times[i], text);
     text += ",10,45,5000,P\n";
   }
@@ -120,7 +122,8 @@ TEST(WriteSightings, EventsInAnyOrderComeOutInTheirOwnOrderAtTheTrajectorysState
             yaw_rate = out.RequireColumn("yaw_rate_dps");
   for (std::size_t i = 0; i < times.size(); ++i) {
     ASSERT_TRUE(out.Next());
-    ASSERT_EQ(out.field(0), "e" + std::to_string(i));
+    ASSERT_EQ(out.field(0).substr(0, 1), "e");  // (a whole "e" + to_string: GCC 12 warns falsely)
+    ASSERT_EQ(out.field(0).substr(1), std::to_string(i));
     const State x = TrueState(times[i]);
     // At 100 Hz the interpolants are far closer than these (geo/README.md).
     EXPECT_NEAR(out.Number(lat), x.lat_deg, 1e-9);
