@@ -19,6 +19,7 @@ struct SightingsCommandOptions {
   std::string format = "detect";  // csv, sbet or detect
   double max_gap_s = 0.1;
   bool skip_gaps = false;
+  bool sort = false;
 };
 
 int RunSightings(const SightingsCommandOptions& options) {
@@ -29,13 +30,17 @@ int RunSightings(const SightingsCommandOptions& options) {
   if (!(options.max_gap_s > 0)) throw InputError("--max-gap-s " + io::FormatDouble(options.max_gap_s) + ": must be > 0 s");
   o.max_gap_s = options.max_gap_s;
   o.skip_gaps = options.skip_gaps;
+  o.sort_by_time = options.sort;
   const io::SightingsSummary s = io::WriteSightings(options.trajectory_path, options.events_path, options.output_path, o);
   std::cout << "joined " << s.written << " of " << s.events << " events with " << s.records << " trajectory records ("
             << (s.format == io::TrajectoryFormat::kSbet ? "SBET" : "CSV") << ") -> " << options.output_path << "\n";
-  if (s.first_line_back_in_time != 0) {
+  if (s.first_line_back_in_time != 0 && options.sort) {
+    std::cout << "the events were not in time order (" << options.events_path << ":" << s.first_line_back_in_time
+              << " is the first earlier than the line above); --sort wrote the rows in time order\n";
+  } else if (s.first_line_back_in_time != 0) {
     std::cerr << "warning: " << options.events_path << ":" << s.first_line_back_in_time
               << ": the events are not in time order; the rows keep their order, and the other commands refuse a "
-                 "measurements file whose time_s goes backwards: sort the events by time_s first\n";
+                 "measurements file whose time_s goes backwards: --sort writes them in time order\n";
   }
   if (!s.skipped_lines.empty()) {
     std::cerr << "warning: " << s.skipped_lines.size() << " events fall in trajectory gaps longer than "
@@ -73,6 +78,9 @@ Command AddSightingsCommand(CLI::App& app) {
                   "an event between two records further apart than this is in a gap (default 0.1 s)");
   sub->add_flag("--skip-gaps", options->skip_gaps,
                 "leave events in gaps out (counted and listed on standard error) instead of refusing them");
+  sub->add_flag("--sort", options->sort,
+                "write the rows in time order (ties in the events file's order) instead of the events file's,\n"
+                "as the other commands need when the events come unsorted");
   return {sub, [options] { return RunSightings(*options); }};
 }
 

@@ -161,9 +161,10 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t i, std::size_t j) { return events.times_s[i] < events.times_s[j]; });
-  // Events in time order (the usual case) are written as they are joined;
-  // others are kept (96 bytes each) and written in their order at the end.
-  const bool in_order = summary.first_line_back_in_time == 0;
+  // Events in time order (the usual case), or to be written in it, are
+  // written as they are joined; others are kept (96 bytes each) and written
+  // in their order at the end.
+  const bool in_order = summary.first_line_back_in_time == 0 || options.sort_by_time;
   std::vector<std::array<double, 12>> columns(in_order ? 0 : events.size());
   std::vector<bool> skipped(events.size(), false);
   AtomicOutputFile out(output_path);

@@ -62,6 +62,16 @@ TEST(SightingsEndToEnd, JoinsEventsIntoAMeasurementsFileThatGeolocateReads) {
   ASSERT_EQ(u.exit_status, 0) << u.err;
   EXPECT_THAT(u.err, HasSubstr("warning: " + unsorted + ":3: the events are not in time order"));
   EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}).exit_status, 2);
+  // --sort writes them in time order, which geolocate reads.
+  const auto sorted =
+      RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "s_m.csv", "--sort"});
+  ASSERT_EQ(sorted.exit_status, 0) << sorted.err;
+  EXPECT_THAT(sorted.out, HasSubstr("--sort wrote the rows in time order"));
+  EXPECT_EQ(sorted.err, "");
+  io::CsvReader s_m(dir / "s_m.csv");
+  ASSERT_TRUE(s_m.Next());
+  EXPECT_EQ(s_m.field(0), "2.51");
+  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "s_m.csv", "-o", dir / "s_t.csv"}).exit_status, 0);
 }
 
 TEST(SightingsEndToEnd, AnEventInAGapIsExitTwoInOneLineOrWithSkipGapsAWarning) {

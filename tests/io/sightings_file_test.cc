@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
@@ -164,6 +165,45 @@ TEST(WriteSightings, EventsInTimeOrderWrittenAsTheyAreJoinedMatchTheSameEventsIn
   ASSERT_EQ(a.size(), 500u);
   ASSERT_EQ(b.size(), 500u);
   for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[a.size() - 1 - k]) << "event " << k;
+}
+
+TEST(WriteSightings, SortByTimeWritesEachEventsRowInTimeOrderTiesInFileOrder) {
+  TempDir dir;
+  std::vector<double> times = ShuffledEventTimes(300);
+  for (int k = 0; k < 30; ++k) times[10 * k + 5] = times[10 * k];  // 30 ties
+  const std::string trajectory = dir.Write("t.out", TrajectorySbet(RecordTimes()));
+  const std::string events = dir.Write("e.csv", EventsCsv(times));
+  WriteSightings(trajectory, events, dir / "kept.csv");
+  SightingsOptions options;
+  options.sort_by_time = true;
+  const SightingsSummary s = WriteSightings(trajectory, events, dir / "sorted.csv", options);
+  EXPECT_EQ(s.written, 300u);
+  EXPECT_GT(s.first_line_back_in_time, 0u) << "the events still came unsorted";
+  // Each event's joined row, by its note, from the file in the events' order.
+  std::map<std::string, std::string> kept;
+  auto row_of = [](const CsvReader& csv) {
+    std::string row;
+    for (std::size_t k = 1; k < csv.columns().size(); ++k) row.append(csv.field(static_cast<int>(k))).append(",");
+    return row;
+  };
+  CsvReader a(dir / "kept.csv");
+  while (a.Next()) kept[std::string(a.field(0))] = row_of(a);
+  CsvReader b(dir / "sorted.csv");
+  double last_time = -1;
+  int last_index = -1, rows = 0;
+  while (b.Next()) {
+    ++rows;
+    const double t = b.Number(b.RequireColumn("time_s"));
+    const int index = std::stoi(std::string(b.field(0).substr(1)));
+    ASSERT_GE(t, last_time) << "row " << rows;
+    if (t == last_time) {
+      EXPECT_GT(index, last_index) << "a tie out of the events file's order";
+    }
+    EXPECT_EQ(row_of(b), kept[std::string(b.field(0))]) << "event " << index << " joined differently";
+    last_time = t;
+    last_index = index;
+  }
+  EXPECT_EQ(rows, 300);
 }
 
 TEST(WriteSightings, AnSbetAndACsvOfTheSameTrajectoryGiveTheSameSightings) {

@@ -5,7 +5,8 @@
 // optional target_id, route; every column is passed through. The events
 // fit in memory and may come in any order; the trajectory is read once, in
 // order, in a fixed amount of memory. Output: the events' columns, in the
-// events file's row order, then kSightingsColumns at each event's time.
+// events file's row order (or in time order: sort_by_time), then
+// kSightingsColumns at each event's time.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +28,10 @@ struct SightingsOptions {
   double max_gap_s = 0.1;
   /// Leave events in gaps out (counted and listed) instead of refusing them.
   bool skip_gaps = false;
+  /// Write the rows in time order (ties in the events file's order) instead
+  /// of the events file's: what the other commands need of a measurements
+  /// file, when the events come unsorted.
+  bool sort_by_time = false;
 };
 
 struct SightingsSummary {
@@ -36,9 +41,9 @@ struct SightingsSummary {
   TrajectoryFormat format = TrajectoryFormat::kCsv;
   std::vector<std::size_t> skipped_lines;  ///< events file lines left out (in a gap), in file order
   /// The first events line whose time is before the line above's (0: the
-  /// events are in time order). The rows keep the events' order, and a
-  /// measurements file's time_s must not go backwards for the other
-  /// commands: such an output needs sorting first.
+  /// events are in time order). Without sort_by_time the rows keep the
+  /// events' order, and a measurements file's time_s must not go backwards
+  /// for the other commands: such an output needs sorting first.
   std::size_t first_line_back_in_time = 0;
 };
 
