@@ -34,13 +34,12 @@ int RunSightings(const SightingsCommandOptions& options) {
   const io::SightingsSummary s = io::WriteSightings(options.trajectory_path, options.events_path, options.output_path, o);
   std::cout << "joined " << s.written << " of " << s.events << " events with " << s.records << " trajectory records ("
             << (s.format == io::TrajectoryFormat::kSbet ? "SBET" : "CSV") << ") -> " << options.output_path << "\n";
-  if (s.first_line_back_in_time != 0 && options.sort) {
-    std::cout << "the events were not in time order (" << options.events_path << ":" << s.first_line_back_in_time
-              << " is the first earlier than the line above); --sort wrote the rows in time order\n";
-  } else if (s.first_line_back_in_time != 0) {
-    std::cerr << "warning: " << options.events_path << ":" << s.first_line_back_in_time
-              << ": the events are not in time order; the rows keep their order, and the other commands refuse a "
-                 "measurements file whose time_s goes backwards: --sort writes them in time order\n";
+  if (s.first_line_back_in_time != 0) {
+    // Not a warning: every command reads a measurements file in any order.
+    std::cout << "the events are not in time order (" << options.events_path << ":" << s.first_line_back_in_time
+              << " is earlier than the line above); "
+              << (options.sort ? "--sort wrote the rows in time order\n"
+                               : "the rows keep the events' order (--sort writes them in time order)\n");
   }
   if (!s.skipped_lines.empty()) {
     std::cerr << "warning: " << s.skipped_lines.size() << " events fall in trajectory gaps longer than "

@@ -38,6 +38,7 @@ add_library(eocal_calib
   src/model_check.cc
   src/noise_model.cc
   src/fisher_information.cc
+  src/flight_order.cc
   src/flight_plan.cc
   src/flight_simulation.cc
   src/monte_carlo.cc

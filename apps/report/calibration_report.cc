@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "eocal/calib/flight_order.h"
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
@@ -32,15 +33,6 @@ double InFileUnits(geo::Term t, double internal) { return internal / geo::InfoOf
 
 std::string Label(geo::Term t) {
   return std::string(geo::KeyOf(t)) + " (" + std::string(geo::InfoOf(t).unit) + ")";
-}
-
-// The observations of `set` in time order (time_s, then line).
-std::vector<std::size_t> InTimeOrder(const calib::CalibrationProblem& p, std::vector<std::size_t> set) {
-  std::stable_sort(set.begin(), set.end(), [&](std::size_t a, std::size_t b) {
-    const calib::Observation &x = p.observations[a], &y = p.observations[b];
-    return x.time_s != y.time_s ? x.time_s < y.time_s : x.line < y.line;
-  });
-  return set;
 }
 
 calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
@@ -78,7 +70,7 @@ struct Convergence {
 Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
                                const calib::CalibrateOptions& options) {
   Convergence c;
-  const std::vector<std::size_t> ordered = InTimeOrder(p, solve);
+  const std::vector<std::size_t> ordered = calib::InFlightOrder(p, solve);
   const calib::SensorConfig& sensor = options.sensor;
   constexpr int kPoints = 12;
   const bool has_ties = std::any_of(p.control_points.begin(), p.control_points.end(),

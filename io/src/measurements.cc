@@ -111,14 +111,9 @@ bool MeasurementReader::Next(Measurement& m) {
 
   m.target_id.assign(target_id_ ? TrimBlanks(csv_.field(*target_id_)) : std::string_view());
   m.time_s = time_s_ ? csv_.OptionalNumber(*time_s_) : std::nullopt;
-  if (m.time_s) {
-    if (last_time_s_ && *m.time_s < *last_time_s_) {
-      csv_.Fail(*time_s_, "time goes backwards (line " + std::to_string(last_time_line_) + " has " +
-                              FormatDouble(*last_time_s_) + " s)");
-    }
-    last_time_s_ = m.time_s;
-    last_time_line_ = csv_.line_number();
-  }
+  // Any order: files come sorted by target or route, or join two sorties
+  // whose clocks both start at 0. What needs time order sorts within each
+  // route (calib::InFlightOrder).
   ++rows_;
   m.route.assign(route_ ? TrimBlanks(csv_.field(*route_)) : std::string_view());
   m.line = csv_.line_number();

@@ -123,12 +123,18 @@ INSTANTIATE_TEST_SUITE_P(
         Calibration("CalibrationEmpty", " \n", ":1:1: empty file")),
     [](const auto& info) { return std::string(info.param.name); });
 
-TEST(BadInputFiles, TimeGoingBackwardsIsRefused) {
+TEST(BadInputFiles, TimeInAnyOrderIsReadButANonFiniteTimeIsRefused) {
   TempDir dir;
+  // Files come sorted by target or route, or join sorties whose clocks
+  // restart: time going backwards is no error.
   const std::string m = dir.Write("m.csv", "time_s," + kHeader + "10," + kGoodRow + "9.5," + kGoodRow);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(m + ":3:1: column 'time_s' value '9.5': time goes backwards (line 2 has 10 s)"));
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  const std::string nan = dir.Write("nan.csv", "time_s," + kHeader + "10," + kGoodRow + "nan," + kGoodRow);
+  const auto n = RunEocal({"geolocate", "--measurements", nan, "-o", dir / "n.csv"});
+  EXPECT_EQ(n.exit_status, 2);
+  EXPECT_THAT(n.err, HasSubstr(nan + ":3:1: column 'time_s' value 'nan': not a finite number"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "n.csv"));
 }
 
 TEST(BadInputFiles, AnglesThatLookLikeRadiansAreRefusedNotGuessed) {

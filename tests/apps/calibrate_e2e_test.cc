@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "eocal/io/calibration_file.h"
@@ -292,6 +294,69 @@ TEST(CalibrateEndToEnd, TheSameInputsGiveTheSameFileByteForByte) {
     if (run == 0) first = file;
     EXPECT_EQ(file, first) << "run " << run;
   }
+}
+
+}  // namespace
+}  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// The example flight with its rows reversed (so the held-out L4 comes
+// first and every route's time runs backwards), and the range of four
+// solve-set rows shortened by 400 m: a nearer return the robust solve must
+// name by its line in this file.
+TEST(CalibrateEndToEnd, AFileInAnyOrderCalibratesAsTheSortedOneAndNamesItsOwnOutlierLines) {
+  TempDir dir;
+  std::vector<std::string> rows;
+  std::string header;
+  {
+    std::ifstream in(kMeasurements);
+    std::getline(in, header);
+    for (std::string line; std::getline(in, line);) rows.push_back(line);
+  }
+  ASSERT_EQ(rows.size(), 160u);
+  const std::vector<std::string> reversed(rows.rbegin(), rows.rend());
+  // Lines (from 1, header 1) of the rows to corrupt in each file: rows 10,
+  // 50, 70 and 100 of the original are on L1-L3.
+  auto shorten = [](std::string row) {
+    const std::size_t comma = row.rfind(',');
+    const double range = std::stod(row.substr(comma + 1));
+    row.resize(comma + 1);
+    return row.append(std::to_string(range - 400));
+  };
+  std::vector<std::string> sorted_rows = rows, reversed_rows = reversed;
+  std::set<std::size_t> sorted_lines, reversed_lines;
+  for (const std::size_t k : {10u, 50u, 70u, 100u}) {
+    sorted_rows[k] = shorten(sorted_rows[k]);
+    sorted_lines.insert(k + 2);
+    reversed_rows[159 - k] = shorten(reversed_rows[159 - k]);
+    reversed_lines.insert(159 - k + 2);
+  }
+  auto write = [&](const std::string& name, const std::vector<std::string>& body) {
+    std::string text = header;
+    text.push_back('\n');
+    for (const std::string& r : body) text.append(r).push_back('\n');
+    return dir.Write(name, text);
+  };
+  const std::string a = write("sorted.csv", sorted_rows), b = write("reversed.csv", reversed_rows);
+  for (const auto& [input, output] : {std::pair{a, dir / "a.yaml"}, std::pair{b, dir / "b.yaml"}}) {
+    const auto r = RunEocal({"calibrate", "--measurements", input, "--control-points", kControlPoints,
+                             "--holdout-routes", "L4", "-o", output});
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+  const io::CalibrationFile ca = io::ReadCalibrationFile(dir / "a.yaml"), cb = io::ReadCalibrationFile(dir / "b.yaml");
+  for (const geo::Term t : geo::kPaperAngles) {
+    // The same sightings: the same estimate, to the solver's tolerance.
+    EXPECT_NEAR(geo::At(ca.values, t), geo::At(cb.values, t), 1e-9) << geo::KeyOf(t);
+  }
+  auto lines_of = [](const io::CalibrationFile& c) {
+    std::set<std::size_t> lines;
+    for (const io::CalibrationOutlier& o : c.outliers) lines.insert(o.line);
+    return lines;
+  };
+  EXPECT_EQ(lines_of(ca), sorted_lines);
+  EXPECT_EQ(lines_of(cb), reversed_lines);
 }
 
 }  // namespace

@@ -54,15 +54,17 @@ TEST(SightingsEndToEnd, JoinsEventsIntoAMeasurementsFileThatGeolocateReads) {
   EXPECT_NEAR(m.Number(m.RequireColumn("vel_east_mps")), 60 * std::sin(80 * std::numbers::pi / 180), 0.3);
   const auto g = RunEocal({"geolocate", "--measurements", dir / "m.csv", "-o", dir / "targets.csv"});
   EXPECT_EQ(g.exit_status, 0) << g.err;
-  // Events out of time order: their rows keep it, and a warning says that
-  // the other commands need them sorted.
+  // Events out of time order: their rows keep it (every command reads a
+  // file in any order), and the summary says so.
   const std::string unsorted = dir.Write(
       "u.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n15,90,40,5000\n2.51,85,38,4800\n");
   const auto u = RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "u_m.csv"});
   ASSERT_EQ(u.exit_status, 0) << u.err;
-  EXPECT_THAT(u.err, HasSubstr("warning: " + unsorted + ":3: the events are not in time order"));
-  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}).exit_status, 2);
-  // --sort writes them in time order, which geolocate reads.
+  EXPECT_THAT(u.out, HasSubstr("the events are not in time order (" + unsorted +
+                               ":3 is earlier than the line above); the rows keep the events' order"));
+  EXPECT_EQ(u.err, "");
+  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}).exit_status, 0);
+  // --sort writes them in time order.
   const auto sorted =
       RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "s_m.csv", "--sort"});
   ASSERT_EQ(sorted.exit_status, 0) << sorted.err;

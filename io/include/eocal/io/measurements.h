@@ -51,7 +51,7 @@ class MeasurementReader {
   /// empty or unparsable number, NaN or Inf, latitude outside [-90, 90],
   /// longitude outside [-180, 360), range <= 0, roll or pitch beyond +/-90
   /// degrees, yaw or gimbal azimuth beyond +/-360, gimbal pitch beyond
-  /// +/-180, a time_s earlier than the row before's.
+  /// +/-180, a non-finite time_s. Rows may come in any time order.
   bool Next(Measurement& m);
 
   /// After the last row: throws InputError when every angle column stays
@@ -70,8 +70,7 @@ class MeasurementReader {
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
   std::optional<std::array<int, 6>> motion_;  // vel_north, vel_east, vel_down, roll, pitch, yaw rates
-  std::optional<double> last_time_s_;
-  std::size_t last_time_line_ = 0, rows_ = 0;
+  std::size_t rows_ = 0;
   double angle_max_abs_[5] = {0, 0, 0, 0, 0};
   double angle_min_[5] = {0, 0, 0, 0, 0}, angle_max_[5] = {0, 0, 0, 0, 0};
   int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
