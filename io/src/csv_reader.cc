@@ -28,14 +28,7 @@ std::size_t TextColumn(std::string_view line, std::size_t byte_offset) {
 }
 
 // A value quoted for a one-line message, shortened if it is long.
-std::string Quoted(std::string_view value) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string s = "'";
-  s.append(value.substr(0, kMaxShown));
-  if (value.size() > kMaxShown) s.append("...");
-  s.append("'");
-  return s;
-}
+std::string Quoted(std::string_view value) { return QuotedForMessage(value); }
 
 }  // namespace
 
@@ -224,9 +217,8 @@ bool CsvReader::Next() {
 }
 
 double CsvReader::Number(int column) const {
-  if (TrimBlanks(fields_[column]).empty()) Fail(column, "a number is required");
   const std::optional<double> value = ParseFiniteDouble(fields_[column]);
-  if (!value) Fail(column, "not a finite number");
+  if (!value) Fail(column, WhyNotAFiniteNumber(fields_[column]));
   return *value;
 }
 

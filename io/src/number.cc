@@ -20,6 +20,18 @@ std::optional<double> ParseFiniteDouble(std::string_view text) {
   return value;
 }
 
+std::string_view WhyNotAFiniteNumber(std::string_view text) {
+  text = TrimBlanks(text);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double value = 0;
+  const char* const end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ptr != end || text.empty()) return "a number is required";
+  if (ec == std::errc::result_out_of_range) return "beyond the range of a double";
+  if (ec != std::errc()) return "a number is required";
+  return "not a finite number";
+}
+
 void AppendDouble(double x, std::string& out) {
   char buffer[32];  // the longest shortest-form double is 24 characters
   const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);

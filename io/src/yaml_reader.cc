@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "eocal/geo/input_error.h"
+#include "eocal/io/text.h"
 #include "eocal/geo/units.h"
 #include "eocal/io/number.h"
 
@@ -23,13 +24,7 @@ std::string ShortValue(const YAML::Node& node) {
   if (!node.IsScalar()) {
     return node.IsMap() ? "a mapping" : node.IsSequence() ? "a list" : "nothing";
   }
-  constexpr std::size_t kMaxShown = 40;
-  const std::string& value = node.Scalar();
-  std::string s(1, '\'');
-  s.append(value, 0, kMaxShown);
-  if (value.size() > kMaxShown) s.append("...");
-  s.push_back('\'');
-  return s;
+  return QuotedForMessage(node.Scalar());
 }
 
 }  // namespace
@@ -67,13 +62,13 @@ void YamlFile::RequireFormat(std::string_view expected) const {
     const std::optional<double> theirs = ParseFiniteDouble(std::string_view(value).substr(kind.size() + 1));
     const std::optional<double> ours = ParseFiniteDouble(expected.substr(kind.size() + 1));
     if (theirs && ours && *theirs > *ours) {
-      Fail(format, "key 'format' value '" + value + "': a newer format than this eocal reads ('" +
+      Fail(format, "key 'format' value " + QuotedForMessage(value) + ": a newer format than this eocal reads ('" +
                        std::string(expected) + "'); use a newer eocal");
     }
-    Fail(format, "key 'format' value '" + value + "': unknown format version; this eocal reads '" +
+    Fail(format, "key 'format' value " + QuotedForMessage(value) + ": unknown format version; this eocal reads '" +
                      std::string(expected) + "'");
   }
-  Fail(format, "key 'format' value '" + value + "': not a " + std::string(kind) +
+  Fail(format, "key 'format' value " + QuotedForMessage(value) + ": not a " + std::string(kind) +
                    " file (expected '" + std::string(expected) + "')");
 }
 
@@ -91,13 +86,13 @@ int YamlFile::RequireFormatVersion(std::string_view kind, int newest) const {
     }
     const std::optional<double> theirs = ParseFiniteDouble(version);
     if (theirs && *theirs > newest) {
-      Fail(format, "key 'format' value '" + value + "': a newer format than this eocal reads ('" +
+      Fail(format, "key 'format' value " + QuotedForMessage(value) + ": a newer format than this eocal reads ('" +
                        newest_format + "'); use a newer eocal");
     }
-    Fail(format, "key 'format' value '" + value + "': unknown format version; this eocal reads '" +
+    Fail(format, "key 'format' value " + QuotedForMessage(value) + ": unknown format version; this eocal reads '" +
                      std::string(kind) + "/1' to '" + newest_format + "'");
   }
-  Fail(format, "key 'format' value '" + value + "': not a " + std::string(kind) + " file (expected '" +
+  Fail(format, "key 'format' value " + QuotedForMessage(value) + ": not a " + std::string(kind) + " file (expected '" +
                    newest_format + "')");
 }
 

@@ -80,7 +80,11 @@ INSTANTIATE_TEST_SUITE_P(
     Geolocate, BadInput,
     ::testing::Values(
         Measurements("UnparsableNumber", "P1,44.95,124.58,3155,1,2,north,45,30,5000\n",
-                     ":3:26: column 'yaw_deg' value 'north': not a finite number"),
+                     ":3:26: column 'yaw_deg' value 'north': a number is required"),
+        Measurements("NotPrintable", "P1,44.95,124.58,3155,1,2,9\x95" "0,45,30,5000\n",
+                     ":3:26: column 'yaw_deg' value '9\\x950': a number is required"),
+        Measurements("BeyondADouble", "P1,44.95,124.58,3155,1,2,90,45,30,1e400\n",
+                     ":3:35: column 'range_m' value '1e400': beyond the range of a double"),
         Measurements("EmptyNumber", "P1,44.95,124.58,3155,1,2,90,45,,5000\n",
                      ":3:32: column 'gimbal_pitch_deg' value '': a number is required"),
         Measurements("NaN", "P1,NaN,124.58,3155,1,2,90,45,30,5000\n",

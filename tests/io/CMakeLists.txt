@@ -9,6 +9,7 @@ eocal_add_test(NAME io/geolocate_file_test SOURCES geolocate_file_test.cc LIBS $
 eocal_add_test(NAME io/scenario_file_test SOURCES scenario_file_test.cc LIBS ${io_test_libs})
 eocal_add_test(NAME io/prior_file_test SOURCES prior_file_test.cc LIBS ${io_test_libs})
 eocal_add_test(NAME io/sightings_file_test SOURCES sightings_file_test.cc LIBS ${io_test_libs})
+eocal_add_test(NAME io/text_test SOURCES text_test.cc LIBS ${io_test_libs})
 eocal_add_test(NAME io/trajectory_file_test SOURCES trajectory_file_test.cc LIBS ${io_test_libs})
 foreach(t number csv_reader measurements control_points calibration_file atomic_file geolocate_file scenario_file prior_file sightings_file trajectory_file)
   target_include_directories(io_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

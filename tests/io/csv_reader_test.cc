@@ -98,7 +98,7 @@ TEST(CsvReader, BadNumberNamesLineColumnAndValue) {
   CsvReader csv(p);
   ASSERT_TRUE(csv.Next());
   EXPECT_EQ(InputErrorOf([&] { csv.Number(2); }),
-            p + ":2:5: column 'c' value 'x7': not a finite number");
+            p + ":2:5: column 'c' value 'x7': a number is required");
 }
 
 TEST(CsvReader, ColumnsCountCharactersNotBytes) {

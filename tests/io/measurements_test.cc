@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"EmptyNumber", "P3,44.95,124.58,,1,2,90,45,30,5000\n",
                  ":3:17: column 'height_m' value '': a number is required"},
         BadValue{"Unparsable", "P3,44.95,124.58,3155,1,2,east,45,30,5000\n",
-                 ":3:26: column 'yaw_deg' value 'east': not a finite number"},
+                 ":3:26: column 'yaw_deg' value 'east': a number is required"},
         BadValue{"NaN", "P3,44.95,124.58,3155,nan,2,90,45,30,5000\n",
                  ":3:22: column 'roll_deg' value 'nan': not a finite number"},
         BadValue{"Inf", "P3,44.95,124.58,3155,1,2,90,45,30,inf\n",

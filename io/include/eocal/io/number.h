@@ -13,6 +13,11 @@ namespace eocal::io {
 /// "nan", "inf", a value that overflows) gives nullopt.
 std::optional<double> ParseFiniteDouble(std::string_view text);
 
+/// Why ParseFiniteDouble refuses `text`: "a number is required" (empty, or
+/// text that is not a number), "not a finite number" (nan, inf) or "beyond
+/// the range of a double" (1e400).
+std::string_view WhyNotAFiniteNumber(std::string_view text);
+
 /// The shortest decimal text that std::from_chars reads back as exactly `x`.
 std::string FormatDouble(double x);
 
