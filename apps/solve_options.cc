@@ -21,12 +21,14 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
                   "linear (the paper's), nonlinear (Ceres, exact rotations) or both; with both "
                   "the file carries the nonlinear estimate and the linear one under 'linear'")
       ->transform(CLI::CheckedTransformer(methods))
-      ->default_str("both");
+      ->default_str("both")
+      ->option_text("{linear,nonlinear,both}=both");  // not CLI11's map of the enum
   const std::map<std::string, calib::Loss> losses = {
       {"none", calib::Loss::kNone}, {"huber", calib::Loss::kHuber}, {"cauchy", calib::Loss::kCauchy}};
   sub->add_option("--loss", options.loss, "robust loss of the nonlinear solve: none, huber or cauchy")
       ->transform(CLI::CheckedTransformer(losses))
-      ->default_str("huber");
+      ->default_str("huber")
+      ->option_text("{none,huber,cauchy}=huber");
   sub->add_option("--loss-scale", options.loss_scale,
                   "robust loss scale, on the whitened residual's norm (standard deviations)")
       ->check(CLI::PositiveNumber)

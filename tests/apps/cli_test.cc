@@ -25,6 +25,24 @@ TEST(Cli, EverySubCommandHasItsOwnHelp) {
   EXPECT_THAT(r.out, HasSubstr("--output"));
 }
 
+TEST(Cli, EnumeratedOptionsShowTheirWordsAndDefaultNotCli11sMap) {
+  // Every sub-command's help: no "ENUM:value in {both->2,...} OR {2,0,1}".
+  for (const char* command : {"calibrate", "report", "geolocate", "locate", "sightings", "simulate", "montecarlo",
+                              "plan", "validate", "compare"}) {
+    const auto r = RunEocal({command, "--help"});
+    EXPECT_EQ(r.exit_status, 0) << command;
+    EXPECT_THAT(r.out, ::testing::Not(HasSubstr("->"))) << command;
+    EXPECT_THAT(r.out, ::testing::Not(HasSubstr("ENUM"))) << command;
+  }
+  const auto calibrate = RunEocal({"calibrate", "--help"});
+  EXPECT_THAT(calibrate.out, HasSubstr("--method {linear,nonlinear,both}=both"));
+  EXPECT_THAT(calibrate.out, HasSubstr("--loss {none,huber,cauchy}=huber"));
+  // And the words still work.
+  EXPECT_THAT(RunEocal({"calibrate", "--method", "quadratic", "--measurements", "m.csv", "--control-points", "g.csv",
+                        "-o", "c.yaml"}).err,
+              HasSubstr("--method"));
+}
+
 TEST(Cli, VersionPrintsTheProjectVersion) {
   const auto r = RunEocal({"--version"});
   EXPECT_EQ(r.exit_status, 0);
