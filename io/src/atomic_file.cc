@@ -4,10 +4,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <cerrno>
+#include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -27,6 +32,44 @@ mode_t DefaultFileMode() {
   return 0666 & ~mask;
 }
 
+// A named temporary's prefix: ".NAME.eocal-", then the writing process's
+// id, '-' and a random part, so that a later run can tell whose it is.
+std::string TemporaryPrefix(const std::string& path) {
+  std::string prefix(1, '.');  // (not "." + name: GCC 12 warns falsely, -Wrestrict)
+  prefix.append(std::filesystem::path(path).filename().string()).append(".eocal-");
+  return prefix;
+}
+
+// Removes the named temporaries of `path` left by processes that no longer
+// exist (killed while writing, where the unnamed file of O_TMPFILE was not
+// available, or in the instant between naming and renaming). A live
+// process's, or one eocal cannot signal (another user's), is kept.
+void RemoveStaleTemporaries(const std::string& path) {
+  const std::string prefix = TemporaryPrefix(path);
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(Folder(path), ec)) {
+    const std::string file = entry.path().filename().string();
+    if (!file.starts_with(prefix)) continue;
+    const char* digits = file.data() + prefix.size();
+    const char* end = file.data() + file.size();
+    long pid = 0;
+    const auto [after, error] = std::from_chars(digits, end, pid);
+    if (error != std::errc() || after == end || *after != '-' || pid <= 0) continue;
+    if (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove(entry.path(), ignored);
+    }
+  }
+}
+
+// A fresh name for a temporary of `path` in its folder.
+std::string TemporaryName(const std::string& path) {
+  static thread_local std::mt19937_64 rng(std::random_device{}());
+  char suffix[24];
+  std::snprintf(suffix, sizeof suffix, "%012llx", static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
+  return Folder(path) + "/" + TemporaryPrefix(path) + std::to_string(getpid()) + "-" + suffix;
+}
+
 }  // namespace
 
 AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
@@ -35,22 +78,37 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
   if (std::filesystem::is_directory(path_, ec)) {
     throw InputError(path_ + ": is a folder; the output must be a file");
   }
-  const std::string name = std::filesystem::path(path_).filename().string();
-  std::string pattern = Folder(path_) + "/." + name + ".tmp.XXXXXX";
-  std::vector<char> buffer(pattern.begin(), pattern.end());
-  buffer.push_back('\0');
-  const int fd = mkstemp(buffer.data());
-  if (fd < 0) {
-    throw InputError(path_ + ": cannot create output in folder '" + Folder(path_) +
-                     "': " + std::strerror(errno));
+  RemoveStaleTemporaries(path_);
+  // Linux: an unnamed file in the destination's folder, named only at
+  // Commit. A run killed before then leaves nothing behind.
+  int fd = open(Folder(path_).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  if (fd >= 0) {
+    proc_fd_path_ = "/proc/self/fd/" + std::to_string(fd);
+    if (access(proc_fd_path_.c_str(), F_OK) != 0) {  // no /proc: it could not be named
+      close(fd);
+      fd = -1;
+      proc_fd_path_.clear();
+    }
   }
-  temp_path_ = buffer.data();
-  fchmod(fd, DefaultFileMode());  // mkstemp makes 0600; an output is an ordinary file
+  if (fd < 0) {
+    // Elsewhere a named temporary, which a later run removes if this one
+    // is killed (RemoveStaleTemporaries).
+    std::string pattern = TemporaryName(path_) + "XXXXXX";
+    std::vector<char> buffer(pattern.begin(), pattern.end());
+    buffer.push_back('\0');
+    fd = mkstemp(buffer.data());
+    if (fd < 0) {
+      throw InputError(path_ + ": cannot create output in folder '" + Folder(path_) +
+                       "': " + std::strerror(errno));
+    }
+    temp_path_ = buffer.data();
+    fchmod(fd, DefaultFileMode());  // mkstemp makes 0600; an output is an ordinary file
+  }
   file_ = fdopen(fd, "wb");
   if (file_ == nullptr) {
     const int error = errno;
     close(fd);
-    unlink(temp_path_.c_str());
+    if (!temp_path_.empty()) unlink(temp_path_.c_str());
     throw std::runtime_error(path_ + ": cannot open output: " + std::strerror(error));
   }
   // glibc ignores the size unless it is given the buffer.
@@ -76,10 +134,25 @@ void AtomicOutputFile::Commit() {
   file_ = nullptr;
   const bool flushed = std::fflush(f) == 0 && fsync(fileno(f)) == 0;
   const int error = errno;
+  if (flushed && !proc_fd_path_.empty()) {
+    // Name the unnamed file (linkat never replaces a file), then rename
+    // that name over the destination, atomically.
+    for (int attempt = 0; attempt < 100 && temp_path_.empty(); ++attempt) {
+      const std::string name = TemporaryName(path_);
+      if (linkat(AT_FDCWD, proc_fd_path_.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+        temp_path_ = name;
+      } else if (errno != EEXIST) {
+        const int link_error = errno;
+        std::fclose(f);
+        throw std::runtime_error(path_ + ": cannot name the finished output: " + std::strerror(link_error));
+      }
+    }
+  }
   const bool closed = std::fclose(f) == 0;
   if (!flushed || !closed) {
     throw std::runtime_error(path_ + ": write failed: " + std::strerror(flushed ? errno : error));
   }
+  if (temp_path_.empty()) throw std::runtime_error(path_ + ": cannot name the finished output");
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     throw std::runtime_error(
         path_ + ": cannot move the finished output into place: " + std::strerror(errno));

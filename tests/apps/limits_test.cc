@@ -2,17 +2,20 @@
 // memory and time; never a crash, a hang or a half-written file.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <random>
 #include <thread>
+#include <vector>
 
 #include "testing/run_program.h"
 
@@ -121,10 +124,27 @@ TEST(Limits, TenMillionRowsStreamInBoundedMemory) {
   EXPECT_GT(std::filesystem::file_size(dir / "t.csv"), std::filesystem::file_size(m));
 }
 
-TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOne) {
+// The size of the largest file `pid` has open for writing in `folder`,
+// named or not (an O_TMPFILE file shows in /proc as "folder/#inode
+// (deleted)"; stat through the fd link reaches it either way).
+std::uintmax_t LargestOutputOf(pid_t pid, const std::string& folder, const std::string& input) {
+  std::uintmax_t largest = 0;
+  std::error_code ec;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    std::error_code link_error;
+    const std::string target = std::filesystem::read_symlink(fd.path(), link_error).string();
+    if (link_error || !target.starts_with(folder + "/") || target == input) continue;
+    struct stat st;
+    if (stat(fd.path().c_str(), &st) == 0) largest = std::max<std::uintmax_t>(largest, st.st_size);
+  }
+  return largest;
+}
+
+TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOneAndNoLitter) {
   TempDir dir;
   const std::string m = WriteRows(dir, "m.csv", 3'000'000);
   const std::string out = dir.Write("t.csv", "yesterday's targets\n");
+  const std::string folder = std::filesystem::canonical(dir.path()).string();
   const pid_t pid = fork();
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
@@ -134,12 +154,10 @@ TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOne) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until the run is writing its temporary file, then SIGKILL it.
+  // Wait until the run has written a megabyte of its output, then SIGKILL it.
   bool writing = false;
   for (int i = 0; i < 3000 && !writing; ++i) {
-    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-      if (e.path().filename().string().starts_with(".t.csv.tmp.") && e.file_size() > 1'000'000) writing = true;
-    }
+    writing = LargestOutputOf(pid, folder, folder + "/m.csv") > 1'000'000;
     if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   kill(pid, SIGKILL);
@@ -148,11 +166,22 @@ TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOne) {
   ASSERT_TRUE(writing) << "the run never started writing";
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
+  // Nothing beside the input and the old output: the temporary was unnamed.
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files.push_back(e.path().filename());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"m.csv", "t.csv"}));
   // The next run replaces it whole.
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", out});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const std::string text = ReadFile(out);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3'000'001);
+  // And leaves nothing either (where a killed run's temporary is named, the
+  // next write to the output removes it).
+  files.clear();
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files.push_back(e.path().filename());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"m.csv", "t.csv"}));
 }
 
 }  // namespace

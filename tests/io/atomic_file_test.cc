@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -55,6 +56,21 @@ TEST(AtomicOutputFile, CommitReplacesTheFileWithAnOrdinaryReadableOne) {
   struct stat st;
   ASSERT_EQ(stat(p.c_str(), &st), 0);
   EXPECT_TRUE(st.st_mode & S_IRGRP) << "mkstemp's 0600 must not leak into outputs";
+}
+
+TEST(AtomicOutputFile, AStaleTemporaryOfAProcessThatIsGoneIsRemovedByTheNextWriteAndALiveOnesIsKept) {
+  // What a run killed while writing leaves where O_TMPFILE is not
+  // available: ".NAME.eocal-PID-RANDOM". PID 999999999 is past Linux's
+  // largest (4194304); this process is alive.
+  TempDir dir;
+  const std::string stale = dir.Write(".out.csv.eocal-999999999-0123456789ab", "half");
+  const std::string live = dir.Write(".out.csv.eocal-" + std::to_string(getpid()) + "-0123456789ab", "half");
+  const std::string other = dir.Write(".other.csv.eocal-999999999-0123456789ab", "half");
+  WriteFileAtomically(dir / "out.csv", "new\n");
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_TRUE(std::filesystem::exists(live)) << "a live process may still be writing it";
+  EXPECT_TRUE(std::filesystem::exists(other)) << "another output's";
+  EXPECT_EQ(ReadFile(dir / "out.csv"), "new\n");
 }
 
 TEST(AtomicOutputFile, MissingFolderIsAnInputError) {

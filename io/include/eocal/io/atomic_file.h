@@ -3,7 +3,11 @@
 // Every output goes to a temporary file in the destination's folder, is
 // flushed to disk, and is renamed over the destination only when complete:
 // a crash, a full disk or an error half-way leaves the previous file (or no
-// file) in place, never a truncated one.
+// file) in place, never a truncated one. On Linux the temporary is an
+// unnamed file (O_TMPFILE), named by linkat at Commit: a run killed while
+// writing leaves nothing behind. Where that is not available it is a named
+// ".NAME.eocal-PID-..." file, and the next output to the same path removes
+// those of processes that no longer exist.
 #pragma once
 
 #include <cstdio>
@@ -36,7 +40,8 @@ class AtomicOutputFile {
 
  private:
   std::string path_;
-  std::string temp_path_;
+  std::string temp_path_;      // the named temporary (none yet with O_TMPFILE)
+  std::string proc_fd_path_;   // O_TMPFILE: /proc/self/fd/N, through which it is named
   static constexpr std::size_t kBufferBytes = 1 << 20;
   std::unique_ptr<char[]> buffer_;  // outlives file_: declared before it
   std::FILE* file_ = nullptr;
