@@ -95,6 +95,8 @@ INSTANTIATE_TEST_SUITE_P(
                      ":3:4: column 'lat_deg' value '-90.01': latitude outside [-90, 90] degrees"),
         Measurements("LongitudeOutOfRange", "P1,44.95,360.5,3155,1,2,90,45,30,5000\n",
                      ":3:10: column 'lon_deg' value '360.5': longitude outside [-180, 360)"),
+        Measurements("GimbalAzimuthBeyondATurn", "P1,44.95,124.58,3155,1,2,90,360.5,30,5000\n",
+                     ":3:29: column 'gimbal_azimuth_deg' value '360.5': gimbal azimuth beyond +/-360 degrees"),
         Measurements("RangeNotPositive", "P1,44.95,124.58,3155,1,2,90,45,30,0\n",
                      ":3:35: column 'range_m' value '0': range must be > 0 metres"),
         Measurements("WrongFieldCount", "P1,44.95,124.58\n",

@@ -59,8 +59,10 @@ TEST(Breakdown, RobustSolvesStayWithinThreeSigmaWithThirtyPercentCorrupted) {
 }
 
 TEST(Breakdown, FractionAtWhichEachEstimatorBreaksDown) {
-  // Recorded as test properties (--gtest_output=json), and asserted where the
-  // README makes a claim: both robust losses hold to 50 % of either kind.
+  // Recorded as test properties (--gtest_output=json), and asserted as the
+  // README quotes them: both robust losses hold to 50 % of either kind, and
+  // plain least squares breaks at 10 % of wrong-point sightings and 40 % of
+  // short ranges.
   for (const Corruption kind : {Corruption::kShortRange, Corruption::kWrongPoint}) {
     for (const Loss loss : {Loss::kNone, Loss::kHuber, Loss::kCauchy}) {
       double breaks_at = 0;  // 0: holds to 50 %
@@ -73,9 +75,8 @@ TEST(Breakdown, FractionAtWhichEachEstimatorBreaksDown) {
       const std::string name = std::string(kind == Corruption::kShortRange ? "short_range_" : "wrong_point_") +
                                LossName(loss);
       RecordProperty(name, std::to_string(breaks_at));
-      if (loss != Loss::kNone) {
-        EXPECT_EQ(breaks_at, 0.0) << name;
-      }
+      const double quoted = loss != Loss::kNone ? 0.0 : kind == Corruption::kWrongPoint ? 0.1 : 0.4;
+      EXPECT_EQ(breaks_at, quoted) << name;
     }
   }
 }

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include "calib/synthetic.h"
 #include "eocal/geo/input_error.h"
 #include <limits>
@@ -45,40 +47,52 @@ TEST_F(Calibrate, WellPosedFlightRecoversTheErrorsWithinThreeSigmaBothWays) {
   // Even with 30 degree banks, yaw about the vertical and azimuth about the
   // body's z axis differ only through the tilt, so that pair is the one
   // weakly separated (as the paper's section 4 found); nothing else warns.
-  for (const std::string& w : r.warnings) {
-    EXPECT_THAT(w, HasSubstr("pos_yaw and gimbal_azimuth"));
-  }
+  ASSERT_EQ(r.warnings.size(), 1u) << ::testing::PrintToString(r.warnings);
+  EXPECT_THAT(r.warnings[0], HasSubstr("pos_yaw and gimbal_azimuth"));
   EXPECT_LT(r.nonlinear->fit_after.rms_m, r.fit_before.rms_m);
 }
 
-TEST_F(Calibrate, ReportedSigmaMatchesTheSpreadOverFiftyNoiseDraws) {
-  // The sample std of 50 draws has a relative standard error of
-  // 1/sqrt(2 * 49) = 10 %: 30 % is three of those.
-  constexpr int kDraws = 50;
-  constexpr double kTolerance = 0.30;
+TEST_F(Calibrate, ReportedCovarianceMatchesTheSpreadOverFourHundredNoiseDraws) {
+  // Two checks over 400 draws, each able to see a covariance 20 % off:
+  // - each angle's reported sigma against the sample std: the ratio's
+  //   relative standard error is 1/sqrt(2 * 399) = 3.5 %, and 4 of those,
+  //   14 %, is the band;
+  // - the whole covariance: (estimate - truth)' C^-1 (estimate - truth) has
+  //   mean 5 (the dof) and std sqrt(2 * 5) per draw, so its mean over 400
+  //   draws has std 0.158: 4 of those, [4.37, 5.63]. A covariance scaled
+  //   by 0.6 gives 8.3, by 1.4 gives 3.6; a bias adds its own share.
+  constexpr int kDraws = 400;
+  constexpr double kSigmaBand = 4 / std::sqrt(2.0 * (kDraws - 1));
+  const double chi2_band = 4 * std::sqrt(2.0 * 5 / kDraws);
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame_, 20);
-  std::vector<Eigen::VectorXd> linear, nonlinear;
-  Eigen::VectorXd reported_linear = Eigen::VectorXd::Zero(5), reported_nonlinear = Eigen::VectorXd::Zero(5);
-  for (int draw = 0; draw < kDraws; ++draw) {
-    const CalibrationResult r =
-        calib::Calibrate(testing::MakeProblem(cp_, poses, truth_, noise_, 1000 + draw), {});
-    linear.push_back(testing::Angles(r.linear->values));
-    nonlinear.push_back(testing::Angles(r.nonlinear->values));
-    reported_linear += r.linear->covariance.diagonal().cwiseSqrt() / kDraws;
-    reported_nonlinear += r.nonlinear->covariance.diagonal().cwiseSqrt() / kDraws;
-  }
-  auto spread = [&](const std::vector<Eigen::VectorXd>& xs) {
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(5), var = Eigen::VectorXd::Zero(5);
-    for (const auto& x : xs) mean += x / kDraws;
-    for (const auto& x : xs) var += (x - mean).cwiseAbs2() / (kDraws - 1);
-    return Eigen::VectorXd(var.cwiseSqrt());
+  CalibrateOptions options;
+  options.check_model = false;  // not what this measures, and the slow part
+  const Eigen::VectorXd truth = testing::Angles(truth_);
+  struct Tally {
+    std::vector<Eigen::VectorXd> estimates;
+    Eigen::VectorXd reported = Eigen::VectorXd::Zero(5);
+    double chi2 = 0;
+  } linear, nonlinear;
+  auto add = [&](Tally& t, const EstimateReport& r) {
+    const Eigen::VectorXd x = testing::Angles(r.values);
+    t.estimates.push_back(x);
+    t.reported += r.covariance.diagonal().cwiseSqrt() / kDraws;
+    t.chi2 += (x - truth).dot(r.covariance.ldlt().solve(x - truth)) / kDraws;
   };
-  const Eigen::VectorXd spread_linear = spread(linear), spread_nonlinear = spread(nonlinear);
-  for (int k = 0; k < 5; ++k) {
-    EXPECT_NEAR(reported_nonlinear[k] / spread_nonlinear[k], 1.0, kTolerance)
-        << "nonlinear " << geo::KeyOf(geo::kPaperAngles[k]);
-    EXPECT_NEAR(reported_linear[k] / spread_linear[k], 1.0, kTolerance)
-        << "linear " << geo::KeyOf(geo::kPaperAngles[k]);
+  for (int draw = 0; draw < kDraws; ++draw) {
+    const CalibrationResult r = calib::Calibrate(testing::MakeProblem(cp_, poses, truth_, noise_, 1000 + draw), options);
+    ASSERT_TRUE(r.linear && r.nonlinear) << "draw " << draw;
+    add(linear, *r.linear);
+    add(nonlinear, *r.nonlinear);
+  }
+  for (const auto& [name, t] : {std::pair{"linear", &linear}, std::pair{"nonlinear", &nonlinear}}) {
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(5), var = Eigen::VectorXd::Zero(5);
+    for (const auto& x : t->estimates) mean += x / kDraws;
+    for (const auto& x : t->estimates) var += (x - mean).cwiseAbs2() / (kDraws - 1);
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_NEAR(t->reported[k] / std::sqrt(var[k]), 1.0, kSigmaBand) << name << " " << geo::KeyOf(geo::kPaperAngles[k]);
+    }
+    EXPECT_NEAR(t->chi2, 5.0, chi2_band) << name << ": mean whitened chi-square of estimate minus truth";
   }
 }
 

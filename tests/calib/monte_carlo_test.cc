@@ -39,10 +39,13 @@ TEST_F(PaperFlightMonteCarlo, NonlinearRmseIsWithinFifteenPercentOfTheCramerRaoB
   }
 }
 
-TEST_F(PaperFlightMonteCarlo, PlansPredictedStdAgreesWithTheMonteCarloRmse) {
+TEST_F(PaperFlightMonteCarlo, PlansPredictedStdIsTheMonteCarlosCramerRaoBound) {
+  // One computation (the Fisher information of the noise-free solve set at
+  // the truth): the bound the RMSE is held to above, to rounding.
   const PlanSummary plan = PlanFlight(*scenario_, scenario_->seed);
+  ASSERT_EQ(plan.layout.size(), summary_->layout.size());
   for (int k = 0; k < plan.layout.size(); ++k) {
-    EXPECT_NEAR(summary_->nonlinear.rmse[k] / plan.predicted_std[k], 1.0, 0.20)
+    EXPECT_NEAR(plan.predicted_std[k], summary_->crlb_std[k], 1e-12 * summary_->crlb_std[k])
         << geo::KeyOf(plan.layout.term(k));
   }
   // The level lines leave pos_yaw and gimbal_azimuth poorly separated, and plan says so.
@@ -59,6 +62,28 @@ TEST_F(PaperFlightMonteCarlo, CorrectionReducesTheValidationErrorAndConvergenceI
   for (int k = 0; k < m.layout.size(); ++k) {
     EXPECT_LT(m.convergence_rmse.back()[k], m.convergence_rmse.front()[k]);
   }
+}
+
+TEST(MonteCarlo, WithAFifthOfTheRangesShortTheHuberTrialsHoldTheBoundAndThePlainOnesDoNot) {
+  // The paper's flight with a fifth of the ranges 200-800 m short. The
+  // Huber trials (with their iterated rejection) lose only the outliers'
+  // information: RMSE within 1 / sqrt(0.8) = 1.12 of the clean bound, plus
+  // 3 sampling errors of 100 trials' RMSE (7 % each): 1.35. The plain
+  // trials are pulled by the short ranges, 4 times the bound on pos_yaw and
+  // gimbal_azimuth (measured): beyond 3 on some angle, or the test would
+  // say nothing. Huber trials run with no loss fail the first bound.
+  geo::Scenario s = io::ReadScenarioFile(kExamples + "paper_flight.yaml");
+  s.outliers.fraction = 0.2;
+  MonteCarloOptions options;
+  options.trials = 100;
+  options.seed = s.seed;
+  const MonteCarloSummary m = RunMonteCarlo(s, options);
+  double worst_plain = 0;
+  for (int k = 0; k < m.layout.size(); ++k) {
+    EXPECT_LT(m.nonlinear_huber.rmse[k], 1.35 * m.crlb_std[k]) << geo::KeyOf(m.layout.term(k));
+    worst_plain = std::max(worst_plain, m.nonlinear.rmse[k] / m.crlb_std[k]);
+  }
+  EXPECT_GT(worst_plain, 3.0);
 }
 
 TEST(MonteCarlo, ResultsDoNotDependOnTheNumberOfThreads) {

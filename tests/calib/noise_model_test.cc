@@ -36,5 +36,43 @@ TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
   }
 }
 
+TEST(TargetCovarianceInEnu, EveryElementMatchesTheSpreadWhereNorthAndEastDiffer) {
+  // The paper's point is at 33.98 deg, where Table 1's 0.0001 deg of
+  // latitude and 0.00012 deg of longitude are nearly the same metres, so
+  // the diagonal cannot tell north from east there. At 60 deg N with a POS
+  // of 0.0001 deg latitude (11.1 m) and 0.0003 deg longitude (16.7 m), a
+  // banked, yawed pose (so the angles' errors fill the off-diagonal too),
+  // every element of the propagated 3 x 3 covariance is held to the sample
+  // covariance of 40000 draws within 4 of its standard errors,
+  // sqrt((S_ii S_jj + S_ij^2) / N).
+  const ControlPoint cp{"P", {60 * geo::kRadPerDeg, 10 * geo::kRadPerDeg, 200}, 0.0};
+  const geo::EnuFrame frame(cp.position);
+  const geo::SensorVector truth = testing::PaperTable1Errors();
+  const geo::Sighting s = SightingOf(testing::PoseAt(frame, 3000, -1000, 3000, 20, 2, 40),
+                                     frame.origin_in_ecef_m(), truth);
+  geo::SightingNoise noise;
+  noise.lat_rad = 0.0001 * geo::kRadPerDeg;
+  noise.lon_rad = 0.0003 * geo::kRadPerDeg;
+  const Eigen::Matrix3d predicted = TargetCovarianceInEnu(s, frame, truth, noise);
+  ASSERT_GT(std::abs(predicted(0, 0) - predicted(1, 1)), 0.2 * predicted(1, 1)) << "east and north must differ";
+  const geo::Geolocator geolocator(truth);
+  std::mt19937_64 rng(19);
+  constexpr int kDraws = 40000;
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < kDraws; ++i) {
+    geo::Sighting noisy = s;
+    AddNoise(noise, rng, noisy);
+    const Eigen::Vector3d e = frame.EnuFromEcef(geolocator.LocateInEcef(noisy));
+    sample += e * e.transpose() / kDraws;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) {
+      const double standard_error =
+          std::sqrt((predicted(i, i) * predicted(j, j) + predicted(i, j) * predicted(i, j)) / kDraws);
+      EXPECT_NEAR(sample(i, j), predicted(i, j), 4 * standard_error) << "element " << i << "," << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace eocal::calib

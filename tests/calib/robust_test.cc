@@ -1,11 +1,13 @@
 // Outliers: how each kind moves each estimator (calib/README.md summarises).
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 #include <set>
 
 #include "calib/synthetic.h"
 #include "eocal/calib/calibrate.h"
+#include "eocal/calib/noise_model.h"
 
 namespace eocal::calib {
 namespace {
@@ -43,6 +45,41 @@ class Robust : public ::testing::Test {
     return listed;
   }
 };
+
+TEST_F(Robust, HuberWeighsASightingBetweenItsScaleAndTheRejectionThresholdByScaleOverResidual) {
+  // Noise-free sightings of the truth, then one range lengthened so that
+  // that sighting's whitened residual at the truth is r0 = 3.5: above
+  // Huber's scale a = 3, below the rejection threshold sqrt(16.266) = 4.03,
+  // so both solves keep it. Plain least squares gives it full weight;
+  // Huber, at convergence, the weight w = a / r of its final residual r <=
+  // r0. With H the rest's information and J'J the sighting's, the shifts
+  // from the truth are w (H + w J'J)^-1 J'r and (H + J'J)^-1 J'r, so
+  // Huber's is between w and 1 times the plain one's, near w for a point of
+  // small leverage: 3 / 3.5 = 0.86 (this test whitens at the truth, the
+  // solve where it starts: 5 % allowed for that). Huber replaced by no loss
+  // gives exactly 1.
+  geo::SightingNoise none;
+  none.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  CalibrationProblem p = testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, none, 1);
+  const std::size_t i = p.observations.size() / 3;
+  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(p, noise_, truth_);
+  const geo::Sighting& s = p.observations[i].sighting;
+  const Eigen::Vector3d platform = frame_.EnuFromEcef(geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
+  const Eigen::Vector3d along = -platform.normalized();  // toward the point, the frame's origin
+  const double per_metre = std::sqrt(along.dot(covariances[i].ldlt().solve(along)));
+  constexpr double kResidual = 3.5;
+  p.observations[i].sighting.range_m += kResidual / per_metre;
+  const CalibrationResult huber = calib::Calibrate(p, WithLoss(Loss::kHuber));
+  const CalibrationResult plain = calib::Calibrate(p, WithLoss(Loss::kNone));
+  ASSERT_TRUE(huber.nonlinear && plain.nonlinear);
+  EXPECT_TRUE(Listed(huber).empty()) << "below the threshold: kept";
+  const Eigen::VectorXd truth = testing::Angles(truth_);
+  const double huber_shift = (testing::Angles(huber.nonlinear->values) - truth).norm();
+  const double plain_shift = (testing::Angles(plain.nonlinear->values) - truth).norm();
+  ASSERT_GT(plain_shift, 1e-6) << "the sighting must move the plain solve";
+  EXPECT_GT(huber_shift / plain_shift, 3.0 / (1.05 * kResidual));
+  EXPECT_LT(huber_shift / plain_shift, 0.95);
+}
 
 TEST_F(Robust, ShortLaserRangesAreListedAndHuberStaysWithinThreeSigma) {
   // 10 % of the ranges 200-800 m short: the laser hit something nearer.
