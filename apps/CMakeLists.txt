@@ -10,6 +10,7 @@ add_executable(eocal
   model_check_output.cc
   montecarlo_command.cc
   plan_command.cc
+  progress_line.cc
   report/calibration_report.cc
   report/gnuplot_chart.cc
   report/html_page.cc

@@ -8,6 +8,7 @@
 
 #include "calibration_covariance.h"
 #include "command.h"
+#include "progress_line.h"
 #include "eocal/calib/sensor_config.h"
 #include "eocal/calib/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
@@ -73,9 +74,14 @@ int RunGeolocate(const GeolocateOptions& options) {
           {f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m}};
     };
   }
-  const io::GeolocateFileSummary summary =
-      io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
-                        options.geojson_path, uncertainty);
+  io::GeolocateFileSummary summary;
+  {
+    ProgressLine progress("geolocate " + options.measurements_path);
+    summary = io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
+                                options.geojson_path, uncertainty, [&](std::size_t done, std::size_t total) {
+                                  progress.Update(done / 1e6, total / 1e6, "MB");
+                                });
+  }
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")

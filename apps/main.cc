@@ -3,11 +3,13 @@
 // statuses: 0 success, 1 the work could not be done, 2 bad usage or input.
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 #include <vector>
 
 #include "command.h"
+#include "progress_line.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/ceres_logging.h"
 #include "eocal/geo/input_error.h"
@@ -29,6 +31,11 @@ int main(int argc, char** argv) {
       "points, and geo-locates targets with the calibration applied.",
       "eocal");
   app.set_version_flag("--version", std::string(eocal::kVersion));
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet,
+               "print no summary on standard output and no progress line (warnings and errors still go to "
+               "standard error); before or after the sub-command");
+  app.fallthrough();  // --quiet after the sub-command's name too
   app.require_subcommand(1);
   std::vector<eocal::apps::Command> commands;
   commands.push_back(eocal::apps::AddCalibrateCommand(app));
@@ -55,6 +62,11 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (quiet) {
+    eocal::apps::SetQuiet(true);
+    std::fflush(stdout);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) std::fclose(stdout);
+  }
   try {
     for (const eocal::apps::Command& command : commands) {
       if (command.parser->parsed()) return command.run();

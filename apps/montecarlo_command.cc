@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command.h"
+#include "progress_line.h"
 #include "eocal/io/prior_file.h"
 #include "term_list.h"
 #include "eocal/calib/monte_carlo.h"
@@ -89,7 +90,7 @@ int RunMonteCarlo(const MonteCarloCommandOptions& options) {
   mc.threads = options.threads;
   if (!options.estimate.empty()) mc.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));
   if (!options.model_path.empty()) mc.sensor.values = io::ReadModelValues(options.model_path);
-  if (isatty(STDERR_FILENO)) {
+  if (isatty(STDERR_FILENO) && !Quiet()) {
     mc.progress = [](int done, int total) {
       constexpr int kWidth = 40;
       const int filled = total > 0 ? kWidth * done / total : kWidth;

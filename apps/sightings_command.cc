@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.h"
+#include "progress_line.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/number.h"
 #include "eocal/io/sightings_file.h"
@@ -31,7 +32,14 @@ int RunSightings(const SightingsCommandOptions& options) {
   o.max_gap_s = options.max_gap_s;
   o.skip_gaps = options.skip_gaps;
   o.sort_by_time = options.sort;
-  const io::SightingsSummary s = io::WriteSightings(options.trajectory_path, options.events_path, options.output_path, o);
+  io::SightingsSummary s;
+  {
+    ProgressLine progress("sightings " + options.events_path);
+    o.progress = [&](std::size_t joined, std::size_t events) {
+      progress.Update(static_cast<double>(joined), static_cast<double>(events), "events");
+    };
+    s = io::WriteSightings(options.trajectory_path, options.events_path, options.output_path, o);
+  }
   std::cout << "joined " << s.written << " of " << s.events << " events with " << s.records << " trajectory records ("
             << (s.format == io::TrajectoryFormat::kSbet ? "SBET" : "CSV") << ") -> " << options.output_path << "\n";
   if (s.first_line_back_in_time != 0) {

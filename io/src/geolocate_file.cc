@@ -288,7 +288,8 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const geo::Geolocator& geolocator,
                                    const std::vector<ControlPoint>& control_points,
                                    const std::string& geojson_path,
-                                   const RowUncertainty& uncertainty) {
+                                   const RowUncertainty& uncertainty,
+                                   const FileProgress& progress) {
   RefuseOutputOverInput(output_path, {measurements_path});
   if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
   MeasurementReader reader(measurements_path);
@@ -337,6 +338,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
     helper.Wait();  // rethrows the helper's error, if any
     if (batches[next].size() > 0) start(next);
     writer.Output(batches[current], written[current]);
+    if (progress) progress(reader.csv().bytes_through_line(), reader.csv().file_size());
     current = next;
   }
   reader.CheckAnglesLookLikeDegrees();  // before anything is moved into place

@@ -186,7 +186,9 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
   };
   if (!events.times_s.empty()) {
     Window window(reader);
+    std::size_t joined = 0;
     for (const std::size_t i : order) {
+      if (options.progress && ++joined % 65536 == 0) options.progress(joined, events.size());
       const double t = events.times_s[i];
       // Named only when refused: this loop runs once per event.
       auto event = [&] { return events_path + ":" + std::to_string(events.lines[i]) + ": event at " + FormatDouble(t) + " s"; };

@@ -1,6 +1,7 @@
 // Hostile and huge inputs: each is a clear error, or is processed in bounded
 // memory and time; never a crash, a hang or a half-written file.
 #include <fcntl.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -182,6 +183,59 @@ TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOneAndNoLitter)
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) files.push_back(e.path().filename());
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"m.csv", "t.csv"}));
+}
+
+}  // namespace
+}  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// Runs eocal with standard error on a pseudo-terminal (standard output to
+// /dev/null) and returns what the terminal showed and the exit status.
+std::pair<std::string, int> RunOnATerminal(const std::vector<std::string>& args) {
+  int terminal = -1;
+  const pid_t pid = forkpty(&terminal, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    setenv("EOCAL_PROGRESS_DELAY_S", "0", 1);
+    std::vector<char*> argv{const_cast<char*>(EOCAL_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(EOCAL_BINARY, argv.data());
+    _exit(127);
+  }
+  std::string shown;
+  char buffer[4096];
+  for (ssize_t n; (n = read(terminal, buffer, sizeof buffer)) > 0;) shown.append(buffer, n);  // EIO at the end
+  close(terminal);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {shown, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(Progress, ALongRunDrawsALineOnATerminalErasesItAndDrawsNothingIntoAPipeOrUnderQuiet) {
+  TempDir dir;
+  const std::string m = WriteRows(dir, "m.csv", 200'000);
+  const auto [shown, status] = RunOnATerminal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  EXPECT_EQ(status, 0) << shown;
+  EXPECT_THAT(shown, HasSubstr("geolocate " + m + ": "));
+  EXPECT_THAT(shown, HasSubstr(" MB ("));
+  EXPECT_TRUE(shown.ends_with("\r\033[K")) << "the line is erased when the work ends";
+  // Into a pipe (RunEocal's standard error): nothing but what is said.
+  const auto piped = testing::RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  EXPECT_EQ(piped.exit_status, 0);
+  EXPECT_EQ(piped.err, "");
+  // --quiet, before or after the sub-command: no line, no summary.
+  const auto [quiet_shown, quiet_status] =
+      RunOnATerminal({"geolocate", "--measurements", m, "-o", dir / "q.csv", "--quiet"});
+  EXPECT_EQ(quiet_status, 0);
+  EXPECT_EQ(quiet_shown, "");
+  const auto quiet = testing::RunEocal({"-q", "geolocate", "--measurements", m, "-o", dir / "q2.csv"});
+  EXPECT_EQ(quiet.exit_status, 0) << quiet.err;
+  EXPECT_EQ(quiet.out, "");
+  EXPECT_EQ(testing::ReadFile(dir / "q2.csv"), testing::ReadFile(dir / "t.csv")) << "the output is the same";
 }
 
 }  // namespace

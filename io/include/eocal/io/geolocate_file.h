@@ -44,6 +44,10 @@ struct LocatedWithUncertainty {
 /// thread-safe.
 using RowUncertainty = std::function<LocatedWithUncertainty(const geo::Sighting& s)>;
 
+/// Told, now and then, how far a file has been read: bytes done of the
+/// file's size (for a progress line; never on an error path).
+using FileProgress = std::function<void(std::size_t bytes_done, std::size_t bytes_total)>;
+
 struct GeolocateFileSummary {
   std::size_t rows = 0;  ///< data rows read and written
   /// Rows with an error vector (their target_id names a given control point).
@@ -76,6 +80,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const geo::Geolocator& geolocator,
                                    const std::vector<ControlPoint>& control_points = {},
                                    const std::string& geojson_path = "",
-                                   const RowUncertainty& uncertainty = {});
+                                   const RowUncertainty& uncertainty = {},
+                                   const FileProgress& progress = {});
 
 }  // namespace eocal::io

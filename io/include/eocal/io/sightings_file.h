@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct SightingsOptions {
   /// of the events file's: what the other commands need of a measurements
   /// file, when the events come unsorted.
   bool sort_by_time = false;
+  /// Told, every 65536 events, how many of them have been joined.
+  std::function<void(std::size_t joined, std::size_t events)> progress;
 };
 
 struct SightingsSummary {

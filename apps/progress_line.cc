@@ -1,0 +1,50 @@
+#include "progress_line.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace eocal::apps {
+namespace {
+
+bool quiet = false;
+
+// How long work runs before its line appears: 1 s, or EOCAL_PROGRESS_DELAY_S
+// (for the tests, which cannot wait for a slow file).
+std::chrono::duration<double> Delay() {
+  const char* text = std::getenv("EOCAL_PROGRESS_DELAY_S");
+  return std::chrono::duration<double>(text != nullptr ? std::atof(text) : 1.0);
+}
+
+}  // namespace
+
+void SetQuiet(bool q) { quiet = q; }
+bool Quiet() { return quiet; }
+
+ProgressLine::ProgressLine(std::string what)
+    : what_(std::move(what)),
+      enabled_(!quiet && isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+ProgressLine::~ProgressLine() {
+  if (drawn_) std::fprintf(stderr, "\r\033[K");  // erase the line: the summary follows
+}
+
+void ProgressLine::Update(double done, double total, const char* unit) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  static const std::chrono::duration<double> delay = Delay();
+  if (now - start_ < delay || (drawn_ && now - last_ < std::chrono::milliseconds(200))) return;
+  last_ = now;
+  const double seconds = std::chrono::duration<double>(now - start_).count();
+  const double percent = total > 0 ? 100 * done / total : 0;
+  std::fprintf(stderr, "\r\033[K%s: %.0f of %.0f %s (%.0f %%), %.0f s", what_.c_str(), done, total, unit, percent,
+               seconds);
+  if (done > 0 && done < total) std::fprintf(stderr, ", about %.0f s left", seconds * (total - done) / done);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+}  // namespace eocal::apps
