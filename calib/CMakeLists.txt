@@ -29,6 +29,7 @@ add_library(eocal_calib
   src/bundle.cc
   src/calibrate.cc
   src/tie_targets.cc
+  src/track_residual.cc
   src/chi_square.cc
   src/circular_error.cc
   src/compare.cc

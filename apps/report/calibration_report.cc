@@ -1,6 +1,7 @@
 #include "calibration_report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -9,6 +10,7 @@
 #include "eocal/calib/flight_order.h"
 #include "eocal/calib/noise_model.h"
 #include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/track_residual.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/file_digest.h"
 #include "eocal/version.h"
@@ -65,7 +67,15 @@ std::string CorrelationChart(const Eigen::MatrixXd& c, const std::vector<geo::Te
 struct Convergence {
   std::vector<std::size_t> sightings;
   std::vector<geo::SensorVector> linear, nonlinear;
+  /// Per prefix: the nonlinear estimate's 1-sigma of each free term
+  /// (internal units; NaN where the covariance could not be computed).
+  std::vector<Eigen::VectorXd> nonlinear_std;
 };
+
+Eigen::VectorXd StdOrNan(const Eigen::MatrixXd& covariance, bool computed, int size) {
+  if (!computed || covariance.rows() != size) return Eigen::VectorXd::Constant(size, std::nan(""));
+  return covariance.diagonal().cwiseMax(0).cwiseSqrt();
+}
 
 Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
                                const calib::CalibrateOptions& options) {
@@ -93,6 +103,7 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
         c.sightings.push_back(n);
         c.linear.push_back(r.linear ? r.linear->values : r.nonlinear->values);
         c.nonlinear.push_back(r.nonlinear->values);
+        c.nonlinear_std.push_back(StdOrNan(r.nonlinear->covariance, true, sensor.free.size()));
       } catch (const calib::CalibrationError&) {
       }
       continue;
@@ -102,12 +113,13 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
     const calib::LinearSummary linear =
         calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
     calib::NonlinearOptions nonlinear_options = options.nonlinear;
-    nonlinear_options.compute_covariance = false;
+    nonlinear_options.compute_covariance = true;  // the chart's 1-sigma band
     const calib::NonlinearSummary nonlinear = calib::EstimateNonlinear(
         prefix, covariances, sensor, calib::SeedFromLinear(sensor, linear.angles_rad), nonlinear_options);
     c.sightings.push_back(n);
     c.linear.push_back(calib::WithPaperAngles(sensor.values, linear.angles_rad));
     c.nonlinear.push_back(nonlinear.values);
+    c.nonlinear_std.push_back(StdOrNan(nonlinear.covariance, nonlinear.covariance_computed, sensor.free.size()));
   }
   return c;
 }
@@ -122,17 +134,23 @@ std::string ConvergenceChart(const Convergence& c, const calib::ParameterLayout&
     s << c.sightings[n];
     for (const geo::Term t : layout.terms()) s << " " << InFileUnits(t, geo::At(c.linear[n], t));
     for (const geo::Term t : layout.terms()) s << " " << InFileUnits(t, geo::At(c.nonlinear[n], t));
+    for (int i = 0; i < k; ++i) s << " " << InFileUnits(layout.term(i), c.nonlinear_std[n][i]);
     s << "\n";
   }
   const int rows = (k + 1) / 2;
-  s << "EOD\nset multiplot layout " << rows << ",2 title 'estimates as sightings are added in time order'\n"
-    << "set key top right font ',9'\nset grid\n";
+  // No key in the panels (it hid the curves): the title says what is what.
+  s << "EOD\nset multiplot layout " << rows << ",2 title 'estimates as sightings are added (time order within each "
+    << "route): nonlinear in blue with its 1-sigma band" << (with_linear ? ", linear in grey" : "") << "'\n"
+    << "unset key\nset grid\n";
   for (int i = 0; i < k; ++i) {
     s << "set title '" << Label(layout.term(i)) << "'\nset xlabel 'sightings'\nplot ";
     if (with_linear) {
       s << "$c using 1:" << 2 + i << " with linespoints pt 7 ps 0.5 lc '#888888' title 'linear', ";
     }
-    s << "$c using 1:" << 2 + k + i << " with linespoints pt 7 ps 0.5 lc '#1f77b4' title 'nonlinear'\n";
+    const int y = 2 + k + i, sd = 2 + 2 * k + i;
+    s << "$c using 1:($" << y << " - $" << sd << "):($" << y << " + $" << sd
+      << ") with filledcurves fc '#1f77b4' fs transparent solid 0.18 noborder title '1-sigma', "
+      << "$c using 1:" << y << " with linespoints pt 7 ps 0.5 lc '#1f77b4' title 'nonlinear'\n";
   }
   s << "unset multiplot\n";
   return RenderSvg(s.str(), kWidth, 275 * rows);
@@ -209,7 +227,7 @@ std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
   }
   s << "set multiplot layout " << (n > 2 ? 2 : 1) << "," << (n > 1 ? 2 : 1)
     << " title 'geo-located points around each control point (m east, m north)'\n"
-    << "set size ratio -1\nset grid\nset key top left font ',9'\n";
+    << "set size ratio -1\nset grid\nset key outside bottom center horizontal font ',9'\n";  // not over the points
   for (const int c : shown) {
     s << "set title '" << p.control_points[c].id << "'\n"
       << "plot $b" << c << " using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'before', "
@@ -233,11 +251,12 @@ std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<
   for (std::size_t k = 0; k < solve.size(); ++k) {
     const geo::Sighting& x = p.observations[solve[k]].sighting;
     s << x.gimbal_azimuth_rad * geo::kDegPerRad << " " << x.gimbal_pitch_rad * geo::kDegPerRad << " "
-      << x.range_m << " " << std::sqrt(nl.whitened_squared[k]) << " " << (outlier[k] ? 1 : 0) << "\n";
+      << x.range_m / 1000 << " " << std::sqrt(nl.whitened_squared[k]) << " " << (outlier[k] ? 1 : 0) << "\n";
   }
   s << "EOD\nset multiplot layout 1,3 title 'whitened residual norm (standard deviations), outliers in red'\n"
-    << "unset key\nset grid\nset yrange [0:*]\n";
-  const char* xlabels[3] = {"gimbal azimuth (deg)", "gimbal pitch (deg)", "range (m)"};
+    << "unset key\nset grid\nset yrange [0:*]\nset tics font ',8'\n";
+  // Range in km: four-digit metres ran into each other at a third of the page.
+  const char* xlabels[3] = {"gimbal azimuth (deg)", "gimbal pitch (deg)", "range (km)"};
   for (int c = 0; c < 3; ++c) {
     s << "set xlabel '" << xlabels[c] << "'\n"
       << "plot $r using " << c + 1 << ":($5 == 0 ? $4 : NaN) with points pt 7 ps 0.35 lc '#1f77b4', "
@@ -246,6 +265,78 @@ std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<
   }
   s << "unset multiplot\n";
   return RenderSvg(s.str(), kWidth, 330);
+}
+
+// The signed residual after correction (target minus point, metres) split
+// along the track, across it (to the right) and up, against what a missing
+// term would vary with (calib/track_residual.h): a latency leaves an
+// along-track error of -v dt on every heading, growing with speed; a range
+// bias one along the line of sight, changing with the gimbal's pitch; a
+// lever arm one that follows the heading. The red line is a running median.
+struct ResidualAxis {
+  std::string label;
+  std::vector<double> x;
+};
+
+std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
+                                const Errors& e) {
+  std::vector<std::array<double, 3>> components;  // along, cross, up
+  std::vector<ResidualAxis> axes = {{"gimbal azimuth (deg)", {}}, {"gimbal pitch (deg)", {}},
+                                    {"range (km)", {}},            {"heading (deg)", {}}};
+  const bool motion = p.has_motion;
+  bool timed = false;
+  for (const std::size_t i : set) timed = timed || p.observations[i].time_s != 0;
+  if (motion) axes.push_back({"ground speed (m/s)", {}});
+  if (timed) axes.push_back({"time (s)", {}});
+  for (const std::size_t i : set) {
+    const geo::Sighting& s = p.observations[i].sighting;
+    const calib::TrackResidual r = calib::InTrackFrame(s, e.after[i], motion);
+    components.push_back({r.along_m, r.cross_m, r.up_m});
+    axes[0].x.push_back(s.gimbal_azimuth_rad * geo::kDegPerRad);
+    axes[1].x.push_back(s.gimbal_pitch_rad * geo::kDegPerRad);
+    axes[2].x.push_back(s.range_m / 1000);
+    axes[3].x.push_back(r.track_rad * geo::kDegPerRad);
+    std::size_t next = 4;
+    if (motion) axes[next++].x.push_back(r.speed_mps);
+    if (timed) axes[next].x.push_back(p.observations[i].time_s);
+  }
+  const std::size_t n = components.size();
+  const std::size_t half = std::max<std::size_t>(7, n / 30);
+  std::ostringstream s;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    s << "$p" << a << " << EOD\n";
+    for (std::size_t k = 0; k < n; ++k) {
+      s << axes[a].x[k] << " " << components[k][0] << " " << components[k][1] << " " << components[k][2] << "\n";
+    }
+    // The running median of each component over x, every half window.
+    std::vector<std::size_t> order(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return axes[a].x[i] < axes[a].x[j]; });
+    s << "EOD\n$m" << a << " << EOD\n";
+    for (std::size_t k = half; n > 2 * half && k + half < n; k += std::max<std::size_t>(1, half / 2)) {
+      s << axes[a].x[order[k]];
+      for (int c = 0; c < 3; ++c) {
+        std::vector<double> window;
+        for (std::size_t j = k - half; j <= k + half; ++j) window.push_back(components[order[j]][c]);
+        std::nth_element(window.begin(), window.begin() + half, window.end());
+        s << " " << window[half];
+      }
+      s << "\n";
+    }
+    s << "EOD\n";
+  }
+  const char* names[3] = {"along-track (m)", "cross-track, right (m)", "up (m)"};
+  s << "set multiplot layout " << axes.size() << ",3 title 'signed residuals after correction, running median in red'\n"
+    << "unset key\nset grid\nset tics font ',8'\nset xtics rotate by -30\n";
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    for (int c = 0; c < 3; ++c) {
+      s << "set title '" << (a == 0 ? names[c] : "") << "' font ',9'\nset xlabel '" << axes[a].label
+        << "' font ',8'\nplot $p" << a << " using 1:" << c + 2 << " with points pt 7 ps 0.25 lc '#888888', $m" << a
+        << " using 1:" << c + 2 << " with lines lw 2 lc '#d62728', 0 with lines dt 2 lc 'black'\n";
+    }
+  }
+  s << "unset multiplot\n";
+  return RenderSvg(s.str(), kWidth, 190 * static_cast<int>(axes.size()) + 30);
 }
 
 // The held-out targets' horizontal and vertical errors after correction
@@ -271,7 +362,7 @@ std::string Ce90Chart(const calib::CalibrationProblem& p, const std::vector<std:
   const std::size_t per_bin = std::max<std::size_t>(20, rows.size() / 8);
   std::ostringstream s;
   s << "$r << EOD\n";
-  for (const Row& r : rows) s << r.range << " " << r.horizontal << " " << r.vertical << " " << r.ce90 << " " << r.le90 << "\n";
+  for (const Row& r : rows) s << r.range / 1000 << " " << r.horizontal << " " << r.vertical << " " << r.ce90 << " " << r.le90 << "\n";
   s << "EOD\n$q << EOD\n";
   for (std::size_t begin = 0; begin + per_bin <= rows.size(); begin += per_bin) {
     std::vector<double> h, v;
@@ -282,10 +373,10 @@ std::string Ce90Chart(const calib::CalibrationProblem& p, const std::vector<std:
     const std::size_t q = static_cast<std::size_t>(std::ceil(0.9 * per_bin)) - 1;
     std::nth_element(h.begin(), h.begin() + q, h.end());
     std::nth_element(v.begin(), v.begin() + q, v.end());
-    s << range << " " << h[q] << " " << v[q] << "\n";
+    s << range / 1000 << " " << h[q] << " " << v[q] << "\n";
   }
   s << "EOD\nset multiplot layout 1,2 title 'held-out targets after correction: error against slant range (m)'\n"
-    << "set grid\nset key top left font ',9'\nset xlabel 'slant range (m)'\nset xtics rotate by -30 font ',8'\n"
+    << "set grid\nset key top left font ',9'\nset xlabel 'slant range (km)'\nset xtics font ',8'\n"
     << "set ylabel 'horizontal error (m)'\n"
     << "plot $r using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'error', "
     << "$r using 1:4 with lines lw 2 lc '#1f77b4' title 'predicted CE90', "
@@ -532,8 +623,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options),
                               in.calibrate_options.sensor.free,
                               in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles()),
-             "Each estimate from the first n sightings of the solve set in time order (the paper's figures 7 "
-             "and 11): a curve that has not settled, or settles late, marks a poorly determined term.");
+             "Each estimate from the first n sightings of the solve set in time order within each route (the "
+             "paper's figures 7 and 11), the nonlinear one with its 1-sigma band: a curve that has not settled, "
+             "or settles late, or a band that stays wide, marks a poorly determined term.");
 
   page.Heading("Geo-location errors before and after correction");
   const Errors errors = ComputeErrors(p, after);
@@ -554,6 +646,17 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof).");
   }
 
+  if (!control_solve.empty()) {
+    page.Chart(SignedResidualChart(p, control_solve, errors),
+               "Signed residuals of the solve set after correction (target minus control point, metres along "
+               "the track, across it to the right, and up) against gimbal azimuth, gimbal pitch, range, "
+               "heading, speed and time, with a running median (red). A missing term shows as a trend the "
+               "median follows: a latency as an along-track error of the same sign on every heading, "
+               "proportional to the speed (the logged position is behind the aircraft); a range bias as an error along the line of sight (up and toward the aircraft) "
+               "that changes with the gimbal pitch; a lever arm or a mounting angle as one that follows the "
+               "heading. The model check above tests each term.");
+  }
+
   if (!control_holdout.empty()) {
     // The uncertainty the calibration states for each held-out target: the
     // sightings' noise and the calibration's covariance.
@@ -570,7 +673,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
     }
     const calib::TargetUncertainty uncertainty(after, in.calibrate_options.noise, layout, covariance);
     page.Chart(Ce90Chart(p, control_holdout, errors, uncertainty, after),
-               "CE90 and LE90 of the held-out targets after correction against slant range: each target's error "
+               "CE90 and LE90 of the held-out targets after correction against slant range (km): each target's error "
                "(grey), the CE90 and LE90 the calibration predicts for it (its sightings' noise and the "
                "calibration's covariance; blue) and the errors' own 90th percentile per range bin (red). Red above "
                "blue: the stated uncertainty is optimistic.");

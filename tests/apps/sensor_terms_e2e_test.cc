@@ -232,6 +232,11 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
   EXPECT_THAT(page, HasSubstr("Model check: what the model is missing"));
   EXPECT_THAT(page, HasSubstr("<code>time_offset_s (s)</code>"));
   EXPECT_THAT(page, HasSubstr("<code>range_bias_m (m)</code>"));
+  // The diagnostics that show a missing term: signed residuals in the
+  // track frame with their running medians, and the estimates' 1-sigma bands.
+  EXPECT_THAT(page, HasSubstr("signed residuals after correction, running median in red"));
+  EXPECT_THAT(page, HasSubstr("ground speed (m/s)"));
+  EXPECT_THAT(page, HasSubstr("nonlinear in blue with its 1-sigma band"));
 }
 
 }  // namespace

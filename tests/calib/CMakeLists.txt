@@ -1,6 +1,6 @@
 set(calib_tests bundle extended_terms model_check term_selection linear_estimator sighting_residual noise_model calibrate robust validation
   flight_simulation monte_carlo breakdown modern_flight survey_uncertainty term_prior tie_targets circular_error target_uncertainty compare
-  flight_order)
+  flight_order track_residual)
 foreach(t ${calib_tests})
   eocal_add_test(NAME calib/${t}_test SOURCES ${t}_test.cc LIBS eocal::calib eocal::io)
   target_include_directories(calib_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
