@@ -339,6 +339,86 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
   return RenderSvg(s.str(), kWidth, 190 * static_cast<int>(axes.size()) + 30);
 }
 
+// The plan view: where the aircraft was for each sighting (solve and
+// held-out routes), the control points and the tie targets solved for, and
+// each control point's mean horizontal error before and after correction
+// as arrows, exaggerated by one factor with a scale bar, in kilometres
+// east and north of the first control point. No map tiles: the page opens
+// offline.
+std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>& held_out, const Errors& e,
+                     const std::vector<calib::TieTarget>& ties) {
+  int origin = 0;
+  while (origin + 1 < static_cast<int>(p.control_points.size()) && p.control_points[origin].tie) ++origin;
+  const geo::EnuFrame frame(p.control_points[origin].position);
+  auto km = [&](const Eigen::Vector3d& ecef) { return Eigen::Vector2d(frame.EnuFromEcef(ecef).head<2>() / 1000); };
+  std::ostringstream s;
+  double extent_km = 1;  // the map's half-width, for the arrows' scale
+  for (int side = 0; side < 2; ++side) {
+    s << "$a" << side << " << EOD\n";
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      if (held_out[i] != (side == 1)) continue;
+      const geo::Sighting& x = p.observations[i].sighting;
+      const Eigen::Vector2d at = km(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
+      extent_km = std::max(extent_km, at.cwiseAbs().maxCoeff());
+      s << at.x() << " " << at.y() << "\n";
+    }
+    s << "EOD\n";
+  }
+  // Each control point's mean horizontal error, before and after.
+  struct Arrow {
+    Eigen::Vector2d at, before, after;
+    std::string id;
+  };
+  std::vector<Arrow> arrows;
+  double largest_m = 0;
+  for (std::size_t c = 0; c < p.control_points.size(); ++c) {
+    if (p.control_points[c].tie) continue;
+    Eigen::Vector2d before = Eigen::Vector2d::Zero(), after = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      if (p.observations[i].control_point != static_cast<int>(c)) continue;
+      before += e.before[i].head<2>(), after += e.after[i].head<2>(), ++n;
+    }
+    if (n == 0) continue;
+    arrows.push_back({km(geo::EcefFromGeodetic(p.control_points[c].position)), before / n, after / n,
+                      p.control_points[c].id});
+    largest_m = std::max({largest_m, (before / n).norm(), (after / n).norm()});
+  }
+  // The largest arrow a fifth of the map's half-width; the scale bar a round
+  // number of metres near the largest error.
+  const double bar_m = largest_m > 0 ? std::pow(10.0, std::floor(std::log10(largest_m))) : 1.0;
+  const double km_per_m = largest_m > 0 ? 0.2 * extent_km / largest_m : 0.0;
+  s << "$p << EOD\n";
+  for (const Arrow& a : arrows) s << a.at.x() << " " << a.at.y() << " \"" << a.id << "\"\n";
+  s << "EOD\n$v << EOD\n";
+  for (const Arrow& a : arrows) {
+    s << a.at.x() << " " << a.at.y() << " " << a.before.x() * km_per_m << " " << a.before.y() * km_per_m << " "
+      << a.after.x() * km_per_m << " " << a.after.y() * km_per_m << "\n";
+  }
+  s << "EOD\n$t << EOD\n";
+  for (const calib::TieTarget& t : ties) {
+    const Eigen::Vector2d at = km(geo::EcefFromGeodetic(t.position));
+    s << at.x() << " " << at.y() << "\n";
+  }
+  if (ties.empty()) s << "NaN NaN\n";
+  const double bar_x = -0.9 * extent_km, bar_y = -0.92 * extent_km;
+  s << "EOD\nset size ratio -1\nset grid\nset xlabel 'east (km)'\nset ylabel 'north (km)'\n"
+    << "set xrange [" << -1.05 * extent_km << ":" << 1.05 * extent_km << "]\nset yrange [" << -1.05 * extent_km << ":"
+    << 1.05 * extent_km << "]\nset key outside bottom center horizontal font ',9'\n"
+    << "set title 'plan view: the aircraft at each sighting, the points, and each point''s mean horizontal error "
+       "(arrows exaggerated)'\n"
+    << "set arrow 1 from " << bar_x << "," << bar_y << " rto " << bar_m * km_per_m << ",0 nohead lw 3 lc 'black'\n"
+    << "set label 1 '" << bar_m << " m of error' at " << bar_x << "," << bar_y + 0.06 * extent_km << " font ',9'\n"
+    << "plot $a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', "
+    << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', "
+    << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', "
+    << "$v using 1:2:3:4 with vectors head filled lw 2 lc '#999999' title 'error before', "
+    << "$v using 1:2:5:6 with vectors head filled lw 2 lc '#1f77b4' title 'error after', "
+    << "$p using 1:2 with points pt 2 ps 2 lw 2 lc 'black' title 'control points', "
+    << "$p using 1:2:3 with labels offset 1.5,1 font ',9' notitle\n";
+  return RenderSvg(s.str(), kWidth, 720);
+}
+
 // The held-out targets' horizontal and vertical errors after correction
 // against slant range, with each one's predicted CE90 and LE90 (the
 // noise and the calibration's covariance, target_uncertainty.h) and the
@@ -637,6 +717,19 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
              "Box plots of the longitude, latitude and altitude errors (target minus control point, metres "
              "east, north and up), before (grey) and after (blue), for the solve set and each held-out route "
              "(the paper's figures 8 and 12).");
+  {
+    std::vector<bool> held_out(p.observations.size(), false);
+    for (const std::size_t i : control_holdout) held_out[i] = true;
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      held_out[i] = held_out[i] || std::find(r.solve_set.begin(), r.solve_set.end(), i) == r.solve_set.end();
+    }
+    page.Chart(MapChart(p, held_out, errors, r.tie_targets),
+               "Plan view (km east and north of the first control point): where the aircraft was at each "
+               "sighting of the solve routes (blue) and the held-out routes (orange), the control points and "
+               "the tie targets solved for, and each control point's mean horizontal error before (grey) and "
+               "after (blue) correction, exaggerated by one factor: the bar in the corner is the length of the "
+               "error it is labelled with. The geometry the estimate came from: headings, sides and ranges.");
+  }
   page.Chart(ScatterChart(p, errors), "Horizontal scatter of the geo-located points around each control "
                                       "point, before and after correction (the paper's figure 14).");
   if (r.nonlinear_summary && r.nonlinear_summary->whitened_squared.size() == r.solve_set.size()) {

@@ -237,6 +237,8 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
   EXPECT_THAT(page, HasSubstr("signed residuals after correction, running median in red"));
   EXPECT_THAT(page, HasSubstr("ground speed (m/s)"));
   EXPECT_THAT(page, HasSubstr("nonlinear in blue with its 1-sigma band"));
+  EXPECT_THAT(page, HasSubstr("plan view: the aircraft at each sighting"));
+  EXPECT_THAT(page, HasSubstr(" m of error"));  // the arrows' scale bar
 }
 
 }  // namespace
