@@ -11,6 +11,7 @@
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -20,7 +21,7 @@ using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kExamples = eocal::testing::ExamplePath("flight");
 const std::string kMeasurements = kExamples + "/measurements.csv";
 const std::string kControlPoints = kExamples + "/control_points.csv";
 
@@ -263,7 +264,7 @@ TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
             0);
   ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
                       kControlPoints, "--noise",
-                      std::string(EOCAL_SOURCE_DIR) + "/examples/noise_table1.yaml", "-o",
+                      eocal::testing::ExamplePath("noise_table1.yaml"), "-o",
                       dir / "b.yaml"})
                 .exit_status,
             0);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -14,7 +15,7 @@ using ::testing::HasSubstr;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kFlight = eocal::testing::ExamplePath("flight");
 
 class CompareFiles : public ::testing::Test {
  protected:

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -14,7 +15,7 @@ TEST(Examples, FlightIsReproducedByteForByteByItsGenerator) {
   TempDir dir;
   const auto r = testing::RunProgram(EOCAL_MAKE_EXAMPLE_FLIGHT, {dir.path()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
-  const std::string examples = std::string(EOCAL_SOURCE_DIR) + "/examples/flight/";
+  const std::string examples = eocal::testing::ExamplePath("flight/");
   for (const char* file : {"measurements.csv", "control_points.csv", "calibration_truth.yaml"}) {
     const std::string committed = ReadFile(examples + file);
     ASSERT_FALSE(committed.empty()) << file;

@@ -9,6 +9,7 @@
 
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -17,7 +18,7 @@ using ::testing::HasSubstr;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kExamples = eocal::testing::ExamplePath("flight");
 const std::string kMeasurements = kExamples + "/measurements.csv";
 const std::string kControlPoints = kExamples + "/control_points.csv";
 const std::string kTruth = kExamples + "/calibration_truth.yaml";
@@ -232,7 +233,7 @@ TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
   EXPECT_EQ(rows, 160);
   // --noise without --uncertainty is a mistake, said so.
   const auto bad = RunEocal({"geolocate", "--measurements", kMeasurements, "--noise",
-                             std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "-o", dir / "x.csv"});
+                             eocal::testing::ExamplePath("noise_modern.yaml"), "-o", dir / "x.csv"});
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_THAT(bad.err, HasSubstr("--noise is the input noise of --uncertainty"));
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -28,7 +29,7 @@ using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 const std::string kMeasurements = kExamples + "flight/measurements.csv";
 const std::string kControlPoints = kExamples + "flight/control_points.csv";
 const std::string kHeader =

@@ -8,6 +8,7 @@
 
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -16,7 +17,7 @@ using ::testing::HasSubstr;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kFlight = eocal::testing::ExamplePath("flight");
 
 TEST(LocateEndToEnd, OneRowPerTargetWithinItsUncertaintyOfTheControlPointItNames) {
   // The example flight's two points, 80 sightings each, located with a

@@ -13,6 +13,7 @@
 
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -21,7 +22,7 @@ using ::testing::HasSubstr;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kScenario = std::string(EOCAL_SOURCE_DIR) + "/examples/modern_flight.yaml";
+const std::string kScenario = eocal::testing::ExamplePath("modern_flight.yaml");
 
 // The terms modern_flight.yaml flies, and what `calibrate` is asked for:
 // the paper's five angles first.

@@ -13,6 +13,7 @@
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -22,7 +23,7 @@ using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/flight";
+const std::string kFlight = eocal::testing::ExamplePath("flight");
 const std::string kMeasurements = kFlight + "/measurements.csv";
 const std::string kControlPoints = kFlight + "/control_points.csv";
 const std::string kData = std::string(EOCAL_SOURCE_DIR) + "/tests/apps/data";
@@ -161,14 +162,14 @@ TEST(SensorTerms, BadTermsAndTheLatencyWithoutMotionColumnsAreBadInput) {
 class ModernFlight : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto sim = RunEocal({"simulate", std::string(EOCAL_SOURCE_DIR) + "/examples/modern_flight.yaml", "-o",
+    const auto sim = RunEocal({"simulate", eocal::testing::ExamplePath("modern_flight.yaml"), "-o",
                                dir_ / "flight"});
     ASSERT_EQ(sim.exit_status, 0) << sim.err;
   }
   std::vector<std::string> Calibrate(const std::string& output) const {
     return {"calibrate", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
             dir_ / "flight/control_points.csv", "--noise",
-            std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "--holdout-routes", "V1,V2", "-o",
+            eocal::testing::ExamplePath("noise_modern.yaml"), "--holdout-routes", "V1,V2", "-o",
             dir_ / output};
   }
   TempDir dir_;
@@ -292,7 +293,7 @@ TEST(Prior, APriorThatIsNoGaussianOrNotAPriorIsBadInput) {
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_THAT(r.err, HasSubstr(bad + ":4:14: key 'correlation': not positive definite"));
   const auto noise = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
-                               "--prior", std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "-o",
+                               "--prior", eocal::testing::ExamplePath("noise_modern.yaml"), "-o",
                                dir / "c.yaml"});
   EXPECT_EQ(noise.exit_status, 2);
   EXPECT_THAT(noise.err, HasSubstr("--prior takes a prior or calibration file"));

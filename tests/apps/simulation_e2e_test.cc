@@ -9,6 +9,7 @@
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/truth_file.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -18,7 +19,7 @@ using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 const char* kFiles[] = {"measurements.csv", "control_points.csv", "truth.yaml"};
 
 TEST(SimulateEndToEnd, TheSameSeedGivesIdenticalFilesAndAnotherSeedDoesNot) {
@@ -127,7 +128,9 @@ TEST(PlanEndToEnd, JsonHoldsPredictedStdCorrelationAndWarnings) {
   ASSERT_EQ(predicted.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_LE(predicted[k]["calibration_ce90_m"].get<double>(), predicted[k]["ce90_m"].get<double>());
-    if (k > 0) EXPECT_GT(predicted[k]["ce90_m"].get<double>(), predicted[k - 1]["ce90_m"].get<double>());
+    if (k > 0) {
+      EXPECT_GT(predicted[k]["ce90_m"].get<double>(), predicted[k - 1]["ce90_m"].get<double>());
+    }
   }
   EXPECT_EQ(predicted[2]["range_m"].get<double>(), 10000);
   EXPECT_NEAR(predicted[2]["calibration_ce90_m"].get<double>() / predicted[0]["calibration_ce90_m"].get<double>(), 5.0,
@@ -153,8 +156,8 @@ TEST(SimulationEndToEnd, ABadScenarioIsExitTwoNamingWhere) {
 namespace eocal {
 namespace {
 
-const std::string kModern = std::string(EOCAL_SOURCE_DIR) + "/examples/modern_flight.yaml";
-const std::string kModernNoise = std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml";
+const std::string kModern = eocal::testing::ExamplePath("modern_flight.yaml");
+const std::string kModernNoise = eocal::testing::ExamplePath("noise_modern.yaml");
 const std::string kModernTerms =
     "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m,lever_arm_x_m,lever_arm_z_m,time_offset_s";
 

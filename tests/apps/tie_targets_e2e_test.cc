@@ -17,6 +17,7 @@
 #include "eocal/io/control_points.h"
 #include "eocal/io/csv_reader.h"
 #include "testing/run_program.h"
+#include "testing/examples.h"
 
 namespace eocal {
 namespace {
@@ -26,7 +27,7 @@ using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 
 class TieTargetFlight : public ::testing::Test {
  protected:

@@ -4,11 +4,12 @@
 
 #include "eocal/calib/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
+#include "testing/examples.h"
 
 namespace eocal::calib {
 namespace {
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 
 class ModernFlightMonteCarlo : public ::testing::Test {
  protected:

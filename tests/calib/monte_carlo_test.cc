@@ -4,11 +4,12 @@
 
 #include "eocal/calib/flight_plan.h"
 #include "eocal/io/scenario_file.h"
+#include "testing/examples.h"
 
 namespace eocal::calib {
 namespace {
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 
 class PaperFlightMonteCarlo : public ::testing::Test {
  protected:

@@ -14,6 +14,7 @@
 #include "eocal/calib/chi_square.h"
 #include "eocal/calib/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
+#include "testing/examples.h"
 
 namespace eocal::calib {
 namespace {
@@ -143,7 +144,7 @@ TEST(SurveyUncertaintyMonteCarlo, EveryTrialDrawsItsSurveyAndTheReported95Region
   // trials: the coverage's standard error is sqrt(0.95 x 0.05 / 300) = 1.3 %,
   // so +/- 4.5 % is 3.5 of them; the mean Mahalanobis^2 of 5 terms has a
   // standard error of sqrt(10 / 300) = 0.18, and +/- 0.8 is 4.4 of them.
-  geo::Scenario scenario = io::ReadScenarioFile(std::string(EOCAL_SOURCE_DIR) + "/examples/paper_flight.yaml");
+  geo::Scenario scenario = io::ReadScenarioFile(eocal::testing::ExamplePath("paper_flight.yaml"));
   scenario.noise = testing::ModernNoise();
   for (geo::ScenarioPoint& p : scenario.control_points) p.sigma_m = 2.0;
   MonteCarloOptions options;

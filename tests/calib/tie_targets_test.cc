@@ -16,11 +16,12 @@
 #include "eocal/calib/monte_carlo.h"
 #include "eocal/calib/term_selection.h"
 #include "eocal/io/scenario_file.h"
+#include "testing/examples.h"
 
 namespace eocal::calib {
 namespace {
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 
 const geo::Scenario& TieScenario() {
   static const geo::Scenario* scenario = new geo::Scenario(io::ReadScenarioFile(kExamples + "tie_targets.yaml"));

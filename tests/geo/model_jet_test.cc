@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "eocal/geo/model.h"
+#include "eocal/geo/units.h"
 #include "eocal/geo/pointing.h"
 #include "eocal/geo/wgs84.h"
 
@@ -43,35 +44,34 @@ template GimbalReading<Jet> PointAt<Jet>(const SightingT<Jet>&, const Vector3<Je
 
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180;
 const TermSet kAll = TermSet().set();
 
 Sighting ObliqueSighting() {
   Sighting s;
-  s.lat_rad = 44.96 * kRad;
-  s.lon_rad = 124.52 * kRad;
+  s.lat_rad = 44.96 * kRadPerDeg;
+  s.lon_rad = 124.52 * kRadPerDeg;
   s.height_m = 3155;
-  s.roll_rad = 4 * kRad;
-  s.pitch_rad = 1.5 * kRad;
-  s.yaw_rad = 93 * kRad;
-  s.gimbal_azimuth_rad = 131 * kRad;
-  s.gimbal_pitch_rad = 48 * kRad;
+  s.roll_rad = 4 * kRadPerDeg;
+  s.pitch_rad = 1.5 * kRadPerDeg;
+  s.yaw_rad = 93 * kRadPerDeg;
+  s.gimbal_azimuth_rad = 131 * kRadPerDeg;
+  s.gimbal_pitch_rad = 48 * kRadPerDeg;
   s.range_m = 4321;
   s.vel_north_mps = -3;
   s.vel_east_mps = 51;
   s.vel_down_mps = 0.7;
-  s.roll_rate_rps = 2.5 * kRad;
-  s.pitch_rate_rps = -0.4 * kRad;
-  s.yaw_rate_rps = 1.8 * kRad;
+  s.roll_rate_rps = 2.5 * kRadPerDeg;
+  s.pitch_rate_rps = -0.4 * kRadPerDeg;
+  s.yaw_rate_rps = 1.8 * kRadPerDeg;
   return s;
 }
 
 // Every term non-zero, at plausible sizes.
 SensorVector AllTerms() {
   SensorVector e = PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
-  At(e, Term::kGimbalPitchIndex) = 0.03 * kRad;
-  At(e, Term::kGimbalCollimation) = -0.02 * kRad;
-  At(e, Term::kGimbalAxisTilt) = 0.04 * kRad;
+  At(e, Term::kGimbalPitchIndex) = 0.03 * kRadPerDeg;
+  At(e, Term::kGimbalCollimation) = -0.02 * kRadPerDeg;
+  At(e, Term::kGimbalAxisTilt) = 0.04 * kRadPerDeg;
   At(e, Term::kRangeBias) = 1.7;
   At(e, Term::kRangeScale) = 35e-6;
   At(e, Term::kLeverArmX) = 0.3;

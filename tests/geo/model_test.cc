@@ -1,6 +1,7 @@
 // The model of INTERFACE.md section 1, checked against geometry a person can
 // work out by hand.
 #include "eocal/geo/model.h"
+#include "eocal/geo/units.h"
 
 #include <gtest/gtest.h>
 
@@ -13,17 +14,16 @@
 namespace eocal::geo {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180;
 constexpr double kPositionTolerance_m = 1e-6;
 
 // Level flight heading north at 3155 m over north-east China.
 Sighting LevelNorthbound(double gimbal_azimuth_deg, double gimbal_pitch_deg, double range_m) {
   Sighting s;
-  s.lat_rad = 44.95 * kRad;
-  s.lon_rad = 124.58 * kRad;
+  s.lat_rad = 44.95 * kRadPerDeg;
+  s.lon_rad = 124.58 * kRadPerDeg;
   s.height_m = 3155;
-  s.gimbal_azimuth_rad = gimbal_azimuth_deg * kRad;
-  s.gimbal_pitch_rad = gimbal_pitch_deg * kRad;
+  s.gimbal_azimuth_rad = gimbal_azimuth_deg * kRadPerDeg;
+  s.gimbal_pitch_rad = gimbal_pitch_deg * kRadPerDeg;
   s.range_m = range_m;
   return s;
 }
@@ -99,9 +99,9 @@ TEST(Model, RightAzimuthLooksEastAndRollRightTiltsTheNadirWest) {
   EXPECT_TRUE(EnuOffset(LevelNorthbound(90, 90, 1000)).isApprox(Eigen::Vector3d(1000, 0, 0), 1e-9));
   // Right wing down by 10 deg: the body's down axis leans west.
   Sighting s = LevelNorthbound(0, 0, 1000);
-  s.roll_rad = 10 * kRad;
+  s.roll_rad = 10 * kRadPerDeg;
   const Eigen::Vector3d enu = EnuOffset(s);
-  EXPECT_NEAR(enu.x(), -1000 * std::sin(10 * kRad), kPositionTolerance_m);
+  EXPECT_NEAR(enu.x(), -1000 * std::sin(10 * kRadPerDeg), kPositionTolerance_m);
   EXPECT_NEAR(enu.y(), 0, kPositionTolerance_m);
 }
 
@@ -117,7 +117,7 @@ class InstallationErrorEffect : public ::testing::TestWithParam<ErrorCase> {};
 
 TEST_P(InstallationErrorEffect, MovesTheTargetTheExpectedWay) {
   const ErrorCase c = GetParam();
-  constexpr double kRange_m = 3000, kError = 0.5 * kRad;
+  constexpr double kRange_m = 3000, kError = 0.5 * kRadPerDeg;
   const Sighting s = LevelNorthbound(0, c.gimbal_pitch_deg, kRange_m);
   SensorVector errors = SensorVector::Zero();
   At(errors, c.parameter) = kError;
@@ -149,7 +149,7 @@ TEST(Model, YawAndAzimuthErrorsDoNotMoveANadirSighting) {
   const Sighting s = LevelNorthbound(0, 0, 3000);
   for (const Term p : {Term::kPosYaw, Term::kGimbalAzimuth}) {
     SensorVector errors = SensorVector::Zero();
-    At(errors, p) = 0.5 * kRad;
+    At(errors, p) = 0.5 * kRadPerDeg;
     EXPECT_LT((EnuOffset(s, errors) - EnuOffset(s)).norm(), kPositionTolerance_m);
   }
 }
@@ -164,9 +164,9 @@ TEST(Model, LeverArmShiftsTheTargetByTheBodyOffset) {
 // An oblique sighting in a gentle bank, heading east of north.
 Sighting Oblique() {
   Sighting s = LevelNorthbound(37, 55, 4200);
-  s.roll_rad = 3 * kRad;
-  s.pitch_rad = 1 * kRad;
-  s.yaw_rad = 20 * kRad;
+  s.roll_rad = 3 * kRadPerDeg;
+  s.pitch_rad = 1 * kRadPerDeg;
+  s.yaw_rad = 20 * kRadPerDeg;
   return s;
 }
 
@@ -201,43 +201,43 @@ TEST(Model, TimeOffsetMovesTheTargetByVelocityTimesTheOffsetInLevelFlight) {
 TEST(Model, TimeOffsetWithAYawRateTurnsTheSightingExactlyAsAYawErrorOfRateTimesOffset) {
   // Rz(d_psi) Rz(psi) = Rz(psi + psi_dot dt): the same rotation, to rounding.
   Sighting s = Oblique();
-  s.yaw_rate_rps = 3 * kRad;
-  EXPECT_LT((EnuOffset(s, One(Term::kTimeOffset, 0.05)) - EnuOffset(s, One(Term::kPosYaw, 0.15 * kRad))).norm(),
+  s.yaw_rate_rps = 3 * kRadPerDeg;
+  EXPECT_LT((EnuOffset(s, One(Term::kTimeOffset, 0.05)) - EnuOffset(s, One(Term::kPosYaw, 0.15 * kRadPerDeg))).norm(),
             kPositionTolerance_m);
 }
 
 TEST(Model, AxisTiltHasNoEffectWhenTheLineOfSightIsPerpendicularToTheAzimuthAxis) {
   for (const double azimuth_deg : {-120.0, 0.0, 35.0, 90.0}) {
     const Sighting s = LevelNorthbound(azimuth_deg, 90, 3000);  // horizontal line of sight
-    EXPECT_LT((EnuOffset(s, One(Term::kGimbalAxisTilt, 0.5 * kRad)) - EnuOffset(s)).norm(), kPositionTolerance_m)
+    EXPECT_LT((EnuOffset(s, One(Term::kGimbalAxisTilt, 0.5 * kRadPerDeg)) - EnuOffset(s)).norm(), kPositionTolerance_m)
         << "azimuth " << azimuth_deg;
   }
   // Straight down, the tilted pitch axis leans the line of sight to the left
   // (body -y, west when heading north) by range * sin(t).
   const Sighting nadir = LevelNorthbound(0, 0, 3000);
-  const Eigen::Vector3d shift = EnuOffset(nadir, One(Term::kGimbalAxisTilt, 0.5 * kRad)) - EnuOffset(nadir);
-  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRad), kPositionTolerance_m);
+  const Eigen::Vector3d shift = EnuOffset(nadir, One(Term::kGimbalAxisTilt, 0.5 * kRadPerDeg)) - EnuOffset(nadir);
+  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRadPerDeg), kPositionTolerance_m);
   EXPECT_NEAR(shift.y(), 0, kPositionTolerance_m);
 }
 
 TEST(Model, CollimationTurnsAForwardLineOfSightToTheLeft) {
   // alpha = 90 deg: Rx(c) e_z turned forward is [cos c, -sin c, 0]: left of the nose.
   const Sighting s = LevelNorthbound(0, 90, 3000);
-  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kGimbalCollimation, 0.5 * kRad)) - EnuOffset(s);
-  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRad), kPositionTolerance_m);
-  EXPECT_NEAR(shift.y(), 3000 * (std::cos(0.5 * kRad) - 1), kPositionTolerance_m);
+  const Eigen::Vector3d shift = EnuOffset(s, One(Term::kGimbalCollimation, 0.5 * kRadPerDeg)) - EnuOffset(s);
+  EXPECT_NEAR(shift.x(), -3000 * std::sin(0.5 * kRadPerDeg), kPositionTolerance_m);
+  EXPECT_NEAR(shift.y(), 3000 * (std::cos(0.5 * kRadPerDeg) - 1), kPositionTolerance_m);
 }
 
 TEST(Model, PitchIndexIsTheGimbalPitchErrorAtZeroAzimuthAndNotAtNinety) {
   // At beta = 0 the encoder's pitch axis is the body's y axis, about which
   // the gimbal pitch installation error turns too; at beta = 90 deg it is
   // the body's x axis.
-  const SensorVector index = One(Term::kGimbalPitchIndex, 0.3 * kRad);
-  const SensorVector mount = One(Term::kGimbalPitch, 0.3 * kRad);
+  const SensorVector index = One(Term::kGimbalPitchIndex, 0.3 * kRadPerDeg);
+  const SensorVector mount = One(Term::kGimbalPitch, 0.3 * kRadPerDeg);
   const Sighting ahead = LevelNorthbound(0, 40, 3000);
   EXPECT_LT((EnuOffset(ahead, index) - EnuOffset(ahead, mount)).norm(), kPositionTolerance_m);
   const Sighting abeam = LevelNorthbound(90, 40, 3000);
-  EXPECT_GT((EnuOffset(abeam, index) - EnuOffset(abeam, mount)).norm(), 3000 * 0.3 * kRad);
+  EXPECT_GT((EnuOffset(abeam, index) - EnuOffset(abeam, mount)).norm(), 3000 * 0.3 * kRadPerDeg);
 }
 
 TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatricesForEveryTerm) {

@@ -1,4 +1,5 @@
 #include "eocal/geo/pointing.h"
+#include "eocal/geo/units.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,6 @@
 namespace eocal::geo {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180;
 
 // Every term of the catalogue drawn at a size well past real instruments'
 // (3 deg angles, 1 deg gimbal terms, 5 m and 500 ppm of range, half a metre
@@ -19,8 +19,8 @@ SensorVector RandomTerms(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   SensorVector e;
   for (const TermInfo& t : kTerms) {
-    const double size = t.paper_angle ? 3 * kRad
-                        : t.unit == "deg" ? 1 * kRad
+    const double size = t.paper_angle ? 3 * kRadPerDeg
+                        : t.unit == "deg" ? 1 * kRadPerDeg
                         : t.term == Term::kRangeBias ? 5.0
                         : t.term == Term::kRangeScale ? 500e-6
                         : t.term == Term::kTimeOffset ? 0.1
@@ -33,21 +33,21 @@ SensorVector RandomTerms(std::mt19937_64& rng) {
 TEST(PointAt, ReadingFedBackThroughTheModelHitsTheTargetWithEveryTerm) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
-  const Eigen::Vector3d target = EcefFromGeodetic({44.9523944 * kRad, 124.5809611 * kRad, 155});
+  const Eigen::Vector3d target = EcefFromGeodetic({44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155});
   for (int i = 0; i < 400; ++i) {
     Sighting pose;
-    pose.lat_rad = (44.95 + 0.05 * u(rng)) * kRad;
-    pose.lon_rad = (124.58 + 0.07 * u(rng)) * kRad;
+    pose.lat_rad = (44.95 + 0.05 * u(rng)) * kRadPerDeg;
+    pose.lon_rad = (124.58 + 0.07 * u(rng)) * kRadPerDeg;
     pose.height_m = 3155 + 500 * u(rng);
-    pose.roll_rad = 20 * kRad * u(rng);
-    pose.pitch_rad = 5 * kRad * u(rng);
-    pose.yaw_rad = 180 * kRad * u(rng);
+    pose.roll_rad = 20 * kRadPerDeg * u(rng);
+    pose.pitch_rad = 5 * kRadPerDeg * u(rng);
+    pose.yaw_rad = 180 * kRadPerDeg * u(rng);
     pose.vel_north_mps = 60 * u(rng);
     pose.vel_east_mps = 60 * u(rng);
     pose.vel_down_mps = 3 * u(rng);
-    pose.roll_rate_rps = 10 * kRad * u(rng);
-    pose.pitch_rate_rps = 3 * kRad * u(rng);
-    pose.yaw_rate_rps = 5 * kRad * u(rng);
+    pose.roll_rate_rps = 10 * kRadPerDeg * u(rng);
+    pose.pitch_rate_rps = 3 * kRadPerDeg * u(rng);
+    pose.yaw_rate_rps = 5 * kRadPerDeg * u(rng);
     // Half the draws with only the five angles: the chain's short path.
     SensorVector e = RandomTerms(rng);
     if (i % 2) {
@@ -73,8 +73,8 @@ TEST(PointAt, ReadingFedBackThroughTheModelHitsTheTargetWithEveryTerm) {
 
 TEST(PointAt, StraightDownReadsZeroPitchAndTheHeightAsRange) {
   Sighting pose;
-  pose.lat_rad = 30 * kRad;
-  pose.lon_rad = 100 * kRad;
+  pose.lat_rad = 30 * kRadPerDeg;
+  pose.lon_rad = 100 * kRadPerDeg;
   pose.height_m = 2000;
   const Eigen::Vector3d platform = EcefFromGeodetic({pose.lat_rad, pose.lon_rad, 2000});
   const Eigen::Vector3d below = EcefFromGeodetic({pose.lat_rad, pose.lon_rad, 500});

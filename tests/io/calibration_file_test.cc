@@ -1,4 +1,5 @@
 #include "eocal/io/calibration_file.h"
+#include "eocal/geo/units.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ using ::testing::HasSubstr;
 using testing::InputErrorOf;
 using testing::TempDir;
 
-constexpr double kRad = std::numbers::pi / 180;
+using geo::kRadPerDeg;
 
 // The contract's example file, verbatim apart from the elisions.
 const std::string kContractExample = R"(format: eocal-calibration/1
@@ -38,13 +39,13 @@ TEST(CalibrationFile, ReadsTheContractsExample) {
   TempDir dir;
   const CalibrationFile c = ReadCalibrationFile(dir.Write("c.yaml", kContractExample));
   EXPECT_EQ(c.method, "nonlinear");
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosYaw), 0.206 * kRad);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosPitch), -0.198 * kRad);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosRoll), -0.098 * kRad);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalAzimuth), 0.061 * kRad);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalPitch), 0.097 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosYaw), 0.206 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosPitch), -0.198 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosRoll), -0.098 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalAzimuth), 0.061 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalPitch), 0.097 * kRadPerDeg);
   ASSERT_TRUE(c.std.has_value());
-  EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kGimbalPitch), 0.05 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kGimbalPitch), 0.05 * kRadPerDeg);
   ASSERT_TRUE(c.correlation.has_value());
   EXPECT_EQ((*c.correlation)(3, 4), -0.9);
   ASSERT_EQ(c.warnings.size(), 1u);
@@ -79,18 +80,18 @@ TEST(CalibrationFile, ReadsFormatTwoWithEveryTermInItsUnit) {
   TempDir dir;
   const CalibrationFile c = ReadCalibrationFile(dir.Write("c.yaml", kFormat2Example));
   EXPECT_EQ(c.format, 2);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosYaw), 0.206 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kPosYaw), 0.206 * kRadPerDeg);
   EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kRangeBias), 3.2);
   EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kRangeScale), -12e-6);
   EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kLeverArmX), 0.4);
   EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kTimeOffset), 0.05);
-  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalAxisTilt), 0.01 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(c.values, geo::Term::kGimbalAxisTilt), 0.01 * kRadPerDeg);
   EXPECT_EQ(geo::At(c.values, geo::Term::kLeverArmY), 0.0);
   ASSERT_EQ(c.estimated.size(), 6u);
   EXPECT_EQ(c.estimated[4], geo::Term::kRangeBias);
   ASSERT_TRUE(c.std && c.correlation);
   EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kTimeOffset), 0.002);
-  EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kPosRoll), 0.03 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(*c.std, geo::Term::kPosRoll), 0.03 * kRadPerDeg);
   const Eigen::MatrixXd covariance = *c.Covariance();
   EXPECT_DOUBLE_EQ(covariance(4, 5), 0.5 * 0.2 * 0.002);
 }
@@ -141,7 +142,7 @@ TEST(CalibrationFile, WriteThenReadGivesTheSameCalibration) {
 
 TEST(CalibrationFile, WritesDegreesInTheirShortestForm) {
   CalibrationFile c;
-  geo::At(c.values, geo::Term::kPosYaw) = 0.25 * kRad;
+  geo::At(c.values, geo::Term::kPosYaw) = 0.25 * kRadPerDeg;
   EXPECT_THAT(CalibrationYaml(c), HasSubstr("pos_yaw: 0.25\n"));
   EXPECT_THAT(CalibrationYaml(c), HasSubstr("warnings: []\n"));
 }

@@ -1,4 +1,5 @@
 #include "eocal/io/control_points.h"
+#include "eocal/geo/units.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ using ::testing::HasSubstr;
 using testing::InputErrorOf;
 using testing::TempDir;
 
-constexpr double kRad = std::numbers::pi / 180;
+using geo::kRadPerDeg;
 
 TEST(ControlPoints, ReadsPositionsAndOptionalSigma) {
   TempDir dir;
@@ -26,8 +27,8 @@ TEST(ControlPoints, ReadsPositionsAndOptionalSigma) {
   const std::vector<ControlPoint> points = ReadControlPoints(p);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[0].id, "P1");
-  EXPECT_DOUBLE_EQ(points[0].position.lat_rad, 44.9517639 * kRad);
-  EXPECT_DOUBLE_EQ(points[0].position.lon_rad, 124.5797389 * kRad);
+  EXPECT_DOUBLE_EQ(points[0].position.lat_rad, 44.9517639 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(points[0].position.lon_rad, 124.5797389 * kRadPerDeg);
   EXPECT_EQ(points[0].position.height_m, 155);
   EXPECT_EQ(points[0].sigma_m, 0.2);
   EXPECT_FALSE(points[1].sigma_m.has_value());

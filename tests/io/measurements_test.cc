@@ -1,4 +1,5 @@
 #include "eocal/io/measurements.h"
+#include "eocal/geo/units.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ using ::testing::HasSubstr;
 using testing::InputErrorOf;
 using testing::TempDir;
 
-constexpr double kRad = std::numbers::pi / 180;
+using geo::kRadPerDeg;
 const std::string kHeader =
     "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
     "gimbal_pitch_deg,range_m\n";
@@ -33,14 +34,14 @@ TEST(Measurements, ReadsDegreesAsRadiansAndOptionalColumns) {
   const std::vector<Measurement> rows = ReadMeasurements(p);
   ASSERT_EQ(rows.size(), 2u);
   const geo::Sighting& s = rows[0].sighting;
-  EXPECT_DOUBLE_EQ(s.lat_rad, 44.95 * kRad);
-  EXPECT_DOUBLE_EQ(s.lon_rad, 124.58 * kRad);
+  EXPECT_DOUBLE_EQ(s.lat_rad, 44.95 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(s.lon_rad, 124.58 * kRadPerDeg);
   EXPECT_EQ(s.height_m, 3155);
-  EXPECT_DOUBLE_EQ(s.roll_rad, 1 * kRad);
-  EXPECT_DOUBLE_EQ(s.pitch_rad, 2 * kRad);
-  EXPECT_DOUBLE_EQ(s.yaw_rad, 90 * kRad);
-  EXPECT_DOUBLE_EQ(s.gimbal_azimuth_rad, 45 * kRad);
-  EXPECT_DOUBLE_EQ(s.gimbal_pitch_rad, 30 * kRad);
+  EXPECT_DOUBLE_EQ(s.roll_rad, 1 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(s.pitch_rad, 2 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(s.yaw_rad, 90 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(s.gimbal_azimuth_rad, 45 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(s.gimbal_pitch_rad, 30 * kRadPerDeg);
   EXPECT_EQ(s.range_m, 5000);
   EXPECT_EQ(rows[0].target_id, "P3");
   EXPECT_EQ(rows[0].route, "L1");
@@ -153,9 +154,9 @@ TEST(Measurements, ReadsTheMotionColumnsVelocityInMetresPerSecondRatesAsRadiansP
   EXPECT_EQ(m.sighting.vel_north_mps, -1.5);
   EXPECT_EQ(m.sighting.vel_east_mps, 50);
   EXPECT_EQ(m.sighting.vel_down_mps, 0.25);
-  EXPECT_DOUBLE_EQ(m.sighting.roll_rate_rps, 2 * kRad);
-  EXPECT_DOUBLE_EQ(m.sighting.pitch_rate_rps, -0.5 * kRad);
-  EXPECT_DOUBLE_EQ(m.sighting.yaw_rate_rps, 3 * kRad);
+  EXPECT_DOUBLE_EQ(m.sighting.roll_rate_rps, 2 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(m.sighting.pitch_rate_rps, -0.5 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(m.sighting.yaw_rate_rps, 3 * kRadPerDeg);
   EXPECT_FALSE(MeasurementReader(dir.Write("plain.csv", kHeader + kGoodRow)).has_motion());
 }
 

@@ -1,4 +1,5 @@
 #include "eocal/io/prior_file.h"
+#include "eocal/geo/units.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,7 +18,7 @@ using ::testing::HasSubstr;
 using testing::InputErrorOf;
 using testing::TempDir;
 
-constexpr double kRad = std::numbers::pi / 180;
+using geo::kRadPerDeg;
 
 // A lab calibration of the laser and the lever arm (INTERFACE.md section 5).
 const std::string kLab = R"(format: eocal-prior/1
@@ -33,8 +34,8 @@ TEST(PriorFile, ReadsMeansStdsAndCorrelationInTheFilesOrderAndUnits) {
   EXPECT_EQ(p.keys[0], geo::Term::kRangeBias);
   EXPECT_EQ(p.keys[2], geo::Term::kGimbalPitchIndex);
   EXPECT_EQ(geo::At(p.mean, geo::Term::kLeverArmX), 0.35);
-  EXPECT_DOUBLE_EQ(geo::At(p.mean, geo::Term::kGimbalPitchIndex), 0.02 * kRad);
-  EXPECT_DOUBLE_EQ(geo::At(p.std, geo::Term::kGimbalPitchIndex), 0.005 * kRad);
+  EXPECT_DOUBLE_EQ(geo::At(p.mean, geo::Term::kGimbalPitchIndex), 0.02 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(geo::At(p.std, geo::Term::kGimbalPitchIndex), 0.005 * kRadPerDeg);
   EXPECT_EQ(geo::At(p.mean, geo::Term::kPosYaw), 0.0);
   ASSERT_TRUE(p.correlation.has_value());
   EXPECT_EQ((*p.correlation)(0, 1), 0.3);
@@ -66,7 +67,7 @@ TEST(ModelValues, ComeFromACalibrationAPriorOrATruthFileAndNothingElse) {
   WriteTruthFile(dir / "truth.yaml", truth, geo::SightingNoise(), YAML::Node());
   EXPECT_EQ(ReadModelValues(dir / "truth.yaml"), ReadTruthFile(dir / "truth.yaml"));
   EXPECT_NEAR(geo::At(ReadTruthFile(dir / "truth.yaml"), geo::Term::kTimeOffset), 0.04, 1e-17);
-  EXPECT_NEAR(geo::At(ReadTruthFile(dir / "truth.yaml"), geo::Term::kPosRoll), 0.3 * kRad, 1e-17);
+  EXPECT_NEAR(geo::At(ReadTruthFile(dir / "truth.yaml"), geo::Term::kPosRoll), 0.3 * kRadPerDeg, 1e-17);
   CalibrationFile c;
   c.values = truth;
   WriteCalibrationFile(dir / "c.yaml", c);

@@ -6,6 +6,7 @@
 #include "eocal/geo/units.h"
 #include "testing/input_error.h"
 #include "testing/temp_dir.h"
+#include "testing/examples.h"
 
 namespace eocal::io {
 namespace {
@@ -14,7 +15,7 @@ using ::testing::HasSubstr;
 using testing::InputErrorOf;
 using testing::TempDir;
 
-const std::string kExamples = std::string(EOCAL_SOURCE_DIR) + "/examples/";
+const std::string kExamples = eocal::testing::ExamplePath("");
 
 TEST(ScenarioFile, ReadsThePaperFlight) {
   const geo::Scenario s = ReadScenarioFile(kExamples + "paper_flight.yaml");
