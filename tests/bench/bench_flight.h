@@ -98,12 +98,16 @@ inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ties))));
   for (int c = 0; c < 3; ++c) {
     const Eigen::Vector3d enu(-3000.0 + 3000 * c, c == 1 ? 3000 : -3000, 150);
-    p.control_points.push_back({"P" + std::to_string(c + 1), geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0});
+    std::string id(1, 'P');  // (not "P" + to_string: GCC 12 warns falsely, -Wrestrict)
+    id += std::to_string(c + 1);
+    p.control_points.push_back({id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0});
   }
   for (std::size_t t = 0; t < ties; ++t) {
     const Eigen::Vector3d enu(200.0 * static_cast<double>(t % side), 200.0 * static_cast<double>(t / side),
                               140 + 30 * std::sin(0.7 * static_cast<double>(t)));
-    calib::ControlPoint tie{"T" + std::to_string(t + 1), geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0};
+    std::string id(1, 'T');
+    id += std::to_string(t + 1);
+    calib::ControlPoint tie{id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0};
     tie.tie = true;
     p.control_points.push_back(tie);
   }

@@ -20,7 +20,7 @@ TEST(EstimateAutomatically, ALatencyAndARangeBiasArePickedBothAndNothingElse) {
   CalibrationProblem p =
       testing::MakeProblem(cp, testing::EveryTermPoses(frame), truth, testing::ModernNoise(), 23);
   // Every fifth sighting held out, to judge each step by.
-  for (std::size_t i = 0; i < p.observations.size(); ++i) p.observations[i].route = i % 5 ? "S" : "V";
+  for (std::size_t i = 0; i < p.observations.size(); ++i) p.observations[i].route.assign(1, i % 5 ? 'S' : 'V');
   CalibrateOptions options;
   options.noise = testing::ModernNoise();
   options.holdout_routes = {"V"};
