@@ -15,6 +15,7 @@
 
 #include "calibration_inputs.h"
 #include "command.h"
+#include "progress_line.h"
 #include "eocal/calib/calibrate.h"
 #include "eocal/calib/term_selection.h"
 #include "eocal/io/atomic_file.h"
@@ -522,11 +523,27 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
        .tie_targets = options.tie_targets,
        .motion_required_by = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values)});
   std::optional<calib::AutoEstimate> automatic;
-  if (EstimateAuto(options)) {
-    automatic = calib::EstimateAutomatically(in.problem, calibrate);
-    calibrate = automatic->options;
+  std::optional<calib::CalibrationResult> solved;
+  {
+    // A big bundle takes seconds: each Levenberg-Marquardt iteration on a
+    // terminal's progress line (the file keeps the options without it).
+    ProgressLine progress("calibrate " + options.measurements_path);
+    calib::CalibrateOptions shown = calibrate;
+    shown.nonlinear.on_iteration = [&](int iteration, double cost) {
+      char text[96];
+      std::snprintf(text, sizeof text, "%zu sightings, Levenberg-Marquardt iteration %d (cost %.4g)",
+                    in.problem.observations.size(), iteration, cost);
+      progress.Status(text);
+    };
+    if (EstimateAuto(options)) {
+      automatic = calib::EstimateAutomatically(in.problem, shown);
+      calibrate = automatic->options;
+      calibrate.nonlinear.on_iteration = nullptr;
+    } else {
+      solved = calib::Calibrate(in.problem, shown);
+    }
   }
-  const calib::CalibrationResult r = automatic ? automatic->result : calib::Calibrate(in.problem, calibrate);
+  const calib::CalibrationResult& r = automatic ? automatic->result : *solved;
   const io::CalibrationFile file = CalibrationFileOf(in, r);
   YAML::Node extra = ExtraKeys(in, r, options, calibrate, digests);
   if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);

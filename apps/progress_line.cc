@@ -32,13 +32,26 @@ ProgressLine::~ProgressLine() {
   if (drawn_) std::fprintf(stderr, "\r\033[K");  // erase the line: the summary follows
 }
 
-void ProgressLine::Update(double done, double total, const char* unit) {
-  if (!enabled_) return;
+bool ProgressLine::Due() {
+  if (!enabled_) return false;
   const auto now = std::chrono::steady_clock::now();
   static const std::chrono::duration<double> delay = Delay();
-  if (now - start_ < delay || (drawn_ && now - last_ < std::chrono::milliseconds(200))) return;
+  if (now - start_ < delay || (drawn_ && now - last_ < std::chrono::milliseconds(200))) return false;
   last_ = now;
-  const double seconds = std::chrono::duration<double>(now - start_).count();
+  return true;
+}
+
+void ProgressLine::Status(const std::string& text) {
+  if (!Due()) return;
+  const double seconds = std::chrono::duration<double>(last_ - start_).count();
+  std::fprintf(stderr, "\r\033[K%s: %s, %.0f s", what_.c_str(), text.c_str(), seconds);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressLine::Update(double done, double total, const char* unit) {
+  if (!Due()) return;
+  const double seconds = std::chrono::duration<double>(last_ - start_).count();
   const double percent = total > 0 ? 100 * done / total : 0;
   std::fprintf(stderr, "\r\033[K%s: %.0f of %.0f %s (%.0f %%), %.0f s", what_.c_str(), done, total, unit, percent,
                seconds);

@@ -26,9 +26,15 @@ class ProgressLine {
   /// (EOCAL_PROGRESS_DELAY_S overrides that second, for tests).
   void Update(double done, double total, const char* unit);
 
+  /// A stage of work whose size is not known ("Levenberg-Marquardt
+  /// iteration 7"), drawn by the same rules.
+  void Status(const std::string& text);
+
   bool shown() const { return enabled_; }
 
  private:
+  bool Due();  // whether to draw now
+
   std::string what_;
   bool enabled_;
   bool drawn_ = false;

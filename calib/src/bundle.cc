@@ -39,6 +39,19 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const BundleOptions& options) {
   return nullptr;
 }
 
+// Passes each iteration's number and cost to BundleOptions::on_iteration.
+class IterationReporter : public ceres::IterationCallback {
+ public:
+  explicit IterationReporter(const std::function<void(int, double)>& report) : report_(report) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (report_) report_(summary.iteration, summary.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(int, double)>& report_;
+};
+
 }  // namespace
 
 std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProblem& problem,
@@ -257,6 +270,8 @@ BundleSolveReport Bundle::Solve() {
   solver_options.gradient_tolerance = options_.gradient_tolerance;
   solver_options.parameter_tolerance = options_.parameter_tolerance;
   solver_options.initial_trust_region_radius = options_.initial_trust_region_radius;
+  IterationReporter reporter(options_.on_iteration);
+  if (options_.on_iteration) solver_options.callbacks.push_back(&reporter);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, ceres_problem_.get(), &summary);
   report.brief_report = summary.BriefReport();

@@ -95,6 +95,7 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
   bundle_options.function_tolerance = options.function_tolerance;
   bundle_options.gradient_tolerance = options.gradient_tolerance;
   bundle_options.parameter_tolerance = options.parameter_tolerance;
+  bundle_options.on_iteration = options.on_iteration;
   Bundle bundle(sightings, config, bundle_options);
 
   NonlinearSummary summary;

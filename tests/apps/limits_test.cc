@@ -239,5 +239,15 @@ TEST(Progress, ALongRunDrawsALineOnATerminalErasesItAndDrawsNothingIntoAPipeOrUn
   EXPECT_EQ(testing::ReadFile(dir / "q2.csv"), testing::ReadFile(dir / "t.csv")) << "the output is the same";
 }
 
+TEST(Progress, CalibrateShowsEachLevenbergMarquardtIterationOnATerminal) {
+  TempDir dir;
+  const auto [shown, status] = RunOnATerminal(
+      {"calibrate", "--measurements", eocal::testing::ExamplePath("flight/measurements.csv"), "--control-points",
+       eocal::testing::ExamplePath("flight/control_points.csv"), "-o", dir / "c.yaml"});
+  EXPECT_EQ(status, 0) << shown;
+  EXPECT_THAT(shown, HasSubstr("160 sightings, Levenberg-Marquardt iteration "));
+  EXPECT_TRUE(shown.ends_with("\r\033[K"));
+}
+
 }  // namespace
 }  // namespace eocal

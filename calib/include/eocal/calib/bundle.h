@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ struct BundleOptions {
   /// time_offset_s at one speed), which the regularising prior then has to
   /// pull back from a worse basin; 1e5 keeps that step bounded.
   double initial_trust_region_radius = 1e5;
+  /// Called after each Levenberg-Marquardt iteration with its number and
+  /// cost (for a progress line; none by default). It must not throw.
+  std::function<void(int iteration, double cost)> on_iteration;
   /// Ceres' stopping tolerances: relative change of the cost, of the
   /// gradient, and of the step against the parameters. Steps below 1e-8 of
   /// the terms' size (~1e-10 rad) change nothing a user can see; stopping

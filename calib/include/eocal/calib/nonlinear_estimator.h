@@ -3,6 +3,8 @@
 // outlier rejection, seeded by the linear estimate; its covariance.
 #pragma once
 
+#include <functional>
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -52,6 +54,8 @@ struct NonlinearOptions {
   /// Compute the covariance (a Monte Carlo study, which measures the
   /// scatter instead, turns it off).
   bool compute_covariance = true;
+  /// BundleOptions::on_iteration, for each solve (none by default).
+  std::function<void(int iteration, double cost)> on_iteration;
 };
 
 /// A sighting the robust solve set aside.
