@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -193,10 +195,13 @@ namespace eocal {
 namespace {
 
 // Runs eocal with standard error on a pseudo-terminal (standard output to
-// /dev/null) and returns what the terminal showed and the exit status.
+// /dev/null) and returns what the terminal showed and the exit status, or
+// why there is no terminal and kNoTerminal (a container without /dev/pts).
+constexpr int kNoTerminal = -1000;
 std::pair<std::string, int> RunOnATerminal(const std::vector<std::string>& args) {
   int terminal = -1;
   const pid_t pid = forkpty(&terminal, nullptr, nullptr, nullptr);
+  if (pid < 0) return {std::strerror(errno), kNoTerminal};
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
@@ -220,6 +225,7 @@ TEST(Progress, ALongRunDrawsALineOnATerminalErasesItAndDrawsNothingIntoAPipeOrUn
   TempDir dir;
   const std::string m = WriteRows(dir, "m.csv", 200'000);
   const auto [shown, status] = RunOnATerminal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
+  if (status == kNoTerminal) GTEST_SKIP() << "no pseudo-terminal here: " << shown;
   EXPECT_EQ(status, 0) << shown;
   EXPECT_THAT(shown, HasSubstr("geolocate " + m + ": "));
   EXPECT_THAT(shown, HasSubstr(" MB ("));
@@ -244,6 +250,7 @@ TEST(Progress, CalibrateShowsEachLevenbergMarquardtIterationOnATerminal) {
   const auto [shown, status] = RunOnATerminal(
       {"calibrate", "--measurements", eocal::testing::ExamplePath("flight/measurements.csv"), "--control-points",
        eocal::testing::ExamplePath("flight/control_points.csv"), "-o", dir / "c.yaml"});
+  if (status == kNoTerminal) GTEST_SKIP() << "no pseudo-terminal here: " << shown;
   EXPECT_EQ(status, 0) << shown;
   EXPECT_THAT(shown, HasSubstr("160 sightings, Levenberg-Marquardt iteration "));
   EXPECT_TRUE(shown.ends_with("\r\033[K"));
