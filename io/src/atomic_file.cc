@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -70,6 +71,40 @@ std::string TemporaryName(const std::string& path) {
   return Folder(path) + "/" + TemporaryPrefix(path) + std::to_string(getpid()) + "-" + suffix;
 }
 
+// Copies the whole of `fd` into a new named temporary beside `path`,
+// flushed to disk; returns its name. Throws std::runtime_error on failure
+// (removing the copy).
+std::string CopyToNamedTemporary(int fd, const std::string& path) {
+  std::string pattern = TemporaryName(path) + "XXXXXX";
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int out = mkstemp(name.data());
+  if (out < 0) throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(errno));
+  fchmod(out, DefaultFileMode());
+  bool ok = lseek(fd, 0, SEEK_SET) == 0;
+  std::vector<char> buffer(1 << 20);
+  while (ok) {
+    const ssize_t n = read(fd, buffer.data(), buffer.size());
+    if (n <= 0) {
+      ok = n == 0;
+      break;
+    }
+    for (ssize_t done = 0; ok && done < n;) {
+      const ssize_t w = write(out, buffer.data() + done, static_cast<std::size_t>(n - done));
+      ok = w > 0;
+      done += ok ? w : 0;
+    }
+  }
+  ok = ok && fsync(out) == 0;
+  const int error = errno;
+  ok = close(out) == 0 && ok;
+  if (!ok) {
+    unlink(name.data());
+    throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(error));
+  }
+  return name.data();
+}
+
 }  // namespace
 
 AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
@@ -81,7 +116,8 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
   RemoveStaleTemporaries(path_);
   // Linux: an unnamed file in the destination's folder, named only at
   // Commit. A run killed before then leaves nothing behind.
-  int fd = open(Folder(path_).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  // O_RDWR, not O_WRONLY: should naming it fail at Commit, it is copied.
+  int fd = open(Folder(path_).c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0666);
   if (fd >= 0) {
     proc_fd_path_ = "/proc/self/fd/" + std::to_string(fd);
     if (access(proc_fd_path_.c_str(), F_OK) != 0) {  // no /proc: it could not be named
@@ -137,14 +173,25 @@ void AtomicOutputFile::Commit() {
   if (flushed && !proc_fd_path_.empty()) {
     // Name the unnamed file (linkat never replaces a file), then rename
     // that name over the destination, atomically.
-    for (int attempt = 0; attempt < 100 && temp_path_.empty(); ++attempt) {
+    // EOCAL_TEST_NO_LINKAT: the tests' way to take the copy below.
+    const bool may_link = std::getenv("EOCAL_TEST_NO_LINKAT") == nullptr;
+    for (int attempt = 0; may_link && attempt < 100 && temp_path_.empty(); ++attempt) {
       const std::string name = TemporaryName(path_);
       if (linkat(AT_FDCWD, proc_fd_path_.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0) {
         temp_path_ = name;
       } else if (errno != EEXIST) {
-        const int link_error = errno;
+        break;
+      }
+    }
+    // A filesystem or container that opens unnamed files but will not name
+    // them: copy the finished file to a named temporary instead, so that the
+    // work is never lost for it.
+    if (temp_path_.empty()) {
+      try {
+        temp_path_ = CopyToNamedTemporary(fileno(f), path_);
+      } catch (...) {
         std::fclose(f);
-        throw std::runtime_error(path_ + ": cannot name the finished output: " + std::strerror(link_error));
+        throw;
       }
     }
   }
@@ -152,7 +199,6 @@ void AtomicOutputFile::Commit() {
   if (!flushed || !closed) {
     throw std::runtime_error(path_ + ": write failed: " + std::strerror(flushed ? errno : error));
   }
-  if (temp_path_.empty()) throw std::runtime_error(path_ + ": cannot name the finished output");
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     throw std::runtime_error(
         path_ + ": cannot move the finished output into place: " + std::strerror(errno));

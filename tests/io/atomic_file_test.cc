@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "testing/input_error.h"
@@ -71,6 +72,22 @@ TEST(AtomicOutputFile, AStaleTemporaryOfAProcessThatIsGoneIsRemovedByTheNextWrit
   EXPECT_TRUE(std::filesystem::exists(live)) << "a live process may still be writing it";
   EXPECT_TRUE(std::filesystem::exists(other)) << "another output's";
   EXPECT_EQ(ReadFile(dir / "out.csv"), "new\n");
+}
+
+TEST(AtomicOutputFile, WhereAnUnnamedFileCannotBeNamedItIsCopiedAndNothingIsLost) {
+  // A filesystem that opens O_TMPFILE files but refuses to link them: the
+  // finished output is copied to a named temporary and renamed into place.
+  TempDir dir;
+  std::string big(3 << 20, 'x');  // several of the copy's 1 MiB reads
+  big.back() = '\n';
+  setenv("EOCAL_TEST_NO_LINKAT", "1", 1);
+  WriteFileAtomically(dir / "out.csv", big);
+  unsetenv("EOCAL_TEST_NO_LINKAT");
+  EXPECT_EQ(ReadFile(dir / "out.csv"), big);
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
+  struct stat st;
+  ASSERT_EQ(stat((dir / "out.csv").c_str(), &st), 0);
+  EXPECT_TRUE(st.st_mode & S_IRGRP) << "an ordinary file, not mkstemp's 0600";
 }
 
 TEST(AtomicOutputFile, MissingFolderIsAnInputError) {
