@@ -41,23 +41,28 @@ bool ProgressLine::Due() {
   return true;
 }
 
+void ProgressLine::Draw(const std::string& state) {
+  const double seconds = std::chrono::duration<double>(last_ - start_).count();
+  std::fprintf(stderr, "\r\033[K%s: %s, %.0f s", what_.c_str(), state.c_str(), seconds);
+  drawn_ = true;
+}
+
 void ProgressLine::Status(const std::string& text) {
   if (!Due()) return;
-  const double seconds = std::chrono::duration<double>(last_ - start_).count();
-  std::fprintf(stderr, "\r\033[K%s: %s, %.0f s", what_.c_str(), text.c_str(), seconds);
+  Draw(text);
   std::fflush(stderr);
-  drawn_ = true;
 }
 
 void ProgressLine::Update(double done, double total, const char* unit) {
   if (!Due()) return;
-  const double seconds = std::chrono::duration<double>(last_ - start_).count();
-  const double percent = total > 0 ? 100 * done / total : 0;
-  std::fprintf(stderr, "\r\033[K%s: %.0f of %.0f %s (%.0f %%), %.0f s", what_.c_str(), done, total, unit, percent,
-               seconds);
-  if (done > 0 && done < total) std::fprintf(stderr, ", about %.0f s left", seconds * (total - done) / done);
+  char state[96];
+  std::snprintf(state, sizeof state, "%.0f of %.0f %s (%.0f %%)", done, total, unit, total > 0 ? 100 * done / total : 0);
+  Draw(state);
+  if (done > 0 && done < total) {
+    const double seconds = std::chrono::duration<double>(last_ - start_).count();
+    std::fprintf(stderr, ", about %.0f s left", seconds * (total - done) / done);
+  }
   std::fflush(stderr);
-  drawn_ = true;
 }
 
 }  // namespace eocal::apps

@@ -30,10 +30,9 @@ class ProgressLine {
   /// iteration 7"), drawn by the same rules.
   void Status(const std::string& text);
 
-  bool shown() const { return enabled_; }
-
  private:
-  bool Due();  // whether to draw now
+  bool Due();                          // whether to draw now
+  void Draw(const std::string& state);  // "what: state, N s"
 
   std::string what_;
   bool enabled_;

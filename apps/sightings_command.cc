@@ -86,8 +86,8 @@ Command AddSightingsCommand(CLI::App& app) {
   sub->add_flag("--skip-gaps", options->skip_gaps,
                 "leave events in gaps out (counted and listed on standard error) instead of refusing them");
   sub->add_flag("--sort", options->sort,
-                "write the rows in time order (ties in the events file's order) instead of the events file's,\n"
-                "as the other commands need when the events come unsorted");
+                "write the rows in time order (ties in the events file's order) instead of the events file's\n"
+                "(the other commands read either)");
   return {sub, [options] { return RunSightings(*options); }};
 }
 

@@ -718,11 +718,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
              "east, north and up), before (grey) and after (blue), for the solve set and each held-out route "
              "(the paper's figures 8 and 12).");
   {
-    std::vector<bool> held_out(p.observations.size(), false);
-    for (const std::size_t i : control_holdout) held_out[i] = true;
-    for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      held_out[i] = held_out[i] || std::find(r.solve_set.begin(), r.solve_set.end(), i) == r.solve_set.end();
-    }
+    // Every sighting outside the solve set is a held-out route's.
+    std::vector<bool> held_out(p.observations.size(), true);
+    for (const std::size_t i : r.solve_set) held_out[i] = false;
     page.Chart(MapChart(p, held_out, errors, r.tie_targets),
                "Plan view (km east and north of the first control point): where the aircraft was at each "
                "sighting of the solve routes (blue) and the held-out routes (orange), the control points and "

@@ -71,16 +71,24 @@ std::string TemporaryName(const std::string& path) {
   return Folder(path) + "/" + TemporaryPrefix(path) + std::to_string(getpid()) + "-" + suffix;
 }
 
+// Creates a new named temporary beside `path`, with an ordinary file's
+// mode (mkstemp makes 0600); its name in `name`. -1 (and errno) on failure.
+int CreateNamedTemporary(const std::string& path, std::string& name) {
+  std::string pattern = TemporaryName(path) + "XXXXXX";
+  const int fd = mkstemp(pattern.data());
+  if (fd < 0) return -1;
+  fchmod(fd, DefaultFileMode());
+  name = std::move(pattern);
+  return fd;
+}
+
 // Copies the whole of `fd` into a new named temporary beside `path`,
 // flushed to disk; returns its name. Throws std::runtime_error on failure
 // (removing the copy).
 std::string CopyToNamedTemporary(int fd, const std::string& path) {
-  std::string pattern = TemporaryName(path) + "XXXXXX";
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  const int out = mkstemp(name.data());
+  std::string name;
+  const int out = CreateNamedTemporary(path, name);
   if (out < 0) throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(errno));
-  fchmod(out, DefaultFileMode());
   bool ok = lseek(fd, 0, SEEK_SET) == 0;
   std::vector<char> buffer(1 << 20);
   while (ok) {
@@ -99,10 +107,10 @@ std::string CopyToNamedTemporary(int fd, const std::string& path) {
   const int error = errno;
   ok = close(out) == 0 && ok;
   if (!ok) {
-    unlink(name.data());
+    unlink(name.c_str());
     throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(error));
   }
-  return name.data();
+  return name;
 }
 
 }  // namespace
@@ -129,16 +137,11 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
   if (fd < 0) {
     // Elsewhere a named temporary, which a later run removes if this one
     // is killed (RemoveStaleTemporaries).
-    std::string pattern = TemporaryName(path_) + "XXXXXX";
-    std::vector<char> buffer(pattern.begin(), pattern.end());
-    buffer.push_back('\0');
-    fd = mkstemp(buffer.data());
+    fd = CreateNamedTemporary(path_, temp_path_);
     if (fd < 0) {
       throw InputError(path_ + ": cannot create output in folder '" + Folder(path_) +
                        "': " + std::strerror(errno));
     }
-    temp_path_ = buffer.data();
-    fchmod(fd, DefaultFileMode());  // mkstemp makes 0600; an output is an ordinary file
   }
   file_ = fdopen(fd, "wb");
   if (file_ == nullptr) {

@@ -27,9 +27,6 @@ std::size_t TextColumn(std::string_view line, std::size_t byte_offset) {
   return column;
 }
 
-// A value quoted for a one-line message, shortened if it is long.
-std::string Quoted(std::string_view value) { return QuotedForMessage(value); }
-
 }  // namespace
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
@@ -64,7 +61,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
       if (columns_[j] == name) {
         throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
                          std::to_string(TextColumn(line_, field_starts_[i])) + ": column " +
-                         Quoted(name) + " appears twice in the header");
+                         QuotedForMessage(name) + " appears twice in the header");
       }
     }
     columns_.push_back(std::move(name));
@@ -234,7 +231,7 @@ std::size_t CsvReader::TextColumnOf(int column) const {
 void CsvReader::Fail(int column, std::string_view problem) const {
   throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
                    std::to_string(TextColumn(line_, field_starts_[column])) + ": column '" +
-                   columns_[column] + "' value " + Quoted(fields_[column]) + ": " +
+                   columns_[column] + "' value " + QuotedForMessage(fields_[column]) + ": " +
                    std::string(problem));
 }
 

@@ -7,28 +7,41 @@
 #include "eocal/io/text.h"
 
 namespace eocal::io {
-namespace {}  // namespace
+namespace {
 
-std::optional<double> ParseFiniteDouble(std::string_view text) {
+// A field read by std::from_chars: surrounding blanks and one leading '+'
+// allowed; `whole` when the number is the whole field.
+struct FieldNumber {
+  double value = 0;
+  std::errc error = std::errc::invalid_argument;
+  bool whole = false;
+};
+
+FieldNumber ReadFieldNumber(std::string_view text) {
   text = TrimBlanks(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return std::nullopt;
-  double value = 0;
+  FieldNumber f;
+  if (text.empty()) return f;
   const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
-  return value;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, f.value);
+  f.error = ec;
+  f.whole = ptr == end;
+  return f;
+}
+
+}  // namespace
+
+std::optional<double> ParseFiniteDouble(std::string_view text) {
+  const FieldNumber f = ReadFieldNumber(text);
+  if (!f.whole || f.error != std::errc() || !std::isfinite(f.value)) return std::nullopt;
+  return f.value;
 }
 
 std::string_view WhyNotAFiniteNumber(std::string_view text) {
-  text = TrimBlanks(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  double value = 0;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ptr != end || text.empty()) return "a number is required";
-  if (ec == std::errc::result_out_of_range) return "beyond the range of a double";
-  if (ec != std::errc()) return "a number is required";
+  const FieldNumber f = ReadFieldNumber(text);
+  if (!f.whole) return "a number is required";
+  if (f.error == std::errc::result_out_of_range) return "beyond the range of a double";
+  if (f.error != std::errc()) return "a number is required";
   return "not a finite number";
 }
 

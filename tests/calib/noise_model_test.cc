@@ -10,6 +10,22 @@
 namespace eocal::calib {
 namespace {
 
+// The second moment about the point (ENU, m^2) of `draws` noisy
+// geo-locations of sighting `s` of the point at `frame`'s origin.
+Eigen::Matrix3d SampleCovariance(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::SensorVector& truth,
+                                 const geo::SightingNoise& noise, std::uint64_t seed, int draws) {
+  const geo::Geolocator geolocator(truth);
+  std::mt19937_64 rng(seed);
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < draws; ++i) {
+    geo::Sighting noisy = s;
+    AddNoise(noise, rng, noisy);
+    const Eigen::Vector3d e = frame.EnuFromEcef(geolocator.LocateInEcef(noisy));
+    sample += e * e.transpose() / draws;
+  }
+  return sample;
+}
+
 TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
   // Propagated to first order vs. 20000 noisy geo-locations of one sighting.
   const ControlPoint cp = testing::PaperSimulationPoint();
@@ -20,16 +36,7 @@ TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
   const geo::SightingNoise noise;
   const Eigen::Matrix3d predicted =
       TargetCovarianceInEnu(s, frame, truth, noise);
-  const geo::Geolocator geolocator(truth);
-  std::mt19937_64 rng(9);
-  constexpr int kDraws = 20000;
-  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < kDraws; ++i) {
-    geo::Sighting noisy = s;
-    AddNoise(noise, rng, noisy);
-    const Eigen::Vector3d e = frame.EnuFromEcef(geolocator.LocateInEcef(noisy));
-    sample += e * e.transpose() / kDraws;
-  }
+  const Eigen::Matrix3d sample = SampleCovariance(s, frame, truth, noise, 9, 20000);
   // A sample variance from N draws has relative standard error sqrt(2/N) = 1 %.
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(sample(i, i), predicted(i, i), 0.05 * predicted(i, i)) << "axis " << i;
@@ -55,16 +62,8 @@ TEST(TargetCovarianceInEnu, EveryElementMatchesTheSpreadWhereNorthAndEastDiffer)
   noise.lon_rad = 0.0003 * geo::kRadPerDeg;
   const Eigen::Matrix3d predicted = TargetCovarianceInEnu(s, frame, truth, noise);
   ASSERT_GT(std::abs(predicted(0, 0) - predicted(1, 1)), 0.2 * predicted(1, 1)) << "east and north must differ";
-  const geo::Geolocator geolocator(truth);
-  std::mt19937_64 rng(19);
   constexpr int kDraws = 40000;
-  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < kDraws; ++i) {
-    geo::Sighting noisy = s;
-    AddNoise(noise, rng, noisy);
-    const Eigen::Vector3d e = frame.EnuFromEcef(geolocator.LocateInEcef(noisy));
-    sample += e * e.transpose() / kDraws;
-  }
+  const Eigen::Matrix3d sample = SampleCovariance(s, frame, truth, noise, 19, kDraws);
   for (int i = 0; i < 3; ++i) {
     for (int j = i; j < 3; ++j) {
       const double standard_error =

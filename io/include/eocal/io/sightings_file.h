@@ -30,8 +30,7 @@ struct SightingsOptions {
   /// Leave events in gaps out (counted and listed) instead of refusing them.
   bool skip_gaps = false;
   /// Write the rows in time order (ties in the events file's order) instead
-  /// of the events file's: what the other commands need of a measurements
-  /// file, when the events come unsorted.
+  /// of the events file's (the other commands read either).
   bool sort_by_time = false;
   /// Told, every 65536 events, how many of them have been joined.
   std::function<void(std::size_t joined, std::size_t events)> progress;
@@ -45,8 +44,7 @@ struct SightingsSummary {
   std::vector<std::size_t> skipped_lines;  ///< events file lines left out (in a gap), in file order
   /// The first events line whose time is before the line above's (0: the
   /// events are in time order). Without sort_by_time the rows keep the
-  /// events' order, and a measurements file's time_s must not go backwards
-  /// for the other commands: such an output needs sorting first.
+  /// events' order.
   std::size_t first_line_back_in_time = 0;
 };
 
