@@ -6,6 +6,7 @@ add_library(eocal_io
   src/file_digest.cc
   src/geojson_writer.cc
   src/csv_reader.cc
+  src/csv_row.cc
   src/events_file.cc
   src/geolocate_file.cc
   src/measurements.cc

@@ -18,18 +18,9 @@ bool IsCommentOrBlank(std::string_view line) {
   return t.empty() || t.front() == '#';
 }
 
-// Column as a text editor counts it: characters, not bytes, from 1.
-std::size_t TextColumn(std::string_view line, std::size_t byte_offset) {
-  std::size_t column = 1;
-  for (std::size_t i = 0; i < byte_offset && i < line.size(); ++i) {
-    if ((static_cast<unsigned char>(line[i]) & 0xC0) != 0x80) ++column;
-  }
-  return column;
-}
-
 }  // namespace
 
-CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+CsvReader::CsvReader(std::string path) : path_(std::move(path)), row_(path_, columns_) {
   std::error_code ec;
   if (std::filesystem::is_directory(path_, ec)) throw InputError(path_ + ": is a folder, not a file");
   file_ = std::fopen(path_.c_str(), "rb");
@@ -54,13 +45,13 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
   }
   header_text_ = std::string(line_);
   header_line_number_ = line_number_;
-  Split();
-  for (std::size_t i = 0; i < fields_.size(); ++i) {
-    std::string name(TrimBlanks(fields_[i]));
+  row_.Assign(line_, line_number_, /*any_field_count=*/true);
+  for (std::size_t i = 0; i < row_.size(); ++i) {
+    std::string name(TrimBlanks(row_.field(static_cast<int>(i))));
     for (std::size_t j = 0; j < columns_.size(); ++j) {
       if (columns_[j] == name) {
         throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
-                         std::to_string(TextColumn(line_, field_starts_[i])) + ": column " +
+                         std::to_string(row_.TextColumnOf(static_cast<int>(i))) + ": column " +
                          QuotedForMessage(name) + " appears twice in the header");
       }
     }
@@ -144,99 +135,17 @@ bool CsvReader::FinishLine(std::string_view line) {
   return true;
 }
 
-void CsvReader::Split() {
-  fields_.clear();
-  field_starts_.clear();
-  unquoted_.clear();
-  // Quoted fields are unescaped into unquoted_; reserve so that views into it
-  // stay valid while it grows.
-  unquoted_.reserve(line_.size());
-  const std::string_view line = line_;
-  std::size_t i = 0;
-  for (;;) {
-    field_starts_.push_back(i);
-    std::size_t j = i;
-    while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
-    if (j < line.size() && line[j] == '"') {
-      const std::size_t begin = unquoted_.size();
-      std::size_t k = j + 1;
-      bool closed = false;
-      while (k < line.size()) {
-        if (line[k] == '"') {
-          if (k + 1 < line.size() && line[k + 1] == '"') {
-            unquoted_.push_back('"');
-            k += 2;
-            continue;
-          }
-          closed = true;
-          ++k;
-          break;
-        }
-        unquoted_.push_back(line[k++]);
-      }
-      if (!closed) {
-        throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
-                         std::to_string(TextColumn(line, j)) +
-                         ": unclosed quote (a quoted field may not span lines)");
-      }
-      while (k < line.size() && (line[k] == ' ' || line[k] == '\t')) ++k;
-      if (k < line.size() && line[k] != ',') {
-        throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
-                         std::to_string(TextColumn(line, k)) +
-                         ": text after the closing quote of a field");
-      }
-      fields_.emplace_back(unquoted_.data() + begin, unquoted_.size() - begin);
-      if (k >= line.size()) break;
-      i = k + 1;
-    } else {
-      const std::size_t comma = line.find(',', i);
-      if (comma == std::string_view::npos) {
-        fields_.push_back(line.substr(i));
-        break;
-      }
-      fields_.push_back(line.substr(i, comma - i));
-      i = comma + 1;
-    }
-  }
-}
-
-bool CsvReader::Next() {
+bool CsvReader::NextRowText() {
   while (ReadLine()) {
-    if (IsCommentOrBlank(line_)) continue;
-    Split();
-    if (fields_.size() != columns_.size()) {
-      FailLine("row has " + std::to_string(fields_.size()) + " fields but the header has " +
-               std::to_string(columns_.size()));
-    }
-    return true;
+    if (!IsCommentOrBlank(line_)) return true;
   }
   return false;
 }
 
-double CsvReader::Number(int column) const {
-  const std::optional<double> value = ParseFiniteDouble(fields_[column]);
-  if (!value) Fail(column, WhyNotAFiniteNumber(fields_[column]));
-  return *value;
-}
-
-std::optional<double> CsvReader::OptionalNumber(int column) const {
-  if (TrimBlanks(fields_[column]).empty()) return std::nullopt;
-  return Number(column);
-}
-
-std::size_t CsvReader::TextColumnOf(int column) const {
-  return TextColumn(line_, field_starts_[column]);
-}
-
-void CsvReader::Fail(int column, std::string_view problem) const {
-  throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
-                   std::to_string(TextColumn(line_, field_starts_[column])) + ": column '" +
-                   columns_[column] + "' value " + QuotedForMessage(fields_[column]) + ": " +
-                   std::string(problem));
-}
-
-void CsvReader::FailLine(std::string_view problem) const {
-  throw InputError(path_ + ":" + std::to_string(line_number_) + ": " + std::string(problem));
+bool CsvReader::Next() {
+  if (!NextRowText()) return false;
+  row_.Assign(line_, line_number_);
+  return true;
 }
 
 }  // namespace eocal::io

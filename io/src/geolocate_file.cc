@@ -15,6 +15,7 @@
 #include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/geojson_writer.h"
+#include "eocal/io/csv_row.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
 
@@ -26,50 +27,48 @@ using geo::kRadPerDeg;
 namespace {
 
 // Rows travel in batches of this many. Two threads share the work: the
-// calling one reads and parses a batch while a helper geo-locates and
-// formats the one before; then the calling one joins the helper on the
-// rest of that batch, hands it the next, and writes the finished batch out.
-// Two batches are all the memory the job needs, whatever the file's size.
+// calling one reads a batch's lines while a helper parses, geo-locates and
+// formats the one before; then the calling one joins the helper on the rest
+// of that batch, hands it the next, and writes the finished batch out. Two
+// batches are all the memory the job needs, whatever the file's size.
 constexpr std::size_t kRowsPerBatch = 8192;
-// A batch is geo-located and formatted in chunks of this many rows, each
-// into its own text, taken by whichever thread is free: small enough for
-// two threads to balance (the uncertainty columns cost several times the
-// rest of a row), large enough that taking one costs nothing.
+// A batch is parsed, geo-located and formatted in chunks of this many rows,
+// each into its own text, taken by whichever thread is free: small enough
+// for two threads to balance (the uncertainty columns cost several times
+// the rest of a row), large enough that taking one costs nothing.
 constexpr std::size_t kRowsPerChunk = 512;
 
+// A batch of rows as read: their text, not yet split or parsed (the
+// calling thread only finds the lines; splitting and parsing, most of a
+// row's cost, are shared between the threads).
 struct RowBatch {
-  std::string text;               // the rows as written, back to back
-  std::vector<std::size_t> ends;  // end of each row in text
-  std::vector<geo::Sighting> sightings;
-  std::vector<std::string> target_ids;
-  std::vector<std::string> routes;   // only for GeoJSON
-  std::vector<std::size_t> lines;    // only for GeoJSON
+  std::string text;                 // the rows as written, back to back
+  std::vector<std::size_t> ends;    // end of each row in text
+  std::vector<std::size_t> lines;   // each row's line in the file
+  std::exception_ptr read_error;    // what stopped the reading after the rows, if anything
 
   void Clear() {
     text.clear();
     ends.clear();
-    sightings.clear();
-    target_ids.clear();
-    routes.clear();
     lines.clear();
+    read_error = nullptr;
   }
   std::size_t size() const { return ends.size(); }
 };
 
-// Reads and parses up to kRowsPerBatch rows into `batch`.
-void ReadBatch(MeasurementReader& reader, bool keep_target_ids, bool keep_labels,
-               RowBatch& batch) {
+// Reads up to kRowsPerBatch rows' text into `batch`. A line that cannot be
+// read (a NUL byte, a read error) ends the batch and is kept in read_error:
+// it is reported after the rows before it, which may hold an earlier error.
+void ReadBatch(CsvReader& csv, RowBatch& batch) {
   batch.Clear();
-  Measurement m;
-  while (batch.size() < kRowsPerBatch && reader.Next(m)) {
-    batch.text.append(reader.csv().row_text());
-    batch.ends.push_back(batch.text.size());
-    batch.sightings.push_back(m.sighting);
-    if (keep_target_ids || keep_labels) batch.target_ids.push_back(m.target_id);
-    if (keep_labels) {
-      batch.routes.push_back(m.route);
-      batch.lines.push_back(m.line);
+  try {
+    while (batch.size() < kRowsPerBatch && csv.NextRowText()) {
+      batch.text.append(csv.row_text());
+      batch.ends.push_back(batch.text.size());
+      batch.lines.push_back(csv.line_number());
     }
+  } catch (...) {
+    batch.read_error = std::current_exception();
   }
 }
 
@@ -146,6 +145,8 @@ class BatchWriter {
     std::size_t with_control_point = 0;
     std::size_t with_unknown_target = 0;
     std::string first_unknown_target;
+    AngleSpread angles;             // of the chunk's rows, for the radians check
+    std::exception_ptr error;       // the chunk's first bad row: the rows after it are not done
   };
   // What a batch becomes before it is written out.
   struct Written {
@@ -154,12 +155,19 @@ class BatchWriter {
     // Only for GeoJSON, per row (each chunk writes its own rows).
     std::vector<geo::Geodetic> targets;
     std::vector<double> errors_m, ce90_m;
+    std::vector<std::string> target_ids, routes;
+  };
+  // What one thread parses with: its own row and measurement.
+  struct Parser {
+    CsvRow row;
+    Measurement measurement;
   };
 
-  BatchWriter(const geo::Geolocator& geolocator, const std::vector<ControlPoint>& control_points,
-              const RowUncertainty& uncertainty, AtomicOutputFile& out, GeoJsonWriter* geojson,
-              GeolocateFileSummary& summary)
-      : geolocator_(geolocator),
+  BatchWriter(const MeasurementReader& reader, const geo::Geolocator& geolocator,
+              const std::vector<ControlPoint>& control_points, const RowUncertainty& uncertainty,
+              AtomicOutputFile& out, GeoJsonWriter* geojson, GeolocateFileSummary& summary)
+      : reader_(reader),
+        geolocator_(geolocator),
         uncertainty_(uncertainty),
         with_errors_(!control_points.empty()),
         out_(out),
@@ -167,6 +175,8 @@ class BatchWriter {
         summary_(summary) {
     for (const ControlPoint& p : control_points) frames_.emplace(p.id, geo::EnuFrame(p.position));
   }
+
+  Parser NewParser() const { return {reader_.NewRow(), {}}; }
 
   // Readies `written` for `batch`: before any thread computes it.
   void Begin(const RowBatch& batch, Written& written) const {
@@ -177,33 +187,48 @@ class BatchWriter {
       written.targets.resize(n);
       written.errors_m.resize(n);
       written.ce90_m.resize(n);
+      written.target_ids.resize(n);
+      written.routes.resize(n);
     }
   }
 
-  // Geo-locates and formats the chunks of `batch` that no other thread has
-  // taken; several threads at once.
-  void Compute(const RowBatch& batch, Written& written) const {
+  // Parses, geo-locates and formats the chunks of `batch` that no other
+  // thread has taken; several threads at once, each with its own parser.
+  void Compute(const RowBatch& batch, Written& written, Parser& parser) const {
     const std::size_t n = batch.size();
     for (std::size_t c; (c = written.next_chunk++) < written.chunks.size();) {
-      WriteRows(batch, c * kRowsPerChunk, std::min(n, (c + 1) * kRowsPerChunk), written);
+      Rows& rows = written.chunks[c];
+      rows.text.clear();
+      rows.with_control_point = rows.with_unknown_target = 0;
+      rows.angles = {};
+      rows.error = nullptr;
+      try {
+        WriteRows(batch, c * kRowsPerChunk, std::min(n, (c + 1) * kRowsPerChunk), written, rows, parser);
+      } catch (...) {
+        rows.error = std::current_exception();
+      }
     }
   }
 
-  // Writes the computed `batch` out, in order.
-  void Output(const RowBatch& batch, const Written& written) {
+  // Writes the computed `batch` out, in order; throws the first error in
+  // it (a bad row, or the line that stopped the reading).
+  void Output(const RowBatch& batch, const Written& written, AngleSpread& angles) {
     for (const Rows& rows : written.chunks) {
+      if (rows.error) std::rethrow_exception(rows.error);
       out_.Write(rows.text);
       summary_.rows_with_control_point += rows.with_control_point;
       if (rows.with_unknown_target > 0 && summary_.rows_with_unknown_target == 0) {
         summary_.first_unknown_target = rows.first_unknown_target;
       }
       summary_.rows_with_unknown_target += rows.with_unknown_target;
+      angles.Merge(rows.angles);
     }
+    if (batch.read_error) std::rethrow_exception(batch.read_error);
     if (geojson_ != nullptr) {
       for (std::size_t i = 0; i < batch.size(); ++i) {
         nlohmann::json properties = {{"row", batch.lines[i]}};
-        if (!batch.target_ids[i].empty()) properties["target_id"] = batch.target_ids[i];
-        if (!batch.routes[i].empty()) properties["route"] = batch.routes[i];
+        if (!written.target_ids[i].empty()) properties["target_id"] = written.target_ids[i];
+        if (!written.routes[i].empty()) properties["route"] = written.routes[i];
         if (written.errors_m[i] >= 0) properties["error_m"] = written.errors_m[i];
         if (written.ce90_m[i] >= 0) properties["ce90_m"] = written.ce90_m[i];
         geojson_->AddPoint(written.targets[i], properties);
@@ -213,24 +238,26 @@ class BatchWriter {
   }
 
  private:
-  // Geo-locates rows [from, to) of `batch` and formats them into their chunk.
-  void WriteRows(const RowBatch& batch, std::size_t from, std::size_t to, Written& written) const {
-    Rows& rows = written.chunks[from / kRowsPerChunk];
-    rows.text.clear();
-    rows.with_control_point = rows.with_unknown_target = 0;
+  // Parses, geo-locates and formats rows [from, to) of `batch` into `rows`.
+  void WriteRows(const RowBatch& batch, std::size_t from, std::size_t to, Written& written, Rows& rows,
+                 Parser& parser) const {
     std::size_t begin = from == 0 ? 0 : batch.ends[from - 1];
     for (std::size_t i = from; i < to; ++i) {
+      const std::string_view row_text(batch.text.data() + begin, batch.ends[i] - begin);
+      begin = batch.ends[i];
+      parser.row.Assign(row_text, batch.lines[i]);
+      reader_.Parse(parser.row, parser.measurement, rows.angles);
+      const geo::Sighting& sighting = parser.measurement.sighting;
       LocatedWithUncertainty located;
       if (uncertainty_) {
-        located = uncertainty_(batch.sightings[i]);
+        located = uncertainty_(sighting);
       } else {
-        located.target_in_ecef_m = geolocator_.LocateInEcef(batch.sightings[i]);
+        located.target_in_ecef_m = geolocator_.LocateInEcef(sighting);
         located.target = geo::GeodeticFromEcef(located.target_in_ecef_m);
       }
       const Eigen::Vector3d& target_in_ecef = located.target_in_ecef_m;
       const geo::Geodetic& target = located.target;
-      rows.text.append(batch.text, begin, batch.ends[i] - begin);
-      begin = batch.ends[i];
+      rows.text.append(row_text);
       rows.text.push_back(',');
       AppendDouble(target.lat_rad * kDegPerRad, rows.text);
       rows.text.push_back(',');
@@ -245,12 +272,15 @@ class BatchWriter {
         }
         ce90_m = located.columns[3];
       }
-      const double error_m = with_errors_ ? AppendError(batch.target_ids[i], target_in_ecef, rows) : -1.0;
+      const double error_m =
+          with_errors_ ? AppendError(parser.measurement.target_id, target_in_ecef, rows) : -1.0;
       rows.text.push_back('\n');
       if (geojson_ != nullptr) {
         written.targets[i] = target;
         written.errors_m[i] = error_m;
         written.ce90_m[i] = ce90_m;
+        written.target_ids[i] = parser.measurement.target_id;
+        written.routes[i] = parser.measurement.route;
       }
     }
   }
@@ -272,6 +302,7 @@ class BatchWriter {
     return error_enu.norm();
   }
 
+  const MeasurementReader& reader_;
   const geo::Geolocator& geolocator_;
   const RowUncertainty& uncertainty_;
   const bool with_errors_;
@@ -317,30 +348,38 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
 
   std::optional<GeoJsonWriter> geojson;
   if (!geojson_path.empty()) geojson.emplace(geojson_path);
-  BatchWriter writer(geolocator, control_points, uncertainty, out, geojson ? &*geojson : nullptr, summary);
-  const bool keep_target_ids = !control_points.empty(), keep_labels = geojson.has_value();
+  BatchWriter writer(reader, geolocator, control_points, uncertainty, out, geojson ? &*geojson : nullptr,
+                     summary);
+  BatchWriter::Parser parser = writer.NewParser(), helper_parser = writer.NewParser();
   RowBatch batches[2];
   BatchWriter::Written written[2];
-  // Destroyed first: if reading throws, the helper finishes the batch in
+  AngleSpread angles;
+  // Destroyed first: if writing throws, the helper finishes the batch in
   // hand before the batches, the writer and the output file go away.
   HelperThread helper;
   auto start = [&](int k) {
     writer.Begin(batches[k], written[k]);
-    helper.Start([&writer, &batch = batches[k], &w = written[k]] { writer.Compute(batch, w); });
+    helper.Start([&writer, &batch = batches[k], &w = written[k], &helper_parser] {
+      writer.Compute(batch, w, helper_parser);
+    });
   };
+  CsvReader& csv = reader.csv();
   int current = 0;
-  ReadBatch(reader, keep_target_ids, keep_labels, batches[current]);
-  if (batches[current].size() > 0) start(current);
-  while (batches[current].size() > 0) {
+  ReadBatch(csv, batches[current]);
+  start(current);
+  for (;;) {
     const int next = current ^ 1;
-    ReadBatch(reader, keep_target_ids, keep_labels, batches[next]);
-    writer.Compute(batches[current], written[current]);  // what the helper has not taken
-    helper.Wait();  // rethrows the helper's error, if any
-    if (batches[next].size() > 0) start(next);
-    writer.Output(batches[current], written[current]);
-    if (progress) progress(reader.csv().bytes_through_line(), reader.csv().file_size());
+    const bool more = batches[current].size() == kRowsPerBatch && !batches[current].read_error;
+    if (more) ReadBatch(csv, batches[next]);
+    writer.Compute(batches[current], written[current], parser);  // what the helper has not taken
+    helper.Wait();
+    if (more) start(next);
+    writer.Output(batches[current], written[current], angles);  // throws the batch's first error
+    if (progress) progress(csv.bytes_through_line(), csv.file_size());
+    if (!more) break;
     current = next;
   }
+  reader.Account(angles);
   reader.CheckAnglesLookLikeDegrees();  // before anything is moved into place
   out.Commit();
   if (geojson) geojson->Commit();

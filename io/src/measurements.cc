@@ -53,16 +53,40 @@ MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions 
   }
 }
 
+void AngleSpread::Add(const double (&deg)[5]) {
+  for (int k = 0; k < 5; ++k) {
+    max_abs[k] = std::max(max_abs[k], std::abs(deg[k]));
+    min[k] = rows ? std::min(min[k], deg[k]) : deg[k];
+    max[k] = rows ? std::max(max[k], deg[k]) : deg[k];
+  }
+  ++rows;
+}
+
+void AngleSpread::Merge(const AngleSpread& other) {
+  if (other.rows == 0) return;
+  for (int k = 0; k < 5; ++k) {
+    max_abs[k] = std::max(max_abs[k], other.max_abs[k]);
+    min[k] = rows ? std::min(min[k], other.min[k]) : other.min[k];
+    max[k] = rows ? std::max(max[k], other.max[k]) : other.max[k];
+  }
+  rows += other.rows;
+}
+
 bool MeasurementReader::Next(Measurement& m) {
   if (!csv_.Next()) return false;
-  const double lat_deg = csv_.Number(lat_);
-  if (lat_deg < -90.0 || lat_deg > 90.0) csv_.Fail(lat_, "latitude outside [-90, 90] degrees");
-  const double lon_deg = csv_.Number(lon_);
+  Parse(csv_.row(), m, spread_);
+  return true;
+}
+
+void MeasurementReader::Parse(const CsvRow& row, Measurement& m, AngleSpread& spread) const {
+  const double lat_deg = row.Number(lat_);
+  if (lat_deg < -90.0 || lat_deg > 90.0) row.Fail(lat_, "latitude outside [-90, 90] degrees");
+  const double lon_deg = row.Number(lon_);
   if (lon_deg < -180.0 || lon_deg >= 360.0) {
-    csv_.Fail(lon_, "longitude outside [-180, 360) degrees");
+    row.Fail(lon_, "longitude outside [-180, 360) degrees");
   }
-  const double range_m = csv_.Number(range_);
-  if (!(range_m > 0.0)) csv_.Fail(range_, "range must be > 0 metres");
+  const double range_m = row.Number(range_);
+  if (!(range_m > 0.0)) row.Fail(range_, "range must be > 0 metres");
 
   // Angles in degrees, each within its plausible range.
   struct Angle {
@@ -77,16 +101,13 @@ bool MeasurementReader::Next(Measurement& m) {
                            {gimbal_pitch_, 180, "gimbal pitch beyond +/-180 degrees"}};
   double deg[5];
   for (int k = 0; k < 5; ++k) {
-    deg[k] = csv_.Number(angles[k].column);
-    if (std::abs(deg[k]) > angles[k].limit_deg) csv_.Fail(angles[k].column, angles[k].what);
-    angle_max_abs_[k] = std::max(angle_max_abs_[k], std::abs(deg[k]));
-    angle_min_[k] = rows_ ? std::min(angle_min_[k], deg[k]) : deg[k];
-    angle_max_[k] = rows_ ? std::max(angle_max_[k], deg[k]) : deg[k];
+    deg[k] = row.Number(angles[k].column);
+    if (std::abs(deg[k]) > angles[k].limit_deg) row.Fail(angles[k].column, angles[k].what);
   }
   geo::Sighting& s = m.sighting;
   s.lat_rad = lat_deg * kRadPerDeg;
   s.lon_rad = lon_deg * kRadPerDeg;
-  s.height_m = csv_.Number(height_);
+  s.height_m = row.Number(height_);
   s.roll_rad = deg[0] * kRadPerDeg;
   s.pitch_rad = deg[1] * kRadPerDeg;
   s.yaw_rad = deg[2] * kRadPerDeg;
@@ -100,35 +121,35 @@ bool MeasurementReader::Next(Measurement& m) {
                                &s.roll_rate_rps, &s.pitch_rate_rps, &s.yaw_rate_rps};
     for (int k = 0; k < 6; ++k) {
       const int column = (*motion_)[k];
-      const double value = csv_.Number(column);
-      if (k < 3 && std::abs(value) > 1000) csv_.Fail(column, "velocity beyond +/-1000 m/s is not an aircraft");
+      const double value = row.Number(column);
+      if (k < 3 && std::abs(value) > 1000) row.Fail(column, "velocity beyond +/-1000 m/s is not an aircraft");
       if (k >= 3 && std::abs(value) > 1000) {
-        csv_.Fail(column, "an attitude rate beyond +/-1000 deg/s is not an aircraft");
+        row.Fail(column, "an attitude rate beyond +/-1000 deg/s is not an aircraft");
       }
       *fields[k] = k < 3 ? value : value * kRadPerDeg;
     }
   }
 
-  m.target_id.assign(target_id_ ? TrimBlanks(csv_.field(*target_id_)) : std::string_view());
-  m.time_s = time_s_ ? csv_.OptionalNumber(*time_s_) : std::nullopt;
+  m.target_id.assign(target_id_ ? TrimBlanks(row.field(*target_id_)) : std::string_view());
+  m.time_s = time_s_ ? row.OptionalNumber(*time_s_) : std::nullopt;
   // Any order: files come sorted by target or route, or join two sorties
   // whose clocks both start at 0. What needs time order sorts within each
   // route (calib::InFlightOrder).
-  ++rows_;
-  m.route.assign(route_ ? TrimBlanks(csv_.field(*route_)) : std::string_view());
-  m.line = csv_.line_number();
-  m.target_id_column = target_id_ ? csv_.TextColumnOf(*target_id_) : 0;
-  return true;
+  m.route.assign(route_ ? TrimBlanks(row.field(*route_)) : std::string_view());
+  m.line = row.line_number();
+  m.target_id_column = target_id_ ? row.TextColumnOf(*target_id_) : 0;
+  // Last: a row that fails is not counted.
+  spread.Add(deg);
 }
 
 void MeasurementReader::CheckAnglesLookLikeDegrees() const {
   constexpr double kTwoPi = 2 * std::numbers::pi;
   constexpr std::size_t kMinRows = 10;
-  if (rows_ < kMinRows) return;
+  if (spread_.rows < kMinRows) return;
   double spread = 0;
   for (int k = 0; k < 5; ++k) {
-    if (angle_max_abs_[k] > kTwoPi + 1e-9) return;  // some angle is plainly degrees
-    spread = std::max(spread, angle_max_[k] - angle_min_[k]);
+    if (spread_.max_abs[k] > kTwoPi + 1e-9) return;  // some angle is plainly degrees
+    spread = std::max(spread, spread_.max[k] - spread_.min[k]);
   }
   if (spread > 1.0) {
     throw InputError(csv_.path() +

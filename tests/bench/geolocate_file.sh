@@ -3,10 +3,14 @@
 # 10^4, 10^5 and 10^6 rows: the rate should be flat (past a fixed ~40 ms of
 # start-up and page faults) and the memory constant.
 #
-#   bash tests/bench/geolocate_file.sh [BUILD_DIR] [WORK_DIR] [--uncertainty]
+#   bash tests/bench/geolocate_file.sh [BUILD_DIR] [WORK_DIR] [--uncertainty | --peer]
 #
 # --uncertainty: with the five sigma, CE90 and LE90 columns, under a
 # calibration that has a covariance (solved here from examples/flight).
+# --peer: after eocal's runs at 10^6 rows, the same job in pandas + numpy +
+# pyproj (geolocate_peer.py; Debian: python3-pandas python3-pyproj), timed
+# once in the same run, and the two outputs' targets compared (they must
+# agree within 1 mm).
 #
 # BUILD_DIR defaults to build/, WORK_DIR to a fresh temporary folder (the
 # 10^6-row input and output take about 430 MB there). Each size runs five
@@ -20,6 +24,11 @@ make_rows="$build/tests/bench/make_bench_measurements"
 calibration="$(dirname "$0")/../../examples/flight/calibration_truth.yaml"
 mode=${3:-}
 extra=()
+peer_python=/usr/bin/python3
+if [[ "$mode" == "--peer" ]] && ! "$peer_python" -c 'import pandas, numpy, pyproj' 2>/dev/null; then
+  echo "--peer needs pandas, numpy and pyproj for $peer_python (apt-get install python3-pandas python3-pyproj)" >&2
+  exit 2
+fi
 if [[ "$mode" == "--uncertainty" ]]; then
   flight="$(dirname "$0")/../../examples/flight"
   "$eocal" calibrate --measurements "$flight/measurements.csv" --control-points "$flight/control_points.csv" \
@@ -45,5 +54,29 @@ for rows in 10000 100000 1000000; do
   median=$(sort -n "$work/walls" | sed -n 3p)
   awk -v r="$rows" -v w="$median" \
     'BEGIN { printf "%-9d %-8s %-10.2f %-14.0f\n", r, "median", w, (w > 0 ? r / w : 0) }'
+  if [[ "$mode" == "--peer" && "$rows" == 1000000 ]]; then
+    rm -f "$work/p$rows.csv"
+    /usr/bin/time -f '%e %M' -o "$work/time" \
+      "$peer_python" "$(dirname "$0")/geolocate_peer.py" "$work/m$rows.csv" "$calibration" "$work/p$rows.csv"
+    read -r wall kib <"$work/time"
+    awk -v r="$rows" -v w="$wall" -v k="$kib" \
+      'BEGIN { printf "%-9d %-8s %-10.2f %-14.0f %.1f\n", r, "peer", w, (w > 0 ? r / w : 0), k / 1024 }'
+    "$peer_python" - "$work/t$rows.csv" "$work/p$rows.csv" <<'CHECK'
+import sys
+import numpy as np
+import pandas as pd
+import pyproj
+# Both files' targets in ECEF: they must agree within 1 mm.
+ecef = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
+xyz = []
+for path in sys.argv[1:]:
+    f = pd.read_csv(path, usecols=["target_lat_deg", "target_lon_deg", "target_height_m"], float_precision="round_trip")
+    xyz.append(np.stack(ecef.transform(f.target_lon_deg.values, f.target_lat_deg.values, f.target_height_m.values)))
+worst = np.abs(xyz[0] - xyz[1]).max()
+print(f"eocal and the peer place every target within {worst:.2e} m of each other")
+sys.exit(0 if worst < 1e-3 else 1)
+CHECK
+    rm -f "$work/p$rows.csv"
+  fi
   rm -f "$work/m$rows.csv" "$work/t$rows.csv" "$work/walls" "$work/time"
 done

@@ -36,6 +36,28 @@ TEST(CsvReader, SkipsCommentsBlankLinesByteOrderMarkAndCarriageReturns) {
   EXPECT_FALSE(csv.Next());
 }
 
+TEST(CsvReader, NextRowTextGivesTheRowsAsWrittenForARowOfTheCallersOwnToSplit) {
+  // The way io::GeolocateFile reads: the reader finds the rows, a CsvRow of
+  // the caller's splits them (on another thread), with the same messages.
+  TempDir dir;
+  const std::string p = dir.Write("a.csv", "a,b\n# note\n1,\"x, y\"\n\n3\n");
+  CsvReader csv(p);
+  CsvRow row(csv.path(), csv.columns());
+  ASSERT_TRUE(csv.NextRowText());
+  EXPECT_EQ(csv.line_number(), 3u);
+  EXPECT_EQ(csv.row_text(), "1,\"x, y\"");
+  const std::string first(csv.row_text());
+  row.Assign(first, csv.line_number());
+  EXPECT_EQ(row.Number(0), 1.0);
+  EXPECT_EQ(row.field(1), "x, y");
+  ASSERT_TRUE(csv.NextRowText());
+  EXPECT_EQ(csv.line_number(), 5u);
+  const std::string second(csv.row_text());
+  EXPECT_THAT(InputErrorOf([&] { row.Assign(second, csv.line_number()); }),
+              HasSubstr(p + ":5: row has 1 fields but the header has 2"));
+  EXPECT_FALSE(csv.NextRowText());
+}
+
 TEST(CsvReader, SaysHowFarThroughTheFileEachLineEnds) {
   // What the calibration reader reserves from: the file's size, and the
   // bytes through the current line, line ends and skipped lines included.

@@ -90,8 +90,10 @@ std::string ManyRows(int rows, int bad_row = -1) {
                      "gimbal_pitch_deg,range_m\n";
   for (int i = 0; i < rows; ++i) {
     const std::string id = i % 3 == 0 ? "P" : i % 7 == 0 ? "Q" + std::to_string(i) : "";
-    text += "r" + std::to_string(i) + "," + id + ",44.95,124.58,3155,0,0," + std::to_string(i % 360) + ",0,30," +
-            std::to_string(i == bad_row ? -1 : 3000 + i) + "\n";
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a chain of + here.
+    text.append("r").append(std::to_string(i)).append(",").append(id).append(",44.95,124.58,3155,0,0,");
+    text.append(std::to_string(i % 360)).append(",0,30,").append(std::to_string(i == bad_row ? -1 : 3000 + i));
+    text.append("\n");
   }
   return text;
 }
@@ -163,6 +165,59 @@ TEST(GeolocateFile, ABadRowInALaterBatchOrAFailingUncertaintyLeavesNoOutput) {
       std::runtime_error);
   EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 3);
+}
+
+// ManyRows(rows) with row `row`'s line replaced by `line`.
+std::string WithRow(std::string text, int row, const std::string& line) {
+  std::size_t begin = text.find('\n') + 1;
+  for (int i = 0; i < row; ++i) begin = text.find('\n', begin) + 1;
+  return text.replace(begin, text.find('\n', begin) - begin, line);
+}
+
+TEST(GeolocateFile, TheFirstBadLineOfTheFileIsTheOneReportedWhicheverThreadMeetsIt) {
+  // Rows are split and parsed on two threads in chunks of 512, while the
+  // calling thread reads the next batch of 8192 lines: a bad row found
+  // early in a later chunk, or an unreadable line (a NUL byte) found while
+  // an earlier batch is still parsed, must not hide the earlier one.
+  TempDir dir;
+  const std::string rows = ManyRows(20000);
+  const std::string negative_range = "bad,,44.95,124.58,3155,0,0,0,0,30,-1";
+  std::string nul_byte = "nul,,44.95,124.58,3155,0,0,0,0,30,3";
+  nul_byte.push_back('\0');
+  struct Case {
+    int first_row;
+    std::string first;
+    int later_row;
+    std::string later;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {700, negative_range, 3000, negative_range, ":702:"},   // one batch, chunks 1 and 5
+      {3000, negative_range, 700 + 8192, negative_range, ":3002:"},  // two batches
+      // A bad row, then an unreadable line that ends the same batch (8192 on).
+      {8300, negative_range, 8500, nul_byte, ":8302:"},
+      {8300, nul_byte, 8500, negative_range, ":8302:"},  // and the other way round
+  };
+  for (const Case& c : cases) {
+    const std::string in = dir.Write("m.csv", WithRow(WithRow(rows, c.first_row, c.first), c.later_row, c.later));
+    const std::string message = InputErrorOf([&] { GeolocateFile(in, dir / "t.csv", geo::Geolocator()); });
+    EXPECT_THAT(message, HasSubstr(in + c.expected)) << "first bad row " << c.first_row;
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+  }
+}
+
+TEST(GeolocateFile, TheRadiansCheckSeesTheAnglesOfEveryChunk) {
+  // Every angle within +/-2 pi, yet yaw spans 3 "degrees" only across
+  // chunks: rows 15,000 to 15,999 (none the first chunk of its batch) have
+  // 3.5, the others 0.5. Radians in degree columns; no chunk spans both.
+  TempDir dir;
+  std::string text = "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n";
+  for (int i = 0; i < 20000; ++i) {
+    text.append("44.95,124.58,3155,0.01,0.02,").append(i < 15000 || i >= 16000 ? "0.5" : "3.5").append(",0.1,0.5,3000\n");
+  }
+  const std::string in = dir.Write("m.csv", text);
+  EXPECT_THAT(InputErrorOf([&] { GeolocateFile(in, dir / "t.csv", geo::Geolocator()); }),
+              HasSubstr("look like radians"));
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "eocal/io/csv_row.h"
+
 namespace eocal::io {
 
 class CsvReader {
@@ -43,7 +45,11 @@ class CsvReader {
   /// false at the end of the file. Throws InputError for a row whose field
   /// count differs from the header's or whose quoting is broken.
   bool Next();
-
+  /// As Next() but without splitting the row: only row_text() and
+  /// line_number() describe it (row() still holds the row before). For a
+  /// caller that splits rows elsewhere, in a CsvRow of its own
+  /// (io::GeolocateFile splits on two threads).
+  bool NextRowText();
   /// 1-based line number of the current row (or of the header before Next()).
   std::size_t line_number() const { return line_number_; }
   /// Bytes of the file read through the current line, and the file's size
@@ -53,29 +59,27 @@ class CsvReader {
   std::size_t file_size() const { return file_size_; }
   /// The current row as written, without its line end.
   std::string_view row_text() const { return line_; }
+  /// The current row, split (after Next()).
+  const CsvRow& row() const { return row_; }
   /// Field `column` of the current row (unquoted, blanks kept).
-  std::string_view field(int column) const { return fields_[column]; }
-
+  std::string_view field(int column) const { return row_.field(column); }
   /// The current row's field `column` as a finite double. Throws InputError
   /// when it is empty, is not a number, or is NaN or infinite.
-  double Number(int column) const;
+  double Number(int column) const { return row_.Number(column); }
   /// As Number(), but an empty field gives nullopt.
-  std::optional<double> OptionalNumber(int column) const;
-
+  std::optional<double> OptionalNumber(int column) const { return row_.OptionalNumber(column); }
   /// The column (from 1, as a text editor counts) where field `column` of the
   /// current row starts.
-  std::size_t TextColumnOf(int column) const;
-
+  std::size_t TextColumnOf(int column) const { return row_.TextColumnOf(column); }
   /// Throws InputError "path:line:col: column 'name' value 'v': problem" for
   /// field `column` of the current row.
-  [[noreturn]] void Fail(int column, std::string_view problem) const;
+  [[noreturn]] void Fail(int column, std::string_view problem) const { row_.Fail(column, problem); }
   /// Throws InputError "path:line: problem" for the current line.
-  [[noreturn]] void FailLine(std::string_view problem) const;
+  [[noreturn]] void FailLine(std::string_view problem) const { row_.FailLine(problem); }
 
  private:
   bool ReadLine();  // next physical line into line_; false at end of file
   bool FinishLine(std::string_view line);
-  void Split();  // line_ -> fields_, field_starts_
 
   std::string path_;
   std::FILE* file_ = nullptr;
@@ -90,9 +94,7 @@ class CsvReader {
   std::string header_text_;
   std::size_t header_line_number_ = 0;
   std::vector<std::string> columns_;
-  std::vector<std::string_view> fields_;
-  std::vector<std::size_t> field_starts_;  // byte offset of each field in line_
-  std::string unquoted_;                   // storage for quoted fields
+  CsvRow row_;  // views path_ and columns_: declared after them
 };
 
 }  // namespace eocal::io

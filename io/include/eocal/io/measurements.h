@@ -39,6 +39,17 @@ struct MeasurementReaderOptions {
   bool require_target_id = false;
 };
 
+/// The range of the five angle columns (roll, pitch, yaw, gimbal azimuth,
+/// gimbal pitch; degrees as written) over the rows seen: what tells radians
+/// in degree columns (MeasurementReader::CheckAnglesLookLikeDegrees).
+struct AngleSpread {
+  std::size_t rows = 0;
+  std::array<double, 5> max_abs{}, min{}, max{};
+  void Add(const double (&deg)[5]);
+  /// Adds the rows `other` has seen.
+  void Merge(const AngleSpread& other);
+};
+
 /// Reads a measurements file a row at a time; memory does not grow with it.
 class MeasurementReader {
  public:
@@ -53,6 +64,16 @@ class MeasurementReader {
   /// degrees, yaw or gimbal azimuth beyond +/-360, gimbal pitch beyond
   /// +/-180, a non-finite time_s. Rows may come in any time order.
   bool Next(Measurement& m);
+  /// Parses `row`, a row of this reader's file split by a CsvRow of the
+  /// reader's own file (NewRow), into `m`, as Next() does, and accounts its
+  /// angles in `spread` instead of the reader's. Const and thread-safe: rows
+  /// can be parsed on several threads at once (CsvReader::NextRowText reads
+  /// them). Merge the spreads with Account before CheckAnglesLookLikeDegrees.
+  void Parse(const CsvRow& row, Measurement& m, AngleSpread& spread) const;
+  /// A row for this file's rows, to Assign and Parse.
+  CsvRow NewRow() const { return CsvRow(csv_.path(), csv_.columns()); }
+  /// Adds angles parsed outside Next() (Parse) to the radians check.
+  void Account(const AngleSpread& spread) { spread_.Merge(spread); }
 
   /// After the last row: throws InputError when every angle column stays
   /// within +/-2 pi yet varies by more than a radian's worth: values that
@@ -65,14 +86,13 @@ class MeasurementReader {
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
+  CsvReader& csv() { return csv_; }
 
  private:
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
   std::optional<std::array<int, 6>> motion_;  // vel_north, vel_east, vel_down, roll, pitch, yaw rates
-  std::size_t rows_ = 0;
-  double angle_max_abs_[5] = {0, 0, 0, 0, 0};
-  double angle_min_[5] = {0, 0, 0, 0, 0}, angle_max_[5] = {0, 0, 0, 0, 0};
+  AngleSpread spread_;
   int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
 };
 
