@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 
 namespace eocal {
@@ -45,10 +46,8 @@ TEST_P(BadInput, ExitsTwoWithOneLineNamingWhereAndWhat) {
     args.insert(args.end(), {"--calibration", dir.Write("c.yaml", c.calibration)});
   }
   const auto r = RunEocal(args);
-  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r, testing::RefusedAsBadInput(c.expected));
   EXPECT_THAT(r.err, ::testing::StartsWith("eocal: error: " + dir.path() + "/"));
-  EXPECT_THAT(r.err, HasSubstr(c.expected));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv")) << "no output on bad input";
 }
 
@@ -135,11 +134,10 @@ TEST(BadInputFiles, TimeInAnyOrderIsReadButANonFiniteTimeIsRefused) {
   // restart: time going backwards is no error.
   const std::string m = dir.Write("m.csv", "time_s," + kHeader + "10," + kGoodRow + "9.5," + kGoodRow);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_THAT(r, testing::Succeeded());
   const std::string nan = dir.Write("nan.csv", "time_s," + kHeader + "10," + kGoodRow + "nan," + kGoodRow);
   const auto n = RunEocal({"geolocate", "--measurements", nan, "-o", dir / "n.csv"});
-  EXPECT_EQ(n.exit_status, 2);
-  EXPECT_THAT(n.err, HasSubstr(nan + ":3:1: column 'time_s' value 'nan': not a finite number"));
+  EXPECT_THAT(n, testing::RefusedAsBadInput(nan + ":3:1: column 'time_s' value 'nan': not a finite number"));
   EXPECT_FALSE(std::filesystem::exists(dir / "n.csv"));
 }
 
@@ -152,8 +150,7 @@ TEST(BadInputFiles, AnglesThatLookLikeRadiansAreRefusedNotGuessed) {
   }
   const std::string m = dir.Write("m.csv", kHeader + rows);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("look like radians, but the columns are degrees"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("look like radians, but the columns are degrees"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
 }
 
@@ -161,14 +158,14 @@ TEST(BadInputFiles, AFolderIsNotAnInputFile) {
   TempDir dir;
   std::filesystem::create_directory(dir / "m.csv");
   const auto r = RunEocal({"geolocate", "--measurements", dir / "m.csv", "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r, testing::ExitedWith(2));
   EXPECT_EQ(r.err, "eocal: error: " + (dir / "m.csv") + ": is a folder, not a file\n");
 }
 
 TEST(BadInputFiles, MissingInputFileIsNamed) {
   TempDir dir;
   const auto r = RunEocal({"geolocate", "--measurements", dir / "absent.csv", "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r, testing::ExitedWith(2));
   EXPECT_EQ(r.err, "eocal: error: " + (dir / "absent.csv") +
                        ": cannot open for reading: No such file or directory\n");
 }
@@ -177,8 +174,7 @@ TEST(BadInputFiles, OutputThatNamesTheInputIsRefusedAndTheInputIsUntouched) {
   TempDir dir;
   const std::string m = dir.Write("m.csv", kHeader + kGoodRow);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", m});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("would overwrite the input"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("would overwrite the input"));
   EXPECT_EQ(ReadFile(m), kHeader + kGoodRow);
 }
 
@@ -186,8 +182,7 @@ TEST(BadInputFiles, OutputInAMissingFolderIsRefused) {
   TempDir dir;
   const std::string m = dir.Write("m.csv", kHeader + kGoodRow);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "no/such/t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("cannot create output in folder"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("cannot create output in folder"));
 }
 
 }  // namespace

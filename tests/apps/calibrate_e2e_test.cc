@@ -10,6 +10,7 @@
 
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -55,7 +56,7 @@ TEST(CalibrateEndToEnd, HeldOutFiguresEqualWhatValidatePrintsForTheSameData) {
   TempDir dir;
   const auto c = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
                            kControlPoints, "--holdout-routes", "L4", "-o", dir / "cal.yaml"});
-  ASSERT_EQ(c.exit_status, 0) << c.err;
+  ASSERT_THAT(c, testing::Succeeded());
   EXPECT_EQ(c.err, "");
   EXPECT_THAT(c.out, HasSubstr("120 sightings solved, 40 held out"));
   EXPECT_THAT(c.out, HasSubstr("variance factor"));
@@ -65,7 +66,7 @@ TEST(CalibrateEndToEnd, HeldOutFiguresEqualWhatValidatePrintsForTheSameData) {
   const auto v = RunEocal({"validate", "--measurements", held_out, "--control-points",
                            kControlPoints, "--calibration", dir / "cal.yaml", "--json",
                            dir / "stats.json"});
-  ASSERT_EQ(v.exit_status, 0) << v.err;
+  ASSERT_THAT(v, testing::Succeeded());
   EXPECT_THAT(v.out, HasSubstr("(40 sightings)"));
   const nlohmann::json stats = nlohmann::json::parse(ReadFile(dir / "stats.json"));
   const YAML::Node calibration = YAML::LoadFile(dir / "cal.yaml");
@@ -76,10 +77,8 @@ TEST(CalibrateEndToEnd, HeldOutFiguresEqualWhatValidatePrintsForTheSameData) {
 
 TEST(CalibrateEndToEnd, WritesAFileThatGeolocateAndTheReaderAccept) {
   TempDir dir;
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "-o", dir / "cal.yaml"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "cal.yaml"}), testing::Succeeded());
   const io::CalibrationFile file = io::ReadCalibrationFile(dir / "cal.yaml");
   EXPECT_EQ(file.method, "nonlinear");
   ASSERT_TRUE(file.std && file.correlation);
@@ -95,7 +94,7 @@ TEST(CalibrateEndToEnd, WritesAFileThatGeolocateAndTheReaderAccept) {
   EXPECT_TRUE(yaml["eocal_version"]);
   const auto g = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
                            dir / "cal.yaml", "-o", dir / "t.csv"});
-  EXPECT_EQ(g.exit_status, 0) << g.err;
+  EXPECT_THAT(g, testing::Succeeded());
 }
 
 TEST(CalibrateEndToEnd, GeometryThatDeterminesNothingIsExitOneWithAdvice) {
@@ -109,7 +108,7 @@ TEST(CalibrateEndToEnd, GeometryThatDeterminesNothingIsExitOneWithAdvice) {
       "P1,44.975,124.58,3155,0,0,90,90,45,4202\n");
   const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints,
                            "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_THAT(r, testing::ExitedWith(1));
   EXPECT_THAT(r.err, HasSubstr("eocal: cannot calibrate: the solve set has 3 sightings from 1"));
   EXPECT_THAT(r.err, HasSubstr("45, 135, 225 and 315 degrees"));
   EXPECT_FALSE(std::filesystem::exists(dir / "cal.yaml"));
@@ -124,29 +123,25 @@ TEST(CalibrateEndToEnd, BadInputsAreExitTwoNamingWhere) {
       "44.975,124.58,3155,0,0,90,90,45,4200,P7\n");
   auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints, "-o",
                      dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(m + ": sightings of targets with no control point in " +
+  EXPECT_THAT(r, testing::RefusedAsBadInput(m + ": sightings of targets with no control point in " +
                                kControlPoints + ": P7 (1 row, first line 2)"));
   EXPECT_THAT(r.err, HasSubstr("--ignore-unknown-targets"));
 
   const std::string noise = dir.Write("noise.yaml", "format: eocal-noise/1\nnoise: {lat_deg: 1}\n");
   r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                 "--noise", noise, "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(noise + ":2:8: missing key 'lon_deg'"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput(noise + ":2:8: missing key 'lon_deg'"));
 
   r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                 "--holdout-routes", "L9", "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("no sighting has route 'L9'"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("no sighting has route 'L9'"));
 
   r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                 "--method", "quadratic", "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r, testing::ExitedWith(2));
   r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                 "-o", kMeasurements});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("would overwrite the input"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("would overwrite the input"));
 }
 
 TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
@@ -156,14 +151,10 @@ TEST(CalibrateEndToEnd, ANoiseFileChangesTheReportedPrecision) {
       "format: eocal-noise/1\n"
       "noise: {lat_deg: 0.0002, lon_deg: 0.00024, height_m: 20, roll_deg: 0.04, pitch_deg: 0.04,\n"
       "        yaw_deg: 0.1, gimbal_azimuth_deg: 0.054, gimbal_pitch_deg: 0.054, range_m: 10}\n");
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "-o", dir / "a.yaml"})
-                .exit_status,
-            0);
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "--noise", noise, "-o", dir / "b.yaml"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.yaml"}), testing::Succeeded());
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "--noise", noise, "-o", dir / "b.yaml"}), testing::Succeeded());
   const io::CalibrationFile a = io::ReadCalibrationFile(dir / "a.yaml");
   const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
   // Every sigma doubled: the covariance scales by 4, the std by 2, and the
@@ -177,7 +168,7 @@ TEST(CalibrateEndToEnd, GeoJsonMapsTheControlPointsAndTheTargetsBeforeAndAfter) 
   const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
                            kControlPoints, "--holdout-routes", "L4", "-o", dir / "cal.yaml",
                            "--geojson", dir / "map.geojson"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const nlohmann::json map = nlohmann::json::parse(ReadFile(dir / "map.geojson"));
   ASSERT_EQ(map["features"].size(), 2u + 2 * 160);
   std::map<std::string, int> kinds;
@@ -208,8 +199,7 @@ TEST(CalibrateEndToEnd, ARowLoggedTwiceIsRefusedNamingBothLines) {
   const std::string m = dir.Write("m.csv", text);
   const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints,
                            "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(m + ":4: repeats line 3"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput(m + ":4: repeats line 3"));
 }
 
 TEST(CalibrateEndToEnd, UnknownTargetsCanBeIgnoredAndAreCountedAndSilentPointsWarned) {
@@ -221,11 +211,10 @@ TEST(CalibrateEndToEnd, UnknownTargetsCanBeIgnoredAndAreCountedAndSilentPointsWa
   const std::string g = dir.Write(
       "g.csv", ReadFile(kControlPoints) + "P5,44.96,124.59,150,0.2\n");  // sighted by nobody
   auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("P9 (1 row, first line 2)"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("P9 (1 row, first line 2)"));
   r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "--ignore-unknown-targets",
                 "-o", dir / "cal.yaml"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("1 sightings of targets with no control point were ignored: P9")));
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("control point P5 has no sightings")));
@@ -246,7 +235,7 @@ TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateI
                                            "P3,44.9523944,124.5809611,155\n");
   const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "--noise", noise,
                            "-o", dir / "cal.yaml"});
-  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_THAT(r, testing::ExitedWith(1));
   EXPECT_THAT(r.err, HasSubstr("the nonlinear estimate failed: the noise model leaves the error covariance"));
   EXPECT_THAT(r.err, HasSubstr("the linear estimate was written to"));
   const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
@@ -258,16 +247,12 @@ TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateI
 
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
   TempDir dir;
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "-o", dir / "a.yaml"})
-                .exit_status,
-            0);
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.yaml"}), testing::Succeeded());
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
                       kControlPoints, "--noise",
                       eocal::testing::ExamplePath("noise_table1.yaml"), "-o",
-                      dir / "b.yaml"})
-                .exit_status,
-            0);
+                      dir / "b.yaml"}), testing::Succeeded());
   const io::CalibrationFile a = io::ReadCalibrationFile(dir / "a.yaml");
   const io::CalibrationFile b = io::ReadCalibrationFile(dir / "b.yaml");
   EXPECT_EQ(a.values, b.values);
@@ -290,7 +275,7 @@ TEST(CalibrateEndToEnd, TheSameInputsGiveTheSameFileByteForByte) {
   for (int run = 0; run < 4; ++run) {
     const auto r = testing::RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
                                       kControlPoints, "--threads", "2", "-o", dir / "c.yaml"});
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    ASSERT_THAT(r, testing::Succeeded());
     const std::string file = testing::ReadFile(dir / "c.yaml");
     if (run == 0) first = file;
     EXPECT_EQ(file, first) << "run " << run;
@@ -344,7 +329,7 @@ TEST(CalibrateEndToEnd, AFileInAnyOrderCalibratesAsTheSortedOneAndNamesItsOwnOut
   for (const auto& [input, output] : {std::pair{a, dir / "a.yaml"}, std::pair{b, dir / "b.yaml"}}) {
     const auto r = RunEocal({"calibrate", "--measurements", input, "--control-points", kControlPoints,
                              "--holdout-routes", "L4", "-o", output});
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    ASSERT_THAT(r, testing::Succeeded());
   }
   const io::CalibrationFile ca = io::ReadCalibrationFile(dir / "a.yaml"), cb = io::ReadCalibrationFile(dir / "b.yaml");
   for (const geo::Term t : geo::kPaperAngles) {

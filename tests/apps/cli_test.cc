@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eocal/version.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 
 namespace eocal {
@@ -13,13 +14,13 @@ using testing::RunEocal;
 
 TEST(Cli, HelpListsTheSubCommandsAndExitsZero) {
   const auto r = RunEocal({"--help"});
-  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("geolocate"));
 }
 
 TEST(Cli, EverySubCommandHasItsOwnHelp) {
   const auto r = RunEocal({"geolocate", "--help"});
-  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("--measurements"));
   EXPECT_THAT(r.out, HasSubstr("--calibration"));
   EXPECT_THAT(r.out, HasSubstr("--output"));
@@ -30,7 +31,7 @@ TEST(Cli, EnumeratedOptionsShowTheirWordsAndDefaultNotCli11sMap) {
   for (const char* command : {"calibrate", "report", "geolocate", "locate", "sightings", "simulate", "montecarlo",
                               "plan", "validate", "compare"}) {
     const auto r = RunEocal({command, "--help"});
-    EXPECT_EQ(r.exit_status, 0) << command;
+    EXPECT_THAT(r, testing::Succeeded()) << command;
     EXPECT_THAT(r.out, ::testing::Not(HasSubstr("->"))) << command;
     EXPECT_THAT(r.out, ::testing::Not(HasSubstr("ENUM"))) << command;
   }
@@ -45,7 +46,7 @@ TEST(Cli, EnumeratedOptionsShowTheirWordsAndDefaultNotCli11sMap) {
 
 TEST(Cli, VersionPrintsTheProjectVersion) {
   const auto r = RunEocal({"--version"});
-  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_THAT(r, testing::Succeeded());
   EXPECT_EQ(r.out, std::string(kVersion) + "\n");
 }
 
@@ -58,11 +59,29 @@ TEST(Cli, UsageErrorsExitTwoWithOneLineOnStandardError) {
         {"geolocate", "--measurements", "m.csv", "-o", "t.csv", "--frobnicate"},
         {"geolocate", "--measurements", "m.csv", "-o", "t.csv", "--lever-arm-m", "1,2"}}) {
     const auto r = RunEocal(args);
-    EXPECT_EQ(r.exit_status, 2) << ::testing::PrintToString(args);
-    EXPECT_THAT(r.err, ::testing::StartsWith("eocal: error: "));
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_THAT(r, testing::RefusedAsBadInput("")) << ::testing::PrintToString(args);
     EXPECT_EQ(r.out, "");
   }
+}
+
+TEST(ProgramMatchers, ARefusalIsExitTwoWithOneErrorLineHoldingTheText) {
+  // The shared matcher every end-to-end refusal is checked with.
+  testing::ProgramResult r;
+  r.exit_status = 2;
+  r.err = "eocal: error: m.csv:3:5: column 'range_m' value '-1': range must be > 0 metres\n";
+  EXPECT_THAT(r, testing::RefusedAsBadInput("m.csv:3:5:"));
+  EXPECT_THAT(r, ::testing::Not(testing::RefusedAsBadInput("m.csv:4:")));
+  testing::ProgramResult two_lines = r;
+  two_lines.err += "more\n";
+  EXPECT_THAT(two_lines, ::testing::Not(testing::RefusedAsBadInput("m.csv:3:5:")));
+  testing::ProgramResult exit_one = r;
+  exit_one.exit_status = 1;
+  EXPECT_THAT(exit_one, ::testing::Not(testing::RefusedAsBadInput("m.csv:3:5:")));
+  testing::ProgramResult unprefixed = r;
+  unprefixed.err = "m.csv:3:5: bad\n";
+  EXPECT_THAT(unprefixed, ::testing::Not(testing::RefusedAsBadInput("m.csv:3:5:")));
+  EXPECT_THAT(r, ::testing::Not(testing::Succeeded()));
+  EXPECT_THAT(r, testing::ExitedWith(2));
 }
 
 }  // namespace

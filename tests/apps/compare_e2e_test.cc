@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -24,7 +25,7 @@ class CompareFiles : public ::testing::Test {
       std::vector<std::string> args = {"calibrate", "--measurements", kFlight + "/measurements.csv",
                                        "--control-points", kFlight + "/control_points.csv", "-o", dir_ / name};
       if (*extra) args.insert(args.end(), {"--estimate", extra});
-      ASSERT_EQ(RunEocal(args).exit_status, 0) << name;
+      ASSERT_THAT(RunEocal(args), testing::Succeeded()) << name;
     }
   }
   TempDir dir_;
@@ -32,7 +33,7 @@ class CompareFiles : public ::testing::Test {
 
 TEST_F(CompareFiles, ACalibrationAgainstItselfDiffersByNothingAndTheJsonSaysSo) {
   const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "five.yaml", "--json", dir_ / "c.json"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("no difference beyond their uncertainty"));
   std::ifstream in(dir_ / "c.json");
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -48,11 +49,9 @@ TEST_F(CompareFiles, ACalibrationAgainstItselfDiffersByNothingAndTheJsonSaysSo) 
 
 TEST_F(CompareFiles, FilesThatShareNoEstimatedKeyOrHaveNoStdAreBadInput) {
   const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("they share no estimated key"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("they share no estimated key"));
   const auto no_std = RunEocal({"compare", kFlight + "/calibration_truth.yaml", dir_ / "five.yaml"});
-  EXPECT_EQ(no_std.exit_status, 2);
-  EXPECT_THAT(no_std.err, HasSubstr("has no std of its estimate"));
+  EXPECT_THAT(no_std, testing::RefusedAsBadInput("has no std of its estimate"));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // byte for byte: examples/README.md's account of it stays true.
 #include <gtest/gtest.h>
 
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -14,7 +15,7 @@ using testing::TempDir;
 TEST(Examples, FlightIsReproducedByteForByteByItsGenerator) {
   TempDir dir;
   const auto r = testing::RunProgram(EOCAL_MAKE_EXAMPLE_FLIGHT, {dir.path()});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const std::string examples = eocal::testing::ExamplePath("flight/");
   for (const char* file : {"measurements.csv", "control_points.csv", "calibration_truth.yaml"}) {
     const std::string committed = ReadFile(examples + file);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -56,7 +57,7 @@ std::map<std::string, ErrorStats> ErrorsByRoute(const std::string& targets_csv) 
 TEST(GeolocateEndToEnd, WritesOneTargetPerSightingWithoutACalibration) {
   TempDir dir;
   const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_EQ(r.err, "");
   EXPECT_THAT(r.out, HasSubstr("geolocated 160 sightings before correction"));
   EXPECT_THAT(r.out, HasSubstr(dir / "t.csv"));
@@ -81,10 +82,10 @@ TEST(GeolocateEndToEnd, TheTrueCalibrationRemovesTheBiasThatIsThereWithoutIt) {
   TempDir dir;
   const auto before = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
                                 kControlPoints, "-o", dir / "before.csv"});
-  ASSERT_EQ(before.exit_status, 0) << before.err;
+  ASSERT_THAT(before, testing::Succeeded());
   const auto after = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
                                kControlPoints, "--calibration", kTruth, "-o", dir / "after.csv"});
-  ASSERT_EQ(after.exit_status, 0) << after.err;
+  ASSERT_THAT(after, testing::Succeeded());
   EXPECT_THAT(after.out, HasSubstr("160 sightings have error columns"));
 
   auto chi_square = [](const std::map<std::string, ErrorStats>& stats) {
@@ -104,14 +105,10 @@ TEST(GeolocateEndToEnd, TheTrueCalibrationRemovesTheBiasThatIsThereWithoutIt) {
 
 TEST(GeolocateEndToEnd, LeverArmFlagShiftsEveryTarget) {
   TempDir dir;
-  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "-o", dir / "a.csv"})
-                .exit_status,
-            0);
-  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
-                      kControlPoints, "--lever-arm-m", "0,0,-10", "-o", dir / "b.csv"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "-o", dir / "a.csv"}), testing::Succeeded());
+  ASSERT_THAT(RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
+                      kControlPoints, "--lever-arm-m", "0,0,-10", "-o", dir / "b.csv"}), testing::Succeeded());
   // 10 m up the body z axis (up, for a nearly level aircraft): the error's up
   // component grows by about 10 m.
   const auto a = ErrorsByRoute(dir / "a.csv"), b = ErrorsByRoute(dir / "b.csv");
@@ -124,7 +121,7 @@ TEST(GeolocateEndToEnd, UnknownTargetIdsAreReportedNotDropped) {
       dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n");
   const auto r = RunEocal(
       {"geolocate", "--measurements", kMeasurements, "--control-points", cp, "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("80 sightings have error columns"));
   EXPECT_THAT(r.out, HasSubstr("warning: 80 sightings name a target_id not in"));
 }
@@ -133,7 +130,7 @@ TEST(GeolocateEndToEnd, GeoJsonHasOnePointPerSightingWithItsError) {
   TempDir dir;
   const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--control-points",
                            kControlPoints, "-o", dir / "t.csv", "--geojson", dir / "t.geojson"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const nlohmann::json map = nlohmann::json::parse(testing::ReadFile(dir / "t.geojson"));
   EXPECT_EQ(map["type"], "FeatureCollection");
   ASSERT_EQ(map["features"].size(), 160u);
@@ -160,7 +157,7 @@ TEST(GeolocateEndToEnd, GeoJsonOverTheInputIsRefused) {
   TempDir dir;
   const std::string copy = dir.Write("m.csv", testing::ReadFile(kMeasurements));
   const auto r = RunEocal({"geolocate", "--measurements", copy, "-o", dir / "t.csv", "--geojson", copy});
-  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r, testing::ExitedWith(2));
   EXPECT_EQ(testing::ReadFile(copy), testing::ReadFile(kMeasurements));
 }
 
@@ -171,7 +168,7 @@ TEST(GeolocateEndToEnd, UncertaintyColumnsFollowTheTargetAndNinetyPercentOfTarge
   TempDir dir;
   const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", kTruth, "--control-points",
                            kControlPoints, "--uncertainty", "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("the input noise (the paper's Table 1) alone (no calibration covariance)"));
   io::CsvReader csv(dir / "t.csv");
   const int height = csv.RequireColumn("target_height_m");
@@ -199,14 +196,12 @@ TEST(GeolocateEndToEnd, UncertaintyColumnsFollowTheTargetAndNinetyPercentOfTarge
 
 TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
   TempDir dir;
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints, "-o",
-                      dir / "c.yaml"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints, "-o",
+                      dir / "c.yaml"}), testing::Succeeded());
   for (const auto& [calibration, out] : {std::pair{kTruth, "truth.csv"}, std::pair{dir / "c.yaml", "cal.csv"}}) {
     const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", calibration,
                              "--uncertainty", "-o", dir / out});
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    ASSERT_THAT(r, testing::Succeeded());
   }
   io::CsvReader a(dir / "truth.csv"), b(dir / "cal.csv");
   const int ce_a = a.RequireColumn("ce90_m"), ce_b = b.RequireColumn("ce90_m");
@@ -218,10 +213,8 @@ TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
   EXPECT_EQ(larger, 160);
   // The target columns are the same, to the byte, with and without
   // --uncertainty (which computes the target with its covariance).
-  ASSERT_EQ(RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "c.yaml", "-o",
-                      dir / "plain.csv"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "c.yaml", "-o",
+                      dir / "plain.csv"}), testing::Succeeded());
   io::CsvReader plain(dir / "plain.csv"), with(dir / "cal.csv");
   const int lat = plain.RequireColumn("target_lat_deg");
   ASSERT_EQ(with.RequireColumn("target_lat_deg"), lat);
@@ -234,8 +227,7 @@ TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {
   // --noise without --uncertainty is a mistake, said so.
   const auto bad = RunEocal({"geolocate", "--measurements", kMeasurements, "--noise",
                              eocal::testing::ExamplePath("noise_modern.yaml"), "-o", dir / "x.csv"});
-  EXPECT_EQ(bad.exit_status, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--noise is the input noise of --uncertainty"));
+  EXPECT_THAT(bad, testing::RefusedAsBadInput("--noise is the input noise of --uncertainty"));
 }
 
 }  // namespace

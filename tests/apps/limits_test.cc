@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -51,9 +52,7 @@ std::vector<std::vector<std::string>> EveryReaderOn(const std::string& path, con
 
 void ExpectCleanRefusal(const std::vector<std::string>& args, const std::string& what) {
   const auto r = RunEocal(args);
-  EXPECT_EQ(r.exit_status, 2) << what << ": " << ::testing::PrintToString(args) << "\n" << r.err;
-  EXPECT_THAT(r.err, ::testing::StartsWith("eocal: error: ")) << what;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+  EXPECT_THAT(r, testing::RefusedAsBadInput("")) << what << ": " << ::testing::PrintToString(args);
 }
 
 TEST(Limits, EveryReaderRefusesAZeroByteFile) {
@@ -92,7 +91,7 @@ TEST(Limits, AMegabyteLineIsReadAndPassedThrough) {
   const std::string note(1 << 20, 'x');
   const std::string m = dir.Write("m.csv", "note," + kHeader + note + ",44.95,124.58,3155,0,0,0,0,0,3000\n");
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(ReadFile(dir / "t.csv"), HasSubstr(note + ",44.95,124.58,3155"));
 }
 
@@ -113,7 +112,7 @@ TEST(Limits, TenMillionRowsStreamInBoundedMemory) {
   constexpr long kRows = 10'000'000;
   const std::string m = WriteRows(dir, "m.csv", kRows);
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("geolocated 10000000 sightings"));
   // Two 8192-row batches and fixed buffers: tens of MiB, whatever the size
   // (the input alone is 390 MB). Under AddressSanitizer freed memory is held
@@ -177,7 +176,7 @@ TEST(Limits, AKilledRunLeavesTheOldOutputOrTheNewOneNeverAPartialOneAndNoLitter)
   EXPECT_EQ(files, (std::vector<std::string>{"m.csv", "t.csv"}));
   // The next run replaces it whole.
   const auto r = RunEocal({"geolocate", "--measurements", m, "-o", out});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const std::string text = ReadFile(out);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3'000'001);
   // And leaves nothing either (where a killed run's temporary is named, the
@@ -232,7 +231,7 @@ TEST(Progress, ALongRunDrawsALineOnATerminalErasesItAndDrawsNothingIntoAPipeOrUn
   EXPECT_TRUE(shown.ends_with("\r\033[K")) << "the line is erased when the work ends";
   // Into a pipe (RunEocal's standard error): nothing but what is said.
   const auto piped = testing::RunEocal({"geolocate", "--measurements", m, "-o", dir / "t.csv"});
-  EXPECT_EQ(piped.exit_status, 0);
+  EXPECT_THAT(piped, testing::Succeeded());
   EXPECT_EQ(piped.err, "");
   // --quiet, before or after the sub-command: no line, no summary.
   const auto [quiet_shown, quiet_status] =
@@ -240,7 +239,7 @@ TEST(Progress, ALongRunDrawsALineOnATerminalErasesItAndDrawsNothingIntoAPipeOrUn
   EXPECT_EQ(quiet_status, 0);
   EXPECT_EQ(quiet_shown, "");
   const auto quiet = testing::RunEocal({"-q", "geolocate", "--measurements", m, "-o", dir / "q2.csv"});
-  EXPECT_EQ(quiet.exit_status, 0) << quiet.err;
+  EXPECT_THAT(quiet, testing::Succeeded());
   EXPECT_EQ(quiet.out, "");
   EXPECT_EQ(testing::ReadFile(dir / "q2.csv"), testing::ReadFile(dir / "t.csv")) << "the output is the same";
 }

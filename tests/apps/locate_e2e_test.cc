@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -24,14 +25,12 @@ TEST(LocateEndToEnd, OneRowPerTargetWithinItsUncertaintyOfTheControlPointItNames
   // calibration solved from the same flight. Each lies within 4 sigma per
   // axis of its control point (6 values: 0.04 % chance of a miss).
   TempDir dir;
-  ASSERT_EQ(RunEocal({"calibrate", "--measurements", kFlight + "/measurements.csv", "--control-points",
-                      kFlight + "/control_points.csv", "-o", dir / "c.yaml"})
-                .exit_status,
-            0);
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kFlight + "/measurements.csv", "--control-points",
+                      kFlight + "/control_points.csv", "-o", dir / "c.yaml"}), testing::Succeeded());
   const auto r = RunEocal({"locate", "--measurements", kFlight + "/measurements.csv", "--calibration", dir / "c.yaml",
                            "--control-points", kFlight + "/control_points.csv", "-o", dir / "t.csv", "--geojson",
                            dir / "t.geojson"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("located 2 targets from 160 sightings"));
   EXPECT_THAT(r.out, HasSubstr("more sightings do not reduce that part"));
   io::CsvReader csv(dir / "t.csv");
@@ -65,8 +64,7 @@ TEST(LocateEndToEnd, AFileWithoutTargetIdsIsBadInputAndWritesNothing) {
                                        "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,"
                                        "gimbal_pitch_deg,range_m\n45,125,3000,0,0,0,0,30,3400\n");
   const auto r = RunEocal({"locate", "--measurements", no_ids, "-o", dir / "t.csv"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("target_id"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("target_id"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
 }
 
@@ -94,7 +92,7 @@ TEST(LocateEndToEnd, ATargetWhoseSightingsDriftApartIsNamedInAWarning) {
   const std::string drifting = dir.Write("m.csv", out);
   const auto r = RunEocal({"locate", "--measurements", drifting, "--calibration", kFlight + "/calibration_truth.yaml",
                            "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("warning: target P3 (80 sightings"));
   EXPECT_THAT(r.out, HasSubstr("do not agree with one point"));
   EXPECT_THAT(r.out, ::testing::Not(HasSubstr("warning: target P1")));

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -34,13 +35,13 @@ class RawLogs : public ::testing::Test {
   // Flies the scenario with --raw into `folder` and joins its logs.
   void FlyAndJoin(const std::string& folder, const std::string& format) {
     const auto sim = RunEocal({"simulate", kScenario, "-o", dir_ / folder, "--raw", "--trajectory-format", format});
-    ASSERT_EQ(sim.exit_status, 0) << sim.err;
+    ASSERT_THAT(sim, testing::Succeeded());
     ASSERT_THAT(sim.out, HasSubstr("raw logs: "));
     const std::string trajectory = dir_ / (folder + "/trajectory." + format);
     ASSERT_TRUE(std::filesystem::exists(trajectory));
     const auto join = RunEocal({"sightings", "--trajectory", trajectory, "--events", dir_ / (folder + "/events.csv"),
                                 "-o", dir_ / (folder + "/joined.csv")});
-    ASSERT_EQ(join.exit_status, 0) << join.err;
+    ASSERT_THAT(join, testing::Succeeded());
     // Every event is joined: each lies between two records, none in a gap.
     EXPECT_THAT(join.out, HasSubstr("joined 590 of 590 events"));
   }
@@ -59,7 +60,7 @@ TEST_F(RawLogs, TheJoinedSightingsCalibrateToTheTruthLatencyIncludedEachWithinFo
   const auto r = RunEocal({"calibrate", "--measurements", dir_ / "csv/joined.csv", "--control-points",
                            dir_ / "csv/control_points.csv", "--noise", noise, "--holdout-routes", "V1,V2",
                            "--estimate", estimate, "-o", dir_ / "c.yaml"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const YAML::Node file = YAML::LoadFile(dir_ / "c.yaml");
   const YAML::Node truth = YAML::LoadFile(dir_ / "csv/truth.yaml");
   for (std::size_t k = 0; k < std::size(kTerms); ++k) {

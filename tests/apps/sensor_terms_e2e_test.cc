@@ -12,6 +12,7 @@
 
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -45,7 +46,7 @@ TEST(SensorTerms, AFormatOneCalibrationStillGivesTheTargetsItGaveByteForByte) {
   const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
                            kData + "/calibration_format1.yaml", "--control-points", kControlPoints, "-o",
                            dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_EQ(ReadFile(dir / "t.csv"), ReadFile(kData + "/format1_targets.csv"));
 }
 
@@ -57,7 +58,7 @@ TEST(SensorTerms, TheSameValuesInFormatTwoGiveTheSameTargets) {
   EXPECT_THAT(ReadFile(dir / "c2.yaml"), HasSubstr("lever_arm_z_m: 0.48\n"));
   const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "c2.yaml",
                            "--control-points", kControlPoints, "-o", dir / "t.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_EQ(ReadFile(dir / "t.csv"), ReadFile(kData + "/format1_targets.csv"));
 }
 
@@ -70,7 +71,7 @@ TEST(SensorTerms, GeolocateAppliesARangeBiasAlongEveryLineOfSight) {
   for (const char* name : {"zero", "biased"}) {
     const auto r = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration",
                              dir / (std::string(name) + ".yaml"), "-o", dir / (std::string(name) + ".csv")});
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    ASSERT_THAT(r, testing::Succeeded());
   }
   const std::vector<Eigen::Vector3d> a = Targets(dir / "zero.csv"), b = Targets(dir / "biased.csv");
   ASSERT_EQ(a.size(), 160u);
@@ -87,7 +88,7 @@ TEST(SensorTerms, CalibrateWritesFormatTwoWithEveryTermAndTheEstimatedOnesStd) {
   const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                            "--estimate", "pos_pitch,pos_roll,gimbal_pitch,range_bias_m,lever_arm_y_m",
                            "--method", "nonlinear", "-o", dir / "c.yaml"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("range_bias_m (m)"));
   const YAML::Node yaml = YAML::LoadFile(dir / "c.yaml");
   EXPECT_EQ(yaml["format"].as<std::string>(), "eocal-calibration/2");
@@ -111,7 +112,7 @@ TEST(SensorTerms, ModelHoldsTheTermsNotEstimatedAtItsValues) {
   io::WriteCalibrationFile(dir / "model.yaml", model);
   const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                            "--model", dir / "model.yaml", "--lever-arm-m", "0.1,0.2,0.3", "-o", dir / "c.yaml"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const io::CalibrationFile c = io::ReadCalibrationFile(dir / "c.yaml");
   EXPECT_EQ(geo::At(c.values, geo::Term::kRangeBias), 4.5);
   EXPECT_EQ(geo::At(c.values, geo::Term::kLeverArmX), 0.1) << "--lever-arm-m overrides the model's";
@@ -129,17 +130,13 @@ TEST(SensorTerms, BadTermsAndTheLatencyWithoutMotionColumnsAreBadInput) {
     return RunEocal(args);
   };
   const auto unknown = with({"--estimate", "pos_yaw,range_bias"});
-  EXPECT_EQ(unknown.exit_status, 2);
-  EXPECT_THAT(unknown.err, HasSubstr("--estimate: 'range_bias' is not a term of the sensor model (pos_yaw,"));
+  EXPECT_THAT(unknown, testing::RefusedAsBadInput("--estimate: 'range_bias' is not a term of the sensor model (pos_yaw,"));
   const auto twice = with({"--estimate", "pos_yaw,pos_yaw"});
-  EXPECT_EQ(twice.exit_status, 2);
-  EXPECT_THAT(twice.err, HasSubstr("'pos_yaw' is named twice"));
+  EXPECT_THAT(twice, testing::RefusedAsBadInput("'pos_yaw' is named twice"));
   const auto linear = with({"--estimate", "pos_yaw,range_bias_m", "--method", "linear"});
-  EXPECT_EQ(linear.exit_status, 2);
-  EXPECT_THAT(linear.err, HasSubstr("the linear method (the paper's) estimates exactly the five angles"));
+  EXPECT_THAT(linear, testing::RefusedAsBadInput("the linear method (the paper's) estimates exactly the five angles"));
   const auto latency = with({"--estimate", "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,time_offset_s"});
-  EXPECT_EQ(latency.exit_status, 2);
-  EXPECT_THAT(latency.err, HasSubstr(kMeasurements + ":1: time_offset_s is estimated, which needs the platform's "
+  EXPECT_THAT(latency, testing::RefusedAsBadInput(kMeasurements + ":1: time_offset_s is estimated, which needs the platform's "
                                                      "velocity and attitude rates, but the file has no vel_north_mps"));
   EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
 
@@ -148,13 +145,11 @@ TEST(SensorTerms, BadTermsAndTheLatencyWithoutMotionColumnsAreBadInput) {
   io::WriteCalibrationFile(dir / "late.yaml", late);
   const auto geolocate = RunEocal({"geolocate", "--measurements", kMeasurements, "--calibration", dir / "late.yaml",
                                    "-o", dir / "t.csv"});
-  EXPECT_EQ(geolocate.exit_status, 2);
-  EXPECT_THAT(geolocate.err, HasSubstr("the calibration's time_offset_s is 0.05 s, which needs"));
+  EXPECT_THAT(geolocate, testing::RefusedAsBadInput("the calibration's time_offset_s is 0.05 s, which needs"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
   const auto validate = RunEocal({"validate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                                   "--calibration", dir / "late.yaml"});
-  EXPECT_EQ(validate.exit_status, 2);
-  EXPECT_THAT(validate.err, HasSubstr("time_offset_s is held at 0.05 s, which needs"));
+  EXPECT_THAT(validate, testing::RefusedAsBadInput("time_offset_s is held at 0.05 s, which needs"));
 }
 
 // examples/modern_flight.yaml: today's noise, a 45 ms latency, a 1.8 m range
@@ -164,7 +159,7 @@ class ModernFlight : public ::testing::Test {
   void SetUp() override {
     const auto sim = RunEocal({"simulate", eocal::testing::ExamplePath("modern_flight.yaml"), "-o",
                                dir_ / "flight"});
-    ASSERT_EQ(sim.exit_status, 0) << sim.err;
+    ASSERT_THAT(sim, testing::Succeeded());
   }
   std::vector<std::string> Calibrate(const std::string& output) const {
     return {"calibrate", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
@@ -177,7 +172,7 @@ class ModernFlight : public ::testing::Test {
 
 TEST_F(ModernFlight, TheFiveAngleFileNamesTheMissingTermsAndCallsTheRejectionAModelFailure) {
   const auto r = RunEocal(Calibrate("five.yaml"));
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const YAML::Node file = YAML::LoadFile(dir_ / "five.yaml");
   // The robust solve sets most sightings aside: the check reruns on all.
   const YAML::Node check = file["model_check_all_sightings"];
@@ -199,7 +194,7 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
     args.insert(args.end(), {"--estimate", "auto"});
     return args;
   }());
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const YAML::Node file = YAML::LoadFile(dir_ / "auto.yaml");
   const YAML::Node truth = YAML::LoadFile(dir_ / "flight/truth.yaml");
   const YAML::Node path = file["auto_estimate"]["path"];
@@ -227,7 +222,7 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
   report[0] = "report";
   report.insert(report.end(), {"--estimate", "auto"});
   const auto html = RunEocal(report);
-  ASSERT_EQ(html.exit_status, 0) << html.err;
+  ASSERT_THAT(html, testing::Succeeded());
   const std::string page = ReadFile(dir_ / "report.html");
   EXPECT_THAT(page, HasSubstr("Terms chosen by --estimate auto"));
   EXPECT_THAT(page, HasSubstr("Model check: what the model is missing"));
@@ -256,7 +251,7 @@ TEST(Prior, ALabPriorOrAnEarlierCalibrationIsApplied_AndTheFileSaysWhatCameFromI
                                     "std: { pos_pitch: 0.0001, gimbal_pitch: 0.0001 }\n");
   const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                            "--prior", lab, "-o", dir / "c.yaml"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const YAML::Node file = YAML::LoadFile(dir / "c.yaml");
   const YAML::Node pitch = file["priors"]["terms"]["pos_pitch"];
   EXPECT_EQ(pitch["prior"].as<std::string>(), "file");
@@ -274,7 +269,7 @@ TEST(Prior, ALabPriorOrAnEarlierCalibrationIsApplied_AndTheFileSaysWhatCameFromI
   // std and correlation.
   const auto again = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                                "--prior", dir / "c.yaml", "-o", dir / "d.yaml"});
-  ASSERT_EQ(again.exit_status, 0) << again.err;
+  ASSERT_THAT(again, testing::Succeeded());
   const YAML::Node next = YAML::LoadFile(dir / "d.yaml");
   EXPECT_EQ(next["priors"]["terms"]["pos_yaw"]["prior"].as<std::string>(), "file");
   EXPECT_DOUBLE_EQ(next["priors"]["terms"]["pos_yaw"]["prior_std"].as<double>(),
@@ -290,13 +285,11 @@ TEST(Prior, APriorThatIsNoGaussianOrNotAPriorIsBadInput) {
                                     "correlation: [[1, 0.9, -0.9], [0.9, 1, 0.9], [-0.9, 0.9, 1]]\n");
   const auto r = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                            "--prior", bad, "-o", dir / "c.yaml"});
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr(bad + ":4:14: key 'correlation': not positive definite"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput(bad + ":4:14: key 'correlation': not positive definite"));
   const auto noise = RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints,
                                "--prior", eocal::testing::ExamplePath("noise_modern.yaml"), "-o",
                                dir / "c.yaml"});
-  EXPECT_EQ(noise.exit_status, 2);
-  EXPECT_THAT(noise.err, HasSubstr("--prior takes a prior or calibration file"));
+  EXPECT_THAT(noise, testing::RefusedAsBadInput("--prior takes a prior or calibration file"));
   EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
 }
 

@@ -11,6 +11,7 @@
 
 #include "eocal/io/csv_reader.h"
 #include "eocal/io/number.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 
 namespace eocal {
@@ -43,7 +44,7 @@ TEST(SightingsEndToEnd, JoinsEventsIntoAMeasurementsFileThatGeolocateReads) {
   const std::string events = dir.Write(
       "e.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m,target_id\n2.51,85,38,4800,A\n15,90,40,5000,A\n");
   const auto r = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("joined 2 of 2 events with 982 trajectory records (CSV)"));
   io::CsvReader m(dir / "m.csv");
   ASSERT_TRUE(m.Next());
@@ -53,27 +54,27 @@ TEST(SightingsEndToEnd, JoinsEventsIntoAMeasurementsFileThatGeolocateReads) {
   // ellipsoid's at 45 deg), so is the speed it implies.
   EXPECT_NEAR(m.Number(m.RequireColumn("vel_east_mps")), 60 * std::sin(80 * std::numbers::pi / 180), 0.3);
   const auto g = RunEocal({"geolocate", "--measurements", dir / "m.csv", "-o", dir / "targets.csv"});
-  EXPECT_EQ(g.exit_status, 0) << g.err;
+  EXPECT_THAT(g, testing::Succeeded());
   // Events out of time order: their rows keep it (every command reads a
   // file in any order), and the summary says so.
   const std::string unsorted = dir.Write(
       "u.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n15,90,40,5000\n2.51,85,38,4800\n");
   const auto u = RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "u_m.csv"});
-  ASSERT_EQ(u.exit_status, 0) << u.err;
+  ASSERT_THAT(u, testing::Succeeded());
   EXPECT_THAT(u.out, HasSubstr("the events are not in time order (" + unsorted +
                                ":3 is earlier than the line above); the rows keep the events' order"));
   EXPECT_EQ(u.err, "");
-  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}).exit_status, 0);
+  EXPECT_THAT(RunEocal({"geolocate", "--measurements", dir / "u_m.csv", "-o", dir / "u_t.csv"}), testing::Succeeded());
   // --sort writes them in time order.
   const auto sorted =
       RunEocal({"sightings", "--trajectory", trajectory, "--events", unsorted, "-o", dir / "s_m.csv", "--sort"});
-  ASSERT_EQ(sorted.exit_status, 0) << sorted.err;
+  ASSERT_THAT(sorted, testing::Succeeded());
   EXPECT_THAT(sorted.out, HasSubstr("--sort wrote the rows in time order"));
   EXPECT_EQ(sorted.err, "");
   io::CsvReader s_m(dir / "s_m.csv");
   ASSERT_TRUE(s_m.Next());
   EXPECT_EQ(s_m.field(0), "2.51");
-  EXPECT_EQ(RunEocal({"geolocate", "--measurements", dir / "s_m.csv", "-o", dir / "s_t.csv"}).exit_status, 0);
+  EXPECT_THAT(RunEocal({"geolocate", "--measurements", dir / "s_m.csv", "-o", dir / "s_t.csv"}), testing::Succeeded());
 }
 
 TEST(SightingsEndToEnd, AnEventInAGapIsExitTwoInOneLineOrWithSkipGapsAWarning) {
@@ -82,20 +83,17 @@ TEST(SightingsEndToEnd, AnEventInAGapIsExitTwoInOneLineOrWithSkipGapsAWarning) {
   const std::string events =
       dir.Write("e.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n3,90,40,5000\n10.2,90,40,5000\n");
   const auto bad = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv"});
-  EXPECT_EQ(bad.exit_status, 2);
-  EXPECT_THAT(bad.err, HasSubstr(events + ":3: event at 10.2 s falls in a 0.4 s gap"));
-  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
+  EXPECT_THAT(bad, testing::RefusedAsBadInput(events + ":3: event at 10.2 s falls in a 0.4 s gap"));
   EXPECT_FALSE(std::filesystem::exists(dir / "m.csv"));
   const auto skip =
       RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv", "--skip-gaps"});
-  EXPECT_EQ(skip.exit_status, 0) << skip.err;
+  EXPECT_THAT(skip, testing::Succeeded());
   EXPECT_THAT(skip.out, HasSubstr("joined 1 of 2 events"));
   EXPECT_THAT(skip.err, HasSubstr("warning: 1 events fall in trajectory gaps longer than 0.1 s and were left out "
                                   "(--skip-gaps); lines of " + events + ": 3"));
   const auto format = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "x.csv",
                                 "--trajectory-format", "xyz"});
-  EXPECT_EQ(format.exit_status, 2);
-  EXPECT_THAT(format.err, HasSubstr("--trajectory-format 'xyz': must be csv, sbet or detect"));
+  EXPECT_THAT(format, testing::RefusedAsBadInput("--trajectory-format 'xyz': must be csv, sbet or detect"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/truth_file.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -26,9 +27,9 @@ TEST(SimulateEndToEnd, TheSameSeedGivesIdenticalFilesAndAnotherSeedDoesNot) {
   TempDir dir;
   for (const char* run : {"a", "b"}) {
     const auto r = RunEocal({"simulate", kExamples + "paper_flight.yaml", "-o", dir / run, "--seed", "7"});
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    ASSERT_THAT(r, testing::Succeeded());
   }
-  ASSERT_EQ(RunEocal({"simulate", kExamples + "paper_flight.yaml", "-o", dir / "c", "--seed", "8"}).exit_status, 0);
+  ASSERT_THAT(RunEocal({"simulate", kExamples + "paper_flight.yaml", "-o", dir / "c", "--seed", "8"}), testing::Succeeded());
   for (const char* f : kFiles) {
     const std::string a = ReadFile(dir / "a/" + f);
     ASSERT_FALSE(a.empty()) << f;
@@ -40,12 +41,12 @@ TEST(SimulateEndToEnd, TheSameSeedGivesIdenticalFilesAndAnotherSeedDoesNot) {
 TEST(SimulateEndToEnd, CalibratingASimulatedFlightRecoversTheTruthWithinThreeSigma) {
   TempDir dir;
   const auto s = RunEocal({"simulate", kExamples + "paper_simulation.yaml", "-o", dir.path()});
-  ASSERT_EQ(s.exit_status, 0) << s.err;
+  ASSERT_THAT(s, testing::Succeeded());
   EXPECT_THAT(s.out, HasSubstr("simulated 512 sightings"));
   const auto c = RunEocal({"calibrate", "--measurements", dir / "measurements.csv", "--control-points",
                            dir / "control_points.csv", "--holdout-routes", "VN,VS,VE,VW,VOR,VOL",
                            "-o", dir / "cal.yaml"});
-  ASSERT_EQ(c.exit_status, 0) << c.err;
+  ASSERT_THAT(c, testing::Succeeded());
   EXPECT_THAT(c.out, HasSubstr("256 sightings solved, 256 held out"));
   const geo::SensorVector truth = io::ReadTruthFile(dir / "truth.yaml");
   for (const char* method : {"nonlinear", "linear"}) {
@@ -70,11 +71,11 @@ TEST(SimulateEndToEnd, OutlierModelRangesAreListedByTheRobustCalibration) {
   scenario += "outliers: { fraction: 0.1, shortfall_min_m: 200, shortfall_max_m: 800 }\n";
   const std::string path = dir.Write("s.yaml", scenario);
   const auto s = RunEocal({"simulate", path, "-o", dir / "sim"});
-  ASSERT_EQ(s.exit_status, 0) << s.err;
+  ASSERT_THAT(s, testing::Succeeded());
   EXPECT_THAT(s.out, HasSubstr("ranges were replaced by a nearer return"));
   const auto c = RunEocal({"calibrate", "--measurements", dir / "sim/measurements.csv",
                            "--control-points", dir / "sim/control_points.csv", "-o", dir / "cal.yaml"});
-  ASSERT_EQ(c.exit_status, 0) << c.err;
+  ASSERT_THAT(c, testing::Succeeded());
   const YAML::Node truth = YAML::LoadFile(dir / "sim/truth.yaml");
   std::set<std::size_t> injected;
   for (const YAML::Node& line : truth["outliers"]["lines"]) injected.insert(line.as<std::size_t>());
@@ -90,7 +91,7 @@ TEST(MonteCarloEndToEnd, JsonHoldsTheContractsKeys) {
   TempDir dir;
   const auto r = RunEocal({"montecarlo", kExamples + "paper_simulation.yaml", "--trials", "20",
                            "--json", dir / "mc.json"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_EQ(r.err, "") << "no progress bar when standard error is not a terminal";
   EXPECT_THAT(r.out, HasSubstr("sqrt(CRLB)"));
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "mc.json"));
@@ -109,7 +110,7 @@ TEST(MonteCarloEndToEnd, JsonHoldsTheContractsKeys) {
 TEST(PlanEndToEnd, JsonHoldsPredictedStdCorrelationAndWarnings) {
   TempDir dir;
   const auto r = RunEocal({"plan", kExamples + "paper_flight.yaml", "--json", dir / "plan.json"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("hint:"));
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "plan.json"));
   for (const geo::Term t : geo::kPaperAngles) {
@@ -145,7 +146,7 @@ TEST(SimulationEndToEnd, ABadScenarioIsExitTwoNamingWhere) {
     if (std::string(command) == "simulate") args.insert(args.end(), {"-o", dir / "out"});
     if (std::string(command) == "montecarlo") args.insert(args.end(), {"--trials", "2"});
     const auto r = RunEocal(args);
-    EXPECT_EQ(r.exit_status, 2) << command;
+    EXPECT_THAT(r, testing::ExitedWith(2)) << command;
     EXPECT_THAT(r.err, HasSubstr(path + ":3:1: not valid YAML")) << command;
   }
 }
@@ -164,7 +165,7 @@ const std::string kModernTerms =
 TEST(ModernFlightEndToEnd, SimulatedWithMotionColumnsAndCalibratedAutomaticallyToItsTruth) {
   TempDir dir;
   const auto s = RunEocal({"simulate", kModern, "-o", dir / "sim"});
-  ASSERT_EQ(s.exit_status, 0) << s.err;
+  ASSERT_THAT(s, testing::Succeeded());
   EXPECT_THAT(ReadFile(dir / "sim/measurements.csv"), HasSubstr(",vel_north_mps,vel_east_mps,vel_down_mps,"
                                                                 "roll_rate_dps,pitch_rate_dps,yaw_rate_dps\n"));
   const geo::SensorVector truth = io::ReadTruthFile(dir / "sim/truth.yaml");
@@ -179,13 +180,13 @@ TEST(ModernFlightEndToEnd, SimulatedWithMotionColumnsAndCalibratedAutomaticallyT
     return RunEocal(args);
   };
   const auto five = calibrate({}, dir / "five.yaml");
-  ASSERT_EQ(five.exit_status, 0) << five.err;
+  ASSERT_THAT(five, testing::Succeeded());
   EXPECT_THAT(five.out, HasSubstr("is a model failure, not outliers"));
   EXPECT_THAT(five.out, HasSubstr("the model is missing a term (every sighting, plain loss): range_bias_m"));
   EXPECT_TRUE(YAML::LoadFile(dir / "five.yaml")["model_check_all_sightings"]["terms"]["time_offset_s"]["flagged"].as<bool>());
 
   const auto automatic = calibrate({"--estimate", "auto"}, dir / "auto.yaml");
-  ASSERT_EQ(automatic.exit_status, 0) << automatic.err;
+  ASSERT_THAT(automatic, testing::Succeeded());
   EXPECT_THAT(automatic.out, HasSubstr("--estimate auto (3-D RMS after each step, held-out routes):"));
   const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "auto.yaml");
   EXPECT_EQ(cal.estimated.size(), 9u);
@@ -201,27 +202,27 @@ TEST(ModernFlightEndToEnd, SimulatedWithMotionColumnsAndCalibratedAutomaticallyT
   const auto v = RunEocal({"validate", "--measurements", dir / "sim/measurements.csv", "--control-points",
                            dir / "sim/control_points.csv", "--calibration", dir / "auto.yaml", "--json",
                            dir / "v.json"});
-  ASSERT_EQ(v.exit_status, 0) << v.err;
+  ASSERT_THAT(v, testing::Succeeded());
 }
 
 TEST(ModernFlightEndToEnd, PlanAndMonteCarloWorkForAnyEstimatedSet) {
   TempDir dir;
   const auto plan = RunEocal({"plan", kModern, "--estimate", kModernTerms, "--json", dir / "plan.json"});
-  ASSERT_EQ(plan.exit_status, 0) << plan.err;
+  ASSERT_THAT(plan, testing::Succeeded());
   const nlohmann::json p = nlohmann::json::parse(ReadFile(dir / "plan.json"));
   EXPECT_EQ(p["estimated"].size(), 9u);
   EXPECT_EQ(p["correlation"].size(), 9u);
   EXPECT_GT(p["predicted_std"]["time_offset_s"].get<double>(), 0);
   EXPECT_LT(p["predicted_std"]["time_offset_s"].get<double>(), 0.005) << "determined: below its characteristic size";
   const auto mc = RunEocal({"montecarlo", kModern, "--trials", "8", "--estimate", kModernTerms, "--json", dir / "mc.json"});
-  ASSERT_EQ(mc.exit_status, 0) << mc.err;
+  ASSERT_THAT(mc, testing::Succeeded());
   const nlohmann::json m = nlohmann::json::parse(ReadFile(dir / "mc.json"));
   EXPECT_GT(m["crlb_std"]["range_bias_m"].get<double>(), 0);
   EXPECT_TRUE(m["estimators"]["nonlinear_huber"]["rmse"]["lever_arm_z_m"].is_number());
   EXPECT_FALSE(m["estimators"].contains("linear")) << "the paper's linear method estimates only the five angles";
   EXPECT_GT(m["crlb_std_deg"]["pos_yaw"].get<double>(), 0);
   const auto bad = RunEocal({"plan", kModern, "--estimate", "range_bias"});
-  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_THAT(bad, testing::ExitedWith(2));
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "eocal/geo/wgs84.h"
 #include "eocal/io/control_points.h"
 #include "eocal/io/csv_reader.h"
+#include "testing/program_matchers.h"
 #include "testing/run_program.h"
 #include "testing/examples.h"
 
@@ -33,7 +34,7 @@ class TieTargetFlight : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto sim = RunEocal({"simulate", kExamples + "tie_targets.yaml", "-o", dir_ / "flight"});
-    ASSERT_EQ(sim.exit_status, 0) << sim.err;
+    ASSERT_THAT(sim, testing::Succeeded());
     ASSERT_THAT(sim.out, HasSubstr("and 13 tie targets"));
   }
   std::vector<std::string> Calibrate(const std::string& output) const {
@@ -46,8 +47,7 @@ class TieTargetFlight : public ::testing::Test {
 
 TEST_F(TieTargetFlight, WithoutTheFlagTheirIdsAreBadInputNamingThem) {
   const auto r = RunEocal(Calibrate("c.yaml"));
-  EXPECT_EQ(r.exit_status, 2);
-  EXPECT_THAT(r.err, HasSubstr("sightings of targets with no control point"));
+  EXPECT_THAT(r, testing::RefusedAsBadInput("sightings of targets with no control point"));
   EXPECT_THAT(r.err, HasSubstr("T01 (24 rows"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "c.yaml"));
 }
@@ -56,7 +56,7 @@ TEST_F(TieTargetFlight, TheFileListsEachSolvedTieNearItsTruthAndTheOneLeftOutWit
   auto args = Calibrate("c.yaml");
   args.insert(args.end(), {"--tie-targets", "--targets-out", dir_ / "targets.csv", "--geojson", dir_ / "map.geojson"});
   const auto r = RunEocal(args);
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("12 of 13 tie targets solved for"));
   EXPECT_THAT(r.out, HasSubstr("tie target T13 is left out: its 3 sightings' lines of sight lie within"));
 
@@ -114,7 +114,7 @@ TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShar
   const auto r = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
                            dir_ / "flight/control_points.csv", "--noise", kExamples + "noise_modern.yaml",
                            "--holdout-routes", "V1", "--tie-targets", "-o", dir_ / "report.html"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  ASSERT_THAT(r, testing::Succeeded());
   const std::string html = ReadFile(dir_ / "report.html");
   EXPECT_THAT(html, HasSubstr("12 of 13 tie targets solved for"));
   EXPECT_THAT(html, HasSubstr("The bundle's points"));
@@ -124,21 +124,19 @@ TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShar
   // Without the flag the tie targets' ids are bad input, as for calibrate.
   const auto bad = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
                              dir_ / "flight/control_points.csv", "-o", dir_ / "r2.html"});
-  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_THAT(bad, testing::ExitedWith(2));
 }
 
 TEST_F(TieTargetFlight, TargetsOutWithoutTieTargetsAndNoControlPointsWithoutThemAreBadInput) {
   auto args = Calibrate("c.yaml");
   args.insert(args.end(), {"--targets-out", dir_ / "t.csv"});
   const auto a = RunEocal(args);
-  EXPECT_EQ(a.exit_status, 2);
-  EXPECT_THAT(a.err, HasSubstr("--targets-out writes the tie targets: it needs --tie-targets"));
+  EXPECT_THAT(a, testing::RefusedAsBadInput("--targets-out writes the tie targets: it needs --tie-targets"));
   const auto b = RunEocal({"calibrate", "--measurements", dir_ / "flight/measurements.csv", "-o", dir_ / "c.yaml"});
-  EXPECT_EQ(b.exit_status, 2);
-  EXPECT_THAT(b.err, HasSubstr("--control-points is required (or --tie-targets"));
+  EXPECT_THAT(b, testing::RefusedAsBadInput("--control-points is required (or --tie-targets"));
   auto c = Calibrate("c.yaml");
   c.insert(c.end(), {"--tie-targets", "--ignore-unknown-targets"});
-  EXPECT_EQ(RunEocal(c).exit_status, 2);  // one or the other
+  EXPECT_THAT(RunEocal(c), testing::ExitedWith(2));  // one or the other
 }
 
 }  // namespace
