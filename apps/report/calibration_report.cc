@@ -345,24 +345,38 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
 // as arrows, exaggerated by one factor with a scale bar, in kilometres
 // east and north of the first control point. No map tiles: the page opens
 // offline.
+// The plan view of the flight (kilometres around the first control point):
+// the aircraft at each sighting, the control points and tie targets, and
+// each control point's mean horizontal error before and after correction,
+// exaggerated, with a scale bar. With `close_up`, the points alone in
+// metres, so that points too close together for the flight's scale are
+// told apart. `crowded` (if given) is set when the flight's scale puts two
+// points' labels on top of each other: the map then leaves the labels to
+// the close-up.
 std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>& held_out, const Errors& e,
-                     const std::vector<calib::TieTarget>& ties) {
+                     const std::vector<calib::TieTarget>& ties, bool close_up, bool* crowded = nullptr) {
   int origin = 0;
   while (origin + 1 < static_cast<int>(p.control_points.size()) && p.control_points[origin].tie) ++origin;
   const geo::EnuFrame frame(p.control_points[origin].position);
-  auto km = [&](const Eigen::Vector3d& ecef) { return Eigen::Vector2d(frame.EnuFromEcef(ecef).head<2>() / 1000); };
+  const double metres_per_unit = close_up ? 1.0 : 1000.0;
+  const char* const unit = close_up ? "m" : "km";
+  auto plan = [&](const Eigen::Vector3d& ecef) {
+    return Eigen::Vector2d(frame.EnuFromEcef(ecef).head<2>() / metres_per_unit);
+  };
   std::ostringstream s;
-  double extent_km = 1;  // the map's half-width, for the arrows' scale
-  for (int side = 0; side < 2; ++side) {
-    s << "$a" << side << " << EOD\n";
-    for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (held_out[i] != (side == 1)) continue;
-      const geo::Sighting& x = p.observations[i].sighting;
-      const Eigen::Vector2d at = km(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
-      extent_km = std::max(extent_km, at.cwiseAbs().maxCoeff());
-      s << at.x() << " " << at.y() << "\n";
+  double extent = close_up ? 20.0 : 1.0;  // the map's half-width (units), for the arrows' scale
+  if (!close_up) {
+    for (int side = 0; side < 2; ++side) {
+      s << "$a" << side << " << EOD\n";
+      for (std::size_t i = 0; i < p.observations.size(); ++i) {
+        if (held_out[i] != (side == 1)) continue;
+        const geo::Sighting& x = p.observations[i].sighting;
+        const Eigen::Vector2d at = plan(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
+        extent = std::max(extent, at.cwiseAbs().maxCoeff());
+        s << at.x() << " " << at.y() << "\n";
+      }
+      s << "EOD\n";
     }
-    s << "EOD\n";
   }
   // Each control point's mean horizontal error, before and after.
   struct Arrow {
@@ -380,42 +394,66 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
       before += e.before[i].head<2>(), after += e.after[i].head<2>(), ++n;
     }
     if (n == 0) continue;
-    arrows.push_back({km(geo::EcefFromGeodetic(p.control_points[c].position)), before / n, after / n,
+    arrows.push_back({plan(geo::EcefFromGeodetic(p.control_points[c].position)), before / n, after / n,
                       p.control_points[c].id});
     largest_m = std::max({largest_m, (before / n).norm(), (after / n).norm()});
   }
-  // The largest arrow a fifth of the map's half-width; the scale bar a round
-  // number of metres near the largest error.
-  const double bar_m = largest_m > 0 ? std::pow(10.0, std::floor(std::log10(largest_m))) : 1.0;
-  const double km_per_m = largest_m > 0 ? 0.2 * extent_km / largest_m : 0.0;
+  std::vector<Eigen::Vector2d> tie_at;
+  for (const calib::TieTarget& t : ties) tie_at.push_back(plan(geo::EcefFromGeodetic(t.position)));
+  if (close_up) {
+    for (const Arrow& a : arrows) extent = std::max(extent, 1.25 * a.at.cwiseAbs().maxCoeff());
+    for (const Eigen::Vector2d& t : tie_at) extent = std::max(extent, 1.25 * t.cwiseAbs().maxCoeff());
+  }
+  // Labels run into each other when two points are nearer than a label's
+  // width: about 6 % of the map's width at the page's width.
+  bool too_close = false;
+  for (std::size_t i = 0; i < arrows.size(); ++i) {
+    for (std::size_t j = i + 1; j < arrows.size(); ++j) {
+      too_close = too_close || (arrows[i].at - arrows[j].at).cwiseAbs().maxCoeff() < 0.06 * 2 * extent;
+    }
+  }
+  if (crowded != nullptr) *crowded = too_close;
+  const bool labelled = close_up || !too_close;
+  // The largest arrow a fifth of the map's half-width; the scale bar the
+  // largest 1, 2 or 5 times a power of ten metres within the largest error.
+  double bar_m = largest_m > 0 ? std::pow(10.0, std::floor(std::log10(largest_m))) : 1.0;
+  if (5 * bar_m <= largest_m) {
+    bar_m *= 5;
+  } else if (2 * bar_m <= largest_m) {
+    bar_m *= 2;
+  }
+  const double units_per_m = largest_m > 0 ? 0.2 * extent / largest_m : 0.0;
   s << "$p << EOD\n";
   for (const Arrow& a : arrows) s << a.at.x() << " " << a.at.y() << " \"" << a.id << "\"\n";
   s << "EOD\n$v << EOD\n";
   for (const Arrow& a : arrows) {
-    s << a.at.x() << " " << a.at.y() << " " << a.before.x() * km_per_m << " " << a.before.y() * km_per_m << " "
-      << a.after.x() * km_per_m << " " << a.after.y() * km_per_m << "\n";
+    s << a.at.x() << " " << a.at.y() << " " << a.before.x() * units_per_m << " " << a.before.y() * units_per_m
+      << " " << a.after.x() * units_per_m << " " << a.after.y() * units_per_m << "\n";
   }
   s << "EOD\n$t << EOD\n";
-  for (const calib::TieTarget& t : ties) {
-    const Eigen::Vector2d at = km(geo::EcefFromGeodetic(t.position));
-    s << at.x() << " " << at.y() << "\n";
-  }
+  for (const Eigen::Vector2d& t : tie_at) s << t.x() << " " << t.y() << "\n";
   if (ties.empty()) s << "NaN NaN\n";
-  const double bar_x = -0.9 * extent_km, bar_y = -0.92 * extent_km;
-  s << "EOD\nset size ratio -1\nset grid\nset xlabel 'east (km)'\nset ylabel 'north (km)'\n"
-    << "set xrange [" << -1.05 * extent_km << ":" << 1.05 * extent_km << "]\nset yrange [" << -1.05 * extent_km << ":"
-    << 1.05 * extent_km << "]\nset key outside bottom center horizontal font ',9'\n"
-    << "set title 'plan view: the aircraft at each sighting, the points, and each point''s mean horizontal error "
-       "(arrows exaggerated)'\n"
-    << "set arrow 1 from " << bar_x << "," << bar_y << " rto " << bar_m * km_per_m << ",0 nohead lw 3 lc 'black'\n"
-    << "set label 1 '" << bar_m << " m of error' at " << bar_x << "," << bar_y + 0.06 * extent_km << " font ',9'\n"
-    << "plot $a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', "
-    << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', "
-    << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', "
+  const double bar_x = -0.9 * extent, bar_y = -0.92 * extent;
+  s << "EOD\nset size ratio -1\nset grid\nset xlabel 'east (" << unit << ")'\nset ylabel 'north (" << unit << ")'\n"
+    << "set xrange [" << -1.05 * extent << ":" << 1.05 * extent << "]\nset yrange [" << -1.05 * extent << ":"
+    << 1.05 * extent << "]\nset key outside bottom center horizontal font ',9'\n"
+    << (close_up ? "set title 'the points close up, and each control point''s mean horizontal error (arrows "
+                   "exaggerated)'\n"
+                 : "set title 'plan view: the aircraft at each sighting, the points, and each point''s mean "
+                   "horizontal error (arrows exaggerated)'\n")
+    << "set arrow 1 from " << bar_x << "," << bar_y << " rto " << bar_m * units_per_m << ",0 nohead lw 3 lc 'black'\n"
+    << "set label 1 '" << bar_m << " m of error' at " << bar_x << "," << bar_y + 0.06 * extent << " font ',9'\n"
+    << "plot ";
+  if (!close_up) {
+    s << "$a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', "
+      << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', ";
+  }
+  s << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', "
     << "$v using 1:2:3:4 with vectors head filled lw 2 lc '#999999' title 'error before', "
     << "$v using 1:2:5:6 with vectors head filled lw 2 lc '#1f77b4' title 'error after', "
-    << "$p using 1:2 with points pt 2 ps 2 lw 2 lc 'black' title 'control points', "
-    << "$p using 1:2:3 with labels offset 1.5,1 font ',9' notitle\n";
+    << "$p using 1:2 with points pt 2 ps 2 lw 2 lc 'black' title 'control points'";
+  if (labelled) s << ", $p using 1:2:3 with labels offset 1.5,1 font ',9' notitle";
+  s << "\n";
   return RenderSvg(s.str(), kWidth, 720);
 }
 
@@ -721,12 +759,22 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
     // Every sighting outside the solve set is a held-out route's.
     std::vector<bool> held_out(p.observations.size(), true);
     for (const std::size_t i : r.solve_set) held_out[i] = false;
-    page.Chart(MapChart(p, held_out, errors, r.tie_targets),
-               "Plan view (km east and north of the first control point): where the aircraft was at each "
-               "sighting of the solve routes (blue) and the held-out routes (orange), the control points and "
-               "the tie targets solved for, and each control point's mean horizontal error before (grey) and "
-               "after (blue) correction, exaggerated by one factor: the bar in the corner is the length of the "
-               "error it is labelled with. The geometry the estimate came from: headings, sides and ranges.");
+    bool crowded = false;
+    page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/false, &crowded),
+               std::string("Plan view (km east and north of the first control point): where the aircraft was at "
+                           "each sighting of the solve routes (blue) and the held-out routes (orange), the control "
+                           "points and the tie targets solved for, and each control point's mean horizontal error "
+                           "before (grey) and after (blue) correction, exaggerated by one factor: the bar in the "
+                           "corner is the length of the error it is labelled with. The geometry the estimate came "
+                           "from: headings, sides and ranges.") +
+                   (crowded ? " The points are too close together to name at this scale: the next chart names them."
+                            : ""));
+    if (crowded) {
+      page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/true),
+                 "The points close up (metres east and north of the first control point), each named, with the "
+                 "control points' mean horizontal errors before (grey) and after (blue) correction, exaggerated "
+                 "by one factor (the bar).");
+    }
   }
   page.Chart(ScatterChart(p, errors), "Horizontal scatter of the geo-located points around each control "
                                       "point, before and after correction (the paper's figure 14).");
