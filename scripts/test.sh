@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds eocal and runs every test: the unit and end-to-end tests (Release)
-# and a bounded run of every reader's fuzz target (clang, AddressSanitizer +
-# UndefinedBehaviorSanitizer). This is what CI runs (.ci/run).
+# Builds eocal and runs every test: the unit and end-to-end tests (Release),
+# a bounded run of every reader's fuzz target (clang, AddressSanitizer +
+# UndefinedBehaviorSanitizer) and the tests of geolocate's two threads under
+# ThreadSanitizer (a small build of io alone). This is what CI runs (.ci/run).
 #   bash scripts/test.sh             # the suite and the fuzz run
 #   bash scripts/test.sh --sanitize  # also the whole suite again under
 #                                    # AddressSanitizer + UBSan (a second full
@@ -23,6 +24,10 @@ echo "== fuzzing every reader =="
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 ctest --preset fuzz
+echo "== geolocate's two threads under ThreadSanitizer =="
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan
+ctest --preset tsan
 if $sanitize; then
   echo "== the test suite under AddressSanitizer + UndefinedBehaviorSanitizer =="
   cmake --preset asan >/dev/null
