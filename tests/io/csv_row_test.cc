@@ -1,0 +1,60 @@
+#include "eocal/io/csv_row.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "eocal/io/number.h"
+#include "testing/input_error.h"
+
+namespace eocal::io {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::InputErrorOf;
+
+// CsvRow::Number parses a plain number itself and leaves everything else
+// to ParseFiniteDouble: the two must agree on every field, values and
+// refusals alike.
+TEST(CsvRow, NumberAgreesWithParseFiniteDoubleOnEveryKindOfField) {
+  const std::string path = "m.csv";
+  const std::vector<std::string> columns = {"v"};
+  CsvRow row(path, columns);
+  for (const std::string field :
+       {"1.5", " 1.5 ", "\t2", "+2", "-0.25e1", ".5", "1e-3", "44.913387664401256", "-0", "1e308", "4.9e-324", "",
+        "  ", "nan", "NaN", "-nan", "inf", "-Inf", "infinity", "1e400", "1.2.3", "12abc", "0x10", "++1", "- 1",
+        "e5", "1 ", " +", "+"}) {
+    row.Assign(field, 7);
+    const std::optional<double> expected = ParseFiniteDouble(field);
+    if (expected) {
+      EXPECT_EQ(row.Number(0), *expected) << "'" << field << "'";
+    } else {
+      EXPECT_THAT(InputErrorOf([&] { row.Number(0); }),
+                  HasSubstr("m.csv:7:1: column 'v' value '" + field + "': " + std::string(WhyNotAFiniteNumber(field))))
+          << "'" << field << "'";
+    }
+  }
+}
+
+TEST(CsvRow, SplitsQuotedFieldsAndNamesWhereQuotingBreaks) {
+  const std::string path = "m.csv";
+  const std::vector<std::string> columns = {"a", "b", "c"};
+  CsvRow row(path, columns);
+  row.Assign("x, \"y, \"\"z\"\"\" ,3", 4);
+  EXPECT_EQ(row.field(0), "x");
+  EXPECT_EQ(row.field(1), "y, \"z\"");
+  EXPECT_EQ(row.Number(2), 3.0);
+  EXPECT_EQ(row.TextColumnOf(2), 16u);
+  EXPECT_THAT(InputErrorOf([&] { row.Assign("1,\"2,3", 5); }), HasSubstr("m.csv:5:3: unclosed quote"));
+  EXPECT_THAT(InputErrorOf([&] { row.Assign("1,\"2\"x,3", 6); }),
+              HasSubstr("m.csv:6:6: text after the closing quote of a field"));
+  EXPECT_THAT(InputErrorOf([&] { row.Assign("1,2", 8); }),
+              HasSubstr("m.csv:8: row has 2 fields but the header has 3"));
+  row.Assign("1,2", 9, /*any_field_count=*/true);
+  EXPECT_EQ(row.size(), 2u);
+}
+
+}  // namespace
+}  // namespace eocal::io
