@@ -1,9 +1,5 @@
 #include "eocal/io/csv_row.h"
 
-#include <charconv>
-#include <cmath>
-#include <system_error>
-
 #include "eocal/geo/input_error.h"
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
@@ -81,15 +77,6 @@ void CsvRow::Assign(std::string_view line, std::size_t line_number, bool any_fie
 
 double CsvRow::Number(int column) const {
   const std::string_view f = fields_[column];
-  // The usual field, a number alone: parsed here, without the general
-  // path's trimming (10^7 numbers in a 10^6-row geolocate). Anything else,
-  // and any failure, takes the general path, which also says why.
-  if (!f.empty() && f.front() != ' ' && f.front() != '\t' && f.front() != '+' && f.back() != ' ' &&
-      f.back() != '\t') {
-    double x;
-    const auto [end, error] = std::from_chars(f.data(), f.data() + f.size(), x);
-    if (error == std::errc() && end == f.data() + f.size() && std::isfinite(x)) return x;
-  }
   const std::optional<double> value = ParseFiniteDouble(f);
   if (!value) Fail(column, WhyNotAFiniteNumber(fields_[column]));
   return *value;

@@ -15,9 +15,9 @@ namespace {
 using ::testing::HasSubstr;
 using testing::InputErrorOf;
 
-// CsvRow::Number parses a plain number itself and leaves everything else
-// to ParseFiniteDouble: the two must agree on every field, values and
-// refusals alike.
+// CsvRow::Number is ParseFiniteDouble (whose fast path takes a plain
+// number alone) with the message: the two must agree on every field,
+// values and refusals alike.
 TEST(CsvRow, NumberAgreesWithParseFiniteDoubleOnEveryKindOfField) {
   const std::string path = "m.csv";
   const std::vector<std::string> columns = {"v"};
