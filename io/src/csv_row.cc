@@ -1,5 +1,7 @@
 #include "eocal/io/csv_row.h"
 
+#include <cstring>
+
 #include "eocal/geo/input_error.h"
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
@@ -60,13 +62,15 @@ void CsvRow::Assign(std::string_view line, std::size_t line_number, bool any_fie
       if (k >= n) break;
       i = k + 1;
     } else {
-      const std::size_t comma = line.find(',', j);
-      if (comma == std::string_view::npos) {
-        fields_.push_back(line.substr(i));
+      // memchr on pointers: no bounds checks (substr's) in the loop that
+      // splits every row of a file.
+      const char* const comma = static_cast<const char*>(std::memchr(data + j, ',', n - j));
+      if (comma == nullptr) {
+        fields_.emplace_back(data + i, n - i);
         break;
       }
-      fields_.push_back(line.substr(i, comma - i));
-      i = comma + 1;
+      fields_.emplace_back(data + i, static_cast<std::size_t>(comma - data) - i);
+      i = static_cast<std::size_t>(comma - data) + 1;
     }
   }
   if (!any_field_count && fields_.size() != columns_->size()) {

@@ -31,15 +31,7 @@ FieldNumber ReadFieldNumber(std::string_view text) {
 
 }  // namespace
 
-std::optional<double> ParseFiniteDouble(std::string_view text) {
-  // The usual field, a number alone, parsed without the trimming below (10^7
-  // numbers in a 10^6-row geolocate); anything else takes that path.
-  if (!text.empty() && text.front() != ' ' && text.front() != '\t' && text.front() != '+' &&
-      text.back() != ' ' && text.back() != '\t') {
-    double x;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
-    if (error == std::errc() && end == text.data() + text.size() && std::isfinite(x)) return x;
-  }
+std::optional<double> ParseFiniteDoubleTrimming(std::string_view text) {
   const FieldNumber f = ReadFieldNumber(text);
   if (!f.whole || f.error != std::errc() || !std::isfinite(f.value)) return std::nullopt;
   return f.value;

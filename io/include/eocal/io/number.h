@@ -2,16 +2,34 @@
 // the shortest form that reads back to the same double.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace eocal::io {
+
+/// ParseFiniteDouble for any field: trims blanks and a '+'.
+std::optional<double> ParseFiniteDoubleTrimming(std::string_view text);
 
 /// Parses a whole field as a finite double. Surrounding blanks and one
 /// leading '+' are accepted; anything else (empty text, trailing characters,
 /// "nan", "inf", a value that overflows) gives nullopt.
-std::optional<double> ParseFiniteDouble(std::string_view text);
+///
+/// Inline: it is the hot path of every reader (10^7 numbers in a 10^6-row
+/// geolocate). A number alone is parsed in place; anything else, and any
+/// failure, takes the trimming path, which decides.
+inline std::optional<double> ParseFiniteDouble(std::string_view text) {
+  if (!text.empty() && text.front() != ' ' && text.front() != '\t' && text.front() != '+' &&
+      text.back() != ' ' && text.back() != '\t') {
+    double x;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
+    if (error == std::errc() && end == text.data() + text.size() && std::isfinite(x)) return x;
+  }
+  return ParseFiniteDoubleTrimming(text);
+}
 
 /// Why ParseFiniteDouble refuses `text`: "a number is required" (empty, or
 /// text that is not a number), "not a finite number" (nan, inf) or "beyond
