@@ -26,3 +26,7 @@ target_link_libraries(bench_target_uncertainty PRIVATE eocal::calib benchmark::b
 # Writes a 200 Hz SBET and events over it for timing `eocal sightings`.
 add_executable(make_bench_trajectory make_bench_trajectory.cc)
 target_link_libraries(make_bench_trajectory PRIVATE eocal::geo eocal::io eocal_warnings)
+
+# One geolocate row in memory: the libraries' floor beside eocal's whole row.
+add_executable(bench_geolocate_row bench_geolocate_row.cc)
+target_link_libraries(bench_geolocate_row PRIVATE eocal::geo eocal::io benchmark::benchmark_main eocal_warnings)

@@ -32,6 +32,11 @@ row() {
   }'
 }
 
+# Prints a figure that has no target of its own (what bounds one that has).
+info() {
+  awk -v w="$1" -v f="$2" -v u="$3" 'BEGIN { printf "%-58s %12.3f %-8s\n", w, f, u }'
+}
+
 # A Google Benchmark's field (items_per_second or real_time) from its CSV.
 gbench() {
   local binary=$1 filter=$2 field=$3
@@ -60,6 +65,14 @@ row "machine: BM_ModelToEcef (M sightings/s, one core)" \
 bash "$here/geolocate_file.sh" "$build" "$(folder g)" >"$work/geolocate.txt" 2>>"$log"
 row "geolocate 10^6 rows, file to file (median)" "$(median "$work/geolocate.txt" 1000000 4 | awk '{ print $1 / 1e6 }')" \
   "M rows/s" min 2
+# What bounds it at the machine's present speed: the libraries alone, a row
+# on each of two cores (bench_geolocate_row.cc), before eocal's own code and
+# the kernel's copies of the files.
+from_chars=$(gbench bench_geolocate_row '^BM_RowNumbersFromChars$' items_per_second)
+to_chars=$(gbench bench_geolocate_row '^BM_TargetNumbersToChars$' items_per_second)
+model=$(gbench bench_model '^BM_ModelToGeodetic$' items_per_second)
+info "  bound: from_chars + to_chars + model, on 2 cores" \
+  "$(awk -v a="$from_chars" -v b="$to_chars" -v c="$model" 'BEGIN { print 2 / (1 / a + 1 / b + 1 / c) / 1e6 }')" "M rows/s"
 row "geolocate peak memory at 10^6 rows" "$(largest "$work/geolocate.txt" 1000000 5)" "MiB" max 64
 bash "$here/geolocate_file.sh" "$build" "$(folder gu)" --uncertainty >"$work/geolocate_u.txt" 2>>"$log"
 row "geolocate --uncertainty 10^6 rows (median)" "$(median "$work/geolocate_u.txt" 1000000 4 | awk '{ print $1 / 1e6 }')" \
