@@ -6,17 +6,28 @@
 #include "eocal/geo/units.h"
 
 namespace eocal::geo {
+namespace {
+
+// GeographicLib's WGS-84 instance, fetched once per thread of use: two
+// conversions a row in geolocate, each otherwise a call into the library
+// for its static.
+const GeographicLib::Geocentric& Earth() {
+  static const GeographicLib::Geocentric& earth = GeographicLib::Geocentric::WGS84();
+  return earth;
+}
+
+}  // namespace
 
 Eigen::Vector3d EcefFromGeodetic(const Geodetic& g) {
   Eigen::Vector3d ecef;
-  GeographicLib::Geocentric::WGS84().Forward(g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad,
+  Earth().Forward(g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad,
                                              g.height_m, ecef.x(), ecef.y(), ecef.z());
   return ecef;
 }
 
 Geodetic GeodeticFromEcef(const Eigen::Vector3d& ecef_m) {
   double lat_deg, lon_deg, h;
-  GeographicLib::Geocentric::WGS84().Reverse(ecef_m.x(), ecef_m.y(), ecef_m.z(), lat_deg, lon_deg,
+  Earth().Reverse(ecef_m.x(), ecef_m.y(), ecef_m.z(), lat_deg, lon_deg,
                                              h);
   return {lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h};
 }
@@ -25,7 +36,7 @@ EnuFrame::EnuFrame(const Geodetic& origin) {
   // Row-major, ENU -> ECEF. GeographicLib takes a vector; one per thread
   // saves an allocation per frame (a frame per sighting in the hot loops).
   thread_local std::vector<double> rotation(9);
-  GeographicLib::Geocentric::WGS84().Forward(
+  Earth().Forward(
       origin.lat_rad * kDegPerRad, origin.lon_rad * kDegPerRad, origin.height_m,
       origin_in_ecef_m_.x(), origin_in_ecef_m_.y(), origin_in_ecef_m_.z(), rotation);
   ecef_from_enu_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
@@ -34,7 +45,7 @@ EnuFrame::EnuFrame(const Geodetic& origin) {
 EnuFrame EnuFrame::AtEcef(const Eigen::Vector3d& origin_in_ecef_m, Geodetic& geodetic) {
   thread_local std::vector<double> rotation(9);
   double lat_deg, lon_deg;
-  GeographicLib::Geocentric::WGS84().Reverse(origin_in_ecef_m.x(), origin_in_ecef_m.y(), origin_in_ecef_m.z(),
+  Earth().Reverse(origin_in_ecef_m.x(), origin_in_ecef_m.y(), origin_in_ecef_m.z(),
                                              lat_deg, lon_deg, geodetic.height_m, rotation);
   geodetic.lat_rad = lat_deg * kRadPerDeg;
   geodetic.lon_rad = lon_deg * kRadPerDeg;

@@ -79,12 +79,7 @@ void CsvRow::Assign(std::string_view line, std::size_t line_number, bool any_fie
   }
 }
 
-double CsvRow::Number(int column) const {
-  const std::string_view f = fields_[column];
-  const std::optional<double> value = ParseFiniteDouble(f);
-  if (!value) Fail(column, WhyNotAFiniteNumber(fields_[column]));
-  return *value;
-}
+void CsvRow::FailNumber(int column) const { Fail(column, WhyNotAFiniteNumber(fields_[column])); }
 
 std::optional<double> CsvRow::OptionalNumber(int column) const {
   if (TrimBlanks(fields_[column]).empty()) return std::nullopt;

@@ -257,13 +257,15 @@ class BatchWriter {
       }
       const Eigen::Vector3d& target_in_ecef = located.target_in_ecef_m;
       const geo::Geodetic& target = located.target;
-      rows.text.append(row_text);
-      rows.text.push_back(',');
-      AppendDouble(target.lat_rad * kDegPerRad, rows.text);
-      rows.text.push_back(',');
-      AppendDouble(target.lon_rad * kDegPerRad, rows.text);
-      rows.text.push_back(',');
-      AppendDouble(target.height_m, rows.text);
+      // The row as written, then its target's three columns, formatted
+      // into one buffer and appended at once.
+      char columns[3 * (1 + kMaxDoubleChars)];
+      char* end = columns;
+      for (const double v : {target.lat_rad * kDegPerRad, target.lon_rad * kDegPerRad, target.height_m}) {
+        *end++ = ',';
+        end = WriteDouble(v, end);
+      }
+      rows.text.append(row_text).append(columns, end);
       double ce90_m = -1;
       if (uncertainty_) {
         for (const double v : located.columns) {

@@ -46,10 +46,8 @@ std::string_view WhyNotAFiniteNumber(std::string_view text) {
 }
 
 void AppendDouble(double x, std::string& out) {
-  char buffer[32];  // the longest shortest-form double is 24 characters
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  (void)ec;  // cannot fail with this buffer
-  out.append(buffer, ptr);
+  char buffer[kMaxDoubleChars];
+  out.append(buffer, WriteDouble(x, buffer));
 }
 
 std::string FormatDouble(double x) {

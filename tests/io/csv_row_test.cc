@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "eocal/io/number.h"
@@ -34,6 +36,38 @@ TEST(CsvRow, NumberAgreesWithParseFiniteDoubleOnEveryKindOfField) {
       EXPECT_THAT(InputErrorOf([&] { row.Number(0); }),
                   HasSubstr("m.csv:7:1: column 'v' value '" + field + "': " + std::string(WhyNotAFiniteNumber(field))))
           << "'" << field << "'";
+    }
+  }
+}
+
+// A row without quotes, against the plain definition (every comma ends a
+// field, blanks and all other bytes kept), on random rows with commas next
+// to each other and at both ends, blanks, tabs and multi-byte characters.
+TEST(CsvRow, ARowWithoutQuotesSplitsAtEveryCommaAsTheDefinitionSays) {
+  const std::string path = "m.csv";
+  std::mt19937 rng(7);
+  const std::vector<std::string> pieces = {",", ",", ",", "a", "7", ".", " ", "\t", "\xC3\xA9", "-", "e", "\x7F"};
+  std::uniform_int_distribution<std::size_t> pick(0, pieces.size() - 1), length(0, 40);
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::string line;
+    for (std::size_t k = length(rng); k > 0; --k) line += pieces[pick(rng)];
+    std::vector<std::string_view> expected;
+    std::vector<std::size_t> starts;
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      starts.push_back(start);
+      expected.push_back(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos
+                                                                                            : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    const std::vector<std::string> columns(expected.size(), "c");
+    CsvRow row(path, columns);
+    row.Assign(line, 3);
+    ASSERT_EQ(row.size(), expected.size()) << "'" << line << "'";
+    for (std::size_t c = 0; c < expected.size(); ++c) {
+      ASSERT_EQ(row.field(static_cast<int>(c)), expected[c]) << "'" << line << "' field " << c;
+      ASSERT_EQ(row.TextColumnOf(static_cast<int>(c)), TextColumn(line, starts[c])) << "'" << line << "'";
     }
   }
 }

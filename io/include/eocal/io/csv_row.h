@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "eocal/io/number.h"
+
 namespace eocal::io {
 
 class CsvRow {
@@ -35,8 +37,13 @@ class CsvRow {
   /// Field `column` (unquoted, blanks kept).
   std::string_view field(int column) const { return fields_[column]; }
   /// Field `column` as a finite double. Throws InputError when it is empty,
-  /// is not a number, or is NaN or infinite.
-  double Number(int column) const;
+  /// is not a number, or is NaN or infinite. Inline: every number of every
+  /// row goes through it.
+  double Number(int column) const {
+    double x;
+    if (!TryParseFiniteDouble(fields_[column], x)) FailNumber(column);
+    return x;
+  }
   /// As Number(), but an empty field gives nullopt.
   std::optional<double> OptionalNumber(int column) const;
   /// The column (from 1, as a text editor counts) where field `column` starts.
@@ -48,6 +55,9 @@ class CsvRow {
   [[noreturn]] void FailLine(std::string_view problem) const;
 
  private:
+  /// Fail(column, why field `column` is not a finite number).
+  [[noreturn]] void FailNumber(int column) const;
+
   const std::string* path_;
   const std::vector<std::string>* columns_;
   std::string_view line_;
