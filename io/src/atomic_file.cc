@@ -162,8 +162,22 @@ AtomicOutputFile::~AtomicOutputFile() {
 
 void AtomicOutputFile::Write(std::string_view text) {
   if (file_ == nullptr) throw std::logic_error("AtomicOutputFile::Write after Commit");
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-    throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+  if (text.size() < kDirectWriteBytes) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    }
+    return;
+  }
+  // A large text (geolocate's chunks of rows) goes to the file past
+  // stdio's buffer: one copy, the kernel's, instead of two. What stdio
+  // holds goes first, so the order is kept.
+  if (std::fflush(file_) != 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+  const int fd = fileno(file_);
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(n < 0 ? errno : EIO));
+    done += static_cast<std::size_t>(n);
   }
 }
 

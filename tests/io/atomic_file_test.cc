@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "testing/input_error.h"
 #include "testing/temp_dir.h"
@@ -88,6 +90,34 @@ TEST(AtomicOutputFile, WhereAnUnnamedFileCannotBeNamedItIsCopiedAndNothingIsLost
   struct stat st;
   ASSERT_EQ(stat((dir / "out.csv").c_str(), &st), 0);
   EXPECT_TRUE(st.st_mode & S_IRGRP) << "an ordinary file, not mkstemp's 0600";
+}
+
+// Short texts go through stdio's buffer, long ones (64 KiB or more) past it
+// to the file: interleaved, every byte arrives once and in order, whether
+// the unnamed file is linked or copied into place.
+TEST(AtomicOutputFile, ShortAndLongTextsInterleavedArriveWholeAndInOrder) {
+  for (const bool copied : {false, true}) {
+    TempDir dir;
+    std::vector<std::string> texts;
+    std::string expected;
+    for (int k = 0; k < 12; ++k) {
+      const std::size_t size = (k % 3 == 0) ? 7 : (k % 3 == 1) ? (64 << 10) : (300 << 10) + 5;
+      std::string text(size, static_cast<char>('a' + k));
+      text.front() = '<';
+      text.back() = '>';
+      expected += text;
+      texts.push_back(std::move(text));
+    }
+    if (copied) setenv("EOCAL_TEST_NO_LINKAT", "1", 1);
+    {
+      AtomicOutputFile out(dir / "out.csv");
+      for (const std::string& text : texts) out.Write(text);
+      out.Commit();
+    }
+    unsetenv("EOCAL_TEST_NO_LINKAT");
+    EXPECT_EQ(ReadFile(dir / "out.csv"), expected) << (copied ? "copied" : "linked");
+    EXPECT_EQ(FilesIn(dir.path()), 1u);
+  }
 }
 
 TEST(AtomicOutputFile, MissingFolderIsAnInputError) {

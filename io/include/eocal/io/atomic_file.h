@@ -29,7 +29,9 @@ class AtomicOutputFile {
   AtomicOutputFile(const AtomicOutputFile&) = delete;
   AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
 
-  /// Appends `text`. Throws std::runtime_error on a write error.
+  /// Appends `text`. Throws std::runtime_error on a write error. Short
+  /// texts are buffered; one of 64 KiB or more is written directly, after
+  /// what the buffer holds.
   void Write(std::string_view text);
 
   /// Flushes, syncs and renames the file into place. Throws
@@ -43,6 +45,8 @@ class AtomicOutputFile {
   std::string temp_path_;      // the named temporary (none yet with O_TMPFILE)
   std::string proc_fd_path_;   // O_TMPFILE: /proc/self/fd/N, through which it is named
   static constexpr std::size_t kBufferBytes = 1 << 20;
+  // Texts this long or longer are written past the buffer (one copy less).
+  static constexpr std::size_t kDirectWriteBytes = 64 << 10;
   std::unique_ptr<char[]> buffer_;  // outlives file_: declared before it
   std::FILE* file_ = nullptr;
   bool committed_ = false;
