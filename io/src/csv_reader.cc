@@ -84,7 +84,7 @@ bool CsvReader::ReadLine() {
     if (const void* newline = std::memchr(begin, '\n', available)) {
       const std::size_t n = static_cast<const char*>(newline) - begin;
       buffer_begin_ += n + 1;
-      return FinishLine(std::string_view(begin, n));
+      return FinishLine(std::string_view(begin, n), buffer_has_nul_);
     }
   }
   // Slow path: the line crosses the end of the buffer (or the file ends
@@ -96,6 +96,7 @@ bool CsvReader::ReadLine() {
       if (at_eof_) break;
       buffer_begin_ = 0;
       buffer_end_ = std::fread(buffer_.get(), 1, kBufferBytes, file_);
+      buffer_has_nul_ = std::memchr(buffer_.get(), '\0', buffer_end_) != nullptr;
       if (buffer_end_ == 0) {
         if (std::ferror(file_)) {
           throw InputError(path_ + ":" + std::to_string(line_number_ + 1) +
@@ -122,12 +123,13 @@ bool CsvReader::ReadLine() {
   return FinishLine(spill_);
 }
 
-bool CsvReader::FinishLine(std::string_view line) {
+bool CsvReader::FinishLine(std::string_view line, bool may_hold_nul) {
   bytes_through_line_ += line.size() + 1;  // and its line end
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   line_ = line;
   ++line_number_;
-  if (const std::size_t nul = line_.find('\0'); nul != std::string_view::npos) {
+  if (const std::size_t nul = may_hold_nul ? line_.find('\0') : std::string_view::npos;
+      nul != std::string_view::npos) {
     throw InputError(path_ + ":" + std::to_string(line_number_) + ":" +
                      std::to_string(TextColumn(line_, nul)) +
                      ": not a text file (a NUL byte); expected UTF-8 CSV");

@@ -164,5 +164,29 @@ TEST(CsvReader, LinesLongerThanTheReadBufferAreReadWhole) {
   EXPECT_EQ(csv.line_number(), 3u);
 }
 
+TEST(CsvReader, ANulByteIsFoundWhereverItsLineSitsInTheReadBuffer) {
+  // The 1 MiB buffer is searched for a NUL once per read and a line only
+  // when its buffer holds one: a NUL in the first buffer's lines, in a line
+  // that crosses into the next buffer, and in the second buffer's lines.
+  TempDir dir;
+  const std::string row = "1234567,8\n";  // 10 bytes
+  const std::size_t rows = (3 << 20) / row.size();
+  // Line k starts at byte 4 + 10 (k - 2), after the header "a,b\n"; this one holds byte 2^20.
+  const std::size_t crossing = 2 + ((1 << 20) - 4) / row.size();
+  for (const std::size_t bad : {std::size_t{3}, crossing, crossing + 1000}) {
+    std::string text = "a,b\n";
+    for (std::size_t k = 0; k < rows; ++k) text += row;
+    text[4 + (bad - 2) * row.size() + 2] = '\0';  // line `bad`, column 3
+    const std::string p = dir.Write("a.csv", text);
+    const std::string message = InputErrorOf([&] {
+      CsvReader csv(p);
+      while (csv.NextRowText()) {
+      }
+    });
+    EXPECT_THAT(message, HasSubstr(p + ":" + std::to_string(bad) + ":3: not a text file (a NUL byte)"))
+        << "line " << bad;
+  }
+}
+
 }  // namespace
 }  // namespace eocal::io

@@ -79,13 +79,16 @@ class CsvReader {
 
  private:
   bool ReadLine();  // next physical line into line_; false at end of file
-  bool FinishLine(std::string_view line);
+  bool FinishLine(std::string_view line, bool may_hold_nul = true);
 
   std::string path_;
   std::FILE* file_ = nullptr;
   std::unique_ptr<char[]> buffer_;
   std::size_t buffer_begin_ = 0, buffer_end_ = 0;
   bool at_eof_ = false;
+  // Whether the buffer's bytes hold a NUL: checked once per read, so that
+  // a line in the buffer is searched for one only when it may hold it.
+  bool buffer_has_nul_ = false;
 
   std::string_view line_;  // into buffer_ or spill_; valid until the next ReadLine
   std::string spill_;      // a line that crosses the end of buffer_
