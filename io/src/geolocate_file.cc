@@ -35,8 +35,10 @@ constexpr std::size_t kRowsPerBatch = 8192;
 // A batch is parsed, geo-located and formatted in chunks of this many rows,
 // each into its own text, taken by whichever thread is free: small enough
 // for two threads to balance (the uncertainty columns cost several times
-// the rest of a row), large enough that taking one costs nothing.
-constexpr std::size_t kRowsPerChunk = 512;
+// the rest of a row) and for the one that finishes first to wait little at
+// the end of a batch (at 512 the two threads used 1.91 cores, at 128 1.95),
+// large enough that taking one costs nothing.
+constexpr std::size_t kRowsPerChunk = 128;
 
 // A batch of rows as read: their text, not yet split or parsed (the
 // calling thread only finds the lines; splitting and parsing, most of a

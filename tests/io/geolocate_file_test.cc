@@ -175,7 +175,7 @@ std::string WithRow(std::string text, int row, const std::string& line) {
 }
 
 TEST(GeolocateFile, TheFirstBadLineOfTheFileIsTheOneReportedWhicheverThreadMeetsIt) {
-  // Rows are split and parsed on two threads in chunks of 512, while the
+  // Rows are split and parsed on two threads in chunks of 128, while the
   // calling thread reads the next batch of 8192 lines: a bad row found
   // early in a later chunk, or an unreadable line (a NUL byte) found while
   // an earlier batch is still parsed, must not hide the earlier one.
@@ -192,7 +192,7 @@ TEST(GeolocateFile, TheFirstBadLineOfTheFileIsTheOneReportedWhicheverThreadMeets
     std::string expected;
   };
   const Case cases[] = {
-      {700, negative_range, 3000, negative_range, ":702:"},   // one batch, chunks 1 and 5
+      {700, negative_range, 3000, negative_range, ":702:"},   // one batch, chunks 5 and 23
       {3000, negative_range, 700 + 8192, negative_range, ":3002:"},  // two batches
       // A bad row, then an unreadable line that ends the same batch (8192 on).
       {8300, negative_range, 8500, nul_byte, ":8302:"},
