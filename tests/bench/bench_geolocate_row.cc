@@ -9,6 +9,7 @@
 //
 //   build/tests/bench/bench_geolocate_row
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cstdio>
@@ -17,8 +18,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <unistd.h>
 
 #include "bench_rows.h"
 #include "eocal/geo/geolocator.h"
@@ -37,7 +36,8 @@ constexpr std::size_t kOutputBytes = 2 << 20;
 std::vector<std::string> MakeRows(std::size_t n = kRows) {
   std::mt19937_64 rng(1);
   std::vector<std::string> rows;
-  for (std::size_t i = 0; i < n; ++i) rows.push_back(eocal::bench::BenchRow(static_cast<long>(i), rng));
+  for (std::size_t i = 0; i < n; ++i)
+    rows.push_back(eocal::bench::BenchRow(static_cast<long>(i), rng));
   return rows;
 }
 
@@ -80,9 +80,12 @@ void BM_TargetNumbersToChars(benchmark::State& state) {
   std::vector<double> targets;
   for (std::size_t i = 0; i < kRows; ++i) {
     double lat, lon, h;
-    std::from_chars(fields[10 * i + 1].data(), fields[10 * i + 1].data() + fields[10 * i + 1].size(), lat);
-    std::from_chars(fields[10 * i + 2].data(), fields[10 * i + 2].data() + fields[10 * i + 2].size(), lon);
-    std::from_chars(fields[10 * i + 3].data(), fields[10 * i + 3].data() + fields[10 * i + 3].size(), h);
+    std::from_chars(fields[10 * i + 1].data(),
+                    fields[10 * i + 1].data() + fields[10 * i + 1].size(), lat);
+    std::from_chars(fields[10 * i + 2].data(),
+                    fields[10 * i + 2].data() + fields[10 * i + 2].size(), lon);
+    std::from_chars(fields[10 * i + 3].data(),
+                    fields[10 * i + 3].data() + fields[10 * i + 3].size(), h);
     targets.insert(targets.end(), {lat + 0.01, lon - 0.01, h - 3000});  // a target's magnitudes
   }
   char buffer[32];
@@ -112,7 +115,8 @@ void BM_GeolocateRowInMemory(benchmark::State& state) {
   {
     const eocal::io::MeasurementReader reader(path);
     std::remove(path.c_str());
-    const eocal::geo::Geolocator geolocator(eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097));
+    const eocal::geo::Geolocator geolocator(
+        eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097));
     eocal::io::CsvRow row = reader.NewRow();
     eocal::io::Measurement m;
     eocal::io::AngleSpread spread;
@@ -124,7 +128,8 @@ void BM_GeolocateRowInMemory(benchmark::State& state) {
         if (out.size() > kOutputBytes) out.clear();  // written out, as geolocate does a batch
         row.Assign(text, line++);
         reader.Parse(row, m, spread);
-        const eocal::geo::Geodetic target = eocal::geo::GeodeticFromEcef(geolocator.LocateInEcef(m.sighting));
+        const eocal::geo::Geodetic target =
+            eocal::geo::GeodeticFromEcef(geolocator.LocateInEcef(m.sighting));
         out.append(text);
         out.push_back(',');
         eocal::io::AppendDouble(target.lat_rad * eocal::geo::kDegPerRad, out);

@@ -22,8 +22,9 @@ inline std::string BenchRow(long i, std::mt19937_64& rng) {
   std::string row = "P3,";
   io::AppendDouble(0.1 * static_cast<double>(i), row);
   row += ",L1";
-  for (const double v : {44.95 + 0.05 * u(rng), 124.58 + 0.07 * u(rng), 3155 + 500 * u(rng), 2 * u(rng),
-                         2 * u(rng), 180 + 180 * u(rng), 180 * u(rng), 45 + 30 * u(rng), 5000 + 1000 * u(rng)}) {
+  for (const double v :
+       {44.95 + 0.05 * u(rng), 124.58 + 0.07 * u(rng), 3155 + 500 * u(rng), 2 * u(rng), 2 * u(rng),
+        180 + 180 * u(rng), 180 * u(rng), 45 + 30 * u(rng), 5000 + 1000 * u(rng)}) {
     row.push_back(',');
     io::AppendDouble(v, row);
   }
