@@ -259,15 +259,8 @@ class BatchWriter {
       }
       const Eigen::Vector3d& target_in_ecef = located.target_in_ecef_m;
       const geo::Geodetic& target = located.target;
-      // The row as written, then its target's three columns, formatted
-      // into one buffer and appended at once.
-      char columns[3 * (1 + kMaxDoubleChars)];
-      char* end = columns;
-      for (const double v : {target.lat_rad * kDegPerRad, target.lon_rad * kDegPerRad, target.height_m}) {
-        *end++ = ',';
-        end = WriteDouble(v, end);
-      }
-      rows.text.append(row_text).append(columns, end);
+      rows.text.append(row_text);
+      AppendTargetColumns(target, rows.text);
       double ce90_m = -1;
       if (uncertainty_) {
         for (const double v : located.columns) {
@@ -317,6 +310,16 @@ class BatchWriter {
 };
 
 }  // namespace
+
+void AppendTargetColumns(const geo::Geodetic& target, std::string& row) {
+  char columns[3 * (1 + kMaxDoubleChars)];
+  char* end = columns;
+  for (const double v : {target.lat_rad * kDegPerRad, target.lon_rad * kDegPerRad, target.height_m}) {
+    *end++ = ',';
+    end = WriteDouble(v, end);
+  }
+  row.append(columns, end);
+}
 
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,

@@ -31,7 +31,7 @@ FieldNumber ReadFieldNumber(std::string_view text) {
 
 }  // namespace
 
-std::optional<double> ParseFiniteDoubleTrimming(std::string_view text) {
+std::optional<double> detail::ParseFiniteDoubleTrimming(std::string_view text) {
   const FieldNumber f = ReadFieldNumber(text);
   if (!f.whole || f.error != std::errc() || !std::isfinite(f.value)) return std::nullopt;
   return f.value;

@@ -21,9 +21,9 @@
 
 #include "bench_rows.h"
 #include "eocal/geo/geolocator.h"
-#include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
 #include "eocal/io/csv_row.h"
+#include "eocal/io/geolocate_file.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
 
@@ -77,16 +77,17 @@ BENCHMARK(BM_RowNumbersFromChars);
 void BM_TargetNumbersToChars(benchmark::State& state) {
   const std::vector<std::string> rows = MakeRows();
   const std::vector<std::string_view> fields = NumberFields(rows);
+  // Each row's lat, lon and height (fields 1-3 of its ten), moved to a
+  // target's magnitudes.
+  const double offsets[3] = {0.01, -0.01, -3000};
   std::vector<double> targets;
   for (std::size_t i = 0; i < kRows; ++i) {
-    double lat, lon, h;
-    std::from_chars(fields[10 * i + 1].data(),
-                    fields[10 * i + 1].data() + fields[10 * i + 1].size(), lat);
-    std::from_chars(fields[10 * i + 2].data(),
-                    fields[10 * i + 2].data() + fields[10 * i + 2].size(), lon);
-    std::from_chars(fields[10 * i + 3].data(),
-                    fields[10 * i + 3].data() + fields[10 * i + 3].size(), h);
-    targets.insert(targets.end(), {lat + 0.01, lon - 0.01, h - 3000});  // a target's magnitudes
+    for (int k = 0; k < 3; ++k) {
+      const std::string_view f = fields[10 * i + 1 + k];
+      double v;
+      std::from_chars(f.data(), f.data() + f.size(), v);
+      targets.push_back(v + offsets[k]);
+    }
   }
   char buffer[32];
   for (auto _ : state) {
@@ -131,12 +132,7 @@ void BM_GeolocateRowInMemory(benchmark::State& state) {
         const eocal::geo::Geodetic target =
             eocal::geo::GeodeticFromEcef(geolocator.LocateInEcef(m.sighting));
         out.append(text);
-        out.push_back(',');
-        eocal::io::AppendDouble(target.lat_rad * eocal::geo::kDegPerRad, out);
-        out.push_back(',');
-        eocal::io::AppendDouble(target.lon_rad * eocal::geo::kDegPerRad, out);
-        out.push_back(',');
-        eocal::io::AppendDouble(target.height_m, out);
+        eocal::io::AppendTargetColumns(target, out);
         out.push_back('\n');
       }
       benchmark::DoNotOptimize(out.data());

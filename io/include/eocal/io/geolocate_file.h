@@ -19,6 +19,11 @@ namespace eocal::io {
 inline constexpr const char* kTargetColumns[] = {"target_lat_deg", "target_lon_deg",
                                                  "target_height_m"};
 
+/// Appends a row's kTargetColumns for `target`: ",lat,lon,height" (degrees,
+/// degrees, metres; shortest form), formatted in one buffer and appended at
+/// once (this runs for every row of the file).
+void AppendTargetColumns(const geo::Geodetic& target, std::string& row);
+
 /// The columns appended, after kTargetColumns, when control points are given:
 /// the target minus the control point its row names, in metres, in the
 /// control point's local east-north-up frame.

@@ -11,8 +11,10 @@
 
 namespace eocal::io {
 
-/// ParseFiniteDouble for any field: trims blanks and a '+'.
+namespace detail {
+/// TryParseFiniteDouble's general path, for any field: trims blanks and a '+'.
 std::optional<double> ParseFiniteDoubleTrimming(std::string_view text);
+}  // namespace detail
 
 /// Parses a whole field as a finite double into `x`; false (and `x`
 /// unspecified) if it is not one. Surrounding blanks and one leading '+'
@@ -28,7 +30,7 @@ inline bool TryParseFiniteDouble(std::string_view text, double& x) {
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
     if (error == std::errc() && end == text.data() + text.size() && std::isfinite(x)) return true;
   }
-  const std::optional<double> value = ParseFiniteDoubleTrimming(text);
+  const std::optional<double> value = detail::ParseFiniteDoubleTrimming(text);
   if (value) x = *value;
   return value.has_value();
 }
