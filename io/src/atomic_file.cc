@@ -164,21 +164,25 @@ void AtomicOutputFile::Write(std::string_view text) {
   if (file_ == nullptr) throw std::logic_error("AtomicOutputFile::Write after Commit");
   if (text.size() < kDirectWriteBytes) {
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+      ThrowWriteFailed(errno);
     }
     return;
   }
   // A large text (geolocate's chunks of rows) goes to the file past
   // stdio's buffer: one copy, the kernel's, instead of two. What stdio
   // holds goes first, so the order is kept.
-  if (std::fflush(file_) != 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0) ThrowWriteFailed(errno);
   const int fd = fileno(file_);
   for (std::size_t done = 0; done < text.size();) {
     const ssize_t n = write(fd, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(n < 0 ? errno : EIO));
+    if (n <= 0) ThrowWriteFailed(n < 0 ? errno : EIO);
     done += static_cast<std::size_t>(n);
   }
+}
+
+void AtomicOutputFile::ThrowWriteFailed(int error) const {
+  throw std::runtime_error(path_ + ": write failed: " + std::strerror(error));
 }
 
 void AtomicOutputFile::Commit() {
@@ -214,7 +218,7 @@ void AtomicOutputFile::Commit() {
   }
   const bool closed = std::fclose(f) == 0;
   if (!flushed || !closed) {
-    throw std::runtime_error(path_ + ": write failed: " + std::strerror(flushed ? errno : error));
+    ThrowWriteFailed(flushed ? errno : error);
   }
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     throw std::runtime_error(

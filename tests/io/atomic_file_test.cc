@@ -92,7 +92,7 @@ TEST(AtomicOutputFile, WhereAnUnnamedFileCannotBeNamedItIsCopiedAndNothingIsLost
   EXPECT_TRUE(st.st_mode & S_IRGRP) << "an ordinary file, not mkstemp's 0600";
 }
 
-// Short texts go through stdio's buffer, long ones (64 KiB or more) past it
+// Short texts go through stdio's buffer, long ones (16 KiB or more) past it
 // to the file: interleaved, every byte arrives once and in order, whether
 // the unnamed file is linked or copied into place.
 TEST(AtomicOutputFile, ShortAndLongTextsInterleavedArriveWholeAndInOrder) {
@@ -101,7 +101,7 @@ TEST(AtomicOutputFile, ShortAndLongTextsInterleavedArriveWholeAndInOrder) {
     std::vector<std::string> texts;
     std::string expected;
     for (int k = 0; k < 12; ++k) {
-      const std::size_t size = (k % 3 == 0) ? 7 : (k % 3 == 1) ? (64 << 10) : (300 << 10) + 5;
+      const std::size_t size = (k % 3 == 0) ? 7 : (k % 3 == 1) ? (16 << 10) : (300 << 10) + 5;
       std::string text(size, static_cast<char>('a' + k));
       text.front() = '<';
       text.back() = '>';

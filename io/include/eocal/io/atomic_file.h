@@ -30,7 +30,7 @@ class AtomicOutputFile {
   AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
 
   /// Appends `text`. Throws std::runtime_error on a write error. Short
-  /// texts are buffered; one of 64 KiB or more is written directly, after
+  /// texts are buffered; one of 16 KiB or more is written directly, after
   /// what the buffer holds.
   void Write(std::string_view text);
 
@@ -41,12 +41,16 @@ class AtomicOutputFile {
   const std::string& path() const { return path_; }
 
  private:
+  [[noreturn]] void ThrowWriteFailed(int error) const;  // "PATH: write failed: strerror(error)"
+
   std::string path_;
   std::string temp_path_;      // the named temporary (none yet with O_TMPFILE)
   std::string proc_fd_path_;   // O_TMPFILE: /proc/self/fd/N, through which it is named
   static constexpr std::size_t kBufferBytes = 1 << 20;
-  // Texts this long or longer are written past the buffer (one copy less).
-  static constexpr std::size_t kDirectWriteBytes = 64 << 10;
+  // Texts this long or longer are written past the buffer: one copy less,
+  // for a system call that costs less than copying them. geolocate's
+  // chunks of 128 rows are about 30 KiB.
+  static constexpr std::size_t kDirectWriteBytes = 16 << 10;
   std::unique_ptr<char[]> buffer_;  // outlives file_: declared before it
   std::FILE* file_ = nullptr;
   bool committed_ = false;
