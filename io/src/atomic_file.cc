@@ -1,20 +1,23 @@
 #include "eocal/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <signal.h>
-
 #include <cerrno>
 #include <charconv>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "eocal/geo/input_error.h"
@@ -67,7 +70,8 @@ void RemoveStaleTemporaries(const std::string& path) {
 std::string TemporaryName(const std::string& path) {
   static thread_local std::mt19937_64 rng(std::random_device{}());
   char suffix[24];
-  std::snprintf(suffix, sizeof suffix, "%012llx", static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
+  std::snprintf(suffix, sizeof suffix, "%012llx",
+                static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
   return Folder(path) + "/" + TemporaryPrefix(path) + std::to_string(getpid()) + "-" + suffix;
 }
 
@@ -88,7 +92,8 @@ int CreateNamedTemporary(const std::string& path, std::string& name) {
 std::string CopyToNamedTemporary(int fd, const std::string& path) {
   std::string name;
   const int out = CreateNamedTemporary(path, name);
-  if (out < 0) throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(errno));
+  if (out < 0)
+    throw std::runtime_error(path + ": cannot name the finished output: " + std::strerror(errno));
   bool ok = lseek(fd, 0, SEEK_SET) == 0;
   std::vector<char> buffer(1 << 20);
   while (ok) {
@@ -114,6 +119,68 @@ std::string CopyToNamedTemporary(int fd, const std::string& path) {
 }
 
 }  // namespace
+
+// fdatasync of one file on a thread of its own, whenever asked, while the
+// file is being written. Without it the kernel keeps a large output in
+// memory until its own thresholds (seconds, or a tenth of the memory) or
+// Commit's fsync, which then waits for all of it: 0.39 s of a 1.05 s
+// geolocate of 10^6 rows to ext4 here, the disk idle while eocal computed.
+class BackgroundSync {
+ public:
+  explicit BackgroundSync(int fd) : fd_(fd), thread_([this] { Run(); }) {}
+  ~BackgroundSync() { Stop(); }
+  BackgroundSync(const BackgroundSync&) = delete;
+  BackgroundSync& operator=(const BackgroundSync&) = delete;
+
+  // Asks for a sync of what the file holds now; returns at once. Requests
+  // that arrive during a sync become the one next sync.
+  void Request() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      requested_ = true;
+    }
+    wake_.notify_one();
+  }
+
+  // Waits for the sync in progress, if any (not for one only requested:
+  // Commit's fsync does that work), and stops the thread. Returns the first
+  // sync's error (errno), 0 if none failed. It must not be lost: Linux
+  // reports a write-back error to one sync call only, which may be this
+  // thread's rather than Commit's.
+  int Stop() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+    return error_;
+  }
+
+ private:
+  void Run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stop_ || requested_; });
+      if (stop_) return;
+      requested_ = false;
+      lock.unlock();
+      const int error = fdatasync(fd_) == 0 ? 0 : errno;
+      lock.lock();
+      if (error != 0) {
+        error_ = error;
+        return;  // Commit reports it
+      }
+    }
+  }
+
+  const int fd_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool requested_ = false, stop_ = false;
+  int error_ = 0;       // written by the thread, read after joining it
+  std::thread thread_;  // last: starts once the rest is built
+};
 
 AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw InputError("output path is empty");
@@ -156,6 +223,7 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)) {
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
+  sync_.reset();  // before the file it syncs is closed
   if (file_ != nullptr) std::fclose(file_);
   if (!committed_ && !temp_path_.empty()) unlink(temp_path_.c_str());
 }
@@ -166,8 +234,14 @@ void AtomicOutputFile::Write(std::string_view text) {
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
       ThrowWriteFailed(errno);
     }
-    return;
+  } else {
+    WriteDirectly(text);
   }
+  bytes_written_ += text.size();
+  if (!sync_unavailable_ && bytes_written_ - bytes_handed_to_sync_ >= kSyncBytes) HandToSync();
+}
+
+void AtomicOutputFile::WriteDirectly(std::string_view text) {
   // A large text (geolocate's chunks of rows) goes to the file past
   // stdio's buffer: one copy, the kernel's, instead of two. What stdio
   // holds goes first, so the order is kept.
@@ -181,6 +255,21 @@ void AtomicOutputFile::Write(std::string_view text) {
   }
 }
 
+void AtomicOutputFile::HandToSync() {
+  // What stdio holds would not be synced: it goes to the kernel first.
+  if (std::fflush(file_) != 0) ThrowWriteFailed(errno);
+  if (sync_ == nullptr) {
+    try {
+      sync_ = std::make_unique<BackgroundSync>(fileno(file_));
+    } catch (const std::system_error&) {
+      sync_unavailable_ = true;  // no thread to be had: Commit's fsync does it all
+      return;
+    }
+  }
+  sync_->Request();
+  bytes_handed_to_sync_ = bytes_written_;
+}
+
 void AtomicOutputFile::ThrowWriteFailed(int error) const {
   throw std::runtime_error(path_ + ": write failed: " + std::strerror(error));
 }
@@ -189,8 +278,10 @@ void AtomicOutputFile::Commit() {
   if (file_ == nullptr) throw std::logic_error("AtomicOutputFile::Commit twice");
   std::FILE* f = file_;
   file_ = nullptr;
-  const bool flushed = std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-  const int error = errno;
+  const int background_error = sync_ != nullptr ? sync_->Stop() : 0;
+  sync_.reset();
+  const bool flushed = std::fflush(f) == 0 && fsync(fileno(f)) == 0 && background_error == 0;
+  const int error = background_error != 0 ? background_error : errno;
   if (flushed && !proc_fd_path_.empty()) {
     // Name the unnamed file (linkat never replaces a file), then rename
     // that name over the destination, atomically.

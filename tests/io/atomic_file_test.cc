@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -61,13 +62,15 @@ TEST(AtomicOutputFile, CommitReplacesTheFileWithAnOrdinaryReadableOne) {
   EXPECT_TRUE(st.st_mode & S_IRGRP) << "mkstemp's 0600 must not leak into outputs";
 }
 
-TEST(AtomicOutputFile, AStaleTemporaryOfAProcessThatIsGoneIsRemovedByTheNextWriteAndALiveOnesIsKept) {
+TEST(AtomicOutputFile,
+     AStaleTemporaryOfAProcessThatIsGoneIsRemovedByTheNextWriteAndALiveOnesIsKept) {
   // What a run killed while writing leaves where O_TMPFILE is not
   // available: ".NAME.eocal-PID-RANDOM". PID 999999999 is past Linux's
   // largest (4194304); this process is alive.
   TempDir dir;
   const std::string stale = dir.Write(".out.csv.eocal-999999999-0123456789ab", "half");
-  const std::string live = dir.Write(".out.csv.eocal-" + std::to_string(getpid()) + "-0123456789ab", "half");
+  const std::string live =
+      dir.Write(".out.csv.eocal-" + std::to_string(getpid()) + "-0123456789ab", "half");
   const std::string other = dir.Write(".other.csv.eocal-999999999-0123456789ab", "half");
   WriteFileAtomically(dir / "out.csv", "new\n");
   EXPECT_FALSE(std::filesystem::exists(stale));
@@ -118,6 +121,51 @@ TEST(AtomicOutputFile, ShortAndLongTextsInterleavedArriveWholeAndInOrder) {
     EXPECT_EQ(ReadFile(dir / "out.csv"), expected) << (copied ? "copied" : "linked");
     EXPECT_EQ(FilesIn(dir.path()), 1u);
   }
+}
+
+// A file past kSyncBytes is handed to the background sync as it grows, at
+// most kSyncBytes behind what was written, and still arrives whole and in
+// order, linked or copied; abandoned, it leaves nothing (the sync thread is
+// stopped before the file is closed).
+TEST(AtomicOutputFile, ALargeOutputIsSyncedAsItGrowsAndArrivesWholeOrNotAtAll) {
+  constexpr std::uint64_t kSync = AtomicOutputFile::kSyncBytes;
+  for (const bool copied : {false, true}) {
+    TempDir dir;
+    std::string expected;
+    if (copied) setenv("EOCAL_TEST_NO_LINKAT", "1", 1);
+    {
+      AtomicOutputFile out(dir / "out.csv");
+      std::uint64_t handed_before = 0;
+      for (int k = 0; expected.size() < 5 * kSync / 2; ++k) {
+        // Short (buffered) and long (direct) texts, so that the buffer has
+        // something in it whenever a sync is handed over.
+        std::string text((k % 2 == 0) ? 1000 + k : (300 << 10) + k,
+                         static_cast<char>('a' + k % 26));
+        text.back() = '\n';
+        out.Write(text);
+        expected += text;
+        const std::uint64_t handed = out.bytes_handed_to_sync();
+        ASSERT_EQ(out.bytes_written(), expected.size());
+        ASSERT_LE(handed, out.bytes_written());
+        ASSERT_LT(out.bytes_written() - handed, kSync)
+            << "write " << k << ": more than kSyncBytes not handed over";
+        ASSERT_GE(handed, handed_before);
+        handed_before = handed;
+      }
+      EXPECT_GE(out.bytes_handed_to_sync(), 2 * kSync);
+      out.Commit();
+    }
+    unsetenv("EOCAL_TEST_NO_LINKAT");
+    EXPECT_EQ(ReadFile(dir / "out.csv"), expected) << (copied ? "copied" : "linked");
+    EXPECT_EQ(FilesIn(dir.path()), 1u);
+  }
+  TempDir dir;
+  {
+    AtomicOutputFile abandoned(dir / "out.csv");
+    abandoned.Write(std::string(kSync + 1, 'x'));
+    EXPECT_GT(abandoned.bytes_handed_to_sync(), 0u);
+  }
+  EXPECT_EQ(FilesIn(dir.path()), 0u);
 }
 
 TEST(AtomicOutputFile, MissingFolderIsAnInputError) {

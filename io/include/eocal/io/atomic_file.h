@@ -8,8 +8,13 @@
 // writing leaves nothing behind. Where that is not available it is a named
 // ".NAME.eocal-PID-..." file, and the next output to the same path removes
 // those of processes that no longer exist.
+//
+// A large output is synced to disk while it is written: a thread of its own
+// calls fdatasync every kSyncBytes, so that the disk works while the caller
+// computes the rest and Commit's sync waits only for the tail.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <initializer_list>
 #include <memory>
@@ -18,6 +23,8 @@
 #include <vector>
 
 namespace eocal::io {
+
+class BackgroundSync;  // atomic_file.cc
 
 class AtomicOutputFile {
  public:
@@ -31,21 +38,40 @@ class AtomicOutputFile {
 
   /// Appends `text`. Throws std::runtime_error on a write error. Short
   /// texts are buffered; one of 16 KiB or more is written directly, after
-  /// what the buffer holds.
+  /// what the buffer holds. Each time the file grows past another
+  /// kSyncBytes, what it holds is handed to the background sync.
   void Write(std::string_view text);
 
   /// Flushes, syncs and renames the file into place. Throws
-  /// std::runtime_error on failure, leaving the destination untouched.
+  /// std::runtime_error on failure (the background sync's too), leaving
+  /// the destination untouched.
   void Commit();
 
   const std::string& path() const { return path_; }
 
+  /// Bytes written so far.
+  std::uint64_t bytes_written() const { return bytes_written_; }
+  /// How many of them were in the kernel when last handed to the background
+  /// sync: 0 below kSyncBytes, then more than bytes_written() - kSyncBytes
+  /// (0 throughout where no thread could be started).
+  std::uint64_t bytes_handed_to_sync() const { return bytes_handed_to_sync_; }
+
+  /// How much more of the file starts another background sync: large
+  /// enough that the syncs are few (30 for geolocate's 10^6 rows, 240 MB),
+  /// small enough that little is left for Commit's.
+  static constexpr std::uint64_t kSyncBytes = 8 << 20;
+
  private:
   [[noreturn]] void ThrowWriteFailed(int error) const;  // "PATH: write failed: strerror(error)"
+  // Writes `text` past stdio's buffer, after what the buffer holds.
+  void WriteDirectly(std::string_view text);
+  // Flushes stdio's buffer and asks the background sync (started on the
+  // first call) to sync what the file holds.
+  void HandToSync();
 
   std::string path_;
-  std::string temp_path_;      // the named temporary (none yet with O_TMPFILE)
-  std::string proc_fd_path_;   // O_TMPFILE: /proc/self/fd/N, through which it is named
+  std::string temp_path_;     // the named temporary (none yet with O_TMPFILE)
+  std::string proc_fd_path_;  // O_TMPFILE: /proc/self/fd/N, through which it is named
   static constexpr std::size_t kBufferBytes = 1 << 20;
   // Texts this long or longer are written past the buffer: one copy less,
   // for a system call that costs less than copying them. geolocate's
@@ -53,6 +79,10 @@ class AtomicOutputFile {
   static constexpr std::size_t kDirectWriteBytes = 16 << 10;
   std::unique_ptr<char[]> buffer_;  // outlives file_: declared before it
   std::FILE* file_ = nullptr;
+  std::uint64_t bytes_written_ = 0;
+  std::uint64_t bytes_handed_to_sync_ = 0;
+  std::unique_ptr<BackgroundSync> sync_;  // stopped before file_ is closed
+  bool sync_unavailable_ = false;         // no thread could be started: Commit syncs all
   bool committed_ = false;
 };
 
