@@ -24,7 +24,7 @@ echo "== fuzzing every reader =="
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 ctest --preset fuzz
-echo "== geolocate's two threads under ThreadSanitizer =="
+echo "== the threaded code (geolocate, background sync of outputs) under ThreadSanitizer =="
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan
 ctest --preset tsan
