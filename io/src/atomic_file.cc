@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <condition_variable>
@@ -118,6 +119,9 @@ std::string CopyToNamedTemporary(int fd, const std::string& path) {
   return name;
 }
 
+// What BackgroundSync calls (AtomicOutputFile::SetBackgroundSyncCallForTesting).
+std::atomic<AtomicOutputFile::SyncCall> background_sync_call{&fdatasync};
+
 }  // namespace
 
 // fdatasync of one file on a thread of its own, whenever asked, while the
@@ -165,7 +169,7 @@ class BackgroundSync {
       if (stop_) return;
       requested_ = false;
       lock.unlock();
-      const int error = fdatasync(fd_) == 0 ? 0 : errno;
+      const int error = background_sync_call.load()(fd_) == 0 ? 0 : errno;
       lock.lock();
       if (error != 0) {
         error_ = error;
@@ -253,6 +257,10 @@ void AtomicOutputFile::WriteDirectly(std::string_view text) {
     if (n <= 0) ThrowWriteFailed(n < 0 ? errno : EIO);
     done += static_cast<std::size_t>(n);
   }
+}
+
+void AtomicOutputFile::SetBackgroundSyncCallForTesting(SyncCall call) {
+  background_sync_call = call != nullptr ? call : &fdatasync;
 }
 
 void AtomicOutputFile::HandToSync() {

@@ -5,9 +5,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -166,6 +170,39 @@ TEST(AtomicOutputFile, ALargeOutputIsSyncedAsItGrowsAndArrivesWholeOrNotAtAll) {
     EXPECT_GT(abandoned.bytes_handed_to_sync(), 0u);
   }
   EXPECT_EQ(FilesIn(dir.path()), 0u);
+}
+
+// A disk that fails while the file is synced in the background: Linux tells
+// one sync call of a write-back error, here the background thread's, so
+// Commit must fail with it and leave the previous file in place.
+std::atomic<int> failing_sync_calls{0};
+int FailingSync(int /*fd*/) {
+  ++failing_sync_calls;
+  errno = EIO;
+  return -1;
+}
+
+TEST(AtomicOutputFile, ABackgroundSyncThatFailsFailsCommitAndThePreviousFileStays) {
+  TempDir dir;
+  const std::string p = dir.Write("out.csv", "previous\n");
+  AtomicOutputFile::SetBackgroundSyncCallForTesting(&FailingSync);
+  std::string error;
+  {
+    AtomicOutputFile out(p);
+    out.Write(std::string(AtomicOutputFile::kSyncBytes, 'x'));
+    // The sync runs on its own thread: wait for it (up to 10 s).
+    for (int ms = 0; ms < 10000 && failing_sync_calls == 0; ++ms) usleep(1000);
+    try {
+      out.Commit();
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+  }
+  AtomicOutputFile::SetBackgroundSyncCallForTesting(nullptr);
+  ASSERT_GT(failing_sync_calls, 0) << "the background sync never ran";
+  EXPECT_THAT(error, HasSubstr("out.csv: write failed: " + std::string(std::strerror(EIO))));
+  EXPECT_EQ(ReadFile(p), "previous\n");
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
 }
 
 TEST(AtomicOutputFile, MissingFolderIsAnInputError) {

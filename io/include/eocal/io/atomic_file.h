@@ -61,6 +61,12 @@ class AtomicOutputFile {
   /// small enough that little is left for Commit's.
   static constexpr std::uint64_t kSyncBytes = 8 << 20;
 
+  /// The call the background sync makes: fdatasync, unless a test puts
+  /// one in its place (nullptr puts fdatasync back). It returns 0, or -1
+  /// and sets errno, as fdatasync does. For the tests of a failing disk.
+  using SyncCall = int (*)(int fd);
+  static void SetBackgroundSyncCallForTesting(SyncCall call);
+
  private:
   [[noreturn]] void ThrowWriteFailed(int error) const;  // "PATH: write failed: strerror(error)"
   // Writes `text` past stdio's buffer, after what the buffer holds.
