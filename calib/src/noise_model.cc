@@ -12,9 +12,8 @@
 
 namespace eocal::calib {
 
-// Flattened: GCC otherwise leaves Eigen's small loops over a Jet's
-// derivatives as calls, which cost more than the arithmetic.
-[[gnu::flatten]] Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
+// Flattened (target_jacobian_impl.h says why).
+EOCAL_FLATTEN_JET_CHAIN Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::SensorVector& terms) {
   return frame.ecef_from_enu().transpose() *

@@ -34,6 +34,22 @@
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
 
+// The Jacobians' entry points are flattened (EOCAL_FLATTEN_JET_CHAIN):
+// GCC otherwise leaves Eigen's small loops over a Jet's derivatives as
+// calls, which cost more than the arithmetic. Not under a sanitizer, where
+// speed does not matter and GCC took over 30 minutes and 3.7 GB on
+// target_uncertainty.cc's flattened, instrumented chain (63 s without).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define EOCAL_FLATTEN_JET_CHAIN
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define EOCAL_FLATTEN_JET_CHAIN
+#endif
+#endif
+#ifndef EOCAL_FLATTEN_JET_CHAIN
+#define EOCAL_FLATTEN_JET_CHAIN [[gnu::flatten]]
+#endif
+
 namespace eocal::calib::internal {
 
 /// The Jets of the measurements: the six the offset in NED depends on.

@@ -47,9 +47,8 @@ class ChainOfSize final : public TargetUncertainty::Chain {
         measurements_model_(internal::MeasurementJetModel(values, active)),
         terms_model_(Seeded(values, estimated), active) {}
 
-  // Flattened: GCC otherwise leaves Eigen's small loops over a Jet's
-  // derivatives as calls, which cost more than the arithmetic.
-  [[gnu::flatten]] void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
+  // Flattened (target_jacobian_impl.h says why).
+  EOCAL_FLATTEN_JET_CHAIN void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
                                         Eigen::Matrix<double, 3, 9>& measurements,
                                         TargetUncertainty::TermsJacobian& terms) const override {
     measurements = internal::MeasurementsJacobianInEcef(s, pieces, measurements_model_);
