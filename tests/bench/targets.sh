@@ -3,7 +3,7 @@
 # figure beside its target, and whether it is met. Not part of ctest: a
 # timing on a shared machine is a measurement, not a pass or fail, so this
 # prints and exits 0 (or 1 if a benchmark itself fails to run). It takes
-# 10-20 minutes on two cores; the machine's speed at the time is printed
+# about 3 minutes on two cores; the machine's speed at the time is printed
 # first (BM_ModelToEcef: 7.1 M/s on a good day of the machine the figures in
 # README.md come from).
 #
