@@ -14,8 +14,8 @@ namespace eocal::calib {
 
 // Flattened (target_jacobian_impl.h says why).
 EOCAL_FLATTEN_JET_CHAIN Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
-                                                const geo::EnuFrame& frame,
-                                                const geo::SensorVector& terms) {
+                                                                        const geo::EnuFrame& frame,
+                                                                        const geo::SensorVector& terms) {
   return frame.ecef_from_enu().transpose() *
          internal::MeasurementsJacobianInEcef(s, internal::GeometryPieces(s),
                                               internal::MeasurementJetModel(terms, geo::NonzeroTerms(terms)));

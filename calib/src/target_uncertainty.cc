@@ -49,8 +49,8 @@ class ChainOfSize final : public TargetUncertainty::Chain {
 
   // Flattened (target_jacobian_impl.h says why).
   EOCAL_FLATTEN_JET_CHAIN void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
-                                        Eigen::Matrix<double, 3, 9>& measurements,
-                                        TargetUncertainty::TermsJacobian& terms) const override {
+                                               Eigen::Matrix<double, 3, 9>& measurements,
+                                               TargetUncertainty::TermsJacobian& terms) const override {
     measurements = internal::MeasurementsJacobianInEcef(s, pieces, measurements_model_);
     if (terms_ > 0) {
       terms = internal::TermsJacobianInEcef<N>(pieces.Values(s), terms_model_).leftCols(terms_);
