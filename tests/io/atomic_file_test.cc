@@ -182,12 +182,24 @@ int FailingSync(int /*fd*/) {
   return -1;
 }
 
+// Puts a sync call in place for a scope, and fdatasync back at its end
+// however the scope ends, so that the tests after it sync for real.
+struct SyncCallInPlace {
+  explicit SyncCallInPlace(AtomicOutputFile::SyncCall call) {
+    AtomicOutputFile::SetBackgroundSyncCallForTesting(call);
+  }
+  ~SyncCallInPlace() { AtomicOutputFile::SetBackgroundSyncCallForTesting(nullptr); }
+  SyncCallInPlace(const SyncCallInPlace&) = delete;
+  SyncCallInPlace& operator=(const SyncCallInPlace&) = delete;
+};
+
 TEST(AtomicOutputFile, ABackgroundSyncThatFailsFailsCommitAndThePreviousFileStays) {
   TempDir dir;
   const std::string p = dir.Write("out.csv", "previous\n");
-  AtomicOutputFile::SetBackgroundSyncCallForTesting(&FailingSync);
   std::string error;
+  failing_sync_calls = 0;  // counted per run of the test (--gtest_repeat)
   {
+    const SyncCallInPlace failing(&FailingSync);
     AtomicOutputFile out(p);
     out.Write(std::string(AtomicOutputFile::kSyncBytes, 'x'));
     // The sync runs on its own thread: wait for it (up to 10 s).
@@ -198,7 +210,6 @@ TEST(AtomicOutputFile, ABackgroundSyncThatFailsFailsCommitAndThePreviousFileStay
       error = e.what();
     }
   }
-  AtomicOutputFile::SetBackgroundSyncCallForTesting(nullptr);
   ASSERT_GT(failing_sync_calls, 0) << "the background sync never ran";
   EXPECT_THAT(error, HasSubstr("out.csv: write failed: " + std::string(std::strerror(EIO))));
   EXPECT_EQ(ReadFile(p), "previous\n");
