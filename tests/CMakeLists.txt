@@ -34,3 +34,12 @@ add_test(NAME report/headless_chromium
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/headless_chromium_test.sh
           $<TARGET_FILE:eocal> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/report)
 set_tests_properties(report/headless_chromium PROPERTIES TIMEOUT 600)
+
+# Every command on the bundled examples, byte for byte: the SHA-256 of each
+# output, standard output and error against tests/golden/expected.sha256
+# (bash tests/golden/run_examples.sh build/apps/eocal . build/golden --update
+# rewrites it when a change of output is meant).
+add_test(NAME golden/examples
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/golden/run_examples.sh $<TARGET_FILE:eocal> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/golden)
+set_tests_properties(golden/examples PROPERTIES TIMEOUT 300)
