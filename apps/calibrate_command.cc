@@ -521,7 +521,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,
        .tie_targets = options.tie_targets,
-       .motion_required_by = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values)});
+       .motion_required_by = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values)});
   std::optional<calib::AutoEstimate> automatic;
   std::optional<calib::CalibrationResult> solved;
   {

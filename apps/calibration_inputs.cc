@@ -48,16 +48,6 @@ std::size_t ExpectedRows(const io::CsvReader& csv, std::size_t rows_so_far) {
 
 }  // namespace
 
-std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values) {
-  if (std::find(free.begin(), free.end(), geo::Term::kTimeOffset) != free.end()) {
-    return "time_offset_s is estimated";
-  }
-  if (const double dt = geo::At(values, geo::Term::kTimeOffset); dt != 0) {
-    return "time_offset_s is held at " + io::FormatDouble(dt) + " s";
-  }
-  return "";
-}
-
 CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
                                         const std::string& control_points_path,
                                         const CalibrationInputOptions& options) {

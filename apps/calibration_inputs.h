@@ -36,10 +36,6 @@ struct CalibrationInputOptions {
   std::string motion_required_by;
 };
 
-/// Why `values` with `free` terms needs the motion columns ("time_offset_s
-/// is estimated", "time_offset_s is held at 0.05 s"), or "" when it does not.
-std::string MotionRequiredBy(const std::vector<geo::Term>& free, const geo::SensorVector& values);
-
 /// Reads the measurements and control points (none when
 /// `control_points_path` is empty). Every sighting with a
 /// target_id becomes an observation. Refused (InputError): sightings of ids

@@ -39,9 +39,7 @@ int RunGeolocate(const GeolocateOptions& options) {
     calibration = io::ReadCalibrationFile(options.calibration_path);
   }
   if (!options.lever_arm_m.empty()) {
-    geo::At(calibration.values, geo::Term::kLeverArmX) = options.lever_arm_m[0];
-    geo::At(calibration.values, geo::Term::kLeverArmY) = options.lever_arm_m[1];
-    geo::At(calibration.values, geo::Term::kLeverArmZ) = options.lever_arm_m[2];
+    for (int k = 0; k < 3; ++k) geo::At(calibration.values, geo::kLeverArmTerms[k]) = options.lever_arm_m[k];
   }
   std::vector<io::ControlPoint> control_points;
   if (!options.control_points_path.empty()) {

@@ -63,8 +63,8 @@ int RunLocate(const LocateOptions& options) {
 
   // Every sighting with a target_id, grouped by it in order of first sight.
   io::MeasurementReader reader(options.measurements_path, {.require_target_id = true});
-  if (const double dt = geo::At(calibration.values, geo::Term::kTimeOffset); dt != 0) {
-    io::RequireMotionColumns(reader, "the calibration's time_offset_s is " + io::FormatDouble(dt) + " s");
+  if (const std::string why = geo::WhyMotionIsNeeded({}, calibration.values, "the calibration's"); !why.empty()) {
+    io::RequireMotionColumns(reader, why);
   }
   std::vector<geo::Sighting> sightings;
   std::vector<int> target_of;

@@ -38,8 +38,8 @@ int RunReport(const ReportOptions& options) {
   io::CalibrationFile file;
   if (!options.calibration_path.empty()) file = io::ReadCalibrationFile(options.calibration_path);
   const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
-  std::string motion = MotionRequiredBy(calibrate.sensor.free.terms(), calibrate.sensor.values);
-  if (motion.empty()) motion = MotionRequiredBy({}, file.values);
+  std::string motion = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values);
+  if (motion.empty()) motion = geo::WhyMotionIsNeeded({}, file.values);
   const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
                                                          {.tie_targets = options.tie_targets, .motion_required_by = motion});
   std::optional<calib::AutoEstimate> automatic;

@@ -99,9 +99,7 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
     }
   }
   if (!options.lever_arm_m.empty()) {
-    geo::At(calibrate.sensor.values, geo::Term::kLeverArmX) = options.lever_arm_m[0];
-    geo::At(calibrate.sensor.values, geo::Term::kLeverArmY) = options.lever_arm_m[1];
-    geo::At(calibrate.sensor.values, geo::Term::kLeverArmZ) = options.lever_arm_m[2];
+    for (int k = 0; k < 3; ++k) geo::At(calibrate.sensor.values, geo::kLeverArmTerms[k]) = options.lever_arm_m[k];
   }
   return calibrate;
 }

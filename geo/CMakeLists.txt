@@ -1,6 +1,7 @@
 # eocal::geo -- frames, the one geo-location model, WGS-84. Depends on nothing of ours.
 add_library(eocal_geo
   src/geolocator.cc
+  src/sensor_model.cc
   src/trajectory.cc
   src/wgs84.cc)
 add_library(eocal::geo ALIAS eocal_geo)

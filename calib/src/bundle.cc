@@ -133,7 +133,8 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
   costs_ = MakeSightingCosts(sensor_.layout.size(), /*adjusted_target=*/false, n - adjusted_sightings);
   adjusted_costs_ = MakeSightingCosts(sensor_.layout.size(), /*adjusted_target=*/true, adjusted_sightings);
   cost_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  grouped_order_ = GroupedByAdjustedTarget(n);
+  for (const std::size_t i : grouped_order_) {
     const int p = sightings_->target[i];
     const SightingResidual residual(&sightings_->geometry[i], &sightings_->frames[p],
                                     &sightings_->sqrt_information[i], &sensor_);
@@ -180,6 +181,22 @@ Bundle::Bundle(std::shared_ptr<const WhitenedSightings> sightings, const SensorC
 
 Bundle::~Bundle() = default;
 
+std::vector<std::size_t> Bundle::GroupedByAdjustedTarget(std::size_t n) const {
+  // A counting sort by adjusted target (the sightings of fixed targets last),
+  // stable: each target's sightings keep their order.
+  const std::size_t adjusted = adjusted_targets_.size();
+  std::vector<std::size_t> start(adjusted + 2, 0);
+  auto bucket = [&](std::size_t i) {
+    const int a = adjusted_index_[sightings_->target[i]];
+    return a < 0 ? adjusted : static_cast<std::size_t>(a);
+  };
+  for (std::size_t i = 0; i < n; ++i) ++start[bucket(i) + 1];
+  for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[start[bucket(i)]++] = i;
+  return order;
+}
+
 geo::SensorVector Bundle::values() const { return sensor_.layout.Scatter(free_, sensor_.held); }
 
 void Bundle::SetValues(const geo::SensorVector& values) {
@@ -212,7 +229,7 @@ void Bundle::BuildCeresProblem() {
       ceres_problem_->AddResidualBlock(offset_priors_[a].get(), nullptr, offsets_.data() + 3 * a);
     }
   }
-  for (std::size_t i = 0; i < cost_of_.size(); ++i) {
+  for (const std::size_t i : grouped_order_) {
     const double* parameters[2];
     ParametersOf(i, parameters);
     auto* cost = const_cast<SightingCost*>(cost_of_[i]);  // Ceres evaluates it; it is not changed

@@ -113,13 +113,11 @@ void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const Calibra
     throw InputError("the linear method (the paper's) estimates exactly the five angles; " +
                      free.Keys() + " needs the nonlinear method");
   }
-  const bool latency = free.Contains(geo::Term::kTimeOffset) ||
-                       geo::At(options.sensor.values, geo::Term::kTimeOffset) != 0;
-  if (latency && !problem.has_motion) {
-    throw InputError(
-        "time_offset_s is estimated or held non-zero, which needs the sightings' velocity and attitude "
-        "rates (the vel_north_mps, vel_east_mps, vel_down_mps, roll_rate_dps, pitch_rate_dps, "
-        "yaw_rate_dps columns)");
+  if (const std::string why = geo::WhyMotionIsNeeded(geo::TermSetOf(free.terms()), options.sensor.values);
+      !why.empty() && !problem.has_motion) {
+    throw InputError(why +
+                     ", which needs the sightings' velocity and attitude rates (the vel_north_mps, vel_east_mps, "
+                     "vel_down_mps, roll_rate_dps, pitch_rate_dps, yaw_rate_dps columns)");
   }
   const std::size_t poses = DistinctPoses(problem, result.solve_set, 3);
   const std::size_t needed = std::max<std::size_t>(3, (free.size() + 2) / 3);

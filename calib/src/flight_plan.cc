@@ -31,7 +31,7 @@ std::vector<std::string> HintsFor(const Observability& o) {
     }
     using geo::Term;
     if (Involves(w, Term::kTimeOffset) &&
-        (Involves(w, Term::kLeverArmX) || Involves(w, Term::kLeverArmY) || Involves(w, Term::kLeverArmZ))) {
+        std::any_of(geo::kLeverArmTerms.begin(), geo::kLeverArmTerms.end(), [&](Term t) { return Involves(w, t); })) {
       hints.push_back(
           "time_offset_s moves every target by v dt, as a lever arm along the track does: fly the lines at "
           "two speeds (e.g. 40 and 80 m/s), or turns, where the attitude's rates set the latency apart");

@@ -100,7 +100,7 @@ ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings,
     TermCheck c;
     c.term = info.term;
     const int k = all.IndexOf(info.term);
-    if (info.term == geo::Term::kTimeOffset && !sightings->has_motion) {
+    if (geo::NeedsMotion(info.term) && !sightings->has_motion) {
       c.status = TermCheck::Status::kNeedsMotion;
       c.why_not_tested = "the measurements have no velocity and rate columns (vel_*_mps, *_rate_dps)";
       check.terms.push_back(c);

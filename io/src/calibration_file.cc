@@ -53,15 +53,13 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
   if (const YAML::Node terms = root["terms"]) terms_read = file.TermValues(terms, "terms", false, c.values);
   if (const YAML::Node lever = root["lever_arm_m"]) {
     for (const geo::Term t : terms_read) {
-      if (t == geo::Term::kLeverArmX || t == geo::Term::kLeverArmY || t == geo::Term::kLeverArmZ) {
+      if (geo::IsLeverArm(t)) {
         file.Fail(lever, "key 'lever_arm_m' and key 'terms." + std::string(geo::KeyOf(t)) +
                              "' both give the lever arm; keep one");
       }
     }
     const std::vector<double> xyz = file.Numbers(lever, 3, "key 'lever_arm_m'");
-    geo::At(c.values, geo::Term::kLeverArmX) = xyz[0];
-    geo::At(c.values, geo::Term::kLeverArmY) = xyz[1];
-    geo::At(c.values, geo::Term::kLeverArmZ) = xyz[2];
+    for (int k = 0; k < 3; ++k) geo::At(c.values, geo::kLeverArmTerms[k]) = xyz[k];
   }
 
   // What was estimated: format 1 always the five angles; format 2 says.

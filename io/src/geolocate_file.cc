@@ -331,8 +331,8 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
   RefuseOutputOverInput(output_path, {measurements_path});
   if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
   MeasurementReader reader(measurements_path);
-  if (const double dt = geo::At(geolocator.terms(), geo::Term::kTimeOffset); dt != 0) {
-    RequireMotionColumns(reader, "the calibration's time_offset_s is " + FormatDouble(dt) + " s");
+  if (const std::string why = geo::WhyMotionIsNeeded({}, geolocator.terms(), "the calibration's"); !why.empty()) {
+    RequireMotionColumns(reader, why);
   }
   std::vector<const char*> appended(std::begin(kTargetColumns), std::end(kTargetColumns));
   if (uncertainty) appended.insert(appended.end(), std::begin(kUncertaintyColumns), std::end(kUncertaintyColumns));

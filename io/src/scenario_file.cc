@@ -33,15 +33,13 @@ class ScenarioReader {
     if (const YAML::Node n = root["truth_terms"]) terms = file_.TermValues(n, "truth_terms", false, s.truth);
     if (const YAML::Node n = root["lever_arm_m"]) {
       for (const geo::Term t : terms) {
-        if (t == geo::Term::kLeverArmX || t == geo::Term::kLeverArmY || t == geo::Term::kLeverArmZ) {
+        if (geo::IsLeverArm(t)) {
           file_.Fail(n, "key 'lever_arm_m' and key 'truth_terms." + std::string(geo::KeyOf(t)) +
                             "' both give the lever arm; keep one");
         }
       }
       const std::vector<double> xyz = file_.Numbers(n, 3, "key 'lever_arm_m'");
-      geo::At(s.truth, geo::Term::kLeverArmX) = xyz[0];
-      geo::At(s.truth, geo::Term::kLeverArmY) = xyz[1];
-      geo::At(s.truth, geo::Term::kLeverArmZ) = xyz[2];
+      for (int k = 0; k < 3; ++k) geo::At(s.truth, geo::kLeverArmTerms[k]) = xyz[k];
     }
     if (const YAML::Node n = root["gimbal_limits"]) ReadLimits(n, s.gimbal_limits);
     if (const YAML::Node n = root["outliers"]) ReadOutliers(n, s.outliers);

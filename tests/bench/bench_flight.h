@@ -10,6 +10,7 @@
 #include <string>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "calib/synthetic.h"
 #include "eocal/calib/problem.h"
@@ -142,6 +143,23 @@ inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::
     p.observations.push_back(o);
   }
   return p;
+}
+
+/// The observations of `p` as a tracker that moves between targets logs
+/// them: one of each target's in turn (round robin, each target's in their
+/// order), until every one is taken.
+inline std::vector<calib::Observation> InTurnByTarget(const calib::CalibrationProblem& p) {
+  std::vector<std::vector<std::size_t>> of(p.control_points.size());
+  for (std::size_t i = 0; i < p.observations.size(); ++i) of[p.observations[i].control_point].push_back(i);
+  std::vector<calib::Observation> out;
+  out.reserve(p.observations.size());
+  for (std::size_t k = 0; out.size() < p.observations.size(); ++k) {
+    for (const std::vector<std::size_t>& rows : of) {
+      if (k < rows.size()) out.push_back(p.observations[rows[k]]);
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].line = i + 2;
+  return out;
 }
 
 }  // namespace eocal::bench

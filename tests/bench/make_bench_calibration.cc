@@ -4,9 +4,13 @@
 // Table 1 noise and the paper's angles, or with --every-term today's noise
 // and every term non-zero, or with --tie-targets today's noise and the
 // paper's angles over N/100 tie targets and three control points
-// (bench_flight.h: TieTargetBenchFlight).
+// (bench_flight.h: TieTargetBenchFlight). --tie-targets-in-time-order writes
+// the same sightings as a flight's log is ordered, by time, with the
+// tracker moving from target to target: the rows of the targets taken in
+// turn, one from each (round robin), where --tie-targets writes each
+// target's rows together.
 //
-//   make_bench_calibration N DIR [--every-term | --tie-targets]
+//   make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order]
 #include <iostream>
 #include <string>
 
@@ -16,19 +20,22 @@
 
 int main(int argc, char** argv) {
   const std::string mode = argc == 4 ? argv[3] : "";
-  if (argc < 3 || argc > 4 || (argc == 4 && mode != "--every-term" && mode != "--tie-targets")) {
-    std::cerr << "usage: make_bench_calibration N DIR [--every-term | --tie-targets]\n";
+  if (argc < 3 || argc > 4 ||
+      (argc == 4 && mode != "--every-term" && mode != "--tie-targets" && mode != "--tie-targets-in-time-order")) {
+    std::cerr << "usage: make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order]\n";
     return 2;
   }
   const std::size_t n = std::stoul(argv[1]);
   const std::string dir = argv[2];
-  const bool every_term = mode == "--every-term", tie_targets = mode == "--tie-targets";
+  const bool every_term = mode == "--every-term", in_time_order = mode == "--tie-targets-in-time-order";
+  const bool tie_targets = in_time_order || mode == "--tie-targets";
   try {
     const eocal::geo::SensorVector angles = eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
-    const eocal::calib::CalibrationProblem p =
+    eocal::calib::CalibrationProblem p =
         tie_targets ? eocal::bench::TieTargetBenchFlight(n, angles, eocal::bench::ModernNoise())
                     : eocal::bench::BenchFlight(n, every_term ? eocal::bench::EveryTermTruth() : angles,
                                                 every_term ? eocal::bench::ModernNoise() : eocal::geo::SightingNoise());
+    if (in_time_order) p.observations = eocal::bench::InTurnByTarget(p);
     std::vector<eocal::io::Measurement> rows(p.observations.size());
     const std::string solve_route = "S", validate_route = "V";  // (a const char* here trips GCC 12's -Wrestrict)
     for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -218,6 +218,12 @@ class Bundle {
 
  private:
   void BuildCeresProblem();
+  // The sightings in the order their costs are stored and given to Ceres:
+  // grouped by adjusted target, each target's in file order (Ceres orders
+  // the residuals of a Schur solve by target anyway; storing them so keeps
+  // its evaluation's memory access sequential, whatever the file's order).
+  std::vector<std::size_t> GroupedByAdjustedTarget(std::size_t n) const;
+  std::vector<std::size_t> grouped_order_;
   // Sighting i's cost and its parameter blocks at the current values.
   const SightingCost& CostOf(std::size_t i) const { return *cost_of_[i]; }
   void ParametersOf(std::size_t i, const double* parameters[2]) const;

@@ -14,6 +14,7 @@
 #include <array>
 #include <bitset>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "eocal/geo/rotation.h"
@@ -22,7 +23,11 @@
 namespace eocal::geo {
 
 /// A term of the sensor model. The order is the catalogue's: the order of
-/// a SensorVector, and of `parameters_deg` then `terms` in files.
+/// a SensorVector, and of `parameters_deg` then `terms` in files. Adding a
+/// term: an enumerator before kCount, its row in kTerms (the build fails
+/// until row i is term i), its line in SensorModelT and a test
+/// (tests/geo/sensor_model_test.cc proves each term moves the target the
+/// way its row says).
 enum class Term : int {
   kPosYaw = 0,            ///< d_psi: POS installation about the yaw (Z) axis
   kPosPitch = 1,          ///< d_theta: POS installation about the pitch (Y) axis
@@ -38,11 +43,27 @@ enum class Term : int {
   kLeverArmY = 11,        ///< l_y: body y (right wing)
   kLeverArmZ = 12,        ///< l_z: body z (down)
   kTimeOffset = 13,       ///< dt: the POS state is taken dt later than logged
+  kCount                  ///< not a term: how many there are
 };
 
-inline constexpr int kNumTerms = 14;
+/// The number of terms, from the enumeration (calib/CMakeLists.txt counts
+/// the enumerators above for the residuals' block sizes).
+inline constexpr int kNumTerms = static_cast<int>(Term::kCount);
 
-/// What a term is called, in which unit files carry it, and how big it is.
+/// Where a term enters the chain (model.h): what SensorModelT does with it,
+/// and so what the term needs of the data and of the chain.
+enum class TermEffect {
+  kPosMisalignment,     ///< turns ned_from_body (the POS installation)
+  kGimbalMisalignment,  ///< turns body_from_view (the payload installation)
+  kPitchEncoder,        ///< moves the pitch encoder's reading: the line of sight from the encoders
+  kGimbalAxis,          ///< bends the gimbal's axes: the general line of sight (LineOfSightInBody)
+  kRange,               ///< changes the laser's range
+  kLeverArm,            ///< one component of the body-frame offset to the gimbal's centre
+  kLatency,             ///< moves the POS state in time: needs the motion columns
+};
+
+/// What a term is called, in which unit files carry it, how big it is and
+/// where it enters the model.
 struct TermInfo {
   Term term;
   std::string_view key;          ///< key in calibration, truth and prior files
@@ -62,31 +83,63 @@ struct TermInfo {
   bool paper_angle;
   /// Decimals when printed in file units (reports, warnings, summaries).
   int decimals;
+  /// Where it enters the chain; the side rules follow from it: a term of
+  /// kLatency needs the measurements' motion columns (NeedsMotion), the
+  /// kLeverArm terms are the lever-arm triple (kLeverArmTerms), kPitchEncoder
+  /// and kGimbalAxis terms take the line of sight from the encoders.
+  TermEffect effect;
 };
 
 inline constexpr double kDegree = kRadPerDeg;
 inline constexpr std::array<TermInfo, kNumTerms> kTerms{{
-    {Term::kPosYaw, "pos_yaw", "deg", kDegree, "d_psi", "POS installation yaw", 0.05 * kDegree, true, 4},
+    {Term::kPosYaw, "pos_yaw", "deg", kDegree, "d_psi", "POS installation yaw", 0.05 * kDegree, true, 4,
+     TermEffect::kPosMisalignment},
     {Term::kPosPitch, "pos_pitch", "deg", kDegree, "d_theta", "POS installation pitch", 0.05 * kDegree,
-     true, 4},
-    {Term::kPosRoll, "pos_roll", "deg", kDegree, "d_phi", "POS installation roll", 0.05 * kDegree, true, 4},
+     true, 4, TermEffect::kPosMisalignment},
+    {Term::kPosRoll, "pos_roll", "deg", kDegree, "d_phi", "POS installation roll", 0.05 * kDegree, true, 4,
+     TermEffect::kPosMisalignment},
     {Term::kGimbalAzimuth, "gimbal_azimuth", "deg", kDegree, "d_beta", "gimbal azimuth installation",
-     0.05 * kDegree, true, 4},
+     0.05 * kDegree, true, 4, TermEffect::kGimbalMisalignment},
     {Term::kGimbalPitch, "gimbal_pitch", "deg", kDegree, "d_alpha", "gimbal pitch installation",
-     0.05 * kDegree, true, 4},
+     0.05 * kDegree, true, 4, TermEffect::kGimbalMisalignment},
     {Term::kGimbalPitchIndex, "gimbal_pitch_index", "deg", kDegree, "i", "pitch-encoder zero",
-     0.05 * kDegree, false, 4},
+     0.05 * kDegree, false, 4, TermEffect::kPitchEncoder},
     {Term::kGimbalCollimation, "gimbal_collimation", "deg", kDegree, "c",
-     "line of sight not perpendicular to the pitch axis", 0.05 * kDegree, false, 4},
+     "line of sight not perpendicular to the pitch axis", 0.05 * kDegree, false, 4, TermEffect::kGimbalAxis},
     {Term::kGimbalAxisTilt, "gimbal_axis_tilt", "deg", kDegree, "t",
-     "pitch axis not perpendicular to the azimuth axis", 0.05 * kDegree, false, 4},
-    {Term::kRangeBias, "range_bias_m", "m", 1.0, "b", "laser range offset", 0.5, false, 3},
-    {Term::kRangeScale, "range_scale_ppm", "ppm", 1e-6, "s", "laser range scale error", 100e-6, false, 1},
-    {Term::kLeverArmX, "lever_arm_x_m", "m", 1.0, "l_x", "lever arm, body x (nose)", 0.25, false, 3},
-    {Term::kLeverArmY, "lever_arm_y_m", "m", 1.0, "l_y", "lever arm, body y (right wing)", 0.25, false, 3},
-    {Term::kLeverArmZ, "lever_arm_z_m", "m", 1.0, "l_z", "lever arm, body z (down)", 0.25, false, 3},
-    {Term::kTimeOffset, "time_offset_s", "s", 1.0, "dt", "POS-to-sensor latency", 0.005, false, 4},
+     "pitch axis not perpendicular to the azimuth axis", 0.05 * kDegree, false, 4, TermEffect::kGimbalAxis},
+    {Term::kRangeBias, "range_bias_m", "m", 1.0, "b", "laser range offset", 0.5, false, 3, TermEffect::kRange},
+    {Term::kRangeScale, "range_scale_ppm", "ppm", 1e-6, "s", "laser range scale error", 100e-6, false, 1,
+     TermEffect::kRange},
+    {Term::kLeverArmX, "lever_arm_x_m", "m", 1.0, "l_x", "lever arm, body x (nose)", 0.25, false, 3,
+     TermEffect::kLeverArm},
+    {Term::kLeverArmY, "lever_arm_y_m", "m", 1.0, "l_y", "lever arm, body y (right wing)", 0.25, false, 3,
+     TermEffect::kLeverArm},
+    {Term::kLeverArmZ, "lever_arm_z_m", "m", 1.0, "l_z", "lever arm, body z (down)", 0.25, false, 3,
+     TermEffect::kLeverArm},
+    {Term::kTimeOffset, "time_offset_s", "s", 1.0, "dt", "POS-to-sensor latency", 0.005, false, 4,
+     TermEffect::kLatency},
 }};
+
+/// Whether `catalogue` is whole: row i is term i with a key, a unit, a
+/// positive scale and size, and no key twice. A row left out leaves a
+/// value-initialised one behind (term 0, no key), which this finds: the
+/// static_assert below turns that into a build error.
+template <std::size_t N>
+constexpr bool CatalogueIsComplete(const std::array<TermInfo, N>& catalogue) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const TermInfo& row = catalogue[i];
+    if (static_cast<std::size_t>(row.term) != i || row.key.empty() || row.unit.empty() ||
+        !(row.internal_per_file_unit > 0) || !(row.typical > 0) || row.symbol.empty() || row.meaning.empty()) {
+      return false;
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (catalogue[j].key == row.key) return false;
+    }
+  }
+  return true;
+}
+static_assert(CatalogueIsComplete(kTerms), "kTerms must have one row per Term, in order (row i is term i)");
 
 /// The paper's five angles, in catalogue order.
 inline constexpr std::array<Term, 5> kPaperAngles{Term::kPosYaw, Term::kPosPitch, Term::kPosRoll,
@@ -95,6 +148,42 @@ inline constexpr std::array<Term, 5> kPaperAngles{Term::kPosYaw, Term::kPosPitch
 constexpr int IndexOf(Term t) { return static_cast<int>(t); }
 constexpr const TermInfo& InfoOf(Term t) { return kTerms[IndexOf(t)]; }
 constexpr std::string_view KeyOf(Term t) { return InfoOf(t).key; }
+
+static_assert(
+    [] {
+      int angles = 0;
+      for (const TermInfo& row : kTerms) angles += row.paper_angle ? 1 : 0;
+      for (const Term t : kPaperAngles) {
+        if (!InfoOf(t).paper_angle) return false;
+      }
+      return angles == static_cast<int>(kPaperAngles.size());
+    }(),
+    "kPaperAngles must be the terms whose rows say paper_angle");
+
+/// The terms whose rows have `effect`, in catalogue order (N of them).
+template <TermEffect kEffect, std::size_t N>
+constexpr std::array<Term, N> TermsWithEffect() {
+  std::array<Term, N> terms{};
+  std::size_t n = 0;
+  for (const TermInfo& row : kTerms) {
+    if (row.effect == kEffect) {
+      if (n == N) throw "more terms with this effect than asked for";  // not constant: a build error
+      terms[n++] = row.term;
+    }
+  }
+  if (n != N) throw "fewer terms with this effect than asked for";
+  return terms;
+}
+
+/// The lever arm's body x, y and z components: the triple that format 1's
+/// `lever_arm_m: [x, y, z]` and `--lever-arm-m X,Y,Z` give together.
+inline constexpr std::array<Term, 3> kLeverArmTerms = TermsWithEffect<TermEffect::kLeverArm, 3>();
+
+/// The term needs the measurements' motion columns (velocity and the Euler
+/// angles' rates) wherever it is estimated or held non-zero.
+constexpr bool NeedsMotion(Term t) { return InfoOf(t).effect == TermEffect::kLatency; }
+/// One of the lever arm's components.
+constexpr bool IsLeverArm(Term t) { return InfoOf(t).effect == TermEffect::kLeverArm; }
 
 /// The term whose key is `key`, if there is one.
 constexpr std::optional<Term> TermFromKey(std::string_view key) {
@@ -137,6 +226,30 @@ inline TermSet NonzeroTerms(const SensorVector& values) {
   for (int k = 0; k < kNumTerms; ++k) set[k] = values[k] != 0.0;
   return set;
 }
+
+/// The set of the terms `terms`.
+template <typename Terms>
+TermSet TermSetOf(const Terms& terms) {
+  TermSet set;
+  for (const Term t : terms) set[IndexOf(t)] = true;
+  return set;
+}
+
+/// Some term of `active` has `effect`.
+inline bool AnyWithEffect(const TermSet& active, TermEffect effect) {
+  for (const TermInfo& row : kTerms) {
+    if (active[IndexOf(row.term)] && row.effect == effect) return true;
+  }
+  return false;
+}
+
+/// Why the terms `free` (estimated) and the held `values` need the
+/// measurements' motion columns: "time_offset_s is estimated", "time_offset_s
+/// is held at 0.05 s" or, with an `owner` ("the calibration's"), "the
+/// calibration's time_offset_s is 0.05 s"; empty when no term that needs
+/// them (NeedsMotion) is free or non-zero. The one wording of the rule for
+/// every command and reader.
+std::string WhyMotionIsNeeded(const TermSet& free, const SensorVector& values, std::string_view owner = {});
 
 /// Rz(z) * Ry(y) * Rx(x), multiplied out (the product of three RotX/RotY/RotZ
 /// costs four times the arithmetic, which matters for Jets):
@@ -221,13 +334,12 @@ struct SensorModelT {
         axis_tilt(At(values, Term::kGimbalAxisTilt)),
         range_scale_factor(T(1) + At(values, Term::kRangeScale)),
         range_bias(At(values, Term::kRangeBias)),
-        lever_arm_in_body_m(At(values, Term::kLeverArmX), At(values, Term::kLeverArmY),
-                            At(values, Term::kLeverArmZ)),
+        lever_arm_in_body_m(At(values, kLeverArmTerms[0]), At(values, kLeverArmTerms[1]),
+                            At(values, kLeverArmTerms[2])),
         time_offset(At(values, Term::kTimeOffset)),
-        encoder_terms(active[IndexOf(Term::kGimbalPitchIndex)] || active[IndexOf(Term::kGimbalCollimation)] ||
-                      active[IndexOf(Term::kGimbalAxisTilt)]),
-        axis_errors(active[IndexOf(Term::kGimbalCollimation)] || active[IndexOf(Term::kGimbalAxisTilt)]),
-        latency(active[IndexOf(Term::kTimeOffset)]) {}
+        encoder_terms(AnyWithEffect(active, TermEffect::kPitchEncoder) || AnyWithEffect(active, TermEffect::kGimbalAxis)),
+        axis_errors(AnyWithEffect(active, TermEffect::kGimbalAxis)),
+        latency(AnyWithEffect(active, TermEffect::kLatency)) {}
 };
 using SensorModel = SensorModelT<double>;
 
