@@ -17,7 +17,7 @@ namespace {
 // Exact duplicates, "the same target and every measured value", found by
 // hashing each observation's control point and sighting bytes in place (no
 // key is built per row) and comparing the candidates exactly.
-static_assert(sizeof(geo::Sighting) == 15 * sizeof(double), "geo::Sighting: doubles only, no padding");
+// (geo/sighting.h asserts that a Sighting is its doubles, without padding.)
 
 struct SameRowHash {
   const std::vector<calib::Observation>* rows;

@@ -60,8 +60,11 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   // The noise in these logs, for calibrate --noise: the scenario's gimbal
   // and laser noise, none on the POS (the trajectory is the true one).
   geo::SightingNoise noise = scenario.noise;
-  noise.lat_rad = noise.lon_rad = noise.height_m = 0;
-  noise.roll_rad = noise.pitch_rad = noise.yaw_rad = 0;
+  for (const geo::QuantityInfo& q : geo::kQuantities) {
+    if (q.noisy && (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
+      noise[q.quantity] = 0;
+    }
+  }
   io::WriteFileAtomically(options.output_dir + "/raw_noise.yaml",
                           "# The noise of events.csv joined with " + trajectory_name +
                               " (eocal simulate --raw): the\n# scenario's gimbal and laser noise; the "

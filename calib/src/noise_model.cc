@@ -13,7 +13,7 @@
 namespace eocal::calib {
 
 // Flattened (target_jacobian_impl.h says why).
-EOCAL_FLATTEN_JET_CHAIN Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
+EOCAL_FLATTEN_JET_CHAIN geo::MeasurementsJacobian TargetJacobianInEnu(const geo::Sighting& s,
                                                                         const geo::EnuFrame& frame,
                                                                         const geo::SensorVector& terms) {
   return frame.ecef_from_enu().transpose() *
@@ -24,8 +24,8 @@ EOCAL_FLATTEN_JET_CHAIN Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const ge
 Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
                                       const geo::SensorVector& terms,
                                       const SightingNoise& noise, double extra_sigma_m) {
-  const Eigen::Matrix<double, 3, 9> j = TargetJacobianInEnu(s, frame, terms);
-  const Eigen::Matrix<double, 9, 1> variance = noise.AsVector().cwiseAbs2();
+  const geo::MeasurementsJacobian j = TargetJacobianInEnu(s, frame, terms);
+  const geo::NoiseVector variance = noise.sigma.cwiseAbs2();
   return j * variance.asDiagonal() * j.transpose() +
          extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
 }

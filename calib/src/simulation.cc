@@ -20,11 +20,7 @@ geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& targe
 
 void AddNoise(const geo::SightingNoise& noise, std::mt19937_64& rng, geo::Sighting& s) {
   std::normal_distribution<double> gauss(0.0, 1.0);
-  const Eigen::Matrix<double, 9, 1> sigma = noise.AsVector();
-  double* const fields[9] = {&s.lat_rad,  &s.lon_rad,  &s.height_m,
-                             &s.roll_rad, &s.pitch_rad, &s.yaw_rad,
-                             &s.gimbal_azimuth_rad, &s.gimbal_pitch_rad, &s.range_m};
-  for (int i = 0; i < 9; ++i) *fields[i] += sigma[i] * gauss(rng);
+  for (int i = 0; i < geo::kNumNoisy; ++i) s[geo::kQuantities[i].quantity] += noise.sigma[i] * gauss(rng);
 }
 
 }  // namespace eocal::calib

@@ -31,6 +31,7 @@
 #include <cmath>
 
 #include "eocal/geo/model.h"
+#include "eocal/geo/sighting_noise.h"
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
 
@@ -54,6 +55,10 @@ namespace eocal::calib::internal {
 
 /// The Jets of the measurements: the six the offset in NED depends on.
 inline constexpr int kOffsetMeasurements = 6;  // roll, pitch, yaw, gimbal azimuth and pitch, range
+static_assert(geo::kNumNoisy == 3 + kOffsetMeasurements && geo::IndexOf(geo::Quantity::kRoll) == 3 &&
+                  geo::IndexOf(geo::Quantity::kRange) == 8,
+              "MeasurementsJacobianInEcef knows the platform's position as the first three noisy quantities "
+              "and the six the offset depends on as the next six");
 using MeasurementJet = ceres::Jet<double, kOffsetMeasurements>;
 
 /// `x` as a Jet of N derivatives: its M derivatives in slots first..first+M-1.
@@ -115,7 +120,7 @@ struct GeometryPieces {
 /// The 3 x 9 Jacobian (m per internal unit) of the target of `s` in ECEF
 /// with respect to its nine measurements, under `model`
 /// (MeasurementJetModel); `pieces` are GeometryPieces(s).
-inline Eigen::Matrix<double, 3, 9> MeasurementsJacobianInEcef(
+inline geo::MeasurementsJacobian MeasurementsJacobianInEcef(
     const geo::Sighting& s, const GeometryPieces& pieces,
     const geo::SensorModelT<MeasurementJet>& model) {
   using Jet = MeasurementJet;
@@ -156,7 +161,7 @@ inline Eigen::Matrix<double, 3, 9> MeasurementsJacobianInEcef(
   const double w = std::sqrt(1 - e2 * sin_lat * sin_lat);
   const double meridional_m = a * (1 - e2) / (w * w * w) + s.height_m;
   const double transverse_m = (a / w + s.height_m) * cos_lat;
-  Eigen::Matrix<double, 3, 9> j;
+  geo::MeasurementsJacobian j;
   for (int k = 0; k < 3; ++k) {
     double turn_lat = 0, turn_lon = 0;
     for (int m = 0; m < 3; ++m) {

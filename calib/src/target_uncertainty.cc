@@ -30,7 +30,7 @@ struct TargetUncertainty::Chain {
   /// The 3 x 9 Jacobian with respect to the measurements and the 3 x K one
   /// with respect to the estimated terms, of the target in ECEF.
   virtual void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
-                               Eigen::Matrix<double, 3, 9>& measurements, TermsJacobian& terms) const = 0;
+                               geo::MeasurementsJacobian& measurements, TermsJacobian& terms) const = 0;
 };
 
 namespace {
@@ -49,7 +49,7 @@ class ChainOfSize final : public TargetUncertainty::Chain {
 
   // Flattened (target_jacobian_impl.h says why).
   EOCAL_FLATTEN_JET_CHAIN void JacobiansInEcef(const geo::Sighting& s, const internal::GeometryPieces& pieces,
-                                               Eigen::Matrix<double, 3, 9>& measurements,
+                                               geo::MeasurementsJacobian& measurements,
                                                TargetUncertainty::TermsJacobian& terms) const override {
     measurements = internal::MeasurementsJacobianInEcef(s, pieces, measurements_model_);
     if (terms_ > 0) {
@@ -85,7 +85,7 @@ std::shared_ptr<const TargetUncertainty::Chain> ChainFor(const geo::SensorVector
 
 TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const SightingNoise& noise,
                                      const ParameterLayout& estimated, const Eigen::MatrixXd& covariance)
-    : values_(values), noise_sigma_(noise.AsVector()) {
+    : values_(values), noise_sigma_(noise.sigma) {
   if (covariance.rows() == estimated.size() && estimated.size() > 0) {
     estimated_ = estimated;
     covariance_ = covariance;
@@ -99,9 +99,9 @@ TargetUncertainty::TargetUncertainty(const geo::SensorVector& values, const Sigh
 
 namespace {
 
-TargetUncertainty::Jacobians InEnu(const Eigen::Matrix<double, 3, 9>& measurements,
+TargetUncertainty::Jacobians InEnu(const geo::MeasurementsJacobian& measurements,
                                    const TargetUncertainty::TermsJacobian& terms,
-                                   const Eigen::Matrix<double, 9, 1>& noise_sigma, const geo::EnuFrame& frame) {
+                                   const geo::NoiseVector& noise_sigma, const geo::EnuFrame& frame) {
   const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
   TargetUncertainty::Jacobians j;
   j.noise_scaled = enu_from_ecef * measurements * noise_sigma.asDiagonal();
@@ -113,7 +113,7 @@ TargetUncertainty::Jacobians InEnu(const Eigen::Matrix<double, 3, 9>& measuremen
 
 TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighting& s,
                                                                const geo::EnuFrame& frame) const {
-  Eigen::Matrix<double, 3, 9> measurements;
+  geo::MeasurementsJacobian measurements;
   TermsJacobian terms;
   chain_->JacobiansInEcef(s, internal::GeometryPieces(s), measurements, terms);
   return InEnu(measurements, terms, noise_sigma_, frame);
@@ -125,7 +125,7 @@ TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::S
   Located located;
   located.target_in_ecef_m = geolocator.LocateInEcef(pieces.Values(s));
   const geo::EnuFrame frame = geo::EnuFrame::AtEcef(located.target_in_ecef_m, located.target);
-  Eigen::Matrix<double, 3, 9> measurements;
+  geo::MeasurementsJacobian measurements;
   TermsJacobian terms;
   chain_->JacobiansInEcef(s, pieces, measurements, terms);
   located.covariance = PartsOf(InEnu(measurements, terms, noise_sigma_, frame));

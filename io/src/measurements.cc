@@ -14,17 +14,35 @@ namespace eocal::io {
 using geo::kDegPerRad;
 using geo::kRadPerDeg;
 
-MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options)
-    : csv_(std::move(path)),
-      lat_(csv_.RequireColumn("lat_deg")),
-      lon_(csv_.RequireColumn("lon_deg")),
-      height_(csv_.RequireColumn("height_m")),
-      roll_(csv_.RequireColumn("roll_deg")),
-      pitch_(csv_.RequireColumn("pitch_deg")),
-      yaw_(csv_.RequireColumn("yaw_deg")),
-      azimuth_(csv_.RequireColumn("gimbal_azimuth_deg")),
-      gimbal_pitch_(csv_.RequireColumn("gimbal_pitch_deg")),
-      range_(csv_.RequireColumn("range_m")) {
+namespace {
+
+using geo::kQuantities;
+using geo::QuantityGroup;
+
+// The five angles the radians check looks at: the attitude's and the gimbal's.
+constexpr bool IsCheckedAngle(const geo::QuantityInfo& q) {
+  return q.group == QuantityGroup::kPosAttitude || q.group == QuantityGroup::kGimbal;
+}
+static_assert(
+    [] {
+      int n = 0;
+      for (const geo::QuantityInfo& q : kQuantities) n += IsCheckedAngle(q) ? 1 : 0;
+      return n;
+    }() == std::tuple_size_v<decltype(AngleSpread::max_abs)>,
+    "AngleSpread holds one value per angle of the attitude and the gimbal");
+
+}  // namespace
+
+std::string MotionColumnList() {
+  std::string list;
+  for (int k = geo::kFirstMotion; k < geo::kNumQuantities; ++k) {
+    list += (list.empty() ? "" : ", ") + std::string(kQuantities[k].column);
+  }
+  return list;
+}
+
+MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options) : csv_(std::move(path)) {
+  for (int k = 0; k < geo::kFirstMotion; ++k) column_[k] = csv_.RequireColumn(kQuantities[k].column);
   if (options.require_target_id) {
     target_id_ = csv_.RequireColumn("target_id");
   } else {
@@ -34,23 +52,20 @@ MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions 
   route_ = csv_.FindColumn("route");
   // The motion columns come together or not at all: half of them would be
   // a latency applied to half the state.
-  std::array<std::optional<int>, 6> motion;
   std::string present, missing;
-  for (int k = 0; k < 6; ++k) {
-    motion[k] = csv_.FindColumn(kMotionColumns[k]);
-    std::string& list = motion[k] ? present : missing;
+  for (int k = geo::kFirstMotion; k < geo::kNumQuantities; ++k) {
+    const std::optional<int> column = csv_.FindColumn(kQuantities[k].column);
+    column_[k] = column.value_or(-1);
+    std::string& list = column ? present : missing;
     if (!list.empty()) list += ", ";
-    list += kMotionColumns[k];
+    list += kQuantities[k].column;
   }
   if (!present.empty() && !missing.empty()) {
     throw InputError(csv_.path() + ":" + std::to_string(csv_.header_line_number()) + ": has " + present +
                      " but not " + missing +
                      ": the platform's velocity and attitude rates come together (all six or none)");
   }
-  if (missing.empty()) {
-    motion_.emplace();
-    for (int k = 0; k < 6; ++k) (*motion_)[k] = *motion[k];
-  }
+  has_motion_ = missing.empty();
 }
 
 void AngleSpread::Add(const double (&deg)[5]) {
@@ -79,55 +94,21 @@ bool MeasurementReader::Next(Measurement& m) {
 }
 
 void MeasurementReader::Parse(const CsvRow& row, Measurement& m, AngleSpread& spread) const {
-  const double lat_deg = row.Number(lat_);
-  if (lat_deg < -90.0 || lat_deg > 90.0) row.Fail(lat_, "latitude outside [-90, 90] degrees");
-  const double lon_deg = row.Number(lon_);
-  if (lon_deg < -180.0 || lon_deg >= 360.0) {
-    row.Fail(lon_, "longitude outside [-180, 360) degrees");
-  }
-  const double range_m = row.Number(range_);
-  if (!(range_m > 0.0)) row.Fail(range_, "range must be > 0 metres");
-
-  // Angles in degrees, each within its plausible range.
-  struct Angle {
-    int column;
-    double limit_deg;
-    const char* what;
-  };
-  const Angle angles[5] = {{roll_, 90, "roll beyond +/-90 degrees is not flight"},
-                           {pitch_, 90, "pitch beyond +/-90 degrees is not flight"},
-                           {yaw_, 360, "yaw beyond +/-360 degrees"},
-                           {azimuth_, 360, "gimbal azimuth beyond +/-360 degrees"},
-                           {gimbal_pitch_, 180, "gimbal pitch beyond +/-180 degrees"}};
-  double deg[5];
-  for (int k = 0; k < 5; ++k) {
-    deg[k] = row.Number(angles[k].column);
-    if (std::abs(deg[k]) > angles[k].limit_deg) row.Fail(angles[k].column, angles[k].what);
-  }
+  // Each quantity in its file unit, within what its row accepts, then in
+  // internal units; the five angles kept for the radians check.
   geo::Sighting& s = m.sighting;
-  s.lat_rad = lat_deg * kRadPerDeg;
-  s.lon_rad = lon_deg * kRadPerDeg;
-  s.height_m = row.Number(height_);
-  s.roll_rad = deg[0] * kRadPerDeg;
-  s.pitch_rad = deg[1] * kRadPerDeg;
-  s.yaw_rad = deg[2] * kRadPerDeg;
-  s.gimbal_azimuth_rad = deg[3] * kRadPerDeg;
-  s.gimbal_pitch_rad = deg[4] * kRadPerDeg;
-  s.range_m = range_m;
-  if (motion_) {
-    // Velocity in m/s, rates in deg/s; beyond these an aircraft is not what
-    // the columns describe (a unit slip: km/h, rad/s read as deg/s by 57x).
-    double* const fields[6] = {&s.vel_north_mps,  &s.vel_east_mps,   &s.vel_down_mps,
-                               &s.roll_rate_rps, &s.pitch_rate_rps, &s.yaw_rate_rps};
-    for (int k = 0; k < 6; ++k) {
-      const int column = (*motion_)[k];
-      const double value = row.Number(column);
-      if (k < 3 && std::abs(value) > 1000) row.Fail(column, "velocity beyond +/-1000 m/s is not an aircraft");
-      if (k >= 3 && std::abs(value) > 1000) {
-        row.Fail(column, "an attitude rate beyond +/-1000 deg/s is not an aircraft");
-      }
-      *fields[k] = k < 3 ? value : value * kRadPerDeg;
-    }
+  double deg[5];
+  int angle = 0;
+  const int quantities = has_motion_ ? geo::kNumQuantities : geo::kFirstMotion;
+  for (int k = 0; k < quantities; ++k) {
+    const geo::QuantityInfo& q = kQuantities[k];
+    const double value = row.Number(column_[k]);
+    if (!q.accepted.Holds(value)) row.Fail(column_[k], q.accepted.outside);
+    if (IsCheckedAngle(q)) deg[angle++] = value;
+    s[q.quantity] = value * q.internal_per_file_unit;
+  }
+  if (!has_motion_) {
+    for (int k = geo::kFirstMotion; k < geo::kNumQuantities; ++k) s[kQuantities[k].quantity] = 0;
   }
 
   m.target_id.assign(target_id_ ? TrimBlanks(row.field(*target_id_)) : std::string_view());
@@ -162,11 +143,9 @@ void MeasurementReader::CheckAnglesLookLikeDegrees() const {
 
 void RequireMotionColumns(const MeasurementReader& reader, const std::string& why) {
   if (reader.has_motion()) return;
-  std::string missing;
-  for (const char* column : kMotionColumns) missing += (missing.empty() ? "" : ", ") + std::string(column);
   throw InputError(reader.csv().path() + ":" + std::to_string(reader.csv().header_line_number()) + ": " + why +
                    ", which needs the platform's velocity and attitude rates, but the file has no " +
-                   missing + " columns");
+                   MotionColumnList() + " columns");
 }
 
 std::vector<Measurement> ReadMeasurements(const std::string& path,
@@ -186,35 +165,21 @@ namespace eocal::io {
 void WriteMeasurements(const std::string& path, const std::vector<Measurement>& rows,
                        bool with_motion) {
   AtomicOutputFile out(path);
-  std::string header =
-      "target_id,time_s,route,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"
-      "gimbal_azimuth_deg,gimbal_pitch_deg,range_m";
-  if (with_motion) {
-    for (const char* column : kMotionColumns) header.append(",").append(column);
-  }
+  const int quantities = with_motion ? geo::kNumQuantities : geo::kFirstMotion;
+  std::string header = "target_id,time_s,route";
+  for (int k = 0; k < quantities; ++k) header.append(",").append(kQuantities[k].column);
   out.Write(header + "\n");
   std::string row;
   for (const Measurement& m : rows) {
-    const geo::Sighting& s = m.sighting;
     row.clear();
     AppendCsvField(m.target_id, row);
     row.push_back(',');
     if (m.time_s) AppendDouble(*m.time_s, row);
     row.push_back(',');
     AppendCsvField(m.route, row);
-    for (const double value :
-         {s.lat_rad * kDegPerRad, s.lon_rad * kDegPerRad, s.height_m, s.roll_rad * kDegPerRad,
-          s.pitch_rad * kDegPerRad, s.yaw_rad * kDegPerRad, s.gimbal_azimuth_rad * kDegPerRad,
-          s.gimbal_pitch_rad * kDegPerRad, s.range_m}) {
+    for (int k = 0; k < quantities; ++k) {
       row.push_back(',');
-      AppendDouble(value, row);
-    }
-    if (with_motion) {
-      for (const double value : {s.vel_north_mps, s.vel_east_mps, s.vel_down_mps, s.roll_rate_rps * kDegPerRad,
-                                 s.pitch_rate_rps * kDegPerRad, s.yaw_rate_rps * kDegPerRad}) {
-        row.push_back(',');
-        AppendDouble(value, row);
-      }
+      AppendDouble(m.sighting[kQuantities[k].quantity] * kQuantities[k].file_per_internal_unit, row);
     }
     row.push_back('\n');
     out.Write(row);

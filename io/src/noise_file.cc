@@ -15,26 +15,23 @@ geo::SightingNoise ReadNoiseMap(const YamlFile& file, const YAML::Node& noise,
                                 std::string_view where) {
   const std::string name(where);
   file.RequireMap(noise, "key '" + name + "'");
-  Eigen::Matrix<double, 9, 1> sigma;
-  for (std::size_t i = 0; i < geo::kNoiseKeys.size(); ++i) {
-    const std::string key(geo::kNoiseKeys[i].key);
+  geo::SightingNoise result;
+  for (int i = 0; i < geo::kNumNoisy; ++i) {
+    const std::string key(geo::kQuantities[i].column);
     const YAML::Node value = file.Require(noise, key);
     const double v = file.Number(value, "key '" + name + "." + key + "'");
     if (v < 0) file.Fail(value, "key '" + name + "." + key + "': a standard deviation must be >= 0");
-    sigma[static_cast<int>(i)] = v * geo::kNoiseKeys[i].internal_per_file_unit;
+    result.sigma[i] = v * geo::kQuantities[i].internal_per_file_unit;
   }
-  if (!(sigma.array() > 0).any()) file.Fail(noise, "key '" + name + "': every sigma is zero");
-  geo::SightingNoise result;
-  result.FromVector(sigma);
+  if (!(result.sigma.array() > 0).any()) file.Fail(noise, "key '" + name + "': every sigma is zero");
   return result;
 }
 
 std::string NoiseYamlMap(const geo::SightingNoise& noise) {
-  const Eigen::Matrix<double, 9, 1> sigma = noise.AsVector();
   std::string text = "{";
-  for (std::size_t i = 0; i < geo::kNoiseKeys.size(); ++i) {
-    text += (i ? ", " : "") + std::string(geo::kNoiseKeys[i].key) + ": " +
-            FormatDouble(sigma[static_cast<int>(i)] / geo::kNoiseKeys[i].internal_per_file_unit);
+  for (int i = 0; i < geo::kNumNoisy; ++i) {
+    text += (i ? ", " : "") + std::string(geo::kQuantities[i].column) + ": " +
+            FormatDouble(noise.sigma[i] / geo::kQuantities[i].internal_per_file_unit);
   }
   return text + "}";
 }

@@ -106,7 +106,7 @@ TEST_F(Calibrate, TheLinearEstimateHoldsTheTermsNotEstimatedAtTheirValues) {
   geo::At(truth, geo::Term::kLeverArmX) = 0.5;
   geo::At(truth, geo::Term::kLeverArmZ) = -0.3;
   geo::SightingNoise no_noise;
-  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  no_noise.sigma.setZero();
   const CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth, no_noise, 1);
   CalibrateOptions options;
@@ -224,7 +224,7 @@ TEST_F(Calibrate, LevelFlightOnOneHeadingNamesEveryPoorlyDeterminedPair) {
 TEST_F(Calibrate, SightingsFromOnePoseAreRefusedWithAdviceOnWhatToFly) {
   const geo::Sighting pose = testing::PoseAt(frame_, 2000, 0, 3000, 0, 0, 0);
   geo::SightingNoise no_noise;
-  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  no_noise.sigma.setZero();
   const CalibrationProblem problem =
       testing::MakeProblem(cp_, std::vector<geo::Sighting>(40, pose), truth_, no_noise, 1);
   try {

@@ -69,7 +69,7 @@ class ExtendedTerms : public ::testing::Test {
 
 TEST_F(ExtendedTerms, NoiseFreeSightingsRecoverEveryTermToANanounitFromAFlightThatDeterminesThemAll) {
   geo::SightingNoise none;
-  none.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  none.sigma.setZero();
   const CalibrationProblem problem = testing::MakeProblem(cp_, testing::EveryTermPoses(frame_), truth_, none, 1);
   CalibrateOptions options = Estimating(All(), testing::ModernNoise());  // the whitening only
   options.nonlinear.loss = Loss::kNone;

@@ -98,7 +98,7 @@ TEST(FlyScenario, SightingsPastTheGimbalLimitsAreDroppedAndCounted) {
 TEST(AddMeasurementNoise, TheOutlierModelShortensTheStatedFractionOfRangesByTheStatedAmount) {
   geo::Scenario s = OneLine(2000);
   s.outliers = {0.1, 200, 800};
-  s.noise.range_m = 0;  // so that the shortfall is seen exactly
+  s.noise[geo::Quantity::kRange] = 0;  // so that the shortfall is seen exactly
   const SimulatedFlight flight = FlyScenario(s, 5);
   std::mt19937_64 rng(6);
   const NoisyFlight noisy = AddMeasurementNoise(flight, s, rng);

@@ -85,7 +85,7 @@ TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {
   const geo::EnuFrame frame(cp.position);
   const geo::SensorVector truth = testing::PaperTable1Errors();
   geo::SightingNoise no_noise;
-  no_noise.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  no_noise.sigma.setZero();
   const CalibrationProblem problem =
       testing::MakeProblem(cp, testing::WellPosedPoses(frame), truth, no_noise, 1);
   const LinearSummary linear = EstimateLinear(problem, geo::SightingNoise());

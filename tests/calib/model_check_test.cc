@@ -82,7 +82,7 @@ TEST_F(ModelCheckTest, ANoiseModelWrongByAConstantFactorNamesNoTerm) {
   // beyond the outlier threshold, so the check runs on all of them (the
   // kept ones are a truncated sample). 30 flights: at most 2 named (0.1 % each).
   geo::SightingNoise tripled;
-  tripled.FromVector(3 * noise_.AsVector());
+  tripled.sigma = 3 * noise_.sigma;
   int named = 0;
   for (int f = 0; f < 30; ++f) {
     const CalibrationResult r =

@@ -58,8 +58,8 @@ TEST(TargetCovarianceInEnu, EveryElementMatchesTheSpreadWhereNorthAndEastDiffer)
   const geo::Sighting s = SightingOf(testing::PoseAt(frame, 3000, -1000, 3000, 20, 2, 40),
                                      frame.origin_in_ecef_m(), truth);
   geo::SightingNoise noise;
-  noise.lat_rad = 0.0001 * geo::kRadPerDeg;
-  noise.lon_rad = 0.0003 * geo::kRadPerDeg;
+  noise[geo::Quantity::kLat] = 0.0001 * geo::kRadPerDeg;
+  noise[geo::Quantity::kLon] = 0.0003 * geo::kRadPerDeg;
   const Eigen::Matrix3d predicted = TargetCovarianceInEnu(s, frame, truth, noise);
   ASSERT_GT(std::abs(predicted(0, 0) - predicted(1, 1)), 0.2 * predicted(1, 1)) << "east and north must differ";
   constexpr int kDraws = 40000;

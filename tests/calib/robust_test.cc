@@ -59,7 +59,7 @@ TEST_F(Robust, HuberWeighsASightingBetweenItsScaleAndTheRejectionThresholdByScal
   // solve where it starts: 5 % allowed for that). Huber replaced by no loss
   // gives exactly 1.
   geo::SightingNoise none;
-  none.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  none.sigma.setZero();
   CalibrationProblem p = testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, none, 1);
   const std::size_t i = p.observations.size() / 3;
   const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(p, noise_, truth_);

@@ -103,13 +103,13 @@ inline CalibrationProblem MakeProblem(const ControlPoint& point,
 /// examples/noise_modern.yaml holds the same figures.
 inline geo::SightingNoise ModernNoise() {
   geo::SightingNoise n;
-  n.lat_rad = 2.7e-7 * kRadPerDeg;
-  n.lon_rad = 3.8e-7 * kRadPerDeg;
-  n.height_m = 0.05;
-  n.roll_rad = n.pitch_rad = 0.005 * kRadPerDeg;
-  n.yaw_rad = 0.008 * kRadPerDeg;
-  n.gimbal_azimuth_rad = n.gimbal_pitch_rad = 0.003 * kRadPerDeg;
-  n.range_m = 0.5;
+  n[geo::Quantity::kLat] = 2.7e-7 * kRadPerDeg;
+  n[geo::Quantity::kLon] = 3.8e-7 * kRadPerDeg;
+  n[geo::Quantity::kHeight] = 0.05;
+  n[geo::Quantity::kRoll] = n[geo::Quantity::kPitch] = 0.005 * kRadPerDeg;
+  n[geo::Quantity::kYaw] = 0.008 * kRadPerDeg;
+  n[geo::Quantity::kGimbalAzimuth] = n[geo::Quantity::kGimbalPitch] = 0.003 * kRadPerDeg;
+  n[geo::Quantity::kRange] = 0.5;
   return n;
 }
 

@@ -156,7 +156,7 @@ TEST(TargetUncertainty, TheMeasurementsJacobianIsTheModelsDerivativeOnEveryBranc
   geo::SensorVector five_angles = geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
   geo::At(five_angles, geo::Term::kRangeBias) = 1.5;
   const geo::SightingNoise noise = testing::ModernNoise();
-  const Eigen::Matrix<double, 9, 1> sigma = noise.AsVector();
+  const geo::NoiseVector sigma = noise.sigma;
   const Eigen::Matrix<double, 9, 1> step = (Eigen::Matrix<double, 9, 1>() << 1e-7, 1e-7, 1e-2, 1e-6, 1e-6, 1e-6,
                                             1e-6, 1e-6, 1e-2).finished();
   for (const geo::SensorVector& truth : {testing::EveryTermTruth(), five_angles}) {

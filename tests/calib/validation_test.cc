@@ -20,7 +20,7 @@ TEST(Validate, StatisticsOfKnownOffsetsAreTheTablesDefinitions) {
     p.control_points.push_back(moved);
   }
   geo::SightingNoise none;
-  none.FromVector(Eigen::Matrix<double, 9, 1>::Zero());
+  none.sigma.setZero();
   for (int i = 0; i < 2; ++i) {
     Observation o;
     o.sighting = SightingOf(testing::PoseAt(frame, 2000, 1000 * i, 3000, 0, 0, 0),

@@ -29,7 +29,7 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
 /// The 3 x 9 Jacobian of the target's east-north-up position in `frame`
 /// (metres) with respect to the nine measurements (SightingT order, radians
 /// and metres).
-Eigen::Matrix<double, 3, 9> TargetJacobianInEnu(const geo::Sighting& s,
+geo::MeasurementsJacobian TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::SensorVector& terms);
 

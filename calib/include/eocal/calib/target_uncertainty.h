@@ -67,7 +67,7 @@ class TargetUncertainty {
     /// With respect to the nine measurements (SightingT order), each column
     /// times that measurement's noise sigma (m): noise_scaled *
     /// noise_scaled^T is the noise's covariance.
-    Eigen::Matrix<double, 3, 9> noise_scaled;
+    geo::MeasurementsJacobian noise_scaled;
     /// With respect to the estimated terms (m per internal unit), 3 x K; no
     /// columns without a calibration covariance.
     TermsJacobian terms;
@@ -94,7 +94,7 @@ class TargetUncertainty {
   Parts PartsOf(const Jacobians& j) const;
 
   geo::SensorVector values_;
-  Eigen::Matrix<double, 9, 1> noise_sigma_;  // internal units, SightingT order
+  geo::NoiseVector noise_sigma_;  // internal units, kQuantities order
   ParameterLayout estimated_;
   Eigen::MatrixXd covariance_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, geo::kNumTerms, geo::kNumTerms> bounded_covariance_;

@@ -3,14 +3,20 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <type_traits>
+
+#include "eocal/geo/measured_quantity.h"
 
 namespace eocal::geo {
 
-/// A sighting's nine measured quantities, and the platform's motion when the
-/// POS gives it. Templated so that the measurements themselves can be
-/// differentiated (covariance propagation). The motion (velocity and the
-/// rates of the Euler angles) is taken as exact: only the latency term
-/// (time_offset_s) uses it, and zero when the file has no motion columns.
+/// A sighting's measured quantities (measured_quantity.h: the nine with a
+/// random error, and the platform's motion when the POS gives it), one
+/// field per row of kQuantities, in its order. Templated so that the
+/// measurements themselves can be differentiated (covariance propagation).
+/// The motion (velocity and the rates of the Euler angles) is taken as
+/// exact: only the latency term (time_offset_s) uses it, and zero when the
+/// file has no motion columns.
 template <typename T>
 struct SightingT {
   T lat_rad{0};             ///< B: platform geodetic latitude, [-pi/2, pi/2]
@@ -29,6 +35,17 @@ struct SightingT {
   T pitch_rate_rps{0};      ///< d(theta)/dt (rad/s)
   T yaw_rate_rps{0};        ///< d(psi)/dt (rad/s), continuous through 0/2 pi
 
+  /// The fields in kQuantities' order: what readers, writers and the noise
+  /// loop over.
+  static constexpr std::array<T SightingT::*, kNumQuantities> kFields{
+      &SightingT::lat_rad,       &SightingT::lon_rad,        &SightingT::height_m,
+      &SightingT::roll_rad,      &SightingT::pitch_rad,      &SightingT::yaw_rad,
+      &SightingT::gimbal_azimuth_rad, &SightingT::gimbal_pitch_rad, &SightingT::range_m,
+      &SightingT::vel_north_mps, &SightingT::vel_east_mps,   &SightingT::vel_down_mps,
+      &SightingT::roll_rate_rps, &SightingT::pitch_rate_rps, &SightingT::yaw_rate_rps};
+  T& operator[](Quantity q) { return this->*kFields[IndexOf(q)]; }
+  const T& operator[](Quantity q) const { return this->*kFields[IndexOf(q)]; }
+
   /// The same sighting in another scalar type (double -> ceres::Jet, say).
   template <typename U>
   SightingT<U> Cast() const {
@@ -40,5 +57,10 @@ struct SightingT {
 };
 
 using Sighting = SightingT<double>;
+
+// One field per quantity and nothing else (the duplicate check of
+// calibrate's inputs hashes a sighting's bytes).
+static_assert(std::is_standard_layout_v<Sighting> && sizeof(Sighting) == kNumQuantities * sizeof(double),
+              "SightingT must have exactly one double field per row of kQuantities");
 
 }  // namespace eocal::geo

@@ -1,61 +1,35 @@
-// The random errors of a sighting's nine measurements.
+// The random errors of a sighting's measured quantities.
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
-#include <string_view>
 
-#include "eocal/geo/units.h"
+#include "eocal/geo/measured_quantity.h"
 
 namespace eocal::geo {
 
-/// 1-sigma random errors of the nine measurements of a sighting, assumed
-/// independent and normal, in eocal's internal units (radians, metres). The
-/// defaults are the paper's Table 1: platform latitude 0.0001 deg and
-/// longitude 0.00012 deg (Table 1 labels the second "Altitude"; each is
-/// about 10 m), height 10 m; POS roll and pitch 0.02 deg, yaw 0.05 deg;
-/// gimbal azimuth and pitch 0.027 deg; laser range 5 m.
-struct SightingNoise {
-  double lat_rad = 0.0001 * kRadPerDeg;
-  double lon_rad = 0.00012 * kRadPerDeg;
-  double height_m = 10;
-  double roll_rad = 0.02 * kRadPerDeg;
-  double pitch_rad = 0.02 * kRadPerDeg;
-  double yaw_rad = 0.05 * kRadPerDeg;
-  double gimbal_azimuth_rad = 0.027 * kRadPerDeg;
-  double gimbal_pitch_rad = 0.027 * kRadPerDeg;
-  double range_m = 5;
+/// A value per quantity with a random error (the first kNumNoisy of
+/// kQuantities), in their order.
+using NoiseVector = Eigen::Matrix<double, kNumNoisy, 1>;
+/// The derivative of a target's three coordinates with respect to the
+/// quantities with a random error (metres per internal unit).
+using MeasurementsJacobian = Eigen::Matrix<double, 3, kNumNoisy>;
 
-  /// The nine sigmas in SightingT's field order (radians, metres).
-  Eigen::Matrix<double, 9, 1> AsVector() const {
-    Eigen::Matrix<double, 9, 1> v;
-    v << lat_rad, lon_rad, height_m, roll_rad, pitch_rad, yaw_rad, gimbal_azimuth_rad,
-        gimbal_pitch_rad, range_m;
+/// 1-sigma random errors of the measured quantities that have one, assumed
+/// independent and normal, in eocal's internal units (radians, metres). The
+/// default is each quantity's Table 1 sigma (measured_quantity.h).
+struct SightingNoise {
+  /// Indexed by IndexOf(Quantity), for the noisy quantities.
+  NoiseVector sigma = Table1();
+
+  double& operator[](Quantity q) { return sigma[IndexOf(q)]; }
+  double operator[](Quantity q) const { return sigma[IndexOf(q)]; }
+
+  /// The paper's Table 1 (each row's table1_sigma), internal units.
+  static NoiseVector Table1() {
+    NoiseVector v;
+    for (int i = 0; i < kNumNoisy; ++i) v[i] = kQuantities[i].table1_sigma * kQuantities[i].internal_per_file_unit;
     return v;
   }
-  /// Sets the nine sigmas from AsVector() order.
-  void FromVector(const Eigen::Matrix<double, 9, 1>& v) {
-    lat_rad = v[0], lon_rad = v[1], height_m = v[2], roll_rad = v[3], pitch_rad = v[4];
-    yaw_rad = v[5], gimbal_azimuth_rad = v[6], gimbal_pitch_rad = v[7], range_m = v[8];
-  }
 };
-
-/// How each sigma is named in files (the measurement column it belongs to)
-/// and the factor from file units to internal units, in AsVector() order.
-struct NoiseKey {
-  std::string_view key;
-  double internal_per_file_unit;
-};
-inline constexpr std::array<NoiseKey, 9> kNoiseKeys{{
-    {"lat_deg", kRadPerDeg},
-    {"lon_deg", kRadPerDeg},
-    {"height_m", 1.0},
-    {"roll_deg", kRadPerDeg},
-    {"pitch_deg", kRadPerDeg},
-    {"yaw_deg", kRadPerDeg},
-    {"gimbal_azimuth_deg", kRadPerDeg},
-    {"gimbal_pitch_deg", kRadPerDeg},
-    {"range_m", 1.0},
-}};
 
 }  // namespace eocal::geo

@@ -82,7 +82,7 @@ class MeasurementReader {
 
   /// The file has the six motion columns (velocity north, east, down and
   /// the Euler angles' rates), so every sighting carries them.
-  bool has_motion() const { return motion_.has_value(); }
+  bool has_motion() const { return has_motion_; }
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
@@ -91,9 +91,11 @@ class MeasurementReader {
  private:
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
-  std::optional<std::array<int, 6>> motion_;  // vel_north, vel_east, vel_down, roll, pitch, yaw rates
+  // Per quantity (geo::kQuantities order): its column, -1 where the file
+  // has none (the motion group, when absent).
+  std::array<int, geo::kNumQuantities> column_{};
+  bool has_motion_ = false;
   AngleSpread spread_;
-  int lat_, lon_, height_, roll_, pitch_, yaw_, azimuth_, gimbal_pitch_, range_;
 };
 
 /// Throws InputError naming the reader's file and the motion columns it
@@ -101,9 +103,9 @@ class MeasurementReader {
 /// estimated").
 void RequireMotionColumns(const MeasurementReader& reader, const std::string& why);
 
-/// The six motion columns, in the order of a Sighting's fields.
-inline constexpr const char* kMotionColumns[6] = {"vel_north_mps",  "vel_east_mps",   "vel_down_mps",
-                                                  "roll_rate_dps", "pitch_rate_dps", "yaw_rate_dps"};
+/// The motion columns, in the order of a Sighting's fields: "vel_north_mps,
+/// vel_east_mps, ..." (geo::kQuantities' motion group).
+std::string MotionColumnList();
 
 /// Writes `rows` as a measurements file, atomically: columns target_id,
 /// time_s, route, then the nine measured quantities in degrees and metres,
