@@ -15,8 +15,8 @@
 
 #include "calibration_covariance.h"
 #include "command.h"
-#include "eocal/calib/compare.h"
-#include "eocal/calib/model_check.h"
+#include "eocal/calib/checks/compare.h"
+#include "eocal/calib/checks/model_check.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"

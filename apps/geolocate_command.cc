@@ -10,7 +10,7 @@
 #include "command.h"
 #include "progress_line.h"
 #include "eocal/calib/sensor_config.h"
-#include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/targets/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"

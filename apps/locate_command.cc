@@ -17,9 +17,9 @@
 
 #include "calibration_covariance.h"
 #include "command.h"
-#include "eocal/calib/locate.h"
-#include "eocal/calib/model_check.h"
-#include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/targets/locate.h"
+#include "eocal/calib/checks/model_check.h"
+#include "eocal/calib/targets/target_uncertainty.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/geo/units.h"
 #include "eocal/io/atomic_file.h"

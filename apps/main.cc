@@ -10,7 +10,7 @@
 
 #include "command.h"
 #include "progress_line.h"
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 #include "eocal/calib/ceres_logging.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/version.h"

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "eocal/calib/observability.h"
+#include "eocal/calib/checks/observability.h"
 #include "eocal/io/number.h"
 
 namespace eocal::apps {

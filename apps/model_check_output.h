@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "eocal/calib/model_check.h"
+#include "eocal/calib/checks/model_check.h"
 
 namespace eocal::apps {
 

@@ -14,7 +14,7 @@
 #include "progress_line.h"
 #include "eocal/io/prior_file.h"
 #include "term_list.h"
-#include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/scenario_file.h"
 #include "report/monte_carlo_report.h"

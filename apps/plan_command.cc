@@ -9,9 +9,9 @@
 #include <string>
 
 #include "command.h"
-#include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/targets/target_uncertainty.h"
 #include "term_list.h"
-#include "eocal/calib/flight_plan.h"
+#include "eocal/calib/simulate/flight_plan.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/scenario_file.h"
 

@@ -10,8 +10,8 @@
 
 #include "calibration_inputs.h"
 #include "command.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/term_selection.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/pipeline/term_selection.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "command.h"
-#include "eocal/calib/flight_simulation.h"
+#include "eocal/calib/simulate/flight_simulation.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/control_points.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 namespace eocal::apps {
 

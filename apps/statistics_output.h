@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "eocal/calib/validation.h"
+#include "eocal/calib/checks/validation.h"
 
 namespace eocal::apps {
 

@@ -6,7 +6,7 @@
 
 #include "calibration_inputs.h"
 #include "command.h"
-#include "eocal/calib/validation.h"
+#include "eocal/calib/checks/validation.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "statistics_output.h"

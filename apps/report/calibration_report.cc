@@ -7,16 +7,16 @@
 #include <map>
 #include <sstream>
 
-#include "eocal/calib/flight_order.h"
-#include "eocal/calib/noise_model.h"
-#include "eocal/calib/target_uncertainty.h"
-#include "eocal/calib/track_residual.h"
+#include "eocal/calib/pipeline/flight_order.h"
+#include "eocal/calib/residuals/noise_model.h"
+#include "eocal/calib/targets/target_uncertainty.h"
+#include "eocal/calib/targets/track_residual.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/file_digest.h"
 #include "eocal/version.h"
 #include "../calibration_covariance.h"
 #include "../model_check_output.h"
-#include "eocal/calib/model_check.h"
+#include "eocal/calib/checks/model_check.h"
 #include "gnuplot_chart.h"
 #include "html_page.h"
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "../calibration_inputs.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/term_selection.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/pipeline/term_selection.h"
 #include "eocal/io/calibration_file.h"
 
 namespace eocal::apps {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/simulate/monte_carlo.h"
 
 namespace eocal::apps {
 

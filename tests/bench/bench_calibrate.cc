@@ -10,8 +10,8 @@
 #include <numbers>
 #include <random>
 
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/simulation.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/simulate/simulation.h"
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
 
@@ -96,7 +96,7 @@ BENCHMARK(BM_CalibrateEveryTerm)
 
 // `eocal plan` without the process around it: fly the scenario noise-free,
 // propagate the noise, sum the Fisher information, analyse it.
-#include "eocal/calib/flight_plan.h"
+#include "eocal/calib/simulate/flight_plan.h"
 #include "eocal/io/scenario_file.h"
 
 namespace {
@@ -113,7 +113,7 @@ BENCHMARK(BM_PlanPaperFlight)->Unit(benchmark::kMillisecond);
 // One residual and its Jacobian: what the solve pays per sighting and step.
 #include <memory>
 
-#include "eocal/calib/sighting_residual.h"
+#include "eocal/calib/residuals/sighting_residual.h"
 
 namespace {
 

@@ -14,7 +14,7 @@
 
 #include "calib/synthetic.h"
 #include "eocal/calib/problem.h"
-#include "eocal/calib/simulation.h"
+#include "eocal/calib/simulate/simulation.h"
 #include "eocal/geo/wgs84.h"
 
 namespace eocal::bench {

@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include "eocal/calib/circular_error.h"
-#include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/targets/circular_error.h"
+#include "eocal/calib/targets/target_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/wgs84.h"
 #include "bench_sightings.h"

@@ -1,7 +1,7 @@
 // The one Ceres problem of a calibration: its covariance is the one
 // ceres::Covariance computes, and reusing it across the outlier rounds gives
 // what a problem built afresh from the kept sightings gives.
-#include "eocal/calib/bundle.h"
+#include "eocal/calib/blocks/bundle.h"
 
 #include <ceres/covariance.h>
 #include <ceres/normal_prior.h>
@@ -12,7 +12,7 @@
 #include <random>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/nonlinear_estimator.h"
+#include "eocal/calib/estimators/nonlinear_estimator.h"
 
 namespace eocal::calib {
 namespace {

@@ -1,4 +1,4 @@
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // CE90 for elliptical horizontal errors, against its two closed-form
 // limits, the circle's and the line's probabilities, a Monte Carlo of 10^6
 // draws, and the fast evaluator against the exact solve.
-#include "eocal/calib/circular_error.h"
+#include "eocal/calib/targets/circular_error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Calibration drift: pairs of calibrations of one platform from independent
 // flights differ only by their noise (the chi-square is significant at 1 %
 // in about 1 % of pairs), and a real shift of one angle is found.
-#include "eocal/calib/compare.h"
+#include "eocal/calib/checks/compare.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 namespace eocal::calib {
 namespace {

@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 namespace eocal::calib {
 namespace {

@@ -1,6 +1,6 @@
 // The flight's order of a measurements file in any order: time within each
 // route, the routes as the file first names them.
-#include "eocal/calib/flight_order.h"
+#include "eocal/calib/pipeline/flight_order.h"
 
 #include <gtest/gtest.h>
 

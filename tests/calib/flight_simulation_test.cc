@@ -1,4 +1,4 @@
-#include "eocal/calib/flight_simulation.h"
+#include "eocal/calib/simulate/flight_simulation.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "eocal/calib/linear_estimator.h"
+#include "eocal/calib/estimators/linear_estimator.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
 // The model check: a term the data call for is named, a clean flight names
 // none (at the advertised rate), and the outlier rejection does not hide a
 // systematic error.
-#include "eocal/calib/model_check.h"
+#include "eocal/calib/checks/model_check.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 namespace eocal::calib {
 namespace {

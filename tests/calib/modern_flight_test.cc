@@ -2,7 +2,7 @@
 // estimated: every term efficient and every reported std honest.
 #include <gtest/gtest.h>
 
-#include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
 #include "testing/examples.h"
 

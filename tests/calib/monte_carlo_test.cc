@@ -1,8 +1,8 @@
-#include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/simulate/monte_carlo.h"
 
 #include <gtest/gtest.h>
 
-#include "eocal/calib/flight_plan.h"
+#include "eocal/calib/simulate/flight_plan.h"
 #include "eocal/io/scenario_file.h"
 #include "testing/examples.h"
 

@@ -1,4 +1,4 @@
-#include "eocal/calib/noise_model.h"
+#include "eocal/calib/residuals/noise_model.h"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 #include <set>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/noise_model.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/residuals/noise_model.h"
 
 namespace eocal::calib {
 namespace {

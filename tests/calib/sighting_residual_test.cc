@@ -1,4 +1,4 @@
-#include "eocal/calib/sighting_residual.h"
+#include "eocal/calib/residuals/sighting_residual.h"
 
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>

@@ -10,9 +10,9 @@
 #include <random>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/chi_square.h"
-#include "eocal/calib/monte_carlo.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/checks/chi_square.h"
+#include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
 #include "testing/examples.h"
 

@@ -8,7 +8,7 @@
 
 #include "eocal/calib/problem.h"
 #include "eocal/calib/sensor_config.h"
-#include "eocal/calib/simulation.h"
+#include "eocal/calib/simulate/simulation.h"
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
 

@@ -2,7 +2,7 @@
 // by its own noise and by the calibration's error, common to every sighting
 // it corrects. Over flights whose calibration error is drawn from its
 // covariance, 90 % of the targets fall within CE90 and within LE90.
-#include "eocal/calib/target_uncertainty.h"
+#include "eocal/calib/targets/target_uncertainty.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <tuple>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/locate.h"
-#include "eocal/calib/simulation.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/targets/locate.h"
+#include "eocal/calib/simulate/simulation.h"
 #include "eocal/geo/geolocator.h"
 
 namespace eocal::calib {

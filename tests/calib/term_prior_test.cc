@@ -9,7 +9,7 @@
 #include <random>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
+#include "eocal/calib/pipeline/calibrate.h"
 
 namespace eocal::calib {
 namespace {

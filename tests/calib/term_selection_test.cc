@@ -1,5 +1,5 @@
 // --estimate auto: the terms the data call for and determine, and no others.
-#include "eocal/calib/term_selection.h"
+#include "eocal/calib/pipeline/term_selection.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

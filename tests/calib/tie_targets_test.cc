@@ -2,7 +2,7 @@
 // scenario is examples/tie_targets.yaml (one control point, twelve tie
 // targets each orbited once, T13 seen from one short line), at today's
 // noise, where nothing hides a wrong covariance.
-#include "eocal/calib/tie_targets.h"
+#include "eocal/calib/pipeline/tie_targets.h"
 
 #include <gtest/gtest.h>
 
@@ -11,10 +11,10 @@
 #include <random>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/calibrate.h"
-#include "eocal/calib/flight_simulation.h"
-#include "eocal/calib/monte_carlo.h"
-#include "eocal/calib/term_selection.h"
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/simulate/flight_simulation.h"
+#include "eocal/calib/simulate/monte_carlo.h"
+#include "eocal/calib/pipeline/term_selection.h"
 #include "eocal/io/scenario_file.h"
 #include "testing/examples.h"
 

@@ -1,6 +1,6 @@
 // A geo-location error in the track frame: what a missing latency looks
 // like there (the report's signed-residual chart rests on this).
-#include "eocal/calib/track_residual.h"
+#include "eocal/calib/targets/track_residual.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "calib/synthetic.h"
-#include "eocal/calib/flight_simulation.h"
+#include "eocal/calib/simulate/flight_simulation.h"
 #include "eocal/geo/geolocator.h"
 
 namespace eocal::calib {

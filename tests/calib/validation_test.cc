@@ -1,4 +1,4 @@
-#include "eocal/calib/validation.h"
+#include "eocal/calib/checks/validation.h"
 
 #include <gtest/gtest.h>
 

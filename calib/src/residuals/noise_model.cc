@@ -1,0 +1,48 @@
+#include "eocal/calib/residuals/noise_model.h"
+
+#include <ceres/jet.h>
+
+#include <GeographicLib/Ellipsoid.hpp>
+#include <cmath>
+
+#include "eocal/geo/model.h"
+
+#include "parallel.h"
+#include "residuals/target_jacobian_impl.h"
+
+namespace eocal::calib {
+
+// Flattened (target_jacobian_impl.h says why).
+EOCAL_FLATTEN_JET_CHAIN geo::MeasurementsJacobian TargetJacobianInEnu(const geo::Sighting& s,
+                                                                        const geo::EnuFrame& frame,
+                                                                        const geo::SensorVector& terms) {
+  return frame.ecef_from_enu().transpose() *
+         internal::MeasurementsJacobianInEcef(s, internal::GeometryPieces(s),
+                                              internal::MeasurementJetModel(terms, geo::NonzeroTerms(terms)));
+}
+
+Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
+                                      const geo::SensorVector& terms,
+                                      const SightingNoise& noise, double extra_sigma_m) {
+  const geo::MeasurementsJacobian j = TargetJacobianInEnu(s, frame, terms);
+  const geo::NoiseVector variance = noise.sigma.cwiseAbs2();
+  return j * variance.asDiagonal() * j.transpose() +
+         extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
+}
+
+std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
+                                                 const SightingNoise& noise,
+                                                 const geo::SensorVector& at, int threads) {
+  std::vector<geo::EnuFrame> frames;
+  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+  std::vector<Eigen::Matrix3d> covariances(problem.observations.size());
+  internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Observation& o = problem.observations[i];
+      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.control_point], at, noise);
+    }
+  });
+  return covariances;
+}
+
+}  // namespace eocal::calib
