@@ -124,7 +124,7 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
                   const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
   std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
   if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
-  const std::size_t control_points = in.problem.control_points.size() - in.tie_targets;
+  const std::size_t control_points = in.problem.targets.size() - in.tie_targets;
   std::cout << " (" << control_points << (control_points == 1 ? " control point" : " control points");
   if (in.tie_targets > 0) {
     std::cout << ", " << r.tie_targets.size() << " of " << in.tie_targets << " tie targets solved for";
@@ -164,8 +164,8 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
       std::printf("\n  control points adjusted (survey sigma > 0): shift from the survey +/- 1 sigma (m)\n");
       std::printf("  %-12s %22s %22s %22s\n", "id", "east", "north", "up");
       for (const calib::AdjustedTarget& t : r.nonlinear_summary->adjusted_targets) {
-        if (in.problem.control_points[t.target].tie) continue;
-        std::printf("  %-12s", in.problem.control_points[t.target].id.c_str());
+        if (in.problem.targets[t.target].is_tie()) continue;
+        std::printf("  %-12s", in.problem.targets[t.target].id.c_str());
         for (int k = 0; k < 3; ++k) {
           std::printf("   %8.3f +/- %-8.3f", t.shift_enu_m[k], std::sqrt(t.covariance_enu_m2(k, k)));
         }
@@ -178,7 +178,7 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
       for (std::size_t k = 0; k < r.tie_targets.size() && k < 12; ++k) {
         const calib::TieTarget& t = r.tie_targets[k];
         std::printf("  %-12s %13.8f deg %14.8f deg %9.2f m   %7.3f %7.3f %7.3f   %zu (%zu)\n",
-                    in.problem.control_points[t.target].id.c_str(), t.position.lat_rad * geo::kDegPerRad,
+                    in.problem.targets[t.target].id.c_str(), t.position.lat_rad * geo::kDegPerRad,
                     t.position.lon_rad * geo::kDegPerRad, t.position.height_m, std::sqrt(t.covariance_enu_m2(0, 0)),
                     std::sqrt(t.covariance_enu_m2(1, 1)), std::sqrt(t.covariance_enu_m2(2, 2)), t.sightings,
                     t.outliers);
@@ -222,13 +222,13 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
 void WriteMap(const std::string& path, const CalibrationInputs& in,
               const calib::CalibrationResult& r) {
   io::GeoJsonWriter map(path);
-  for (const calib::ControlPoint& p : in.problem.control_points) {
-    if (p.tie) continue;
+  for (const calib::Target& p : in.problem.targets) {
+    if (p.is_tie()) continue;
     map.AddPoint(p.position, {{"kind", "control_point"}, {"id", p.id}, {"sigma_m", p.sigma_m}});
   }
   for (const calib::TieTarget& t : r.tie_targets) {
     map.AddPoint(t.position, {{"kind", "tie_target"},
-                              {"id", in.problem.control_points[t.target].id},
+                              {"id", in.problem.targets[t.target].id},
                               {"std_east_m", std::sqrt(t.covariance_enu_m2(0, 0))},
                               {"std_north_m", std::sqrt(t.covariance_enu_m2(1, 1))},
                               {"std_up_m", std::sqrt(t.covariance_enu_m2(2, 2))},
@@ -251,8 +251,8 @@ void WriteMap(const std::string& path, const CalibrationInputs& in,
       nlohmann::json properties = {
           {"kind", kind},
           {"row", o.line},
-          {"target_id", in.problem.control_points[o.control_point].id},
-          {"error_m", frames[o.control_point].EnuFromEcef(t).norm()},
+          {"target_id", in.problem.targets[o.target].id},
+          {"error_m", frames[o.target].EnuFromEcef(t).norm()},
           {"set", held_out[i] ? "holdout" : solved[i] ? "solve" : "left_out"},
           {"outlier", outlier[i]}};
       if (!o.route.empty()) properties["route"] = o.route;
@@ -287,7 +287,7 @@ io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::
   }
   for (const calib::Outlier& o : r.nonlinear_summary->outliers) {
     const calib::Observation& obs = in.problem.observations[o.observation];
-    file.outliers.push_back({obs.line, in.problem.control_points[obs.control_point].id, o.residual_m});
+    file.outliers.push_back({obs.line, in.problem.targets[obs.target].id, o.residual_m});
   }
   return file;
 }
@@ -298,8 +298,8 @@ io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::
 YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::NonlinearSummary& s) {
   YAML::Node list(YAML::NodeType::Sequence);
   for (const calib::AdjustedTarget& t : s.adjusted_targets) {
-    const calib::ControlPoint& cp = in.problem.control_points[t.target];
-    if (cp.tie) continue;
+    const calib::Target& cp = in.problem.targets[t.target];
+    if (cp.is_tie()) continue;
     const geo::Geodetic g = geo::GeodeticFromEcef(geo::EnuFrame(cp.position).EcefFromEnu(t.shift_enu_m));
     YAML::Node node;
     node["id"] = cp.id;
@@ -322,7 +322,7 @@ YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::Nonlinea
 std::vector<io::TargetRow> TargetRows(const CalibrationInputs& in, const calib::CalibrationResult& r) {
   std::vector<io::TargetRow> rows;
   for (const calib::TieTarget& t : r.tie_targets) {
-    rows.push_back({in.problem.control_points[t.target].id, t.position,
+    rows.push_back({in.problem.targets[t.target].id, t.position,
                     t.covariance_enu_m2.diagonal().cwiseSqrt(), t.sightings, t.outliers});
   }
   return rows;
@@ -352,7 +352,7 @@ YAML::Node LeftOutYaml(const CalibrationInputs& in, const calib::CalibrationResu
   for (const calib::TiePlacement& t : r.tie_placements) {
     if (t.left_out.empty()) continue;
     YAML::Node node;
-    node["id"] = in.problem.control_points[t.target].id;
+    node["id"] = in.problem.targets[t.target].id;
     node["sightings"] = t.sightings;
     node["spread_deg"] = io::FormatDouble(t.spread_deg);
     node["reason"] = t.left_out;

@@ -25,7 +25,7 @@ struct SameRowHash {
     const calib::Observation& o = (*rows)[i];
     const std::size_t h = std::hash<std::string_view>{}(
         std::string_view(reinterpret_cast<const char*>(&o.sighting), sizeof o.sighting));
-    return h ^ (static_cast<std::size_t>(o.control_point) * 0x9E3779B97F4A7C15ull);
+    return h ^ (static_cast<std::size_t>(o.target) * 0x9E3779B97F4A7C15ull);
   }
 };
 
@@ -34,7 +34,7 @@ struct SameRow {
   bool operator()(std::size_t a, std::size_t b) const {
     const calib::Observation& x = (*rows)[a];
     const calib::Observation& y = (*rows)[b];
-    return x.control_point == y.control_point && std::memcmp(&x.sighting, &y.sighting, sizeof x.sighting) == 0;
+    return x.target == y.target && std::memcmp(&x.sighting, &y.sighting, sizeof x.sighting) == 0;
   }
 };
 
@@ -59,8 +59,8 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   in.control_point_rows = points.size();
   std::unordered_map<std::string, int> index_of;
   for (const io::ControlPoint& p : points) {
-    index_of.emplace(p.id, static_cast<int>(in.problem.control_points.size()));
-    in.problem.control_points.push_back({p.id, p.position, p.sigma_m.value_or(0.0)});
+    index_of.emplace(p.id, static_cast<int>(in.problem.targets.size()));
+    in.problem.targets.push_back({p.id, p.position, p.sigma_m.value_or(0.0)});
   }
   io::MeasurementReader reader(measurements_path, {.require_target_id = true});
   if (!options.motion_required_by.empty()) io::RequireMotionColumns(reader, options.motion_required_by);
@@ -84,8 +84,8 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     auto it = index_of.find(m.target_id);
     if (it == index_of.end() && options.tie_targets) {
       // A tie target: placed later, from its sightings (calib::PlaceTieTargets).
-      it = index_of.emplace(m.target_id, static_cast<int>(in.problem.control_points.size())).first;
-      in.problem.control_points.push_back({m.target_id, {}, 0.0, /*tie=*/true});
+      it = index_of.emplace(m.target_id, static_cast<int>(in.problem.targets.size())).first;
+      in.problem.targets.push_back({m.target_id, {}, 0.0, calib::TargetKind::kTie});
       sightings_of.push_back(0);
       ++in.tie_targets;
     }
@@ -96,7 +96,7 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     }
     calib::Observation& o = rows.emplace_back();
     o.sighting = m.sighting;
-    o.control_point = it->second;
+    o.target = it->second;
     o.line = m.line;
     o.route = m.route;
     o.time_s = m.time_s.value_or(0.0);

@@ -29,7 +29,7 @@ struct CalibrationInputOptions {
   /// counted instead of refused.
   bool ignore_unknown_targets = false;
   /// Sightings whose target_id names no control point are of tie targets
-  /// (calib::ControlPoint::tie), one per id, after the control points.
+  /// (calib::Target::tie), one per id, after the control points.
   bool tie_targets = false;
   /// Not empty: what needs the velocity and rate columns (for example
   /// "time_offset_s is estimated"); a file without them is refused.

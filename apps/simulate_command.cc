@@ -54,7 +54,7 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   events.reserve(noisy.problem.observations.size());
   for (const calib::Observation& o : noisy.problem.observations) {
     events.push_back({o.time_s - latency_s, o.sighting.gimbal_azimuth_rad, o.sighting.gimbal_pitch_rad,
-                      o.sighting.range_m, noisy.problem.control_points[o.control_point].id, o.route});
+                      o.sighting.range_m, noisy.problem.targets[o.target].id, o.route});
   }
   io::WriteEvents(options.output_dir + "/events.csv", events);
   // The noise in these logs, for calibrate --noise: the scenario's gimbal
@@ -104,7 +104,7 @@ int RunSimulate(const SimulateOptions& options) {
     const calib::Observation& o = noisy.problem.observations[i];
     io::Measurement m;
     m.sighting = o.sighting;
-    m.target_id = noisy.problem.control_points[o.control_point].id;
+    m.target_id = noisy.problem.targets[o.target].id;
     m.time_s = o.time_s;
     m.route = o.route;
     rows.push_back(std::move(m));
@@ -121,7 +121,7 @@ int RunSimulate(const SimulateOptions& options) {
       ++ties;
       continue;
     }
-    points.push_back({p.id, noisy.problem.control_points[k].position, p.sigma_m, 0});
+    points.push_back({p.id, noisy.problem.targets[k].position, p.sigma_m, 0});
   }
   const std::string dir = options.output_dir;
   io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);

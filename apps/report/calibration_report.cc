@@ -40,7 +40,7 @@ std::string Label(geo::Term t) {
 calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
                                  std::size_t n) {
   calib::CalibrationProblem out;
-  out.control_points = p.control_points;
+  out.targets = p.targets;
   out.has_motion = p.has_motion;
   for (std::size_t k = 0; k < n && k < set.size(); ++k) out.observations.push_back(p.observations[set[k]]);
   return out;
@@ -83,8 +83,8 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
   const std::vector<std::size_t> ordered = calib::InFlightOrder(p, solve);
   const calib::SensorConfig& sensor = options.sensor;
   constexpr int kPoints = 12;
-  const bool has_ties = std::any_of(p.control_points.begin(), p.control_points.end(),
-                                    [](const calib::ControlPoint& cp) { return cp.tie; });
+  const bool has_ties = std::any_of(p.targets.begin(), p.targets.end(),
+                                    [](const calib::Target& cp) { return cp.is_tie(); });
   for (int k = 1; k <= kPoints; ++k) {
     const std::size_t n = ordered.size() * k / kPoints;
     if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
@@ -164,12 +164,12 @@ struct Errors {
 Errors ComputeErrors(const calib::CalibrationProblem& p, const geo::SensorVector& after) {
   Errors e;
   std::vector<geo::EnuFrame> frames;
-  for (const calib::ControlPoint& cp : p.control_points) frames.emplace_back(cp.position);
+  for (const calib::Target& cp : p.targets) frames.emplace_back(cp.position);
   const geo::Geolocator uncorrected(geo::SensorVector::Zero());
   const geo::Geolocator corrected(after);
   for (const calib::Observation& o : p.observations) {
-    e.before.push_back(frames[o.control_point].EnuFromEcef(uncorrected.LocateInEcef(o.sighting)));
-    e.after.push_back(frames[o.control_point].EnuFromEcef(corrected.LocateInEcef(o.sighting)));
+    e.before.push_back(frames[o.target].EnuFromEcef(uncorrected.LocateInEcef(o.sighting)));
+    e.after.push_back(frames[o.target].EnuFromEcef(corrected.LocateInEcef(o.sighting)));
   }
   return e;
 }
@@ -210,18 +210,18 @@ std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
   std::ostringstream s;
   // The first four control points (tie targets have no surveyed position).
   std::vector<int> shown;
-  for (std::size_t c = 0; c < p.control_points.size() && shown.size() < 4; ++c) {
-    if (!p.control_points[c].tie) shown.push_back(static_cast<int>(c));
+  for (std::size_t c = 0; c < p.targets.size() && shown.size() < 4; ++c) {
+    if (!p.targets[c].is_tie()) shown.push_back(static_cast<int>(c));
   }
   const int n = static_cast<int>(shown.size());
   for (const int c : shown) {
     s << "$b" << c << " << EOD\n";
     for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (p.observations[i].control_point == c) s << e.before[i].x() << " " << e.before[i].y() << "\n";
+      if (p.observations[i].target == c) s << e.before[i].x() << " " << e.before[i].y() << "\n";
     }
     s << "EOD\n$a" << c << " << EOD\n";
     for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (p.observations[i].control_point == c) s << e.after[i].x() << " " << e.after[i].y() << "\n";
+      if (p.observations[i].target == c) s << e.after[i].x() << " " << e.after[i].y() << "\n";
     }
     s << "EOD\n";
   }
@@ -229,7 +229,7 @@ std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
     << " title 'geo-located points around each control point (m east, m north)'\n"
     << "set size ratio -1\nset grid\nset key outside bottom center horizontal font ',9'\n";  // not over the points
   for (const int c : shown) {
-    s << "set title '" << p.control_points[c].id << "'\n"
+    s << "set title '" << p.targets[c].id << "'\n"
       << "plot $b" << c << " using 1:2 with points pt 7 ps 0.35 lc '#aaaaaa' title 'before', "
       << "$a" << c << " using 1:2 with points pt 7 ps 0.35 lc '#1f77b4' title 'after', "
       << "'+' using (0):(0) every ::0::0 with points pt 1 ps 2.5 lw 2 lc 'black' title 'control point'\n";
@@ -356,8 +356,8 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
 std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>& held_out, const Errors& e,
                      const std::vector<calib::TieTarget>& ties, bool close_up, bool* crowded = nullptr) {
   int origin = 0;
-  while (origin + 1 < static_cast<int>(p.control_points.size()) && p.control_points[origin].tie) ++origin;
-  const geo::EnuFrame frame(p.control_points[origin].position);
+  while (origin + 1 < static_cast<int>(p.targets.size()) && p.targets[origin].is_tie()) ++origin;
+  const geo::EnuFrame frame(p.targets[origin].position);
   const double metres_per_unit = close_up ? 1.0 : 1000.0;
   const char* const unit = close_up ? "m" : "km";
   auto plan = [&](const Eigen::Vector3d& ecef) {
@@ -385,17 +385,17 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
   };
   std::vector<Arrow> arrows;
   double largest_m = 0;
-  for (std::size_t c = 0; c < p.control_points.size(); ++c) {
-    if (p.control_points[c].tie) continue;
+  for (std::size_t c = 0; c < p.targets.size(); ++c) {
+    if (p.targets[c].is_tie()) continue;
     Eigen::Vector2d before = Eigen::Vector2d::Zero(), after = Eigen::Vector2d::Zero();
     int n = 0;
     for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (p.observations[i].control_point != static_cast<int>(c)) continue;
+      if (p.observations[i].target != static_cast<int>(c)) continue;
       before += e.before[i].head<2>(), after += e.after[i].head<2>(), ++n;
     }
     if (n == 0) continue;
-    arrows.push_back({plan(geo::EcefFromGeodetic(p.control_points[c].position)), before / n, after / n,
-                      p.control_points[c].id});
+    arrows.push_back({plan(geo::EcefFromGeodetic(p.targets[c].position)), before / n, after / n,
+                      p.targets[c].id});
     largest_m = std::max({largest_m, (before / n).norm(), (after / n).norm()});
   }
   std::vector<Eigen::Vector2d> tie_at;
@@ -572,12 +572,12 @@ void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, 
   std::vector<std::vector<std::string>> adjusted = {
       {"control point", "shift east (m)", "shift north (m)", "shift up (m)", "survey sigma (m)"}};
   for (const calib::AdjustedTarget& t : s.adjusted_targets) {
-    if (p.control_points[t.target].tie) continue;
-    std::vector<std::string> row = {Escape(p.control_points[t.target].id)};
+    if (p.targets[t.target].is_tie()) continue;
+    std::vector<std::string> row = {Escape(p.targets[t.target].id)};
     for (int k = 0; k < 3; ++k) {
       row.push_back(Fixed(t.shift_enu_m[k], 3) + " &plusmn; " + Fixed(std::sqrt(t.covariance_enu_m2(k, k)), 3));
     }
-    row.push_back(Fixed(p.control_points[t.target].sigma_m, 3));
+    row.push_back(Fixed(p.targets[t.target].sigma_m, 3));
     adjusted.push_back(row);
   }
   const bool any_left_out = std::any_of(r.tie_placements.begin(), r.tie_placements.end(),
@@ -599,7 +599,7 @@ void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, 
            "sightings (outliers)"}};
       for (std::size_t k = 0; k < r.tie_targets.size() && k < 50; ++k) {
         const calib::TieTarget& t = r.tie_targets[k];
-        ties.push_back({Escape(p.control_points[t.target].id), Fixed(t.position.lat_rad * geo::kDegPerRad, 8),
+        ties.push_back({Escape(p.targets[t.target].id), Fixed(t.position.lat_rad * geo::kDegPerRad, 8),
                         Fixed(t.position.lon_rad * geo::kDegPerRad, 8), Fixed(t.position.height_m, 2),
                         Fixed(std::sqrt(t.covariance_enu_m2(0, 0)), 3), Fixed(std::sqrt(t.covariance_enu_m2(1, 1)), 3),
                         Fixed(std::sqrt(t.covariance_enu_m2(2, 2)), 3),
@@ -611,7 +611,7 @@ void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, 
       std::vector<std::vector<std::string>> left = {{"tie target left out", "sightings", "spread (deg)", "why"}};
       for (const calib::TiePlacement& t : r.tie_placements) {
         if (t.left_out.empty()) continue;
-        left.push_back({Escape(p.control_points[t.target].id), std::to_string(t.sightings), Fixed(t.spread_deg, 1),
+        left.push_back({Escape(p.targets[t.target].id), std::to_string(t.sightings), Fixed(t.spread_deg, 1),
                         Escape(t.left_out)});
       }
       page.Table(left);
@@ -669,7 +669,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   if (has_ties) {
     solved_positions = in.inputs->problem;
     const std::vector<geo::Geodetic> positions = calib::TargetPositions(solved_positions, r);
-    for (std::size_t t = 0; t < positions.size(); ++t) solved_positions.control_points[t].position = positions[t];
+    for (std::size_t t = 0; t < positions.size(); ++t) solved_positions.targets[t].position = positions[t];
   }
   const calib::CalibrationProblem& p = has_ties ? solved_positions : in.inputs->problem;
   // Errors against the ground: the control points' sightings.

@@ -23,8 +23,8 @@ using eocal::geo::kRadPerDeg;
 // 3 km, plus banked turns, n sightings in all.
 eocal::calib::CalibrationProblem PaperLikeProblem(std::size_t n) {
   eocal::calib::CalibrationProblem p;
-  p.control_points = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
-  const eocal::geo::EnuFrame frame(p.control_points[0].position);
+  p.targets = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
+  const eocal::geo::EnuFrame frame(p.targets[0].position);
   const eocal::geo::SensorVector truth = eocal::geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -51,7 +51,7 @@ eocal::calib::CalibrationProblem PaperLikeProblem(std::size_t n) {
     eocal::calib::Observation o;
     o.sighting = eocal::calib::SightingOf(pose, frame.origin_in_ecef_m(), truth);
     eocal::calib::AddNoise(noise, rng, o.sighting);
-    o.control_point = 0;
+    o.target = 0;
     p.observations.push_back(o);
   }
   return p;
@@ -119,7 +119,7 @@ namespace {
 
 void BM_SightingResidualWithJacobian(benchmark::State& state) {
   const eocal::calib::CalibrationProblem problem = PaperLikeProblem(1024);
-  const eocal::geo::EnuFrame frame(problem.control_points[0].position);
+  const eocal::geo::EnuFrame frame(problem.targets[0].position);
   const eocal::calib::TargetFrame target{frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()};
   std::vector<eocal::geo::Term> free;
   for (int k = 0; k < state.range(0); ++k) free.push_back(eocal::geo::kTerms[k].term);

@@ -43,8 +43,8 @@ inline calib::CalibrationProblem BenchFlight(std::size_t n, const geo::SensorVec
                                              const geo::SightingNoise& noise) {
   calib::CalibrationProblem p;
   p.has_motion = true;
-  p.control_points = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
-  const geo::EnuFrame frame(p.control_points[0].position);
+  p.targets = {{"P3", {44.9523944 * kRadPerDeg, 124.5809611 * kRadPerDeg, 155}, 0.2}};
+  const geo::EnuFrame frame(p.targets[0].position);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -75,7 +75,7 @@ inline calib::CalibrationProblem BenchFlight(std::size_t n, const geo::SensorVec
     calib::AddNoise(noise, rng, o.sighting);
     // As a POS logs it: yaw in [0, 360) deg.
     o.sighting.yaw_rad = std::fmod(o.sighting.yaw_rad + 4 * std::numbers::pi, 2 * std::numbers::pi);
-    o.control_point = 0;
+    o.target = 0;
     o.line = i + 2;
     p.observations.push_back(o);
   }
@@ -101,25 +101,25 @@ inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::
     const Eigen::Vector3d enu(-3000.0 + 3000 * c, c == 1 ? 3000 : -3000, 150);
     std::string id(1, 'P');  // (not "P" + to_string: GCC 12 warns falsely, -Wrestrict)
     id += std::to_string(c + 1);
-    p.control_points.push_back({id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0});
+    p.targets.push_back({id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0});
   }
   for (std::size_t t = 0; t < ties; ++t) {
     const Eigen::Vector3d enu(200.0 * static_cast<double>(t % side), 200.0 * static_cast<double>(t / side),
                               140 + 30 * std::sin(0.7 * static_cast<double>(t)));
     std::string id(1, 'T');
     id += std::to_string(t + 1);
-    calib::ControlPoint tie{id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0};
-    tie.tie = true;
-    p.control_points.push_back(tie);
+    calib::Target tie{id, geo::GeodeticFromEcef(frame.EcefFromEnu(enu)), 0};
+    tie.kind = calib::TargetKind::kTie;
+    p.targets.push_back(tie);
   }
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
-  const std::size_t targets = p.control_points.size();
+  const std::size_t targets = p.targets.size();
   for (std::size_t i = 0; i < n; ++i) {
     // The control points' sightings first, then each tie target's in turn.
     const std::size_t target = i < 3 * per_control_point ? i / per_control_point
                                                          : std::min(targets - 1, 3 + (i - 3 * per_control_point) / 100);
-    const geo::EnuFrame at(p.control_points[target].position);
+    const geo::EnuFrame at(p.targets[target].position);
     // Orbits of 2 and 4 km radius, 2.5 and 4.5 km up, target by target: the
     // gimbal's pitch varies, so that it is told from the POS yaw.
     const double t = std::numbers::pi * u(rng), speed = 60;
@@ -138,7 +138,7 @@ inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::
     o.sighting = calib::SightingOf(pose, at.origin_in_ecef_m(), truth);
     calib::AddNoise(noise, rng, o.sighting);
     o.sighting.yaw_rad = std::fmod(o.sighting.yaw_rad + 4 * std::numbers::pi, 2 * std::numbers::pi);
-    o.control_point = static_cast<int>(target);
+    o.target = static_cast<int>(target);
     o.line = i + 2;
     p.observations.push_back(o);
   }
@@ -149,8 +149,8 @@ inline calib::CalibrationProblem TieTargetBenchFlight(std::size_t n, const geo::
 /// them: one of each target's in turn (round robin, each target's in their
 /// order), until every one is taken.
 inline std::vector<calib::Observation> InTurnByTarget(const calib::CalibrationProblem& p) {
-  std::vector<std::vector<std::size_t>> of(p.control_points.size());
-  for (std::size_t i = 0; i < p.observations.size(); ++i) of[p.observations[i].control_point].push_back(i);
+  std::vector<std::vector<std::size_t>> of(p.targets.size());
+  for (std::size_t i = 0; i < p.observations.size(); ++i) of[p.observations[i].target].push_back(i);
   std::vector<calib::Observation> out;
   out.reserve(p.observations.size());
   for (std::size_t k = 0; out.size() < p.observations.size(); ++k) {

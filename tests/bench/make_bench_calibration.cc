@@ -40,17 +40,17 @@ int main(int argc, char** argv) {
     const std::string solve_route = "S", validate_route = "V";  // (a const char* here trips GCC 12's -Wrestrict)
     for (std::size_t i = 0; i < rows.size(); ++i) {
       rows[i].sighting = p.observations[i].sighting;
-      rows[i].target_id = p.control_points[p.observations[i].control_point].id;
+      rows[i].target_id = p.targets[p.observations[i].target].id;
       rows[i].time_s = 0.1 * static_cast<double>(i);
       // Every tenth of the control points' sightings is held out; the tie
       // targets' are all solved from.
-      const bool tie = p.control_points[p.observations[i].control_point].tie;
+      const bool tie = p.targets[p.observations[i].target].is_tie();
       rows[i].route = i % 10 == 9 && !tie ? validate_route : solve_route;
     }
     eocal::io::WriteMeasurements(dir + "/measurements.csv", rows, /*with_motion=*/true);
     std::vector<eocal::io::ControlPoint> points;
-    for (const eocal::calib::ControlPoint& c : p.control_points) {
-      if (!c.tie) points.push_back({c.id, c.position, c.sigma_m, 0});
+    for (const eocal::calib::Target& c : p.targets) {
+      if (!c.is_tie()) points.push_back({c.id, c.position, c.sigma_m, 0});
     }
     eocal::io::WriteControlPoints(dir + "/control_points.csv", points);
   } catch (const std::exception& e) {

@@ -15,7 +15,7 @@ enum class Corruption { kShortRange, kWrongPoint };
 // Largest |estimate - truth| / sigma over the five angles with `fraction` of
 // the sightings corrupted.
 double WorstSigmas(Corruption kind, double fraction, Loss loss) {
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   const geo::SensorVector truth = testing::PaperTable1Errors();
   const std::vector<geo::Sighting> poses = testing::WellPosedPoses(frame, 40);

@@ -19,7 +19,7 @@ namespace {
 
 class BundleTest : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;
@@ -78,21 +78,21 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
 // of them (dense SVD).
 void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   const geo::SightingNoise modern = testing::ModernNoise();
-  ControlPoint a = cp_, b = cp_;
+  Target a = cp_, b = cp_;
   a.id = "A", a.sigma_m = 1.5;
   b.id = "B", b.sigma_m = 0.4;
-  b.tie = b_is_tie;
+  b.kind = b_is_tie ? TargetKind::kTie : TargetKind::kControlPoint;
   b.position = geo::GeodeticFromEcef(frame_.EcefFromEnu({800, -600, 20}));
   CalibrationProblem problem = testing::MakeProblem(a, testing::WellPosedPoses(frame_, 8), truth_, modern, 11);
   const CalibrationProblem of_b =
       testing::MakeProblem(b, testing::WellPosedPoses(geo::EnuFrame(b.position), 8), truth_, modern, 12);
-  problem.control_points.push_back(b);
+  problem.targets.push_back(b);
   for (Observation o : of_b.observations) {
-    o.control_point = 1;
+    o.target = 1;
     problem.observations.push_back(o);
   }
   // The surveys are off by what the sigmas allow.
-  problem.control_points[0].position = geo::GeodeticFromEcef(frame_.EcefFromEnu({1.2, -0.9, 0.5}));
+  problem.targets[0].position = geo::GeodeticFromEcef(frame_.EcefFromEnu({1.2, -0.9, 0.5}));
   const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, modern);
   const SensorConfig config;  // the five angles
   NonlinearOptions options;
@@ -103,7 +103,7 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
 
   const SensorBlock sensor(config.free, config.values);
   std::vector<TargetFrame> targets;
-  for (const ControlPoint& p : problem.control_points) {
+  for (const Target& p : problem.targets) {
     const geo::EnuFrame f(p.position);
     targets.push_back({f.ecef_from_enu().transpose(), f.origin_in_ecef_m()});
   }
@@ -118,11 +118,11 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
     const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariances[i]).matrixL();
     const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
     const Eigen::Vector3d p = geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
-    dense.AddResidualBlock(MakeSightingCost(geo::GeometryOf(o.sighting, p), targets[o.control_point], w, sensor, true),
-                           &huber, at.data(), offsets[o.control_point].data());
+    dense.AddResidualBlock(MakeSightingCost(geo::GeometryOf(o.sighting, p), targets[o.target], w, sensor, true),
+                           &huber, at.data(), offsets[o.target].data());
   }
   for (int k = 0; k < (b_is_tie ? 1 : 2); ++k) {
-    dense.AddResidualBlock(new ceres::NormalPrior(Eigen::Matrix3d::Identity() / problem.control_points[k].sigma_m,
+    dense.AddResidualBlock(new ceres::NormalPrior(Eigen::Matrix3d::Identity() / problem.targets[k].sigma_m,
                                                   ceres::Vector::Zero(3)),
                            nullptr, offsets[k].data());
   }
@@ -146,7 +146,7 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   for (int k = 0; k < 2; ++k) {
     EXPECT_LE((summary.adjusted_targets[k].shift_enu_m - offsets[k]).norm(),
               1e-4 * std::sqrt(summary.adjusted_targets[k].covariance_enu_m2.trace()))
-        << problem.control_points[k].id;
+        << problem.targets[k].id;
   }
   // At the bundle's solution, the reference's covariance over every block
   // against the bundle's from the reduced system: the same matrix, two
@@ -167,7 +167,7 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> point;
     ASSERT_TRUE(covariance.GetCovarianceBlock(offsets[k].data(), offsets[k].data(), point.data()));
     EXPECT_LE((summary.adjusted_targets[k].covariance_enu_m2 - Eigen::Matrix3d(point)).norm(), 1e-9 * point.norm())
-        << problem.control_points[k].id;
+        << problem.targets[k].id;
   }
 }
 
@@ -194,7 +194,7 @@ TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSighti
   ASSERT_FALSE(rounds.outliers.empty());
 
   CalibrationProblem kept;
-  kept.control_points = problem.control_points;
+  kept.targets = problem.targets;
   std::vector<Eigen::Matrix3d> kept_covariances;
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
     if (!rounds.used[i]) continue;

@@ -31,7 +31,7 @@ void ExpectWithinSigmas(const EstimateReport& r, const geo::SensorVector& truth,
 
 class Calibrate : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;
@@ -127,7 +127,7 @@ TEST_F(Calibrate, TheResultDoesNotDependOnTheNumberOfThreads) {
   // the chunks' partial sums are added in the same order on any thread count.
   // The point is surveyed to 0.5 m, so the bundle adjusts it: the Schur
   // path, whose elimination Ceres could thread in any order, too.
-  ControlPoint surveyed = cp_;
+  Target surveyed = cp_;
   surveyed.sigma_m = 0.5;
   const CalibrationProblem problem = testing::MakeProblem(
       surveyed, testing::EveryTermPoses(frame_, /*per_line=*/800, /*per_orbit=*/400), testing::EveryTermTruth(),

@@ -16,7 +16,7 @@ namespace {
 
 // The five angles from one noisy flight of 60 sightings at today's noise.
 CalibrationEstimate Calibrated(const geo::SensorVector& truth, std::uint64_t seed) {
-  const ControlPoint point = testing::PaperSimulationPoint();
+  const Target point = testing::PaperSimulationPoint();
   const CalibrationProblem problem = testing::MakeProblem(point, testing::WellPosedPoses(geo::EnuFrame(point.position), 10),
                                                           truth, testing::ModernNoise(), seed);
   CalibrateOptions options;

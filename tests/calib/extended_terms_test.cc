@@ -32,7 +32,7 @@ void Append(std::vector<geo::Sighting>& to, const std::vector<geo::Sighting>& mo
 
 class ExtendedTerms : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::EveryTermTruth();
 

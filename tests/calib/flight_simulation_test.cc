@@ -127,13 +127,13 @@ TEST(AddMeasurementNoise, APointSurveyedWithASigmaIsOffByAFreshDrawOfItEachTime)
   ASSERT_FALSE(s.control_points.empty());
   s.control_points[0].sigma_m = 1.5;
   const SimulatedFlight flight = FlyScenario(s, 5);
-  const geo::EnuFrame truth(flight.problem.control_points[0].position);
+  const geo::EnuFrame truth(flight.problem.targets[0].position);
   Eigen::Vector3d sq = Eigen::Vector3d::Zero();
   constexpr int kDraws = 400;
   for (int d = 0; d < kDraws; ++d) {
     std::mt19937_64 rng(100 + d);
     const NoisyFlight noisy = AddMeasurementNoise(flight, s, rng);
-    const Eigen::Vector3d surveyed = truth.EnuFromEcef(geo::EcefFromGeodetic(noisy.problem.control_points[0].position));
+    const Eigen::Vector3d surveyed = truth.EnuFromEcef(geo::EcefFromGeodetic(noisy.problem.targets[0].position));
     EXPECT_LT((surveyed - noisy.survey_errors_enu_m[0]).norm(), 1e-6);
     sq += surveyed.cwiseAbs2() / kDraws;
   }

@@ -81,7 +81,7 @@ TEST(PaperLinearBlock, YIsTheMisfitOfTheUncorrectedModel) {
 }
 
 TEST(EstimateLinear, RecoversNoiseFreeErrorsUpToTheSmallAngleBias) {
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   const geo::SensorVector truth = testing::PaperTable1Errors();
   geo::SightingNoise no_noise;

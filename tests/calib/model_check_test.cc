@@ -17,7 +17,7 @@ using geo::Term;
 
 class ModelCheckTest : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SightingNoise noise_ = testing::ModernNoise();
   std::vector<geo::Sighting> poses_ = testing::EveryTermPoses(frame_);

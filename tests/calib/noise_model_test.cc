@@ -28,7 +28,7 @@ Eigen::Matrix3d SampleCovariance(const geo::Sighting& s, const geo::EnuFrame& fr
 
 TEST(TargetCovarianceInEnu, MatchesTheSpreadOfNoisySightings) {
   // Propagated to first order vs. 20000 noisy geo-locations of one sighting.
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   const geo::SensorVector truth = testing::PaperTable1Errors();
   const geo::Sighting s = SightingOf(testing::PoseAt(frame, 2500, -1500, 3000, 3, 1, 75),
@@ -52,7 +52,7 @@ TEST(TargetCovarianceInEnu, EveryElementMatchesTheSpreadWhereNorthAndEastDiffer)
   // every element of the propagated 3 x 3 covariance is held to the sample
   // covariance of 40000 draws within 4 of its standard errors,
   // sqrt((S_ii S_jj + S_ij^2) / N).
-  const ControlPoint cp{"P", {60 * geo::kRadPerDeg, 10 * geo::kRadPerDeg, 200}, 0.0};
+  const Target cp{"P", {60 * geo::kRadPerDeg, 10 * geo::kRadPerDeg, 200}, 0.0};
   const geo::EnuFrame frame(cp.position);
   const geo::SensorVector truth = testing::PaperTable1Errors();
   const geo::Sighting s = SightingOf(testing::PoseAt(frame, 3000, -1000, 3000, 20, 2, 40),

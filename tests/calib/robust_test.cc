@@ -16,7 +16,7 @@ using geo::kRadPerDeg;
 
 class Robust : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::PaperTable1Errors();
   geo::SightingNoise noise_;

@@ -14,7 +14,7 @@ using geo::kRadPerDeg;
 
 class SightingResidualTest : public ::testing::Test {
  protected:
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   TargetFrame target_{frame_.ecef_from_enu().transpose(), frame_.origin_in_ecef_m()};
   geo::SensorVector truth_ = testing::PaperTable1Errors();

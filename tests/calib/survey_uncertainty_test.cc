@@ -35,7 +35,7 @@ class SurveyUncertainty : public ::testing::Test {
   // The surveyed coordinates are the truth plus a draw of N(0, sigma^2 I) in
   // east-north-up; the sightings are of the true point.
   static Trial RunTrial(double sigma_m, int trial) {
-    const ControlPoint truth_point = testing::PaperSimulationPoint();
+    const Target truth_point = testing::PaperSimulationPoint();
     const geo::EnuFrame frame(truth_point.position);
     std::mt19937_64 rng(1000 + trial);
     std::normal_distribution<double> n01;
@@ -43,8 +43,8 @@ class SurveyUncertainty : public ::testing::Test {
     CalibrationProblem problem = testing::MakeProblem(truth_point, testing::WellPosedPoses(frame, 30),
                                                       testing::PaperTable1Errors(), testing::ModernNoise(),
                                                       7000 + trial);
-    problem.control_points[0].position = geo::GeodeticFromEcef(frame.EcefFromEnu(survey_error));
-    problem.control_points[0].sigma_m = sigma_m;
+    problem.targets[0].position = geo::GeodeticFromEcef(frame.EcefFromEnu(survey_error));
+    problem.targets[0].sigma_m = sigma_m;
     CalibrateOptions options;
     options.noise = testing::ModernNoise();
     options.check_model = false;

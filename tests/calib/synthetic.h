@@ -75,12 +75,12 @@ inline std::vector<geo::Sighting> LevelOneHeadingPoses(const geo::EnuFrame& fram
 
 /// The problem of sighting `point` from every pose with installation errors
 /// `truth`, plus `noise` (one draw per measurement from `seed`).
-inline CalibrationProblem MakeProblem(const ControlPoint& point,
+inline CalibrationProblem MakeProblem(const Target& point,
                                       const std::vector<geo::Sighting>& poses,
                                       const geo::SensorVector& truth,
                                       const geo::SightingNoise& noise, std::uint64_t seed) {
   CalibrationProblem p;
-  p.control_points = {point};
+  p.targets = {point};
   p.has_motion = true;  // the poses' velocities and rates (zero unless MovingPose set them)
   const Eigen::Vector3d target = geo::EcefFromGeodetic(point.position);
   std::mt19937_64 rng(seed);
@@ -89,7 +89,7 @@ inline CalibrationProblem MakeProblem(const ControlPoint& point,
     Observation o;
     o.sighting = SightingOf(pose, target, truth);
     AddNoise(noise, rng, o.sighting);
-    o.control_point = 0;
+    o.target = 0;
     o.line = line++;
     p.observations.push_back(o);
   }
@@ -176,7 +176,7 @@ inline geo::SensorVector EveryTermTruth() {
 }
 
 /// The paper's simulated control point (section 3.1.2).
-inline ControlPoint PaperSimulationPoint() {
+inline Target PaperSimulationPoint() {
   return {"CP", {33.980849 * kRadPerDeg, 107.523239 * kRadPerDeg, 3132.10}, 0.0};
 }
 

@@ -32,7 +32,7 @@ struct Calibration {
 
 const Calibration& ShortFlightCalibration() {
   static const Calibration* c = [] {
-    const ControlPoint point = testing::PaperSimulationPoint();
+    const Target point = testing::PaperSimulationPoint();
     geo::SensorVector truth = testing::EveryTermTruth();
     for (const geo::Term t : {geo::Term::kGimbalPitchIndex, geo::Term::kGimbalCollimation,
                               geo::Term::kGimbalAxisTilt, geo::Term::kRangeScale, geo::Term::kLeverArmY}) {
@@ -66,7 +66,7 @@ TEST(TargetUncertainty, NinetyPercentOfTargetsFallWithinCe90AndLe90WhenTheCalibr
   constexpr int kFlights = 3000, kPerFlight = 5;
   int within_ce90 = 0, within_le90 = 0, within_noise_only_ce90 = 0;
   double calibration_share = 0;
-  const ControlPoint origin = testing::PaperSimulationPoint();
+  const Target origin = testing::PaperSimulationPoint();
   for (int f = 0; f < kFlights; ++f) {
     Eigen::VectorXd z(c.layout.size());
     for (int k = 0; k < z.size(); ++k) z[k] = n01(rng);
@@ -74,7 +74,7 @@ TEST(TargetUncertainty, NinetyPercentOfTargetsFallWithinCe90AndLe90WhenTheCalibr
     const geo::Geolocator geolocator(calibrated);
     const TargetUncertainty uncertainty(calibrated, noise, c.layout, c.covariance);
     for (int k = 0; k < kPerFlight; ++k) {
-      ControlPoint target = origin;
+      Target target = origin;
       target.position = geo::GeodeticFromEcef(geo::EnuFrame(origin.position).EcefFromEnu({5000 * u(rng), 5000 * u(rng), 0}));
       const geo::EnuFrame frame(target.position);
       const double heading = 180 * u(rng), distance = 2000 + 2000 * std::abs(u(rng));
@@ -106,7 +106,7 @@ TEST(TargetUncertainty, TheTermsJacobianIsTheModelsDerivative) {
   // from the measurements) and the five angles alone (the sighting's
   // precomputed attitude).
   const Calibration& c = ShortFlightCalibration();
-  const ControlPoint origin = testing::PaperSimulationPoint();
+  const Target origin = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(origin.position);
   const geo::Sighting pose = testing::MovingPose(frame, 2500, -3000, 3000, 3, 1.5, 40, 70, 40, 0, 0);
   const ParameterLayout five = ParameterLayout::PaperAngles();
@@ -151,7 +151,7 @@ TEST(TargetUncertainty, TheMeasurementsJacobianIsTheModelsDerivativeOnEveryBranc
   // attitude and gimbal angle; the truncation (h^2 times a third
   // derivative of at most range * 1) is below 1e-9 of each derivative,
   // rounding in the 6e6 m ECEF coordinates (1e-9 m over 2h) below 1e-7 of it.
-  const ControlPoint origin = testing::PaperSimulationPoint();
+  const Target origin = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(origin.position);
   geo::SensorVector five_angles = geo::PaperAnglesDeg(0.206, -0.198, -0.098, 0.061, 0.097);
   geo::At(five_angles, geo::Term::kRangeBias) = 1.5;

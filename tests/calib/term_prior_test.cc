@@ -41,7 +41,7 @@ class TermPriorTest : public ::testing::Test {
     p.source = "test";
     return p;
   }
-  ControlPoint cp_ = testing::PaperSimulationPoint();
+  Target cp_ = testing::PaperSimulationPoint();
   geo::EnuFrame frame_{cp_.position};
   geo::SensorVector truth_ = testing::PaperTable1Errors();
   CalibrateOptions options_;

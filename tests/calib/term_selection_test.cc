@@ -12,7 +12,7 @@ namespace {
 using geo::Term;
 
 TEST(EstimateAutomatically, ALatencyAndARangeBiasArePickedBothAndNothingElse) {
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   geo::SensorVector truth = testing::PaperTable1Errors();
   geo::At(truth, Term::kTimeOffset) = 0.050;
@@ -47,7 +47,7 @@ TEST(EstimateAutomatically, ALatencyAndARangeBiasArePickedBothAndNothingElse) {
 }
 
 TEST(EstimateAutomatically, OnACleanFlightItAddsNothing) {
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   const CalibrationProblem p = testing::MakeProblem(cp, testing::EveryTermPoses(frame), testing::PaperTable1Errors(),
                                                     testing::ModernNoise(), 29);

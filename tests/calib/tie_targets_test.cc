@@ -43,8 +43,8 @@ CalibrateOptions TieOptions() {
 
 // The index of the target named `id`.
 int TargetNamed(const CalibrationProblem& problem, const std::string& id) {
-  for (std::size_t p = 0; p < problem.control_points.size(); ++p) {
-    if (problem.control_points[p].id == id) return static_cast<int>(p);
+  for (std::size_t p = 0; p < problem.targets.size(); ++p) {
+    if (problem.targets[p].id == id) return static_cast<int>(p);
   }
   return -1;
 }
@@ -56,7 +56,7 @@ TEST(PlaceTieTargets, AnOrbitedTargetIsPlacedNearTheTruthAndOneSeenAlongOneLineI
   const std::vector<TiePlacement> ties = PlaceTieTargets(flight.problem, all, TieScenario().truth);
   ASSERT_EQ(ties.size(), 13u);
   for (const TiePlacement& t : ties) {
-    const ControlPoint& truth = flight.problem.control_points[t.target];
+    const Target& truth = flight.problem.targets[t.target];
     const double miss = geo::EnuFrame(truth.position).EnuFromEcef(geo::EcefFromGeodetic(t.position)).norm();
     if (truth.id == "T13") {
       // Three sightings from a 300 m line 4.5 km away: a few degrees apart.
@@ -79,8 +79,8 @@ TEST(PlaceTieTargets, ATargetSeenFromOnePoseIsLeftOutSayingSo) {
   std::vector<std::size_t> set;
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
     // One sighting of T01 stays in the set.
-    if (problem.observations[i].control_point != t01 || std::find_if(set.begin(), set.end(), [&](std::size_t j) {
-          return problem.observations[j].control_point == t01;
+    if (problem.observations[i].target != t01 || std::find_if(set.begin(), set.end(), [&](std::size_t j) {
+          return problem.observations[j].target == t01;
         }) == set.end()) {
       set.push_back(i);
     }
@@ -98,7 +98,7 @@ TEST(TieTargets, ASingleSightingTieIsLeftOutOfTheCalibrationWithAWarningNamingIt
   const int t01 = TargetNamed(problem, "T01");
   bool kept = false;
   std::erase_if(problem.observations, [&](const Observation& o) {
-    if (o.control_point != t01) return false;
+    if (o.target != t01) return false;
     if (!kept) return !(kept = true);
     return true;
   });
@@ -108,13 +108,13 @@ TEST(TieTargets, ASingleSightingTieIsLeftOutOfTheCalibrationWithAWarningNamingIt
   EXPECT_TRUE(warned);
   for (const TieTarget& t : r.tie_targets) EXPECT_NE(t.target, t01);
   EXPECT_EQ(r.tie_targets.size(), 11u);  // T02-T12; T13 is left out too
-  for (const std::size_t i : r.solve_set) EXPECT_NE(problem.observations[i].control_point, t01);
+  for (const std::size_t i : r.solve_set) EXPECT_NE(problem.observations[i].target, t01);
 }
 
 TEST(TieTargets, WithoutControlPointsTheAnglesComeFromTheTiesAndTheRunSaysSo) {
   CalibrationProblem problem = TieFlight().problem;
   const int a = TargetNamed(problem, "A");
-  std::erase_if(problem.observations, [&](const Observation& o) { return o.control_point == a; });
+  std::erase_if(problem.observations, [&](const Observation& o) { return o.target == a; });
   CalibrateOptions options = TieOptions();
   options.holdout_routes.clear();
   const CalibrationResult r = Calibrate(problem, options);
@@ -134,7 +134,7 @@ TEST(TieTargets, WithoutControlPointsTheAnglesComeFromTheTiesAndTheRunSaysSo) {
 // Six tie targets 1 km apart and no control point, each sighted from
 // `poses` (relative to it); the five angles and the lever arm estimated.
 CalibrationResult TiesAloneWithTheLeverArm(std::vector<geo::Sighting> (*poses)(const geo::EnuFrame&)) {
-  const ControlPoint origin = testing::PaperSimulationPoint();
+  const Target origin = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(origin.position);
   CalibrationProblem problem;
   problem.has_motion = true;
@@ -142,15 +142,15 @@ CalibrationResult TiesAloneWithTheLeverArm(std::vector<geo::Sighting> (*poses)(c
   geo::At(truth, geo::Term::kLeverArmX) = 0.4;
   geo::At(truth, geo::Term::kLeverArmZ) = 0.3;
   for (int t = 0; t < 6; ++t) {
-    ControlPoint tie = origin;
+    Target tie = origin;
     tie.id = "T" + std::to_string(t + 1);
     tie.position = geo::GeodeticFromEcef(frame.EcefFromEnu({1000.0 * (t % 3), 1000.0 * (t / 3), 10.0 * t}));
-    tie.tie = true;
+    tie.kind = calib::TargetKind::kTie;
     const CalibrationProblem one = testing::MakeProblem(tie, poses(geo::EnuFrame(tie.position)), truth,
                                                         testing::ModernNoise(), 40 + t);
-    problem.control_points.push_back(tie);
+    problem.targets.push_back(tie);
     for (Observation o : one.observations) {
-      o.control_point = t;
+      o.target = t;
       problem.observations.push_back(o);
     }
   }
@@ -213,20 +213,20 @@ TEST(TieTargets, SightingsOfManyTieTargetsInterleavedGiveTheSameCalibrationAsInR
   // the pass searches by list before it keeps a hash map). The sums differ
   // in order only: estimates, covariance and tie positions agree to 1e-9
   // of their sigmas.
-  const ControlPoint origin = testing::PaperSimulationPoint();
+  const Target origin = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(origin.position);
   CalibrationProblem runs;
   runs.has_motion = true;
   for (int t = 0; t < 20; ++t) {
-    ControlPoint tie = origin;
+    Target tie = origin;
     tie.id = "T" + std::to_string(t + 1);
     tie.position = geo::GeodeticFromEcef(frame.EcefFromEnu({700.0 * (t % 5), 700.0 * (t / 5), 5.0 * t}));
-    tie.tie = true;
+    tie.kind = calib::TargetKind::kTie;
     const CalibrationProblem one = testing::MakeProblem(tie, testing::WellPosedPoses(geo::EnuFrame(tie.position), 50),
                                                         testing::PaperTable1Errors(), testing::ModernNoise(), 70 + t);
-    runs.control_points.push_back(tie);
+    runs.targets.push_back(tie);
     for (Observation o : one.observations) {
-      o.control_point = t;
+      o.target = t;
       runs.observations.push_back(o);
     }
   }
@@ -273,13 +273,13 @@ TieTrial RunTieTrial(int trial) {
   t.error = e.layout.Gather(e.values) - e.layout.Gather(TieScenario().truth);
   t.covariance = e.covariance;
   for (const TieTarget& tie : r.tie_targets) {
-    const ControlPoint& truth = TieFlight().problem.control_points[tie.target];
+    const Target& truth = TieFlight().problem.targets[tie.target];
     const Eigen::Vector3d d = geo::EnuFrame(truth.position).EnuFromEcef(geo::EcefFromGeodetic(tie.position));
     t.tie_mahalanobis.push_back(d.dot(tie.covariance_enu_m2.ldlt().solve(d)));
     for (int k = 0; k < 3; ++k) t.tie_z.push_back(d[k] / std::sqrt(tie.covariance_enu_m2(k, k)));
   }
   for (const TiePlacement& p : r.tie_placements) {
-    t.t13_left_out |= TieFlight().problem.control_points[p.target].id == "T13" && !p.left_out.empty();
+    t.t13_left_out |= TieFlight().problem.targets[p.target].id == "T13" && !p.left_out.empty();
   }
   return t;
 }

@@ -11,13 +11,13 @@ TEST(Validate, StatisticsOfKnownOffsetsAreTheTablesDefinitions) {
   // Two noise-free sightings whose targets land 3 m east and 5 m west of
   // the point (the point moved instead): mean error (-1, 0, 0), 3-D RMS
   // sqrt((9 + 25) / 2), population sigma of the longitude 4 m in degrees.
-  const ControlPoint cp = testing::PaperSimulationPoint();
+  const Target cp = testing::PaperSimulationPoint();
   const geo::EnuFrame frame(cp.position);
   CalibrationProblem p;
   for (const double east : {-3.0, 5.0}) {
-    ControlPoint moved = cp;
+    Target moved = cp;
     moved.position = geo::GeodeticFromEcef(frame.EcefFromEnu({east, 0, 0}));
-    p.control_points.push_back(moved);
+    p.targets.push_back(moved);
   }
   geo::SightingNoise none;
   none.sigma.setZero();
@@ -25,7 +25,7 @@ TEST(Validate, StatisticsOfKnownOffsetsAreTheTablesDefinitions) {
     Observation o;
     o.sighting = SightingOf(testing::PoseAt(frame, 2000, 1000 * i, 3000, 0, 0, 0),
                             frame.origin_in_ecef_m(), geo::SensorVector::Zero());
-    o.control_point = i;
+    o.target = i;
     p.observations.push_back(o);
   }
   const ValidationStatistics s = Validate(p, {0, 1}, geo::SensorVector::Zero());

@@ -59,11 +59,11 @@ std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProble
                                                          int threads) {
   auto w = std::make_shared<WhitenedSightings>();
   w->has_motion = problem.has_motion;
-  for (const ControlPoint& p : problem.control_points) {
+  for (const Target& p : problem.targets) {
     const geo::EnuFrame frame(p.position);
     w->frames.push_back({frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()});
-    w->target_sigma_m.push_back(p.tie ? 0.0 : p.sigma_m);
-    w->target_is_tie.push_back(p.tie ? 1 : 0);
+    w->target_sigma_m.push_back(p.is_tie() ? 0.0 : p.sigma_m);
+    w->target_is_tie.push_back(p.is_tie() ? 1 : 0);
   }
   const std::size_t n = problem.observations.size();
   w->geometry.resize(n);
@@ -85,7 +85,7 @@ std::shared_ptr<const WhitenedSightings> WhitenSightings(const CalibrationProble
       const Eigen::Vector3d platform =
           geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
       w->geometry[i] = geo::GeometryOf(o.sighting, platform);
-      w->target[i] = o.control_point;
+      w->target[i] = o.target;
     }
   });
   const std::size_t first = *std::min_element(singular.begin(), singular.end());

@@ -14,7 +14,7 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
                               const geo::SensorVector& terms, int threads) {
   const geo::Geolocator geolocator(terms);
   std::vector<geo::EnuFrame> frames;
-  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+  for (const Target& p : problem.targets) frames.emplace_back(p.position);
 
   ValidationStatistics stats;
   stats.n = observations.size();
@@ -29,7 +29,7 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
     Sums& s = partial[c];
     for (std::size_t k = begin; k < end; ++k) {
       const Observation& o = problem.observations[observations[k]];
-      const ControlPoint& p = problem.control_points[o.control_point];
+      const Target& p = problem.targets[o.target];
       const Eigen::Vector3d target_in_ecef = geolocator.LocateInEcef(o.sighting);
       const geo::Geodetic target = geo::GeodeticFromEcef(target_in_ecef);
       const Eigen::Vector3d d(
@@ -37,7 +37,7 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
           (target.lat_rad - p.position.lat_rad) * geo::kDegPerRad, target.height_m - p.position.height_m);
       s.sum += d;
       s.sum_sq += d.cwiseAbs2();
-      const Eigen::Vector3d enu = frames[o.control_point].EnuFromEcef(target_in_ecef);
+      const Eigen::Vector3d enu = frames[o.target].EnuFromEcef(target_in_ecef);
       s.enu_sum += enu;
       s.enu_sum_sq += enu.squaredNorm();
     }

@@ -75,7 +75,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   Eigen::MatrixXd x(3 * n, kP);
   Eigen::VectorXd y(3 * n);
   std::vector<geo::EnuFrame> frames;
-  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+  for (const Target& p : problem.targets) frames.emplace_back(p.position);
   const geo::SensorModel model = HeldModel(held);
   internal::ForEachChunk(n, options.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -83,7 +83,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
       const Eigen::Vector3d platform =
           geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
       const LinearBlock block =
-          PaperLinearBlockOf(o.sighting, platform, frames[o.control_point].origin_in_ecef_m(), model);
+          PaperLinearBlockOf(o.sighting, platform, frames[o.target].origin_in_ecef_m(), model);
       x.middleRows<3>(3 * i) = block.x;
       y.segment<3>(3 * i) = block.y;
     }
@@ -116,7 +116,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   // A_p = sum over p's sightings of X_i^T N_i (N_i: its ENU to NED).
   if (covariances.empty()) return summary;  // the estimate only
   const Matrix5d g = v * inverse_singular.cwiseAbs2().asDiagonal() * v.transpose();
-  const std::size_t points = problem.control_points.size();
+  const std::size_t points = problem.targets.size();
   std::vector<Matrix5d> partial(internal::NumChunks(n), Matrix5d::Zero());
   std::vector<Eigen::Matrix<double, kP, 3>> partial_survey(internal::NumChunks(n) * points,
                                                            Eigen::Matrix<double, kP, 3>::Zero());
@@ -126,11 +126,11 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
       const Eigen::Matrix3d& cov_enu = covariances[i];
       const Eigen::Matrix3d ned_from_enu =
           geo::EcefFromNed(o.sighting.lat_rad, o.sighting.lon_rad).transpose() *
-          frames[o.control_point].ecef_from_enu();
+          frames[o.target].ecef_from_enu();
       const Eigen::Matrix<double, 3, kP> xi = x.middleRows<3>(3 * i);
       partial[c].noalias() += xi.transpose() * (ned_from_enu * cov_enu * ned_from_enu.transpose()) * xi;
-      if (problem.control_points[o.control_point].sigma_m > 0) {
-        partial_survey[c * points + o.control_point].noalias() += xi.transpose() * ned_from_enu;
+      if (problem.targets[o.target].sigma_m > 0) {
+        partial_survey[c * points + o.target].noalias() += xi.transpose() * ned_from_enu;
       }
     }
   });
@@ -139,7 +139,7 @@ LinearSummary EstimateLinear(const CalibrationProblem& problem,
   for (std::size_t p = 0; p < points; ++p) {
     Eigen::Matrix<double, kP, 3> a = Eigen::Matrix<double, kP, 3>::Zero();
     for (std::size_t c = 0; c < internal::NumChunks(n); ++c) a += partial_survey[c * points + p];
-    const double sigma = problem.control_points[p].sigma_m;
+    const double sigma = problem.targets[p].sigma_m;
     meat.noalias() += sigma * sigma * a * a.transpose();
   }
   summary.covariance_rad2 = g * meat * g;

@@ -56,7 +56,7 @@ std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<s
 
 CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
   CalibrationProblem sub;
-  sub.control_points = problem.control_points;
+  sub.targets = problem.targets;
   sub.has_motion = problem.has_motion;
   sub.observations.reserve(set.size());
   for (const std::size_t i : set) sub.observations.push_back(problem.observations[i]);
@@ -66,9 +66,9 @@ CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<s
 // Leaves the tie targets marked left out of `set`: their sightings go.
 void RemoveLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
                    std::vector<std::size_t>& set) {
-  std::vector<char> left_out(problem.control_points.size(), 0);
+  std::vector<char> left_out(problem.targets.size(), 0);
   for (const TiePlacement& t : ties) left_out[t.target] = t.left_out.empty() ? 0 : 1;
-  std::erase_if(set, [&](std::size_t i) { return left_out[problem.observations[i].control_point] != 0; });
+  std::erase_if(set, [&](std::size_t i) { return left_out[problem.observations[i].target] != 0; });
 }
 
 // One warning per tie target left out, the first `named` of them; then one
@@ -79,7 +79,7 @@ void WarnLeftOut(const CalibrationProblem& problem, const std::vector<TiePlaceme
   for (const TiePlacement& t : ties) {
     if (t.left_out.empty()) continue;
     if (++count <= named) {
-      warnings.push_back("tie target " + problem.control_points[t.target].id + " is left out: " + t.left_out);
+      warnings.push_back("tie target " + problem.targets[t.target].id + " is left out: " + t.left_out);
     }
   }
   if (count > named) {
@@ -154,15 +154,15 @@ EstimateReport ReportOf(const CalibrationProblem& problem, const ValidationSets&
 // marked left out instead.
 void CollectTieTargets(const CalibrationProblem& problem, const CalibrationProblem& solve,
                        const NonlinearSummary& nonlinear, CalibrationResult& result) {
-  std::vector<int> placement_of(solve.control_points.size(), -1);
+  std::vector<int> placement_of(solve.targets.size(), -1);
   for (std::size_t t = 0; t < result.tie_placements.size(); ++t) {
     placement_of[result.tie_placements[t].target] = static_cast<int>(t);
   }
-  std::vector<std::size_t> outliers(solve.control_points.size(), 0);
-  for (const Outlier& o : nonlinear.outliers) ++outliers[problem.observations[o.observation].control_point];
+  std::vector<std::size_t> outliers(solve.targets.size(), 0);
+  for (const Outlier& o : nonlinear.outliers) ++outliers[problem.observations[o.observation].target];
   for (const AdjustedTarget& a : nonlinear.adjusted_targets) {
-    const ControlPoint& p = solve.control_points[a.target];
-    if (!p.tie) continue;
+    const Target& p = solve.targets[a.target];
+    if (!p.is_tie()) continue;
     TiePlacement& placement = result.tie_placements[placement_of[a.target]];
     if (outliers[a.target] >= placement.sightings) {
       placement.left_out = "every one of its " + std::to_string(placement.sightings) +
@@ -285,14 +285,14 @@ void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const 
 std::vector<std::size_t> ControlPointSightings(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
   std::vector<std::size_t> control;
   for (const std::size_t i : set) {
-    if (!problem.control_points[problem.observations[i].control_point].tie) control.push_back(i);
+    if (!problem.targets[problem.observations[i].target].is_tie()) control.push_back(i);
   }
   return control;
 }
 
 std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, const CalibrationResult& result) {
   std::vector<geo::Geodetic> at;
-  for (const ControlPoint& p : problem.control_points) at.push_back(p.position);
+  for (const Target& p : problem.targets) at.push_back(p.position);
   for (const TiePlacement& t : result.tie_placements) at[t.target] = t.position;
   for (const TieTarget& t : result.tie_targets) at[t.target] = t.position;
   return at;
@@ -301,8 +301,8 @@ std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, co
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options) {
   CalibrationResult result;
   SplitRoutes(problem, options, result);
-  const bool has_ties = std::any_of(problem.control_points.begin(), problem.control_points.end(),
-                                    [](const ControlPoint& p) { return p.tie; });
+  const bool has_ties = std::any_of(problem.targets.begin(), problem.targets.end(),
+                                    [](const Target& p) { return p.is_tie(); });
   if (has_ties && options.method == Method::kLinear) {
     throw InputError("tie targets are solved for in the bundle: they need the nonlinear method (both or nonlinear)");
   }
@@ -330,7 +330,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
       solve_problem = &problem;
     } else {
       solve_storage = Subset(problem, result.solve_set);
-      for (const TiePlacement& t : result.tie_placements) solve_storage.control_points[t.target].position = t.position;
+      for (const TiePlacement& t : result.tie_placements) solve_storage.targets[t.target].position = t.position;
       solve_problem = &solve_storage;
     }
     covariances = SightingCovariances(*solve_problem, options.noise, noise_at, threads);
@@ -377,7 +377,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     RemoveLeftOut(problem, result.tie_placements, result.holdout_set);
     if (result.solve_set.empty()) {
       throw CalibrationError("no sighting is left to solve from: every tie target is left out (" +
-                             problem.control_points[result.tie_placements.front().target].id + ": " +
+                             problem.targets[result.tie_placements.front().target].id + ": " +
                              result.tie_placements.front().left_out + ")");
     }
     RefuseUndeterminedGeometry(problem, options, result);

@@ -54,9 +54,9 @@ std::string Describe(const char* format, double a, double b = 0) {
 std::vector<TiePlacement> PlaceTieTargets(const CalibrationProblem& problem, const std::vector<std::size_t>& set,
                                           const geo::SensorVector& seed, const TieTargetOptions& options) {
   std::vector<TiePlacement> placements;
-  std::vector<int> placement_of(problem.control_points.size(), -1);
-  for (std::size_t p = 0; p < problem.control_points.size(); ++p) {
-    if (!problem.control_points[p].tie) continue;
+  std::vector<int> placement_of(problem.targets.size(), -1);
+  for (std::size_t p = 0; p < problem.targets.size(); ++p) {
+    if (!problem.targets[p].is_tie()) continue;
     placement_of[p] = static_cast<int>(placements.size());
     placements.emplace_back().target = static_cast<int>(p);
   }
@@ -67,7 +67,7 @@ std::vector<TiePlacement> PlaceTieTargets(const CalibrationProblem& problem, con
   std::vector<std::vector<std::size_t>> sightings(placements.size());
   for (const std::size_t i : set) {
     const Observation& o = problem.observations[i];
-    const int t = placement_of[o.control_point];
+    const int t = placement_of[o.target];
     if (t < 0) continue;
     sum[t] += geolocator.LocateInEcef(o.sighting);
     sightings[t].push_back(i);

@@ -34,12 +34,12 @@ std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& probl
                                                  const SightingNoise& noise,
                                                  const geo::SensorVector& at, int threads) {
   std::vector<geo::EnuFrame> frames;
-  for (const ControlPoint& p : problem.control_points) frames.emplace_back(p.position);
+  for (const Target& p : problem.targets) frames.emplace_back(p.position);
   std::vector<Eigen::Matrix3d> covariances(problem.observations.size());
   internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
-      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.control_point], at, noise);
+      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.target], at, noise);
     }
   });
   return covariances;

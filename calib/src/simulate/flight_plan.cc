@@ -73,7 +73,7 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   PlanSummary plan;
   plan.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
   CalibrationProblem solve;
-  solve.control_points = flight.problem.control_points;
+  solve.targets = flight.problem.targets;
   solve.has_motion = flight.problem.has_motion;
   for (const std::size_t i : ObservationsFor(flight, false)) {
     solve.observations.push_back(flight.problem.observations[i]);

@@ -165,7 +165,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
   CalibrationProblem& p = flight.problem;
   p.has_motion = true;
   for (const geo::ScenarioPoint& cp : scenario.control_points) {
-    p.control_points.push_back({cp.id, cp.position, cp.sigma_m, cp.tie});
+    p.targets.push_back({cp.id, cp.position, cp.sigma_m, cp.tie ? TargetKind::kTie : TargetKind::kControlPoint});
   }
   std::mt19937_64 rng(seed);
   // The latency is physical: the POS record logged at a sighting holds the
@@ -180,8 +180,8 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
   double time_s = 0;
   for (const geo::Segment& seg : scenario.segments) {
     int target = 0;
-    while (p.control_points[target].id != seg.target) ++target;
-    const Eigen::Vector3d target_in_ecef = geo::EcefFromGeodetic(p.control_points[target].position);
+    while (p.targets[target].id != seg.target) ++target;
+    const Eigen::Vector3d target_in_ecef = geo::EcefFromGeodetic(p.targets[target].position);
     const double speed = seg.speed_mps > 0 ? seg.speed_mps : scenario.speed_mps;
     geo::AttitudeModel attitude = seg.attitude;
     if (seg.kind == geo::Segment::Kind::kOrbit && !seg.roll_given) {
@@ -249,7 +249,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
         o.sighting.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
         o.sighting.gimbal_pitch_rad = reading.gimbal_pitch_rad;
         o.sighting.range_m = reading.range_m;
-        o.control_point = target;
+        o.target = target;
         o.route = seg.route;
         o.time_s = t;
         o.line = p.observations.size() + 2;
@@ -282,9 +282,9 @@ NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenar
   // The surveys: the sightings are of the true points, the file holds
   // where the survey put them.
   std::normal_distribution<double> normal(0.0, 1.0);
-  for (ControlPoint& p : noisy.problem.control_points) {
+  for (Target& p : noisy.problem.targets) {
     Eigen::Vector3d error = Eigen::Vector3d::Zero();
-    if (p.sigma_m > 0 && !p.tie) {
+    if (p.sigma_m > 0 && !p.is_tie()) {
       for (int k = 0; k < 3; ++k) error[k] = p.sigma_m * normal(rng);
       p.position = geo::GeodeticFromEcef(geo::EnuFrame(p.position).EcefFromEnu(error));
     }

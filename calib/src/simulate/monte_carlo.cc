@@ -31,7 +31,7 @@ struct TrialResult {
 CalibrationProblem Select(const CalibrationProblem& p, const std::vector<std::size_t>& indices,
                           std::size_t first_n) {
   CalibrationProblem out;
-  out.control_points = p.control_points;
+  out.targets = p.targets;
   out.has_motion = p.has_motion;
   for (std::size_t k = 0; k < first_n && k < indices.size(); ++k) {
     out.observations.push_back(p.observations[indices[k]]);
@@ -63,9 +63,9 @@ TrialResult RunTrial(const Study& study, int trial) {
   // targets (their positions are not known to the calibration).
   CalibrationProblem control_only;
   if (study.has_ties) {
-    control_only.control_points = solve.control_points;
+    control_only.targets = solve.targets;
     for (const Observation& o : solve.observations) {
-      if (!solve.control_points[o.control_point].tie) control_only.observations.push_back(o);
+      if (!solve.targets[o.target].is_tie()) control_only.observations.push_back(o);
     }
   }
   const LinearSummary linear =
@@ -82,12 +82,12 @@ TrialResult RunTrial(const Study& study, int trial) {
     // the ones left out leave the solve.
     std::vector<std::size_t> all(solve.observations.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    std::vector<char> left_out(solve.control_points.size(), 0);
+    std::vector<char> left_out(solve.targets.size(), 0);
     for (const TiePlacement& t : PlaceTieTargets(solve, all, seed)) {
-      solve.control_points[t.target].position = t.position;
+      solve.targets[t.target].position = t.position;
       left_out[t.target] = t.left_out.empty() ? 0 : 1;
     }
-    std::erase_if(solve.observations, [&](const Observation& o) { return left_out[o.control_point] != 0; });
+    std::erase_if(solve.observations, [&](const Observation& o) { return left_out[o.target] != 0; });
   }
   const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(
       solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
@@ -159,8 +159,8 @@ void Accumulate(const ValidationStatistics& x, double w, ValidationStatistics& s
 MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloOptions& options) {
   const SimulatedFlight flight = FlyScenario(scenario, options.seed);
   const ParameterLayout& layout = options.sensor.free;
-  const bool has_ties = std::any_of(flight.problem.control_points.begin(), flight.problem.control_points.end(),
-                                    [](const ControlPoint& p) { return p.tie; });
+  const bool has_ties = std::any_of(flight.problem.targets.begin(), flight.problem.targets.end(),
+                                    [](const Target& p) { return p.is_tie(); });
   Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(), has_ties,
               ObservationsFor(flight, false), ObservationsFor(flight, true), {}, options.seed};
   MonteCarloSummary summary;

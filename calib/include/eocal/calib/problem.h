@@ -12,32 +12,40 @@
 
 namespace eocal::calib {
 
-/// A surveyed ground control point, or a tie target.
-struct ControlPoint {
-  std::string id;
-  geo::Geodetic position;  ///< WGS-84, radians and metres
-  double sigma_m = 0;      ///< 1-sigma survey uncertainty per axis (m); 0 = exact
+/// What a target is to the calibration.
+enum class TargetKind {
+  /// A surveyed ground control point: fixed where its survey puts it, or,
+  /// with a survey sigma, a parameter of the bundle with that prior.
+  kControlPoint,
   /// A tie target: an unsurveyed feature whose position is estimated with
   /// the calibration from its sightings alone. Its `position` and `sigma_m`
   /// are not used as data: Calibrate places it from its sightings
-  /// (tie_targets.h), and the bundle solves for it with no prior.
-  bool tie = false;
+  /// (pipeline/tie_targets.h), and the bundle solves for it with no prior.
+  kTie,
 };
 
-/// One laser-ranged sighting of a control point.
+/// A point the sightings are of: a control point or a tie target.
+struct Target {
+  std::string id;
+  geo::Geodetic position;  ///< WGS-84, radians and metres
+  double sigma_m = 0;      ///< 1-sigma survey uncertainty per axis (m); 0 = exact
+  TargetKind kind = TargetKind::kControlPoint;
+  bool is_tie() const { return kind == TargetKind::kTie; }
+};
+
+/// One sighting of a target.
 struct Observation {
   geo::Sighting sighting;
-  int control_point = -1;  ///< index into CalibrationProblem::control_points
+  int target = -1;         ///< index into CalibrationProblem::targets
   std::size_t line = 0;    ///< line in the measurements file, for messages (0 = unknown)
   std::string route;       ///< flight-line label (may be empty)
   double time_s = 0;       ///< time of the sighting, for ordering (0 = unknown)
 };
 
 /// The sightings and the points they sight. Every observation's
-/// control_point indexes control_points (the control points and the tie
-/// targets alike).
+/// target indexes targets (the control points and the tie targets alike).
 struct CalibrationProblem {
-  std::vector<ControlPoint> control_points;
+  std::vector<Target> targets;
   std::vector<Observation> observations;
   /// Every sighting carries the platform's velocity and attitude rates (the
   /// measurements file has their columns): what time_offset_s needs.

@@ -111,7 +111,7 @@ struct WhitenedSightings {
   /// is adjusted by the bundle (a block of its east-north-up offset with a
   /// Gaussian prior of this sigma, shared by all its sightings); 0 is fixed.
   std::vector<double> target_sigma_m;
-  /// Per target: a tie target (ControlPoint::tie), adjusted with no prior:
+  /// Per target: a tie target (Target::tie), adjusted with no prior:
   /// its position comes from its sightings alone.
   std::vector<char> target_is_tie;
   bool has_motion = false;

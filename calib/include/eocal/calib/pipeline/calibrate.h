@@ -62,7 +62,7 @@ struct CalibrateOptions {
   /// prior_share) exceeds this gets a warning: its std is the prior's, not
   /// the flight's.
   double prior_share_warning = 0.5;
-  /// Which tie targets (ControlPoint::tie) are worth their parameters.
+  /// Which tie targets (Target::tie) are worth their parameters.
   TieTargetOptions tie_targets;
   LinearOptions linear;
   /// nonlinear.num_threads is also the thread count of every other pass

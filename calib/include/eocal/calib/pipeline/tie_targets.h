@@ -56,7 +56,7 @@ struct TieTarget {
   std::size_t outliers = 0;    ///< of them, set aside by the robust solve
 };
 
-/// Places every tie target of `problem` (ControlPoint::tie) from its
+/// Places every tie target of `problem` (Target::tie) from its
 /// sightings among `set` (indices into problem.observations), geo-located
 /// with the sensor terms `seed`; in target order. One with fewer than
 /// options.min_sightings, or whose lines of sight all lie within
