@@ -69,7 +69,7 @@ struct Outlier {
 /// shift from the survey and how well the flight and the survey together
 /// place it.
 struct AdjustedTarget {
-  int target = 0;  ///< index into CalibrationProblem::control_points
+  int target = 0;  ///< index into CalibrationProblem::targets
   Eigen::Vector3d shift_enu_m = Eigen::Vector3d::Zero();  ///< east, north, up of the surveyed position (m)
   /// Covariance of the shift (m^2), marginal over the sensor terms; zero
   /// when no covariance was computed.

@@ -33,7 +33,7 @@ struct TieTargetOptions {
 
 /// Where a tie target starts, and whether it is used.
 struct TiePlacement {
-  int target = -1;            ///< index into CalibrationProblem::control_points
+  int target = -1;            ///< index into CalibrationProblem::targets
   geo::Geodetic position;     ///< the mean of its sightings geo-located with the seed
   std::size_t sightings = 0;  ///< in the solve set
   /// The largest angle found between two of its lines of sight (deg): exact
@@ -47,7 +47,7 @@ struct TiePlacement {
 
 /// A tie target as the bundle solved it.
 struct TieTarget {
-  int target = -1;             ///< index into CalibrationProblem::control_points
+  int target = -1;             ///< index into CalibrationProblem::targets
   geo::Geodetic position;      ///< WGS-84, radians and metres
   /// Covariance of the position (m^2, east-north-up at it), marginal over the
   /// sensor terms: the sightings' noise and the calibration's uncertainty.
