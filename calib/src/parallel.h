@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
+#include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -28,6 +31,35 @@ void ForEachChunk(std::size_t n, int threads, const F& f) {
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t c = next++; c < chunks; c = next++) f(c * kChunkSize, std::min(n, (c + 1) * kChunkSize), c);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+}
+
+/// For every chunk of [0, n) on up to `threads` threads: p = compute(begin,
+/// end, chunk), then merge(p) in chunk order, one at a time. A partial
+/// result lives only until it is merged, so memory holds about one per
+/// thread, not one per chunk, and the merged result is the same for any
+/// thread count. compute and merge must not throw.
+template <typename Compute, typename Merge>
+void ForEachChunkInOrder(std::size_t n, int threads, const Compute& compute, const Merge& merge) {
+  const std::size_t chunks = NumChunks(n);
+  const int workers = static_cast<int>(std::min<std::size_t>(std::max(threads, 1), chunks));
+  std::atomic<std::size_t> next{0};
+  std::size_t merged = 0;
+  std::mutex mutex;
+  std::condition_variable turn;
+  auto work = [&] {
+    for (std::size_t c = next++; c < chunks; c = next++) {
+      auto partial = compute(c * kChunkSize, std::min(n, (c + 1) * kChunkSize), c);
+      std::unique_lock<std::mutex> lock(mutex);
+      turn.wait(lock, [&] { return merged == c; });
+      merge(std::move(partial));
+      ++merged;
+      turn.notify_all();
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < workers; ++t) pool.emplace_back(work);

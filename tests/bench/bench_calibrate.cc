@@ -113,33 +113,30 @@ BENCHMARK(BM_PlanPaperFlight)->Unit(benchmark::kMillisecond);
 // One residual and its Jacobian: what the solve pays per sighting and step.
 #include <memory>
 
-#include "eocal/calib/residuals/sighting_residual.h"
+#include "eocal/calib/residuals/observation_cost.h"
 
 namespace {
 
 void BM_SightingResidualWithJacobian(benchmark::State& state) {
   const eocal::calib::CalibrationProblem problem = PaperLikeProblem(1024);
-  const eocal::geo::EnuFrame frame(problem.targets[0].position);
-  const eocal::calib::TargetFrame target{frame.ecef_from_enu().transpose(), frame.origin_in_ecef_m()};
+  // The costs as a solve stores them (one store of one kind and size).
+  const std::vector<Eigen::Matrix3d> identity(problem.observations.size(), Eigen::Matrix3d::Identity());
+  const auto prepared = eocal::calib::PrepareObservations(problem, identity);
   std::vector<eocal::geo::Term> free;
   for (int k = 0; k < state.range(0); ++k) free.push_back(eocal::geo::kTerms[k].term);
   const eocal::calib::SensorBlock sensor(eocal::calib::ParameterLayout(free), eocal::geo::SensorVector::Zero());
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  for (const eocal::calib::Observation& o : problem.observations) {
-    const eocal::geo::Sighting& s = o.sighting;
-    const Eigen::Vector3d p = eocal::geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-    costs.emplace_back(eocal::calib::MakeSightingCost(eocal::geo::GeometryOf(s, p), target,
-                                                      Eigen::Matrix3d::Identity(), sensor, false));
-  }
+  const std::unique_ptr<eocal::calib::ObservationCosts> costs = eocal::calib::MakeObservationCosts(
+      eocal::calib::ObservationKind::kRangedSighting, false, problem.observations.size(), prepared.get(), &sensor);
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) costs->Add(i, nullptr);
   const Eigen::VectorXd at = Eigen::VectorXd::Constant(state.range(0), 1e-3);
   const double* parameters[] = {at.data()};
   std::vector<double> j(3 * state.range(0));
   double* jacobians[] = {j.data()};
   double r[3];
   for (auto _ : state) {
-    for (const auto& c : costs) benchmark::DoNotOptimize(c->Evaluate(parameters, r, jacobians));
+    for (std::size_t i = 0; i < costs->size(); ++i) benchmark::DoNotOptimize((*costs)[i].Evaluate(parameters, r, jacobians));
   }
-  state.SetItemsProcessed(state.iterations() * costs.size());
+  state.SetItemsProcessed(state.iterations() * costs->size());
 }
 BENCHMARK(BM_SightingResidualWithJacobian)->Arg(5)->Arg(eocal::geo::kNumTerms);
 

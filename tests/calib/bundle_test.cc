@@ -38,7 +38,7 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
 
   // The same residuals, loss and prior in a problem of the test's own, at
   // the solution, through ceres::Covariance (dense SVD of the Jacobian).
-  const TargetFrame target{frame_.ecef_from_enu().transpose(), frame_.origin_in_ecef_m()};
+  const std::shared_ptr<const PreparedObservations> prepared = PrepareObservations(problem, covariances);
   const SensorBlock sensor(config.free, config.values);
   Eigen::VectorXd at = config.free.Gather(summary.values);
   ceres::Problem::Options problem_options;
@@ -46,13 +46,7 @@ TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
   ceres::Problem with_loss(problem_options);
   ceres::HuberLoss huber(options.loss_scale);
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-    const geo::Sighting& s = problem.observations[i].sighting;
-    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariances[i]).matrixL();
-    const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
-    const Eigen::Vector3d p = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
-    with_loss.AddResidualBlock(
-        MakeSightingCost(geo::GeometryOf(s, p), target, w, sensor, false), &huber,
-        at.data());
+    with_loss.AddResidualBlock(MakeObservationCost(*prepared, i, sensor, false), &huber, at.data());
   }
   const Eigen::VectorXd prior_sigma = options.default_prior_sizes * config.free.TypicalSizes();
   with_loss.AddResidualBlock(new ceres::NormalPrior(prior_sigma.cwiseInverse().asDiagonal(),
@@ -102,11 +96,7 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   ASSERT_EQ(summary.adjusted_targets.size(), 2u);
 
   const SensorBlock sensor(config.free, config.values);
-  std::vector<TargetFrame> targets;
-  for (const Target& p : problem.targets) {
-    const geo::EnuFrame f(p.position);
-    targets.push_back({f.ecef_from_enu().transpose(), f.origin_in_ecef_m()});
-  }
+  const std::shared_ptr<const PreparedObservations> prepared = PrepareObservations(problem, covariances);
   Eigen::VectorXd at = config.free.Gather(truth_);
   std::vector<Eigen::Vector3d> offsets(2, Eigen::Vector3d::Zero());
   ceres::Problem::Options problem_options;
@@ -115,11 +105,8 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   ceres::HuberLoss huber(options.loss_scale);
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
     const Observation& o = problem.observations[i];
-    const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(covariances[i]).matrixL();
-    const Eigen::Matrix3d w = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
-    const Eigen::Vector3d p = geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
-    dense.AddResidualBlock(MakeSightingCost(geo::GeometryOf(o.sighting, p), targets[o.target], w, sensor, true),
-                           &huber, at.data(), offsets[o.target].data());
+    dense.AddResidualBlock(MakeObservationCost(*prepared, i, sensor, true), &huber, at.data(),
+                           offsets[o.target].data());
   }
   for (int k = 0; k < (b_is_tie ? 1 : 2); ++k) {
     dense.AddResidualBlock(new ceres::NormalPrior(Eigen::Matrix3d::Identity() / problem.targets[k].sigma_m,

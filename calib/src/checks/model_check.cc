@@ -50,11 +50,11 @@ ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen
                       const geo::SensorVector& values, const ParameterLayout& estimated,
                       const std::vector<bool>& use, double variance_factor, const ModelCheckOptions& options,
                       const std::vector<double>& target_offsets) {
-  return CheckModel(WhitenSightings(problem, covariances, options.num_threads), values, estimated, use,
+  return CheckModel(PrepareObservations(problem, covariances, options.num_threads), values, estimated, use,
                     variance_factor, options, target_offsets);
 }
 
-ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
+ModelCheck CheckModel(const std::shared_ptr<const PreparedObservations>& sightings, const geo::SensorVector& values,
                       const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
                       const ModelCheckOptions& options, const std::vector<double>& target_offsets) {
   ModelCheck check;

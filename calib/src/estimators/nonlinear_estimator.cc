@@ -80,10 +80,10 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options) {
-  return EstimateNonlinear(WhitenSightings(problem, covariances, options.num_threads), config, seed, options);
+  return EstimateNonlinear(PrepareObservations(problem, covariances, options.num_threads), config, seed, options);
 }
 
-NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings>& sightings,
+NonlinearSummary EstimateNonlinear(const std::shared_ptr<const PreparedObservations>& sightings,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options) {
   BundleOptions bundle_options;
@@ -187,8 +187,8 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings
   std::size_t tie_parameters = 0;
   for (std::size_t a = 0; a < summary.adjusted_targets.size(); ++a) {
     const int target = summary.adjusted_targets[a].target;
-    if (sightings->target_is_tie[target]) {
-      tie_parameters += kept_of[target] > 0 ? 3 : 0;
+    if (sightings->target_block[target] == TargetBlockKind::kTie) {
+      tie_parameters += kept_of[target] > 0 ? Bundle::DegreesOfFreedomTaken(TargetBlockKind::kTie) : 0;
       continue;
     }
     const double sigma = sightings->target_sigma_m[target];

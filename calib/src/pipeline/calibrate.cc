@@ -228,7 +228,7 @@ void CrossCheck(const CalibrationResult& result, const CalibrateOptions& options
 // The model check of the chosen estimate, and, when the robust solve set
 // aside too many sightings, the same on all of them with the plain loss;
 // a warning for each term the data call for, and for the model failure.
-void CheckTheModel(const std::shared_ptr<const WhitenedSightings>& solve, const geo::SensorVector& seed,
+void CheckTheModel(const std::shared_ptr<const PreparedObservations>& solve, const geo::SensorVector& seed,
                    const CalibrateOptions& options, CalibrationResult& result) {
   const NonlinearSummary& nonlinear = *result.nonlinear_summary;
   const EstimateReport& chosen = result.chosen();
@@ -385,8 +385,8 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   }
   const CalibrationProblem& solve = *solve_problem;
   // Shared by the nonlinear solve and the model check's bundles.
-  const std::shared_ptr<const WhitenedSightings> whitened =
-      WhitenSightings(solve, covariances, options.nonlinear.num_threads);
+  const std::shared_ptr<const PreparedObservations> whitened =
+      PrepareObservations(solve, covariances, options.nonlinear.num_threads);
 
   auto linear_report = [&] {
     return ReportOf(problem, validation, WithPaperAngles(config.values, result.linear_summary.angles_rad),

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "eocal/calib/residuals/observation_kind.h"
 #include "eocal/geo/sighting.h"
 #include "eocal/geo/wgs84.h"
 
@@ -33,9 +34,10 @@ struct Target {
   bool is_tie() const { return kind == TargetKind::kTie; }
 };
 
-/// One sighting of a target.
+/// One observation of a target.
 struct Observation {
-  geo::Sighting sighting;
+  geo::Sighting sighting;  ///< the pose, the encoders and (ranged) the laser's range
+  ObservationKind kind = ObservationKind::kRangedSighting;
   int target = -1;         ///< index into CalibrationProblem::targets
   std::size_t line = 0;    ///< line in the measurements file, for messages (0 = unknown)
   std::string route;       ///< flight-line label (may be empty)

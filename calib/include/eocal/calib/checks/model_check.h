@@ -90,8 +90,8 @@ ModelCheck CheckModel(const CalibrationProblem& problem, const std::vector<Eigen
                       const geo::SensorVector& values, const ParameterLayout& estimated,
                       const std::vector<bool>& use, double variance_factor,
                       const ModelCheckOptions& options = {}, const std::vector<double>& target_offsets = {});
-/// As above, on sightings already whitened (WhitenSightings) for a solve.
-ModelCheck CheckModel(const std::shared_ptr<const WhitenedSightings>& sightings, const geo::SensorVector& values,
+/// As above, on observations already prepared (PrepareObservations) for a solve.
+ModelCheck CheckModel(const std::shared_ptr<const PreparedObservations>& sightings, const geo::SensorVector& values,
                       const ParameterLayout& estimated, const std::vector<bool>& use, double variance_factor,
                       const ModelCheckOptions& options = {}, const std::vector<double>& target_offsets = {});
 

@@ -132,9 +132,9 @@ NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options = {});
-/// As above, on sightings already whitened (WhitenSightings): a solve, its
+/// As above, on observations already prepared (PrepareObservations): a solve, its
 /// model check and another solve over the same sightings share them.
-NonlinearSummary EstimateNonlinear(const std::shared_ptr<const WhitenedSightings>& sightings,
+NonlinearSummary EstimateNonlinear(const std::shared_ptr<const PreparedObservations>& sightings,
                                    const SensorConfig& config, const geo::SensorVector& seed,
                                    const NonlinearOptions& options = {});
 

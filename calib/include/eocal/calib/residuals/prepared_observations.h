@@ -1,0 +1,51 @@
+// What every bundle over the same observations shares, computed once.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "eocal/calib/blocks/target_block.h"
+#include "eocal/calib/problem.h"
+#include "eocal/calib/residuals/observation_kind.h"
+#include "eocal/geo/model.h"
+
+namespace eocal::calib {
+
+/// The observations of a problem, ready for the residuals: each one's kind,
+/// its geometry (geo::GeometryOf), the square-root information W of its
+/// error's covariance S (W = L^-1 with L L^T = S, lower triangular, so that
+/// W^T W = S^-1; the top-left rows x rows of a 3 x 3, the rest zero) and its
+/// target; the targets' frames and how each enters the bundle. A solve, its
+/// model check and an evaluation at another estimate then cost no second
+/// pass over the observations' trigonometry.
+struct PreparedObservations {
+  std::vector<ObservationKind> kind;
+  std::vector<geo::SightingGeometry<double>> geometry;
+  std::vector<Eigen::Matrix3d> sqrt_information;
+  std::vector<int> target;
+  std::vector<TargetFrame> frames;
+  /// Per target: how it enters the bundle, and its survey's 1-sigma per
+  /// axis (m) for a kSurveyed one (0 otherwise).
+  std::vector<TargetBlockKind> target_block;
+  std::vector<double> target_sigma_m;
+  bool has_motion = false;
+  /// Why they cannot be whitened (a singular covariance, naming the
+  /// observation's line); empty when they can.
+  std::string failure;
+  std::size_t size() const { return target.size(); }
+};
+
+/// Rows of each kind's error (residuals/observation_kinds.h).
+int RowsOf(ObservationKind kind);
+
+/// Prepares the observations of `problem` with their error covariances
+/// (ObservationCovariances: the top-left rows x rows of each 3 x 3), over
+/// `threads` threads.
+std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
+                                                                const std::vector<Eigen::Matrix3d>& covariances,
+                                                                int threads = 1);
+
+}  // namespace eocal::calib
