@@ -35,6 +35,7 @@ add_library(eocal_calib
   ${observation_cost_sources}
   src/blocks/bundle.cc
   src/blocks/reduced_system.cc
+  src/blocks/scaled_inverse.cc
   src/blocks/sensor_block.cc
   src/ceres_logging.cc
   src/checks/chi_square.cc

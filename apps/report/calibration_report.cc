@@ -108,8 +108,8 @@ Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::ve
       }
       continue;
     }
-    const std::vector<Eigen::Matrix3d> covariances = calib::SightingCovariances(
-        prefix, options.noise, calib::WithPaperAngles(sensor.values, calib::Vector5d::Zero()));
+    const std::vector<Eigen::Matrix3d> covariances = calib::ObservationCovariances(
+        prefix, options.noise, calib::NoisePropagatedAt(sensor.values));
     const calib::LinearSummary linear =
         calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
     calib::NonlinearOptions nonlinear_options = options.nonlinear;

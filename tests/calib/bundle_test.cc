@@ -29,7 +29,7 @@ class BundleTest : public ::testing::Test {
 TEST_F(BundleTest, CovarianceIsWhatCeresCovarianceComputesForTheSameProblem) {
   const CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 10), truth_, noise_, 3);
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(problem, noise_);
   const SensorConfig config;  // the five angles
   NonlinearOptions options;
   options.outlier_rejection_rounds = 0;
@@ -87,7 +87,7 @@ void BundleTest::ExpectTheSchurPathToAgreeWithADenseReference(bool b_is_tie) {
   }
   // The surveys are off by what the sigmas allow.
   problem.targets[0].position = geo::GeodeticFromEcef(frame_.EcefFromEnu({1.2, -0.9, 0.5}));
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, modern);
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(problem, modern);
   const SensorConfig config;  // the five angles
   NonlinearOptions options;
   options.outlier_rejection_rounds = 0;
@@ -174,7 +174,7 @@ TEST_F(BundleTest, OutlierRoundsOnTheBuiltProblemEqualAFreshSolveOfTheKeptSighti
   for (Observation& o : problem.observations) {
     if (u(rng) < 0.15) o.sighting.range_m -= shortfall(rng);
   }
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(problem, noise_);
   const SensorConfig config;
   const NonlinearSummary rounds = EstimateNonlinear(problem, covariances, config, truth_ * 0.5);
   ASSERT_TRUE(rounds.usable && rounds.covariance_computed);
@@ -206,7 +206,7 @@ TEST_F(BundleTest, InformationAndResidualsDoNotDependOnTheNumberOfThreads) {
   // Several chunks (calib/src/parallel.h), summed in a fixed order: equal to the last bit.
   const CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 2000), truth_, noise_, 7);  // 12000
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(problem, noise_);
   BundleOptions one, two;
   two.num_threads = 2;
   const Bundle a(problem, covariances, SensorConfig{}, one), b(problem, covariances, SensorConfig{}, two);
@@ -224,7 +224,7 @@ TEST_F(BundleTest, InformationAndResidualsDoNotDependOnTheNumberOfThreads) {
 TEST_F(BundleTest, ACovarianceThatCannotBeWhitenedIsAFailureNamingTheLine) {
   CalibrationProblem problem =
       testing::MakeProblem(cp_, testing::WellPosedPoses(frame_, 4), truth_, noise_, 9);
-  std::vector<Eigen::Matrix3d> covariances = SightingCovariances(problem, noise_);
+  std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(problem, noise_);
   covariances[2] = Eigen::Matrix3d::Zero();
   const Bundle bundle(problem, covariances, SensorConfig{});
   EXPECT_NE(bundle.failure().find("line " + std::to_string(problem.observations[2].line)),

@@ -62,7 +62,7 @@ TEST_F(Robust, HuberWeighsASightingBetweenItsScaleAndTheRejectionThresholdByScal
   none.sigma.setZero();
   CalibrationProblem p = testing::MakeProblem(cp_, testing::WellPosedPoses(frame_), truth_, none, 1);
   const std::size_t i = p.observations.size() / 3;
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(p, noise_, truth_);
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(p, noise_, truth_);
   const geo::Sighting& s = p.observations[i].sighting;
   const Eigen::Vector3d platform = frame_.EnuFromEcef(geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m}));
   const Eigen::Vector3d along = -platform.normalized();  // toward the point, the frame's origin

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "eocal/calib/blocks/bundle.h"
+#include "eocal/calib/blocks/scaled_inverse.h"
 #include "eocal/calib/checks/chi_square.h"
 #include "eocal/calib/checks/observability.h"
 
@@ -82,18 +83,7 @@ ModelCheck CheckModel(const std::shared_ptr<const PreparedObservations>& sightin
     for (int b = 0; b < m; ++b) s_ee(a, b) = s(e[a], e[b]);
   }
   // S_EE's pseudo-inverse, scaled so that units do not decide its null space.
-  Eigen::VectorXd d(m);
-  for (int a = 0; a < m; ++a) d[a] = geo::InfoOf(estimated.term(a)).typical;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(d.asDiagonal() * s_ee * d.asDiagonal());
-  Eigen::MatrixXd scaled_inverse = Eigen::MatrixXd::Zero(m, m);
-  const double largest = m ? eigen.eigenvalues().maxCoeff() : 0.0;
-  for (int a = 0; a < m; ++a) {
-    const double lambda = eigen.eigenvalues()[a];
-    if (lambda > 1e-12 * largest && lambda > 0) {
-      scaled_inverse += eigen.eigenvectors().col(a) * eigen.eigenvectors().col(a).transpose() / lambda;
-    }
-  }
-  const Eigen::MatrixXd s_ee_inverse = d.asDiagonal() * scaled_inverse * d.asDiagonal();
+  const Eigen::MatrixXd s_ee_inverse = InvertScaled(s_ee, estimated.TypicalSizes(), 1e-12).inverse;
 
   for (const geo::TermInfo& info : geo::kTerms) {
     if (estimated.Contains(info.term)) continue;

@@ -1,6 +1,7 @@
 #include "eocal/calib/checks/observability.h"
 
-#include <Eigen/Eigenvalues>
+#include "eocal/calib/blocks/scaled_inverse.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -88,23 +89,16 @@ Observability AnalyseObservability(const Eigen::MatrixXd& information,
   o.layout = layout;
   const int n = layout.size();
   const Eigen::VectorXd d = layout.TypicalSizes();
-  const Eigen::MatrixXd scaled = d.asDiagonal() * information * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  o.eigenvalues = eigen.eigenvalues().cwiseMax(0.0);
-  o.eigenvectors = eigen.eigenvectors();
+  // Pseudo-inverse: directions with no information carry no variance here;
+  // they are reported as weak directions instead.
+  const ScaledInverse inverse = InvertScaled(information, d, 1e-12);
+  o.eigenvalues = inverse.eigenvalues.cwiseMax(0.0);
+  o.eigenvectors = inverse.eigenvectors;
   const double largest = n ? o.eigenvalues[n - 1] : 0.0;
   o.condition_number = n && o.eigenvalues[0] > 0 ? largest / o.eigenvalues[0]
                                                  : std::numeric_limits<double>::infinity();
-  // Pseudo-inverse: directions with no information carry no variance here;
-  // they are reported as weak directions instead.
   const double floor = 1e-12 * largest;
-  Eigen::MatrixXd scaled_covariance = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 0; k < n; ++k) {
-    if (o.eigenvalues[k] > floor) {
-      scaled_covariance += o.eigenvectors.col(k) * o.eigenvectors.col(k).transpose() / o.eigenvalues[k];
-    }
-  }
-  o.covariance = d.asDiagonal() * scaled_covariance * d.asDiagonal();
+  o.covariance = inverse.inverse;
   o.correlation = CorrelationOf(o.covariance);
 
   const double weakest_information = 1.0 / (options.weak_direction_sizes * options.weak_direction_sizes);

@@ -64,7 +64,7 @@ LinearBlock PaperLinearBlock(const geo::Sighting& s, const Eigen::Vector3d& plat
 
 LinearSummary EstimateLinear(const CalibrationProblem& problem, const SightingNoise& noise,
                              const LinearOptions& options, const geo::SensorVector& held) {
-  return EstimateLinear(problem, SightingCovariances(problem, noise, held), options, held);
+  return EstimateLinear(problem, ObservationCovariances(problem, noise, held), options, held);
 }
 
 LinearSummary EstimateLinear(const CalibrationProblem& problem,

@@ -1,6 +1,7 @@
 #include "eocal/calib/estimators/nonlinear_estimator.h"
 
-#include <Eigen/Eigenvalues>
+#include "eocal/calib/blocks/scaled_inverse.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,37 +11,21 @@ namespace eocal::calib {
 Eigen::MatrixXd CovarianceFromInformation(const Eigen::MatrixXd& information,
                                           const ParameterLayout& layout,
                                           double null_space_tolerance, bool* rank_deficient) {
-  const Eigen::VectorXd d = layout.TypicalSizes();
-  const Eigen::MatrixXd scaled = d.asDiagonal() * information * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  const Eigen::VectorXd lambda = eigen.eigenvalues();
-  const double largest = lambda.size() ? lambda.maxCoeff() : 0.0;
-  Eigen::MatrixXd scaled_covariance = Eigen::MatrixXd::Zero(scaled.rows(), scaled.cols());
-  bool deficient = false;
-  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
-    if (lambda[k] > null_space_tolerance * largest && lambda[k] > 0) {
-      scaled_covariance += eigen.eigenvectors().col(k) * eigen.eigenvectors().col(k).transpose() / lambda[k];
-    } else {
-      deficient = true;
-    }
-  }
-  if (rank_deficient != nullptr) *rank_deficient = deficient;
-  Eigen::MatrixXd covariance = d.asDiagonal() * scaled_covariance * d.asDiagonal();
-  return 0.5 * (covariance + covariance.transpose());  // symmetric to the last bit
+  const ScaledInverse inverse = InvertScaled(information, layout.TypicalSizes(), null_space_tolerance);
+  if (rank_deficient != nullptr) *rank_deficient = inverse.deficient;
+  return 0.5 * (inverse.inverse + inverse.inverse.transpose());  // symmetric to the last bit
 }
 
 Eigen::VectorXd PriorShares(const Eigen::MatrixXd& data_information, const Eigen::MatrixXd& covariance,
                             const ParameterLayout& layout, double null_space_tolerance) {
   const int k = layout.size();
   const Eigen::VectorXd d = layout.TypicalSizes();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(d.asDiagonal() * data_information * d.asDiagonal());
-  const double largest = k ? eigen.eigenvalues().maxCoeff() : 0.0;
+  const ScaledInverse data = InvertScaled(data_information, d, null_space_tolerance);
   Eigen::VectorXd null_component = Eigen::VectorXd::Zero(k), data_variance = Eigen::VectorXd::Zero(k);
   for (int j = 0; j < k; ++j) {
-    const double lambda = eigen.eigenvalues()[j];
-    const Eigen::VectorXd v = eigen.eigenvectors().col(j);
-    if (lambda > null_space_tolerance * largest && lambda > 0) {
-      data_variance += (v.cwiseAbs2() / lambda).cwiseProduct(d.cwiseAbs2());
+    const Eigen::VectorXd v = data.eigenvectors.col(j);
+    if (data.Kept(j)) {
+      data_variance += (v.cwiseAbs2() / data.eigenvalues[j]).cwiseProduct(d.cwiseAbs2());
     } else {
       null_component += v.cwiseAbs2();
     }

@@ -310,7 +310,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   const SensorConfig& config = options.sensor;
   const ParameterLayout& free = config.free;
   const int threads = options.nonlinear.num_threads;
-  const geo::SensorVector noise_at = WithPaperAngles(config.values, Vector5d::Zero());
+  const geo::SensorVector noise_at = NoisePropagatedAt(config.values);
 
   // Validation is over the control points' sightings.
   const ValidationSets validation =
@@ -333,7 +333,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
       for (const TiePlacement& t : result.tie_placements) solve_storage.targets[t.target].position = t.position;
       solve_problem = &solve_storage;
     }
-    covariances = SightingCovariances(*solve_problem, options.noise, noise_at, threads);
+    covariances = ObservationCovariances(*solve_problem, options.noise, noise_at, threads);
   };
   if (!has_ties) build_solve_problem();
 
@@ -353,7 +353,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
     std::vector<Eigen::Matrix3d> control_covariances;
     if (has_ties) {
       control_only = Subset(problem, validation.fit);
-      control_covariances = SightingCovariances(control_only, options.noise, noise_at, threads);
+      control_covariances = ObservationCovariances(control_only, options.noise, noise_at, threads);
     }
     result.linear_summary = has_ties ? EstimateLinear(control_only, control_covariances, linear, config.values)
                                      : EstimateLinear(*solve_problem, covariances, linear, config.values);

@@ -7,6 +7,7 @@
 
 #include "eocal/geo/model.h"
 
+#include "eocal/calib/residuals/observation_kinds.h"
 #include "parallel.h"
 #include "residuals/target_jacobian_impl.h"
 
@@ -30,16 +31,23 @@ Eigen::Matrix3d TargetCovarianceInEnu(const geo::Sighting& s, const geo::EnuFram
          extra_sigma_m * extra_sigma_m * Eigen::Matrix3d::Identity();
 }
 
-std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
-                                                 const SightingNoise& noise,
-                                                 const geo::SensorVector& at, int threads) {
+geo::SensorVector NoisePropagatedAt(const geo::SensorVector& values) {
+  geo::SensorVector at = values;
+  for (const geo::Term t : geo::kPaperAngles) geo::At(at, t) = 0;
+  return at;
+}
+
+std::vector<Eigen::Matrix3d> ObservationCovariances(const CalibrationProblem& problem, const SightingNoise& noise,
+                                                    const geo::SensorVector& at, int threads) {
   std::vector<geo::EnuFrame> frames;
   for (const Target& p : problem.targets) frames.emplace_back(p.position);
   std::vector<Eigen::Matrix3d> covariances(problem.observations.size());
   internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
-      covariances[i] = TargetCovarianceInEnu(o.sighting, frames[o.target], at, noise);
+      covariances[i] = VisitKind(o.kind, [&]<class Kind>(Kind) {
+        return Kind::Covariance(o, frames[o.target], at, noise);
+      });
     }
   });
   return covariances;

@@ -81,7 +81,7 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   plan.solve_sightings = solve.observations.size();
   plan.validate_sightings = flight.problem.observations.size() - plan.solve_sightings;
   plan.layout = layout;
-  plan.information = FisherInformation(solve, SightingCovariances(solve, scenario.noise),
+  plan.information = FisherInformation(solve, ObservationCovariances(solve, scenario.noise),
                                        SensorConfig{layout, scenario.truth, {}});
   plan.observability = AnalyseObservability(plan.information, layout, scenario.truth, options);
   plan.predicted_std = plan.observability.covariance.diagonal().cwiseSqrt();

@@ -89,8 +89,8 @@ TrialResult RunTrial(const Study& study, int trial) {
     }
     std::erase_if(solve.observations, [&](const Observation& o) { return left_out[o.target] != 0; });
   }
-  const std::vector<Eigen::Matrix3d> covariances = SightingCovariances(
-      solve, study.scenario.noise, WithPaperAngles(sensor.values, Vector5d::Zero()));
+  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(
+      solve, study.scenario.noise, NoisePropagatedAt(sensor.values));
   NonlinearOptions options;
   options.compute_covariance = false;
   options.loss = Loss::kNone;
@@ -180,7 +180,7 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   SensorConfig at_truth{layout, scenario.truth, {}};
   const Eigen::MatrixXd information = FisherInformation(
       truth_solve,
-      SightingCovariances(truth_solve, scenario.noise, WithPaperAngles(options.sensor.values, Vector5d::Zero())),
+      ObservationCovariances(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values)),
       at_truth);
   summary.crlb_std =
       AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();

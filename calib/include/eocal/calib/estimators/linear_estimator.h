@@ -87,7 +87,7 @@ struct LinearSummary {
 
 /// The paper's estimate from every observation of `problem`, every other
 /// term held at `held`; `covariances` are the observations' target
-/// covariances (SightingCovariances), used only for the precision of the
+/// covariances (ObservationCovariances), used only for the precision of the
 /// estimate (empty: covariance_rad2 stays zero).
 LinearSummary EstimateLinear(const CalibrationProblem& problem,
                              const std::vector<Eigen::Matrix3d>& covariances,

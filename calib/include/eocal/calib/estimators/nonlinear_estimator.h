@@ -127,7 +127,7 @@ struct NonlinearSummary {
 
 /// Solves from `seed` (every term's value; the free ones start there),
 /// whitening each residual by its observation's covariance
-/// (SightingCovariances). `config` names the free terms and the held values.
+/// (ObservationCovariances). `config` names the free terms and the held values.
 NonlinearSummary EstimateNonlinear(const CalibrationProblem& problem,
                                    const std::vector<Eigen::Matrix3d>& covariances,
                                    const SensorConfig& config, const geo::SensorVector& seed,

@@ -33,18 +33,25 @@ geo::MeasurementsJacobian TargetJacobianInEnu(const geo::Sighting& s,
                                                 const geo::EnuFrame& frame,
                                                 const geo::SensorVector& terms);
 
-/// Each observation's target covariance (m^2) in its control point's
-/// east-north-up frame, propagated with the sensor terms `at` (their held
-/// values; the installation angles are milliradians, which change the
-/// propagation by parts in a thousand and a few percent at 3 degrees, so
-/// they are taken as zero and both estimators share it), over `threads` threads.
-/// The input noise alone: a control point's survey error is common to all
-/// its sightings, not independent per sighting, so the bundle adjusts the
-/// point (bundle.h) and the linear estimate adds it to its sandwich per
-/// point (linear_estimator.h), instead of each sighting carrying it.
-std::vector<Eigen::Matrix3d> SightingCovariances(const CalibrationProblem& problem,
-                                                 const SightingNoise& noise,
-                                                 const geo::SensorVector& at = geo::SensorVector::Zero(),
-                                                 int threads = 1);
+/// The terms the input noise is propagated at, from the terms `values` of a
+/// solve: the held values, with the paper's five angles at zero. The angles
+/// are milliradians, which change the propagation by parts in a thousand
+/// (a few percent at 3 degrees), so both estimators, every solve of a
+/// Monte Carlo study and every prefix of a report share one whitening,
+/// computed before any angle is estimated.
+geo::SensorVector NoisePropagatedAt(const geo::SensorVector& values);
+
+/// Each observation's error covariance, propagated with the sensor terms
+/// `at` (NoisePropagatedAt) by its kind's rule (residuals/observation_kinds.h;
+/// for a ranged sighting TargetCovarianceInEnu in its target's
+/// east-north-up frame, m^2): the top-left rows x rows of each 3 x 3, over
+/// `threads` threads. The input noise alone: a control point's survey error
+/// is common to all its observations, not independent per observation, so
+/// the bundle adjusts the point (blocks/target_block.h) and the linear
+/// estimate adds it to its sandwich per point (estimators/linear_estimator.h),
+/// instead of each observation carrying it.
+std::vector<Eigen::Matrix3d> ObservationCovariances(const CalibrationProblem& problem, const SightingNoise& noise,
+                                                    const geo::SensorVector& at = geo::SensorVector::Zero(),
+                                                    int threads = 1);
 
 }  // namespace eocal::calib

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 
+#include "eocal/calib/residuals/noise_model.h"
 #include "eocal/calib/residuals/observation_kind.h"
 #include "eocal/calib/residuals/prepared_observations.h"
 #include "eocal/geo/model.h"
@@ -47,6 +48,13 @@ struct RangedSighting {
   template <typename T, typename U>
   static void AddTarget(const PreparedObservations&, std::size_t, const U* offset_enu_m, T* error) {
     for (int k = 0; k < 3; ++k) error[k] -= T(offset_enu_m[k]);
+  }
+
+  /// The covariance of e (m^2, east-north-up at the target `frame`): the
+  /// input noise propagated through the model at the terms `at`.
+  static Eigen::Matrix3d Covariance(const Observation& o, const geo::EnuFrame& frame, const geo::SensorVector& at,
+                                    const SightingNoise& noise) {
+    return TargetCovarianceInEnu(o.sighting, frame, at, noise);
   }
 
   /// de/d(offset), row-major 3 x 3: -I.

@@ -13,7 +13,7 @@ namespace eocal::calib {
 /// sum_i J_i^T S_i^-1 J_i (1 / internal unit^2) over the observations, over
 /// the free terms of `config` at its values: J_i the Jacobian of observation
 /// i's target (east, north, up at its control point, metres), S_i its
-/// covariance (SightingCovariances). The same residuals as the solve (the
+/// covariance (ObservationCovariances). The same residuals as the solve (the
 /// Bundle). For normal noise its inverse is the Cramer-Rao bound of any
 /// unbiased estimator of the free terms.
 Eigen::MatrixXd FisherInformation(const CalibrationProblem& problem,
