@@ -47,6 +47,7 @@ add_library(eocal_calib
   src/estimators/nonlinear_estimator.cc
   src/pipeline/calibrate.cc
   src/pipeline/flight_order.cc
+  src/pipeline/solve.cc
   src/pipeline/term_selection.cc
   src/pipeline/tie_targets.cc
   src/residuals/noise_model.cc

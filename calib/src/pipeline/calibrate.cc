@@ -1,10 +1,8 @@
 #include "eocal/calib/pipeline/calibrate.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
-#include <set>
 
 #include <Eigen/QR>
 
@@ -12,63 +10,12 @@
 
 namespace eocal::calib {
 
-const char* MethodName(Method method) {
-  switch (method) {
-    case Method::kLinear:
-      return "linear";
-    case Method::kNonlinear:
-      return "nonlinear";
-    case Method::kBoth:
-      return "both";
-  }
-  return "?";
-}
-
 namespace {
-
-constexpr const char* kWhatToFly =
-    "fly lines on both sides of each control point, in several headings, and sight it with "
-    "gimbal azimuths spread around 45, 135, 225 and 315 degrees (the paper's section 4)";
 
 std::string Format(const char* format, double a, double b = 0, double c = 0) {
   char text[160];
   std::snprintf(text, sizeof text, format, a, b, c);
   return text;
-}
-
-// Poses that differ by less than a metre and a hundredth of a degree are
-// one; counted up to `enough`.
-std::size_t DistinctPoses(const CalibrationProblem& problem, const std::vector<std::size_t>& set,
-                          std::size_t enough) {
-  std::set<std::array<long long, 8>> poses;
-  const double per_rad = 100 * geo::kDegPerRad, per_m_rad = 6.4e6;  // ~1 m of latitude
-  for (const std::size_t i : set) {
-    const geo::Sighting& s = problem.observations[i].sighting;
-    poses.insert({std::llround(s.lat_rad * per_m_rad), std::llround(s.lon_rad * per_m_rad),
-                  std::llround(s.height_m), std::llround(s.roll_rad * per_rad),
-                  std::llround(s.pitch_rad * per_rad), std::llround(s.yaw_rad * per_rad),
-                  std::llround(s.gimbal_azimuth_rad * per_rad),
-                  std::llround(s.gimbal_pitch_rad * per_rad)});
-    if (poses.size() >= enough) break;
-  }
-  return poses.size();
-}
-
-CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
-  CalibrationProblem sub;
-  sub.targets = problem.targets;
-  sub.has_motion = problem.has_motion;
-  sub.observations.reserve(set.size());
-  for (const std::size_t i : set) sub.observations.push_back(problem.observations[i]);
-  return sub;
-}
-
-// Leaves the tie targets marked left out of `set`: their sightings go.
-void RemoveLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
-                   std::vector<std::size_t>& set) {
-  std::vector<char> left_out(problem.targets.size(), 0);
-  for (const TiePlacement& t : ties) left_out[t.target] = t.left_out.empty() ? 0 : 1;
-  std::erase_if(set, [&](std::size_t i) { return left_out[problem.observations[i].target] != 0; });
 }
 
 // One warning per tie target left out, the first `named` of them; then one
@@ -85,49 +32,6 @@ void WarnLeftOut(const CalibrationProblem& problem, const std::vector<TiePlaceme
   if (count > named) {
     warnings.push_back(std::to_string(count - named) + " more tie targets are left out (" + std::to_string(count) +
                        " in all), each listed with why under tie_targets_left_out");
-  }
-}
-
-// The solve set and the held-out routes.
-void SplitRoutes(const CalibrationProblem& problem, const CalibrateOptions& options,
-                 CalibrationResult& result) {
-  for (const std::string& route : options.holdout_routes) {
-    const bool present = std::any_of(problem.observations.begin(), problem.observations.end(),
-                                     [&](const Observation& o) { return o.route == route; });
-    if (!present) throw InputError("--holdout-routes: no sighting has route '" + route + "'");
-  }
-  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-    const bool held_out =
-        std::find(options.holdout_routes.begin(), options.holdout_routes.end(),
-                  problem.observations[i].route) != options.holdout_routes.end();
-    (held_out ? result.holdout_set : result.solve_set).push_back(i);
-  }
-}
-
-// Geometry that cannot determine the free terms is refused, with what to fly.
-void RefuseUndeterminedGeometry(const CalibrationProblem& problem, const CalibrateOptions& options,
-                                const CalibrationResult& result) {
-  const ParameterLayout& free = options.sensor.free;
-  if (free.empty()) throw InputError("nothing to estimate: name at least one term");
-  if (options.method == Method::kLinear && !(free == ParameterLayout::PaperAngles())) {
-    throw InputError("the linear method (the paper's) estimates exactly the five angles; " +
-                     free.Keys() + " needs the nonlinear method");
-  }
-  if (const std::string why = geo::WhyMotionIsNeeded(geo::TermSetOf(free.terms()), options.sensor.values);
-      !why.empty() && !problem.has_motion) {
-    throw InputError(why +
-                     ", which needs the sightings' velocity and attitude rates (the vel_north_mps, vel_east_mps, "
-                     "vel_down_mps, roll_rate_dps, pitch_rate_dps, yaw_rate_dps columns)");
-  }
-  const std::size_t poses = DistinctPoses(problem, result.solve_set, 3);
-  const std::size_t needed = std::max<std::size_t>(3, (free.size() + 2) / 3);
-  if (result.solve_set.size() < needed || poses < 3) {
-    throw CalibrationError(
-        "the solve set has " + std::to_string(result.solve_set.size()) + " sightings from " +
-        std::to_string(poses) + " distinct platform poses; " + std::to_string(free.size()) +
-        " terms need at least " + std::to_string(needed) +
-        " sightings from 3 or more different poses, and many more to be determined well: " +
-        kWhatToFly);
   }
 }
 
@@ -280,15 +184,165 @@ void CheckTheModel(const std::shared_ptr<const PreparedObservations>& solve, con
   }
 }
 
-}  // namespace
-
-std::vector<std::size_t> ControlPointSightings(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
-  std::vector<std::size_t> control;
-  for (const std::size_t i : set) {
-    if (!problem.targets[problem.observations[i].target].is_tie()) control.push_back(i);
-  }
-  return control;
+// The seed stage's options, from calibrate's.
+SeedOptions SeedOptionsOf(const CalibrateOptions& options) {
+  SeedOptions seed;
+  seed.linear = options.linear;
+  seed.ties = options.tie_targets;
+  seed.num_threads = options.nonlinear.num_threads;
+  return seed;
 }
+
+// What the nonlinear stage is asked: with the linear method alone, an
+// evaluation at the linear estimate for the observability analysis.
+NonlinearOptions NonlinearOptionsOf(const CalibrateOptions& options) {
+  NonlinearOptions nonlinear = options.nonlinear;
+  if (options.method == Method::kLinear) {
+    nonlinear.loss = Loss::kNone;
+    nonlinear.max_iterations = 0;
+  }
+  return nonlinear;
+}
+
+// The priors on terms not estimated, and the terms whose std the priors
+// set: warned after the observability's.
+std::vector<std::string> PriorWarnings(const CalibrateOptions& options, const NonlinearSummary& nonlinear) {
+  const SensorConfig& config = options.sensor;
+  const ParameterLayout& free = config.free;
+  std::vector<std::string> warnings;
+  for (const geo::Term t : config.prior.terms) {
+    if (!free.Contains(t)) {
+      warnings.push_back("the prior on " + std::string(geo::KeyOf(t)) + " (" + config.prior.source +
+                         ") is ignored: " + std::string(geo::KeyOf(t)) + " is not estimated in this run");
+    }
+  }
+  const std::vector<geo::Term> covered = config.prior.On(free).terms;
+  for (int i = 0; options.method != Method::kLinear && i < nonlinear.prior_share.size(); ++i) {
+    if (nonlinear.prior_share[i] <= options.prior_share_warning) continue;
+    const geo::Term t = free.term(i);
+    const bool user = std::find(covered.begin(), covered.end(), t) != covered.end();
+    warnings.push_back("the std of " + std::string(geo::KeyOf(t)) + " is set by its prior (" +
+                       (user ? config.prior.source : std::string("the default prior")) +
+                       "), not measured by this flight: " + Format("%.0f", 100 * nonlinear.prior_share[i]) +
+                       " % of its information came from the prior");
+  }
+  return warnings;
+}
+
+// The nonlinear estimate kept, or, where it failed and the linear one is
+// sound, the linear one with the failure said; where neither is, the
+// calibration cannot be done (CalibrationError, naming what the
+// observations do not determine).
+void AcceptTheNonlinearEstimate(const CalibrationProblem& problem, const ValidationSets& validation,
+                                const SolveInputs& solve, const CalibrateOptions& options, bool linear_sound,
+                                NonlinearSummary& nonlinear, CalibrationResult& result) {
+  const ParameterLayout& free = options.sensor.free;
+  const int threads = options.nonlinear.num_threads;
+  if (nonlinear.usable && !nonlinear.converged && nonlinear.failure.empty() && options.method != Method::kLinear &&
+      options.nonlinear.max_iterations > 0) {
+    nonlinear.failure = "Ceres did not converge within " + std::to_string(options.nonlinear.max_iterations) +
+                        " iterations (" + nonlinear.solver_report + ")";
+  }
+  const bool failed = options.method != Method::kLinear &&
+                      (!nonlinear.usable || !nonlinear.converged || !nonlinear.covariance_computed);
+  if (!failed) {
+    if (options.method == Method::kLinear) return;
+    result.nonlinear = ReportOf(problem, validation, nonlinear.values, free, nonlinear.covariance, threads);
+    if (HasTieTargets(problem)) CollectTieTargets(problem, solve.problem(), nonlinear, result);
+    return;
+  }
+  if (!linear_sound) {
+    // A solve that wanders along a direction the observations do not
+    // determine fails to converge: say which, from its information.
+    std::string undetermined;
+    if (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) {
+      const Observability o = AnalyseObservability(nonlinear.information, free, nonlinear.values, options.observability);
+      for (const std::string& w : o.warnings) undetermined += "; " + w;
+    }
+    throw CalibrationError("the nonlinear solve failed (" + nonlinear.failure + ")" +
+                           (free == ParameterLayout::PaperAngles()
+                                ? " and the linear estimate is not sound either"
+                                : ", and the linear method cannot estimate " + free.Keys()) +
+                           (undetermined.empty() ? std::string()
+                                                 : "; the sightings do not determine every term" + undetermined));
+  }
+  result.nonlinear_failure = nonlinear.failure;
+  if (!result.linear) {
+    result.linear = ReportOf(problem, validation, WithPaperAngles(options.sensor.values, result.linear_summary.angles_rad),
+                             ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2, threads);
+  }
+}
+
+// What the data determine: the nonlinear solve's information, or (linear
+// only, or failed) the linear covariance's inverse.
+Observability WhatIsDetermined(const CalibrationResult& result, const NonlinearSummary& nonlinear,
+                               const ObservabilityOptions& options) {
+  const EstimateReport& chosen = result.chosen();
+  const Eigen::MatrixXd information =
+      (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) ||
+              result.linear_summary.covariance_rad2.rows() != chosen.layout.size()
+          ? nonlinear.information
+          : Eigen::MatrixXd(result.linear_summary.covariance_rad2.completeOrthogonalDecomposition().pseudoInverse());
+  return AnalyseObservability(information, chosen.layout, chosen.values, options);
+}
+
+// The tie targets' warnings: the ones left out, and a calibration from tie
+// targets alone or whose control points do not determine the angles.
+void WarnTieTargets(const CalibrationProblem& problem, const ValidationSets& validation,
+                    const CalibrateOptions& options, bool linear_sound, CalibrationResult& result) {
+  std::vector<std::string>& warnings = result.warnings;
+  const ParameterLayout& free = options.sensor.free;
+  const bool any_angle_free = std::any_of(geo::kPaperAngles.begin(), geo::kPaperAngles.end(),
+                                          [&](geo::Term t) { return free.Contains(t); });
+  WarnLeftOut(problem, result.tie_placements, warnings);
+  if (validation.fit.empty()) {
+    warnings.push_back(
+        "no control point in the solve: the calibration rests on tie targets alone, which fix the terms only "
+        "through their sightings' disagreement (no absolute position), so nothing here is validated against "
+        "the ground; what they leave undetermined is named above" +
+        std::string(any_angle_free ? "; the paper's linear estimate needs control points and was not computed" : ""));
+  } else if (any_angle_free && !linear_sound && free == ParameterLayout::PaperAngles()) {
+    warnings.push_back("the control points' sightings alone do not determine the five angles: the paper's linear "
+                       "estimate was not computed, and the solve started from the held values");
+  }
+}
+
+// Every warning but the model check's, in the order a user reads them:
+// what is determined, the tie targets, the priors, the fit.
+void Warn(const CalibrationProblem& problem, const ValidationSets& validation, const CalibrateOptions& options,
+          bool linear_sound, const NonlinearSummary& nonlinear, CalibrationResult& result) {
+  std::vector<std::string>& warnings = result.warnings;
+  warnings = result.observability.warnings;
+  const bool has_ties = HasTieTargets(problem);
+  if (has_ties) WarnTieTargets(problem, validation, options, linear_sound, result);
+  const std::vector<std::string> priors = PriorWarnings(options, nonlinear);
+  warnings.insert(warnings.end(), priors.begin(), priors.end());
+  if (!result.nonlinear_failure.empty()) {
+    warnings.insert(warnings.begin(), "the nonlinear estimate failed: " + result.nonlinear_failure +
+                                          "; this file holds the linear estimate (the paper's), whose std is the "
+                                          "linear sandwich covariance");
+  }
+  if (nonlinear.rank_deficient) {
+    warnings.push_back("the information matrix is singular to within " +
+                       Format("%.0e", options.nonlinear.null_space_tolerance) +
+                       " of its largest eigenvalue: along the directions named above the data determine "
+                       "nothing, and the std there reflects only the nonlinear solve's default prior (" +
+                       Format("%.0f", options.nonlinear.default_prior_sizes) +
+                       " characteristic sizes: 10 deg for an angle; the linear std there is meaningless)");
+  }
+  if (!result.nonlinear) return;
+  WarnVarianceFactor(nonlinear, options, warnings);
+  // With tie targets the linear estimate uses the control points' sightings
+  // only: its difference from the bundle's is not on the bundle's scale.
+  if (result.linear && !has_ties) CrossCheck(result, options, warnings);
+  if (!nonlinear.outliers.empty()) {
+    warnings.push_back(std::to_string(nonlinear.outliers.size()) + " of " + std::to_string(result.solve_set.size()) +
+                       " sightings are outliers (chi-square above " +
+                       Format("%.3f", options.nonlinear.outlier_chi_square) + ", 3 dof) and are listed under outliers");
+  }
+}
+
+}  // namespace
 
 std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, const CalibrationResult& result) {
   std::vector<geo::Geodetic> at;
@@ -300,217 +354,44 @@ std::vector<geo::Geodetic> TargetPositions(const CalibrationProblem& problem, co
 
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOptions& options) {
   CalibrationResult result;
-  SplitRoutes(problem, options, result);
-  const bool has_ties = std::any_of(problem.targets.begin(), problem.targets.end(),
-                                    [](const Target& p) { return p.is_tie(); });
+  ObservationSets sets = SplitRoutes(problem, options.holdout_routes);
+  const bool has_ties = HasTieTargets(problem);
   if (has_ties && options.method == Method::kLinear) {
     throw InputError("tie targets are solved for in the bundle: they need the nonlinear method (both or nonlinear)");
   }
-  RefuseUndeterminedGeometry(problem, options, result);
-  const SensorConfig& config = options.sensor;
-  const ParameterLayout& free = config.free;
+  RefuseUndeterminedGeometry(problem, sets.solve, options.sensor, options.method);
   const int threads = options.nonlinear.num_threads;
-  const geo::SensorVector noise_at = NoisePropagatedAt(config.values);
-
   // Validation is over the control points' sightings.
   const ValidationSets validation =
-      has_ties ? ValidationSets{ControlPointSightings(problem, result.solve_set), ControlPointSightings(problem, result.holdout_set)}
-               : ValidationSets{result.solve_set, result.holdout_set};
-  const geo::SensorVector before = geo::SensorVector::Zero();
-  result.fit_before = Validate(problem, validation.fit, before, threads);
-  result.holdout_before = Validate(problem, validation.holdout, before, threads);
+      has_ties ? ValidationSets{ControlPointSightings(problem, sets.solve), ControlPointSightings(problem, sets.holdout)}
+               : ValidationSets{sets.solve, sets.holdout};
+  result.fit_before = Validate(problem, validation.fit, geo::SensorVector::Zero(), threads);
+  result.holdout_before = Validate(problem, validation.holdout, geo::SensorVector::Zero(), threads);
 
-  // The problem the bundle solves: a copy only when routes are held out or
-  // tie targets are placed.
-  CalibrationProblem solve_storage;
-  const CalibrationProblem* solve_problem = &problem;
-  std::vector<Eigen::Matrix3d> covariances;
-  auto build_solve_problem = [&] {
-    if (result.holdout_set.empty() && !has_ties) {
-      solve_problem = &problem;
-    } else {
-      solve_storage = Subset(problem, result.solve_set);
-      for (const TiePlacement& t : result.tie_placements) solve_storage.targets[t.target].position = t.position;
-      solve_problem = &solve_storage;
-    }
-    covariances = ObservationCovariances(*solve_problem, options.noise, noise_at, threads);
-  };
-  if (!has_ties) build_solve_problem();
-
-  // The paper's linear estimate of the five angles, the other terms held:
-  // the seed of the free angles, and an estimate of its own when the five
-  // angles are exactly what is estimated. With tie targets, from the
-  // control points' sightings alone, when they determine the angles.
-  const bool paper_problem = free == ParameterLayout::PaperAngles();
-  geo::SensorVector seed = config.values;
-  bool linear_sound = false;
-  const bool any_angle_free = std::any_of(geo::kPaperAngles.begin(), geo::kPaperAngles.end(),
-                                          [&](geo::Term t) { return free.Contains(t); });
-  if (any_angle_free && !(has_ties && validation.fit.empty())) {
-    LinearOptions linear = options.linear;
-    linear.num_threads = threads;
-    CalibrationProblem control_only;
-    std::vector<Eigen::Matrix3d> control_covariances;
-    if (has_ties) {
-      control_only = Subset(problem, validation.fit);
-      control_covariances = ObservationCovariances(control_only, options.noise, noise_at, threads);
-    }
-    result.linear_summary = has_ties ? EstimateLinear(control_only, control_covariances, linear, config.values)
-                                     : EstimateLinear(*solve_problem, covariances, linear, config.values);
-    const bool finite = result.linear_summary.angles_rad.allFinite();
-    if (!has_ties && result.linear_summary.rank == 0) {
-      throw CalibrationError("the sightings determine none of the installation angles: " +
-                             std::string(kWhatToFly));
-    }
-    if (!has_ties && !finite) {
-      throw CalibrationError(
-          "the linear estimate is not finite: the sightings do not determine the angles");
-    }
-    linear_sound = paper_problem && result.linear_summary.rank == 5 &&
-                   result.linear_summary.covariance_rad2.allFinite() && finite;
-    if (!has_ties || linear_sound) seed = SeedFromLinear(config, result.linear_summary.angles_rad);
-  }
-  if (has_ties) {
-    // Placed with the seed; the ones left out take their sightings with them.
-    result.tie_placements = PlaceTieTargets(problem, result.solve_set, seed, options.tie_targets);
-    RemoveLeftOut(problem, result.tie_placements, result.solve_set);
-    RemoveLeftOut(problem, result.tie_placements, result.holdout_set);
-    if (result.solve_set.empty()) {
-      throw CalibrationError("no sighting is left to solve from: every tie target is left out (" +
-                             problem.targets[result.tie_placements.front().target].id + ": " +
-                             result.tie_placements.front().left_out + ")");
-    }
-    RefuseUndeterminedGeometry(problem, options, result);
-    build_solve_problem();
-  }
-  const CalibrationProblem& solve = *solve_problem;
-  // Shared by the nonlinear solve and the model check's bundles.
-  const std::shared_ptr<const PreparedObservations> whitened =
-      PrepareObservations(solve, covariances, options.nonlinear.num_threads);
-
-  auto linear_report = [&] {
-    return ReportOf(problem, validation, WithPaperAngles(config.values, result.linear_summary.angles_rad),
-                    ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2, threads);
-  };
+  const SolveInputs solve = PrepareSolve(problem, sets, options.sensor, options.noise, SeedOptionsOf(options));
+  result.solve_set = sets.solve;
+  result.holdout_set = sets.holdout;
+  result.linear_summary = solve.seed.linear;
+  result.tie_placements = solve.seed.ties;
+  // The linear estimate is one of the results when it estimates what is asked.
+  const bool paper_problem = options.sensor.free == ParameterLayout::PaperAngles();
+  const bool linear_sound = paper_problem && solve.seed.linear_sound;
   if (paper_problem && options.method != Method::kNonlinear && (!has_ties || linear_sound)) {
-    result.linear = linear_report();
+    result.linear = ReportOf(problem, validation, WithPaperAngles(options.sensor.values, result.linear_summary.angles_rad),
+                             ParameterLayout::PaperAngles(), result.linear_summary.covariance_rad2, threads);
   }
 
-  // The nonlinear estimate; with the linear method alone, an evaluation at
-  // the linear estimate for the observability analysis.
-  NonlinearOptions nonlinear_options = options.nonlinear;
-  if (options.method == Method::kLinear) {
-    nonlinear_options.loss = Loss::kNone;
-    nonlinear_options.max_iterations = 0;
-  }
-  std::vector<std::string> prior_warnings;  // after the observability's, below
-  for (const geo::Term t : config.prior.terms) {
-    if (!free.Contains(t)) {
-      prior_warnings.push_back("the prior on " + std::string(geo::KeyOf(t)) + " (" + config.prior.source +
-                                ") is ignored: " + std::string(geo::KeyOf(t)) + " is not estimated in this run");
-    }
-  }
-  NonlinearSummary nonlinear = EstimateNonlinear(whitened, config, seed, nonlinear_options);
+  NonlinearSummary nonlinear =
+      EstimateNonlinear(solve.observations, options.sensor, solve.seed.values, NonlinearOptionsOf(options));
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
-  for (int i = 0; options.method != Method::kLinear && i < nonlinear.prior_share.size(); ++i) {
-    if (nonlinear.prior_share[i] > options.prior_share_warning) {
-      const geo::Term t = free.term(i);
-      prior_warnings.push_back(
-          "the std of " + std::string(geo::KeyOf(t)) + " is set by its prior (" +
-          (config.prior.On(free).terms.end() !=
-                   std::find(config.prior.On(free).terms.begin(), config.prior.On(free).terms.end(), t)
-               ? config.prior.source
-               : std::string("the default prior")) +
-          "), not measured by this flight: " + Format("%.0f", 100 * nonlinear.prior_share[i]) +
-          " % of its information came from the prior");
-    }
-  }
-  if (nonlinear.usable && !nonlinear.converged && nonlinear.failure.empty() &&
-      nonlinear_options.max_iterations > 0) {
-    nonlinear.failure = "Ceres did not converge within " + std::to_string(options.nonlinear.max_iterations) +
-                        " iterations (" + nonlinear.solver_report + ")";
-  }
-  const bool nonlinear_failed = options.method != Method::kLinear &&
-                                (!nonlinear.usable || !nonlinear.converged || !nonlinear.covariance_computed);
-  if (nonlinear_failed) {
-    if (!linear_sound) {
-      // A solve that wanders along a direction the sightings do not
-      // determine fails to converge: say which, from its information.
-      std::string undetermined;
-      if (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) {
-        const Observability o = AnalyseObservability(nonlinear.information, free, nonlinear.values, options.observability);
-        for (const std::string& w : o.warnings) undetermined += "; " + w;
-      }
-      throw CalibrationError("the nonlinear solve failed (" + nonlinear.failure + ")" +
-                             (paper_problem ? " and the linear estimate is not sound either"
-                                            : ", and the linear method cannot estimate " + free.Keys()) +
-                             (undetermined.empty() ? std::string()
-                                                   : "; the sightings do not determine every term" + undetermined));
-    }
-    result.nonlinear_failure = nonlinear.failure;
-    if (!result.linear) result.linear = linear_report();
-  } else if (options.method != Method::kLinear) {
-    result.nonlinear = ReportOf(problem, validation, nonlinear.values, free, nonlinear.covariance, threads);
-    if (has_ties) CollectTieTargets(problem, solve, nonlinear, result);
-  }
-
-  // What the data determine: the nonlinear solve's information, or (linear
-  // only, or failed) the linear covariance's inverse.
-  const EstimateReport& chosen = result.chosen();
-  const Eigen::MatrixXd information =
-      (nonlinear.information.allFinite() && !nonlinear.information.isZero(0.0)) ||
-              result.linear_summary.covariance_rad2.rows() != chosen.layout.size()
-          ? nonlinear.information
-          : Eigen::MatrixXd(result.linear_summary.covariance_rad2.completeOrthogonalDecomposition().pseudoInverse());
-  result.observability = AnalyseObservability(information, chosen.layout, chosen.values, options.observability);
-
-  std::vector<std::string>& warnings = result.warnings;
-  warnings = result.observability.warnings;
-  if (has_ties) {
-    WarnLeftOut(problem, result.tie_placements, warnings);
-    if (validation.fit.empty()) {
-      warnings.push_back(
-          "no control point in the solve: the calibration rests on tie targets alone, which fix the terms only "
-          "through their sightings' disagreement (no absolute position), so nothing here is validated against "
-          "the ground; what they leave undetermined is named above" +
-          std::string(any_angle_free ? "; the paper's linear estimate needs control points and was not computed" : ""));
-    } else if (any_angle_free && !linear_sound && paper_problem) {
-      warnings.push_back("the control points' sightings alone do not determine the five angles: the paper's linear "
-                         "estimate was not computed, and the solve started from the held values");
-    }
-  }
-  warnings.insert(warnings.end(), prior_warnings.begin(), prior_warnings.end());
-  if (!result.nonlinear_failure.empty()) {
-    warnings.insert(warnings.begin(),
-                    "the nonlinear estimate failed: " + result.nonlinear_failure +
-                        "; this file holds the linear estimate (the paper's), whose std is the "
-                        "linear sandwich covariance");
-  }
-  if (nonlinear.rank_deficient) {
-    warnings.push_back(
-        "the information matrix is singular to within " +
-        Format("%.0e", options.nonlinear.null_space_tolerance) +
-        " of its largest eigenvalue: along the directions named above the data determine "
-        "nothing, and the std there reflects only the nonlinear solve's default prior (" +
-        Format("%.0f", options.nonlinear.default_prior_sizes) +
-        " characteristic sizes: 10 deg for an angle; the linear std there is meaningless)");
-  }
-  if (result.nonlinear) {
-    WarnVarianceFactor(nonlinear, options, warnings);
-    // With tie targets the linear estimate uses the control points' sightings
-    // only: its difference from the bundle's is not on the bundle's scale.
-    if (result.linear && !has_ties) CrossCheck(result, options, warnings);
-  }
-  if (!nonlinear.outliers.empty() && result.nonlinear) {
-    warnings.push_back(std::to_string(nonlinear.outliers.size()) + " of " +
-                       std::to_string(result.solve_set.size()) +
-                       " sightings are outliers (chi-square above " +
-                       Format("%.3f", options.nonlinear.outlier_chi_square) +
-                       ", 3 dof) and are listed under outliers");
-  }
+  AcceptTheNonlinearEstimate(problem, validation, solve, options, linear_sound, nonlinear, result);
+  result.observability = WhatIsDetermined(result, nonlinear, options.observability);
+  Warn(problem, validation, options, linear_sound, nonlinear, result);
   result.nonlinear_summary = std::move(nonlinear);
   // The check needs whitened residuals: none when the nonlinear solve failed.
-  if (options.check_model && result.nonlinear_failure.empty()) CheckTheModel(whitened, seed, options, result);
+  if (options.check_model && result.nonlinear_failure.empty()) {
+    CheckTheModel(solve.observations, solve.seed.values, options, result);
+  }
   return result;
 }
 

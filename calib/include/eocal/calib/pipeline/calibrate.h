@@ -1,34 +1,23 @@
-// The whole calibration: split the sightings into solve and held-out sets,
-// check the geometry, solve linearly and nonlinearly, analyse what is
-// determined, cross-check, and validate before and after correction.
+// The whole calibration: every stage of the pipeline (pipeline/solve.h),
+// then the warnings that say what the result means: what is determined,
+// the cross-check of the two estimates, the variance factor, outliers, the
+// model check, and the statistics before and after correction.
 #pragma once
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "eocal/calib/estimators/linear_estimator.h"
 #include "eocal/calib/checks/model_check.h"
-#include "eocal/calib/estimators/nonlinear_estimator.h"
 #include "eocal/calib/checks/observability.h"
-#include "eocal/calib/sensor_config.h"
-#include "eocal/calib/pipeline/tie_targets.h"
 #include "eocal/calib/checks/validation.h"
+#include "eocal/calib/estimators/linear_estimator.h"
+#include "eocal/calib/estimators/nonlinear_estimator.h"
+#include "eocal/calib/pipeline/solve.h"
+#include "eocal/calib/pipeline/tie_targets.h"
+#include "eocal/calib/sensor_config.h"
 
 namespace eocal::calib {
-
-/// The work could not be done: geometry that determines nothing, or a
-/// solver that failed (exit status 1). The message says why and what to do.
-class CalibrationError : public std::runtime_error {
- public:
-  explicit CalibrationError(const std::string& message) : std::runtime_error(message) {}
-};
-
-enum class Method { kLinear, kNonlinear, kBoth };
-
-/// "linear", "nonlinear", "both".
-const char* MethodName(Method method);
 
 struct CalibrateOptions {
   /// Which estimates to compute. kNonlinear and kBoth both solve linearly
@@ -119,10 +108,6 @@ struct CalibrationResult {
   const EstimateReport& chosen() const { return nonlinear ? *nonlinear : *linear; }
   const char* chosen_method() const { return nonlinear ? "nonlinear" : "linear"; }
 };
-
-/// The sightings of `set` (indices into problem.observations) whose target
-/// is a control point, not a tie target: what validation compares with.
-std::vector<std::size_t> ControlPointSightings(const CalibrationProblem& problem, const std::vector<std::size_t>& set);
 
 /// Each target's position after `result`: a control point's as given, a
 /// tie target's solved one (its placed one when it was left out).
