@@ -46,6 +46,7 @@ add_library(eocal_calib
   src/estimators/linear_estimator.cc
   src/estimators/nonlinear_estimator.cc
   src/pipeline/calibrate.cc
+  src/pipeline/convergence.cc
   src/pipeline/flight_order.cc
   src/pipeline/solve.cc
   src/pipeline/term_selection.cc

@@ -43,3 +43,8 @@ add_test(NAME golden/examples
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/golden/run_examples.sh $<TARGET_FILE:eocal> ${PROJECT_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/golden)
 set_tests_properties(golden/examples PROPERTIES TIMEOUT 300)
+
+# No function in calib/ over 80 lines (the size the pipeline's stages keep
+# to): scripts/function_lengths.py names any that grows past it.
+add_test(NAME lint/calib_function_lengths
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --limit 80 ${PROJECT_SOURCE_DIR}/calib)

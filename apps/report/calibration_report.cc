@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "eocal/calib/pipeline/convergence.h"
 #include "eocal/calib/pipeline/flight_order.h"
 #include "eocal/calib/residuals/noise_model.h"
 #include "eocal/calib/targets/target_uncertainty.h"
@@ -37,15 +38,6 @@ std::string Label(geo::Term t) {
   return std::string(geo::KeyOf(t)) + " (" + std::string(geo::InfoOf(t).unit) + ")";
 }
 
-calib::CalibrationProblem Subset(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
-                                 std::size_t n) {
-  calib::CalibrationProblem out;
-  out.targets = p.targets;
-  out.has_motion = p.has_motion;
-  for (std::size_t k = 0; k < n && k < set.size(); ++k) out.observations.push_back(p.observations[set[k]]);
-  return out;
-}
-
 std::string CorrelationChart(const Eigen::MatrixXd& c, const std::vector<geo::Term>& terms) {
   const int n = static_cast<int>(terms.size());
   std::ostringstream s;
@@ -64,69 +56,9 @@ std::string CorrelationChart(const Eigen::MatrixXd& c, const std::vector<geo::Te
   return RenderSvg(s.str(), 520 + 20 * std::max(0, n - 5), 440 + 20 * std::max(0, n - 5));
 }
 
-struct Convergence {
-  std::vector<std::size_t> sightings;
-  std::vector<geo::SensorVector> linear, nonlinear;
-  /// Per prefix: the nonlinear estimate's 1-sigma of each free term
-  /// (internal units; NaN where the covariance could not be computed).
-  std::vector<Eigen::VectorXd> nonlinear_std;
-};
-
-Eigen::VectorXd StdOrNan(const Eigen::MatrixXd& covariance, bool computed, int size) {
-  if (!computed || covariance.rows() != size) return Eigen::VectorXd::Constant(size, std::nan(""));
-  return covariance.diagonal().cwiseMax(0).cwiseSqrt();
-}
-
-Convergence ComputeConvergence(const calib::CalibrationProblem& p, const std::vector<std::size_t>& solve,
-                               const calib::CalibrateOptions& options) {
-  Convergence c;
-  const std::vector<std::size_t> ordered = calib::InFlightOrder(p, solve);
-  const calib::SensorConfig& sensor = options.sensor;
-  constexpr int kPoints = 12;
-  const bool has_ties = std::any_of(p.targets.begin(), p.targets.end(),
-                                    [](const calib::Target& cp) { return cp.is_tie(); });
-  for (int k = 1; k <= kPoints; ++k) {
-    const std::size_t n = ordered.size() * k / kPoints;
-    if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
-    const calib::CalibrationProblem prefix = Subset(p, ordered, n);
-    if (has_ties) {
-      // Tie targets are placed from the sightings so far: the whole
-      // calibration of the prefix (a prefix that determines nothing yet is
-      // skipped).
-      calib::CalibrateOptions prefix_options = options;
-      prefix_options.holdout_routes.clear();
-      prefix_options.check_model = false;
-      prefix_options.method = calib::Method::kBoth;
-      try {
-        const calib::CalibrationResult r = calib::Calibrate(prefix, prefix_options);
-        if (!r.nonlinear) continue;
-        c.sightings.push_back(n);
-        c.linear.push_back(r.linear ? r.linear->values : r.nonlinear->values);
-        c.nonlinear.push_back(r.nonlinear->values);
-        c.nonlinear_std.push_back(StdOrNan(r.nonlinear->covariance, true, sensor.free.size()));
-      } catch (const calib::CalibrationError&) {
-      }
-      continue;
-    }
-    const std::vector<Eigen::Matrix3d> covariances = calib::ObservationCovariances(
-        prefix, options.noise, calib::NoisePropagatedAt(sensor.values));
-    const calib::LinearSummary linear =
-        calib::EstimateLinear(prefix, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
-    calib::NonlinearOptions nonlinear_options = options.nonlinear;
-    nonlinear_options.compute_covariance = true;  // the chart's 1-sigma band
-    const calib::NonlinearSummary nonlinear = calib::EstimateNonlinear(
-        prefix, covariances, sensor, calib::SeedFromLinear(sensor, linear.angles_rad), nonlinear_options);
-    c.sightings.push_back(n);
-    c.linear.push_back(calib::WithPaperAngles(sensor.values, linear.angles_rad));
-    c.nonlinear.push_back(nonlinear.values);
-    c.nonlinear_std.push_back(StdOrNan(nonlinear.covariance, nonlinear.covariance_computed, sensor.free.size()));
-  }
-  return c;
-}
-
 // Each free term's estimate as sightings are added; the linear (five-angle)
 // one beside it when it estimates the same terms.
-std::string ConvergenceChart(const Convergence& c, const calib::ParameterLayout& layout, bool with_linear) {
+std::string ConvergenceChart(const calib::Convergence& c, const calib::ParameterLayout& layout, bool with_linear) {
   const int k = layout.size();
   std::ostringstream s;
   s << "$c << EOD\n";
@@ -738,7 +670,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   if (r.nonlinear_summary && r.nonlinear) PointsAndPriorsSection(page, p, r);
 
   page.Heading("Convergence");
-  page.Chart(ConvergenceChart(ComputeConvergence(p, r.solve_set, in.calibrate_options),
+  page.Chart(ConvergenceChart(calib::EstimatesAlongTheFlight(p, r.solve_set, in.calibrate_options),
                               in.calibrate_options.sensor.free,
                               in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles()),
              "Each estimate from the first n sightings of the solve set in time order within each route (the "

@@ -33,6 +33,94 @@ Combination Evaluate(const ParameterLayout& layout, const Eigen::VectorXd& c, ge
   return out;
 }
 
+// The weak direction of eigenvector k (below the weakest information),
+// with the combinations orthogonal to it that are determined, and its
+// warning; the pairs it names join `named_pairs`.
+WeakDirection WeakDirectionOf(const Observability& o, int k, double floor, const ObservabilityOptions& options,
+                              const geo::SensorVector& values, std::vector<std::pair<int, int>>& named_pairs,
+                              std::string& warning) {
+  const ParameterLayout& layout = o.layout;
+  const int n = layout.size();
+  const Eigen::VectorXd d = layout.TypicalSizes();
+  WeakDirection w;
+  w.direction = o.eigenvectors.col(k);
+  int top = 0;
+  w.direction.cwiseAbs().maxCoeff(&top);
+  if (w.direction[top] < 0) w.direction = -w.direction;
+  w.std_sizes = o.eigenvalues[k] > floor ? 1 / std::sqrt(o.eigenvalues[k]) : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    if (std::abs(w.direction[i]) > options.involvement) w.involved.push_back(layout.term(i));
+  }
+  // For each other involved term i: in scaled coordinates z = x / typical,
+  // z_i - (w_i / w_top) z_top is orthogonal to w, hence determined. In
+  // internal units, with term i's coefficient 1:
+  //   x_i - (w_i / w_top) (typical_i / typical_top) x_top.
+  for (const geo::Term t : w.involved) {
+    const int i = layout.IndexOf(t);
+    if (i == top) continue;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+    c[i] = 1;
+    c[top] = -w.direction[i] / w.direction[top] * d[i] / d[top];
+    w.determined.push_back(Evaluate(layout, c, t, o.covariance, values));
+    named_pairs.emplace_back(std::min(i, top), std::max(i, top));
+  }
+  // 1-sigma along the direction, as each involved term moves along it.
+  std::string along;
+  if (std::isinf(w.std_sizes)) {
+    along = "unbounded";
+  } else if (AlikeTerms(w.involved)) {
+    along = FormatTermValue(w.involved.front(), w.std_sizes * geo::InfoOf(w.involved.front()).typical);
+  } else {
+    for (const geo::Term t : w.involved) {
+      const int i = layout.IndexOf(t);
+      along += (along.empty() ? "" : ", ") + Key(t) + " " + FormatTermValue(t, w.std_sizes * d[i] * std::abs(w.direction[i]));
+    }
+  }
+  if (w.involved.size() < 2) {
+    warning = Key(layout.term(top)) + " is poorly determined by this geometry (1-sigma " + along + ")";
+    return w;
+  }
+  warning = "poorly separated:";
+  for (std::size_t m = 0; m < w.involved.size(); ++m) {
+    warning += (m == 0 ? " " : m + 1 == w.involved.size() ? " and " : ", ") + Key(w.involved[m]);
+  }
+  warning += " (1-sigma along their weak direction " + along + "); well determined:";
+  for (std::size_t m = 0; m < w.determined.size(); ++m) {
+    warning += (m == 0 ? " " : "; ") + w.determined[m].DescribeWithValue();
+  }
+  return w;
+}
+
+// The pairs correlated beyond the limit, each with the combination that is
+// determined; a warning for each no weak direction already named.
+void CorrelatedPairs(const ObservabilityOptions& options, const geo::SensorVector& values,
+                     const std::vector<std::pair<int, int>>& named_pairs, Observability& o) {
+  const ParameterLayout& layout = o.layout;
+  const int n = layout.size();
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const double r = o.correlation(a, b);
+      if (std::abs(r) <= options.correlation_limit) continue;
+      // Moving together: the difference is determined; against: the sum.
+      // Terms of one unit and size add plainly; others in their 1-sigmas.
+      Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+      c[a] = 1;
+      const double sign = r > 0 ? -1 : 1;
+      c[b] = AlikeTerms({layout.term(a), layout.term(b)})
+                 ? sign
+                 : sign * std::sqrt(o.covariance(a, a) / std::max(o.covariance(b, b), 1e-300));
+      CorrelatedPair pair{layout.term(a), layout.term(b), r, Evaluate(layout, c, layout.term(a), o.covariance, values)};
+      o.correlated_pairs.push_back(pair);
+      if (std::find(named_pairs.begin(), named_pairs.end(), std::make_pair(a, b)) != named_pairs.end()) continue;
+      char correlation[16];
+      std::snprintf(correlation, sizeof correlation, "%.3f", r);
+      o.warnings.push_back(Key(layout.term(a)) + " and " + Key(layout.term(b)) + " are correlated " + correlation +
+                           "; their " + (r > 0 ? "difference " : "sum ") + pair.determined.DescribeWithValue() +
+                           " is well determined");
+    }
+  }
+}
+
 }  // namespace
 
 std::string FormatTermValue(geo::Term t, double internal) {
@@ -88,10 +176,9 @@ Observability AnalyseObservability(const Eigen::MatrixXd& information,
   Observability o;
   o.layout = layout;
   const int n = layout.size();
-  const Eigen::VectorXd d = layout.TypicalSizes();
   // Pseudo-inverse: directions with no information carry no variance here;
   // they are reported as weak directions instead.
-  const ScaledInverse inverse = InvertScaled(information, d, 1e-12);
+  const ScaledInverse inverse = InvertScaled(information, layout.TypicalSizes(), 1e-12);
   o.eigenvalues = inverse.eigenvalues.cwiseMax(0.0);
   o.eigenvectors = inverse.eigenvectors;
   const double largest = n ? o.eigenvalues[n - 1] : 0.0;
@@ -105,84 +192,11 @@ Observability AnalyseObservability(const Eigen::MatrixXd& information,
   std::vector<std::pair<int, int>> named_pairs;
   for (int k = 0; k < n; ++k) {
     if (o.eigenvalues[k] >= weakest_information) continue;
-    WeakDirection w;
-    w.direction = o.eigenvectors.col(k);
-    int top = 0;
-    w.direction.cwiseAbs().maxCoeff(&top);
-    if (w.direction[top] < 0) w.direction = -w.direction;
-    w.std_sizes = o.eigenvalues[k] > floor ? 1 / std::sqrt(o.eigenvalues[k])
-                                           : std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(w.direction[i]) > options.involvement) w.involved.push_back(layout.term(i));
-    }
-    // For each other involved term i: in scaled coordinates z = x / typical,
-    // z_i - (w_i / w_top) z_top is orthogonal to w, hence determined. In
-    // internal units, with term i's coefficient 1:
-    //   x_i - (w_i / w_top) (typical_i / typical_top) x_top.
-    for (const geo::Term t : w.involved) {
-      const int i = layout.IndexOf(t);
-      if (i == top) continue;
-      Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
-      c[i] = 1;
-      c[top] = -w.direction[i] / w.direction[top] * d[i] / d[top];
-      w.determined.push_back(Evaluate(layout, c, t, o.covariance, values));
-      named_pairs.emplace_back(std::min(i, top), std::max(i, top));
-    }
-    // 1-sigma along the direction, as each involved term moves along it.
-    std::string along;
-    if (std::isinf(w.std_sizes)) {
-      along = "unbounded";
-    } else if (AlikeTerms(w.involved)) {
-      along = FormatTermValue(w.involved.front(), w.std_sizes * geo::InfoOf(w.involved.front()).typical);
-    } else {
-      for (const geo::Term t : w.involved) {
-        const int i = layout.IndexOf(t);
-        along += (along.empty() ? "" : ", ") + Key(t) + " " +
-                 FormatTermValue(t, w.std_sizes * d[i] * std::abs(w.direction[i]));
-      }
-    }
-    std::string text;
-    if (w.involved.size() < 2) {
-      text = Key(layout.term(top)) + " is poorly determined by this geometry (1-sigma " + along + ")";
-    } else {
-      text = "poorly separated:";
-      for (std::size_t m = 0; m < w.involved.size(); ++m) {
-        text += (m == 0 ? " " : m + 1 == w.involved.size() ? " and " : ", ") + Key(w.involved[m]);
-      }
-      text += " (1-sigma along their weak direction " + along + "); well determined:";
-      for (std::size_t m = 0; m < w.determined.size(); ++m) {
-        text += (m == 0 ? " " : "; ") + w.determined[m].DescribeWithValue();
-      }
-    }
-    o.warnings.push_back(text);
-    o.weak_directions.push_back(std::move(w));
+    std::string warning;
+    o.weak_directions.push_back(WeakDirectionOf(o, k, floor, options, values, named_pairs, warning));
+    o.warnings.push_back(warning);
   }
-
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      const double r = o.correlation(a, b);
-      if (std::abs(r) <= options.correlation_limit) continue;
-      // Moving together: the difference is determined; against: the sum.
-      // Terms of one unit and size add plainly; others in their 1-sigmas.
-      Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
-      c[a] = 1;
-      const double sign = r > 0 ? -1 : 1;
-      c[b] = AlikeTerms({layout.term(a), layout.term(b)})
-                 ? sign
-                 : sign * std::sqrt(o.covariance(a, a) / std::max(o.covariance(b, b), 1e-300));
-      CorrelatedPair pair{layout.term(a), layout.term(b), r,
-                          Evaluate(layout, c, layout.term(a), o.covariance, values)};
-      o.correlated_pairs.push_back(pair);
-      if (std::find(named_pairs.begin(), named_pairs.end(), std::make_pair(a, b)) != named_pairs.end()) {
-        continue;
-      }
-      char correlation[16];
-      std::snprintf(correlation, sizeof correlation, "%.3f", r);
-      o.warnings.push_back(Key(layout.term(a)) + " and " + Key(layout.term(b)) + " are correlated " +
-                           correlation + "; their " + (r > 0 ? "difference " : "sum ") +
-                           pair.determined.DescribeWithValue() + " is well determined");
-    }
-  }
+  CorrelatedPairs(options, values, named_pairs, o);
   return o;
 }
 

@@ -162,10 +162,13 @@ void CheckTheModel(const std::shared_ptr<const PreparedObservations>& solve, con
     const NonlinearSummary all = EstimateNonlinear(solve, options.sensor, seed, plain);
     if (all.usable) {
       // The variance factor of every sighting (the summary's leaves out those
-      // beyond the outlier threshold).
-      double chi_square = 0;
-      for (const double x : all.whitened_squared) chi_square += x;
-      const double dof = 3.0 * all.whitened_squared.size() - options.sensor.free.size();
+      // beyond the outlier threshold): their rows less the free terms.
+      double chi_square = 0, rows = 0;
+      for (std::size_t i = 0; i < all.whitened_squared.size(); ++i) {
+        chi_square += all.whitened_squared[i];
+        rows += RowsOf(solve->kind[i]);
+      }
+      const double dof = rows - options.sensor.free.size();
       result.model_check_all_sightings =
           CheckModel(solve, all.values, options.sensor.free, std::vector<bool>(solve->size(), true),
                      dof > 0 ? chi_square / dof : 1.0, check_options, all.target_offsets);

@@ -158,6 +158,76 @@ geo::Sighting StateAt(const Path& path, double s, const AttitudeSample& a, doubl
   return state;
 }
 
+// One path of a segment as flown: where it starts in time, its speed and
+// height, and the attitude's random part, smoothed over its sightings.
+struct PathFlight {
+  const Path& path;
+  const geo::Segment& segment;
+  double start_s, speed_mps;
+  const SmoothAngle &crab, &roll, &pitch;
+};
+
+// The true state on a grid of times k / rate, from the margin before the
+// path to the margin after it, each record after the last one.
+void RecordTrajectory(const PathFlight& f, const geo::Scenario& scenario, const FlightOptions& options,
+                      SimulatedFlight& flight) {
+  const double margin = std::min(options.trajectory_margin_s, 0.5 * scenario.turn_s);
+  const double rate = options.trajectory_rate_hz;
+  const double end_s = f.start_s + f.path.length_m / f.speed_mps + margin;
+  for (double k = std::ceil((f.start_s - margin) * rate);; ++k) {
+    const double t = k / rate;
+    if (t > end_s) break;
+    if (!flight.trajectory.empty() && t <= flight.trajectory.back().time_s) continue;
+    const AttitudeSample a{f.crab.At(t), f.roll.At(t), f.pitch.At(t), 0, 0, 0};
+    const geo::Sighting state = StateAt(f.path, f.speed_mps * (t - f.start_s), a, f.segment.height_m, f.speed_mps);
+    flight.trajectory.push_back(
+        {t, {state.lat_rad, state.lon_rad, state.height_m}, state.roll_rad, state.pitch_rad, state.yaw_rad});
+  }
+}
+
+// The path's n sightings of target `target`, every `step_m`: the gimbal
+// reading that sights it through the true terms (`truth`), the POS state
+// logged `latency_s` earlier; those past the gimbal's limits are dropped
+// and counted.
+void SightAlongThePath(const PathFlight& f, int n, double step_m, int target, const Eigen::Vector3d& target_in_ecef,
+                       const geo::SensorModel& truth, double latency_s, const geo::GimbalLimits& limits,
+                       SimulatedFlight& flight) {
+  CalibrationProblem& p = flight.problem;
+  const double speed = f.speed_mps;
+  for (int k = 0; k < n; ++k) {
+    const double s = (k + 0.5) * step_m;
+    const double t = f.start_s + s / speed;
+    const AttitudeSample sample{f.crab.Sample(k),     f.roll.Sample(k),     f.pitch.Sample(k),
+                                f.crab.SampleRate(k), f.roll.SampleRate(k), f.pitch.SampleRate(k)};
+    const geo::Sighting now = StateAt(f.path, s, sample, f.segment.height_m, speed);
+    const Eigen::Vector3d platform = geo::EcefFromGeodetic({now.lat_rad, now.lon_rad, now.height_m});
+    const geo::GimbalReading<double> reading = geo::PointAt(now, platform, target_in_ecef, truth);
+    if (reading.gimbal_pitch_rad < limits.pitch_min_rad || reading.gimbal_pitch_rad > limits.pitch_max_rad ||
+        reading.gimbal_azimuth_rad < limits.azimuth_min_rad || reading.gimbal_azimuth_rad > limits.azimuth_max_rad) {
+      ++flight.dropped_by_gimbal_limits;
+      continue;
+    }
+    Observation o;
+    if (latency_s == 0) {
+      o.sighting = now;
+    } else {
+      const double logged = t - latency_s;
+      const AttitudeSample earlier{f.crab.At(logged),     f.roll.At(logged),     f.pitch.At(logged),
+                                   f.crab.RateAt(logged), f.roll.RateAt(logged), f.pitch.RateAt(logged)};
+      o.sighting = StateAt(f.path, s - speed * latency_s, earlier, f.segment.height_m, speed);
+    }
+    o.sighting.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
+    o.sighting.gimbal_pitch_rad = reading.gimbal_pitch_rad;
+    o.sighting.range_m = reading.range_m;
+    o.target = target;
+    o.route = f.segment.route;
+    o.time_s = t;
+    o.line = p.observations.size() + 2;
+    p.observations.push_back(o);
+    flight.for_validation.push_back(f.segment.validate);
+  }
+}
+
 }  // namespace
 
 SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, const FlightOptions& options) {
@@ -176,7 +246,6 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
   geo::SensorVector pointing_terms = scenario.truth;
   geo::At(pointing_terms, geo::Term::kTimeOffset) = 0;
   const geo::SensorModel truth = geo::SensorModelFrom(pointing_terms);
-  const geo::GimbalLimits& limits = scenario.gimbal_limits;
   double time_s = 0;
   for (const geo::Segment& seg : scenario.segments) {
     int target = 0;
@@ -186,15 +255,13 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
     geo::AttitudeModel attitude = seg.attitude;
     if (seg.kind == geo::Segment::Kind::kOrbit && !seg.roll_given) {
       // A coordinated turn: tan(bank) = v^2 / (g r), right wing down turning right.
-      attitude.roll.mean_rad =
-          (seg.clockwise ? 1 : -1) * std::atan(speed * speed / (kGravity_mps2 * seg.radius_m));
+      attitude.roll.mean_rad = (seg.clockwise ? 1 : -1) * std::atan(speed * speed / (kGravity_mps2 * seg.radius_m));
     }
     for (const Path& path : PathsOf(seg)) {
       const double step_m = seg.spacing.every_m > 0   ? seg.spacing.every_m
                             : seg.spacing.every_s > 0 ? seg.spacing.every_s * speed
                                                       : path.length_m / seg.spacing.count;
-      const int n = seg.spacing.count > 0 ? seg.spacing.count
-                                          : static_cast<int>(std::floor(path.length_m / step_m));
+      const int n = seg.spacing.count > 0 ? seg.spacing.count : static_cast<int>(std::floor(path.length_m / step_m));
       // The attitude's random part, drawn at the sightings' times.
       GaussMarkov crab(attitude.crab, rng), roll(attitude.roll, rng), pitch(attitude.pitch, rng);
       std::vector<double> crab_x(n), roll_x(n), pitch_x(n);
@@ -206,56 +273,9 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
         pitch_x[k] = pitch.At(t);
       }
       const SmoothAngle crab_t(t0, h, crab_x), roll_t(t0, h, roll_x), pitch_t(t0, h, pitch_x);
-      if (options.trajectory_rate_hz > 0) {
-        // The true state on a grid of times k / rate, from the margin before
-        // the path to the margin after it, each record after the last one.
-        const double margin = std::min(options.trajectory_margin_s, 0.5 * scenario.turn_s);
-        const double rate = options.trajectory_rate_hz;
-        const double end_s = time_s + path.length_m / speed + margin;
-        for (double k = std::ceil((time_s - margin) * rate);; ++k) {
-          const double t = k / rate;
-          if (t > end_s) break;
-          if (!flight.trajectory.empty() && t <= flight.trajectory.back().time_s) continue;
-          const AttitudeSample a{crab_t.At(t), roll_t.At(t), pitch_t.At(t), 0, 0, 0};
-          const geo::Sighting state = StateAt(path, speed * (t - time_s), a, seg.height_m, speed);
-          flight.trajectory.push_back({t, {state.lat_rad, state.lon_rad, state.height_m}, state.roll_rad,
-                                       state.pitch_rad, state.yaw_rad});
-        }
-      }
-      for (int k = 0; k < n; ++k) {
-        const double s = (k + 0.5) * step_m;
-        const double t = time_s + s / speed;
-        const AttitudeSample sample{crab_t.Sample(k),     roll_t.Sample(k),     pitch_t.Sample(k),
-                                    crab_t.SampleRate(k), roll_t.SampleRate(k), pitch_t.SampleRate(k)};
-        const geo::Sighting now = StateAt(path, s, sample, seg.height_m, speed);
-        const Eigen::Vector3d platform = geo::EcefFromGeodetic({now.lat_rad, now.lon_rad, now.height_m});
-        const geo::GimbalReading<double> reading = geo::PointAt(now, platform, target_in_ecef, truth);
-        if (reading.gimbal_pitch_rad < limits.pitch_min_rad ||
-            reading.gimbal_pitch_rad > limits.pitch_max_rad ||
-            reading.gimbal_azimuth_rad < limits.azimuth_min_rad ||
-            reading.gimbal_azimuth_rad > limits.azimuth_max_rad) {
-          ++flight.dropped_by_gimbal_limits;
-          continue;
-        }
-        Observation o;
-        if (latency_s == 0) {
-          o.sighting = now;
-        } else {
-          const double logged = t - latency_s;
-          const AttitudeSample earlier{crab_t.At(logged),     roll_t.At(logged),     pitch_t.At(logged),
-                                       crab_t.RateAt(logged), roll_t.RateAt(logged), pitch_t.RateAt(logged)};
-          o.sighting = StateAt(path, s - speed * latency_s, earlier, seg.height_m, speed);
-        }
-        o.sighting.gimbal_azimuth_rad = reading.gimbal_azimuth_rad;
-        o.sighting.gimbal_pitch_rad = reading.gimbal_pitch_rad;
-        o.sighting.range_m = reading.range_m;
-        o.target = target;
-        o.route = seg.route;
-        o.time_s = t;
-        o.line = p.observations.size() + 2;
-        p.observations.push_back(o);
-        flight.for_validation.push_back(seg.validate);
-      }
+      const PathFlight f{path, seg, time_s, speed, crab_t, roll_t, pitch_t};
+      if (options.trajectory_rate_hz > 0) RecordTrajectory(f, scenario, options, flight);
+      SightAlongThePath(f, n, step_m, target, target_in_ecef, truth, latency_s, scenario.gimbal_limits, flight);
       time_s += path.length_m / speed + scenario.turn_s;
     }
   }

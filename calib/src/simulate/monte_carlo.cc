@@ -15,7 +15,7 @@
 #include "eocal/calib/estimators/linear_estimator.h"
 #include "eocal/calib/residuals/noise_model.h"
 #include "eocal/calib/checks/observability.h"
-#include "eocal/calib/pipeline/tie_targets.h"
+#include "eocal/calib/pipeline/solve.h"
 
 namespace eocal::calib {
 namespace {
@@ -49,57 +49,38 @@ struct Study {
   std::uint64_t seed;
 };
 
+// One trial: a fresh draw of the noise, and the pipeline's stages as
+// calibrate runs them (pipeline/solve.h), with no refusals and no checks;
+// the estimates of the paper's linear method, of the nonlinear one without
+// a loss and of the nonlinear one with Huber's (its covariance: what the
+// study compares with the scatter).
 TrialResult RunTrial(const Study& study, int trial) {
   std::seed_seq seq{static_cast<std::uint32_t>(study.seed), static_cast<std::uint32_t>(study.seed >> 32),
                     static_cast<std::uint32_t>(trial)};
   std::mt19937_64 rng(seq);
   const NoisyFlight noisy = AddMeasurementNoise(study.flight, study.scenario, rng);
-  CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
+  const CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
   const SensorConfig& sensor = study.sensor;
+  ObservationSets sets;
+  for (std::size_t i = 0; i < solve.observations.size(); ++i) sets.solve.push_back(i);
+  SeedOptions seed_options;
+  seed_options.linear_covariance = false;
+  seed_options.refuse = false;
+  const SolveInputs inputs = PrepareSolve(solve, sets, sensor, study.scenario.noise, seed_options);
 
   TrialResult r;
-  // The paper's estimate with the terms not estimated held, as calibrate
-  // does: from the control points' sightings alone when there are tie
-  // targets (their positions are not known to the calibration).
-  CalibrationProblem control_only;
-  if (study.has_ties) {
-    control_only.targets = solve.targets;
-    for (const Observation& o : solve.observations) {
-      if (!solve.targets[o.target].is_tie()) control_only.observations.push_back(o);
-    }
-  }
-  const LinearSummary linear =
-      study.has_ties && control_only.observations.empty()
-          ? LinearSummary{}
-          : EstimateLinear(study.has_ties ? control_only : solve, std::vector<Eigen::Matrix3d>{}, {}, sensor.values);
   // (Without tie targets every trial's linear estimate counts, as it always has.)
-  r.linear_ok = !study.has_ties || (linear.rank == 5 && linear.angles_rad.allFinite());
-  const Vector5d linear_angles = r.linear_ok ? linear.angles_rad : Vector5d::Zero();
-  r.linear = WithPaperAngles(sensor.values, linear_angles);
-  const geo::SensorVector seed = r.linear_ok || !study.has_ties ? SeedFromLinear(sensor, linear_angles) : sensor.values;
-  if (study.has_ties) {
-    // Placed from their sightings with the seed, as calibrate places them;
-    // the ones left out leave the solve.
-    std::vector<std::size_t> all(solve.observations.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    std::vector<char> left_out(solve.targets.size(), 0);
-    for (const TiePlacement& t : PlaceTieTargets(solve, all, seed)) {
-      solve.targets[t.target].position = t.position;
-      left_out[t.target] = t.left_out.empty() ? 0 : 1;
-    }
-    std::erase_if(solve.observations, [&](const Observation& o) { return left_out[o.target] != 0; });
-  }
-  const std::vector<Eigen::Matrix3d> covariances = ObservationCovariances(
-      solve, study.scenario.noise, NoisePropagatedAt(sensor.values));
+  r.linear_ok = !study.has_ties || inputs.seed.linear_sound;
+  r.linear = WithPaperAngles(sensor.values, r.linear_ok ? inputs.seed.linear.angles_rad : Vector5d::Zero());
   NonlinearOptions options;
   options.compute_covariance = false;
   options.loss = Loss::kNone;
-  const NonlinearSummary plain = EstimateNonlinear(solve, covariances, sensor, seed, options);
+  const NonlinearSummary plain = EstimateNonlinear(inputs.observations, sensor, inputs.seed.values, options);
   r.nonlinear = plain.values;
   r.nonlinear_ok = plain.usable;
   options.loss = Loss::kHuber;
   options.compute_covariance = true;
-  const NonlinearSummary huber = EstimateNonlinear(solve, covariances, sensor, seed, options);
+  const NonlinearSummary huber = EstimateNonlinear(inputs.observations, sensor, inputs.seed.values, options);
   r.huber = huber.values;
   r.huber_ok = huber.usable;
   if (huber.covariance_computed) r.huber_covariance = huber.covariance;
@@ -154,47 +135,9 @@ void Accumulate(const ValidationStatistics& x, double w, ValidationStatistics& s
   sum.mean.alt_m += w * x.mean.alt_m;
 }
 
-}  // namespace
-
-MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloOptions& options) {
-  const SimulatedFlight flight = FlyScenario(scenario, options.seed);
-  const ParameterLayout& layout = options.sensor.free;
-  const bool has_ties = std::any_of(flight.problem.targets.begin(), flight.problem.targets.end(),
-                                    [](const Target& p) { return p.is_tie(); });
-  Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(), has_ties,
-              ObservationsFor(flight, false), ObservationsFor(flight, true), {}, options.seed};
-  MonteCarloSummary summary;
-  summary.trials = options.trials;
-  summary.layout = layout;
-  summary.truth = scenario.truth;
-  summary.solve_sightings = study.solve_set.size();
-  summary.validate_sightings = study.stats_set.size();
-  summary.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
-  if (study.stats_set.empty()) {
-    study.stats_set = study.solve_set;
-    summary.statistics_on_validation_routes = false;
-  }
-
-  // The bound: the noise-free solve set at the truth.
-  const CalibrationProblem truth_solve = Select(flight.problem, study.solve_set, study.solve_set.size());
-  SensorConfig at_truth{layout, scenario.truth, {}};
-  const Eigen::MatrixXd information = FisherInformation(
-      truth_solve,
-      ObservationCovariances(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values)),
-      at_truth);
-  summary.crlb_std =
-      AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();
-
-  // The convergence curve is the paper's linear estimate over the flight so
-  // far: not drawn with tie targets, which it has no place for.
-  if (study.paper_problem && !study.has_ties) {
-    for (int k = 1; k <= options.convergence_points; ++k) {
-      const std::size_t n = study.solve_set.size() * k / options.convergence_points;
-      if (n >= 3) study.checkpoints.push_back(n);
-    }
-  }
-  summary.convergence_sightings = study.checkpoints;
-
+// Every trial of `study`, on the options' threads; the first exception of
+// any is rethrown.
+std::vector<TrialResult> RunTrials(const Study& study, const MonteCarloOptions& options) {
   std::vector<TrialResult> results(options.trials);
   std::atomic<int> next{0}, done{0};
   std::exception_ptr failure;
@@ -221,12 +164,17 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   for (std::thread& t : pool) t.join();
   if (options.progress) options.progress(options.trials, options.trials);
   if (failure) std::rethrow_exception(failure);
+  return results;
+}
 
-  // Aggregate in trial order: the same figures whatever the thread count.
-  const Eigen::VectorXd truth = layout.Gather(scenario.truth);
+// The trials' figures, added in trial order: the same whatever the thread
+// count.
+void Aggregate(const Study& study, const std::vector<TrialResult>& results, MonteCarloSummary& summary) {
+  const ParameterLayout& layout = summary.layout;
+  const Eigen::VectorXd truth = layout.Gather(study.scenario.truth);
   std::vector<Eigen::VectorXd> linear, nonlinear, huber;
   int linear_failures = 0, nonlinear_failures = 0, huber_failures = 0;
-  const double w = 1.0 / options.trials;
+  const double w = 1.0 / static_cast<double>(results.size());
   const double chi2_95 = layout.empty() ? 0 : ChiSquareQuantileAbove(0.05, layout.size());
   ReportedUncertainty& reported = summary.huber_reported;
   reported.mean_std = Eigen::VectorXd::Zero(layout.size());
@@ -263,6 +211,45 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
     for (const TrialResult& r : results) at.push_back(layout.Gather(r.convergence[k]));
     summary.convergence_rmse.push_back(Statistics(at, truth, 0).rmse);
   }
+}
+
+}  // namespace
+
+MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloOptions& options) {
+  const SimulatedFlight flight = FlyScenario(scenario, options.seed);
+  const ParameterLayout& layout = options.sensor.free;
+  Study study{scenario, flight, options.sensor, layout == ParameterLayout::PaperAngles(), HasTieTargets(flight.problem),
+              ObservationsFor(flight, false), ObservationsFor(flight, true), {}, options.seed};
+  MonteCarloSummary summary;
+  summary.trials = options.trials;
+  summary.layout = layout;
+  summary.truth = scenario.truth;
+  summary.solve_sightings = study.solve_set.size();
+  summary.validate_sightings = study.stats_set.size();
+  summary.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
+  if (study.stats_set.empty()) {
+    study.stats_set = study.solve_set;
+    summary.statistics_on_validation_routes = false;
+  }
+
+  // The bound: the noise-free solve set at the truth.
+  const CalibrationProblem truth_solve = Select(flight.problem, study.solve_set, study.solve_set.size());
+  SensorConfig at_truth{layout, scenario.truth, {}};
+  const Eigen::MatrixXd information = FisherInformation(
+      truth_solve, ObservationCovariances(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values)),
+      at_truth);
+  summary.crlb_std = AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();
+
+  // The convergence curve is the paper's linear estimate over the flight so
+  // far: not drawn with tie targets, which it has no place for.
+  if (study.paper_problem && !study.has_ties) {
+    for (int k = 1; k <= options.convergence_points; ++k) {
+      const std::size_t n = study.solve_set.size() * k / options.convergence_points;
+      if (n >= 3) study.checkpoints.push_back(n);
+    }
+  }
+  summary.convergence_sightings = study.checkpoints;
+  Aggregate(study, RunTrials(study, options), summary);
   return summary;
 }
 
