@@ -53,6 +53,7 @@ add_library(eocal_calib
   src/pipeline/tie_targets.cc
   src/residuals/noise_model.cc
   src/residuals/observation_cost.cc
+  src/residuals/observation_kinds.cc
   src/residuals/prepared_observations.cc
   src/sensor_config.cc
   src/simulate/fisher_information.cc

@@ -282,6 +282,12 @@ TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatricesForEveryTerm) {
     const Eigen::Vector3d expected = p + m_gp * v * dt + m_gp * m_pb * (lever + m_bv * u_v * rho);
     EXPECT_LT((TargetInEcef(s, p, SensorModelFrom(e)) - expected).norm(), 1e-8);
     EXPECT_LT((Geolocator(e).LocateInEcef(s) - expected).norm(), 1e-8);
+    // The imaging frame of the same chain: its origin the gimbal's centre,
+    // its axes the full rotation, whose third column is the line of sight.
+    const ViewInEcef<double> view = CorrectedViewInEcef(GeometryOf(s, p), SensorModelFrom(e));
+    EXPECT_LT((view.origin_m - (p + m_gp * v * dt + m_gp * m_pb * lever)).norm(), 1e-8);
+    EXPECT_LT((view.ecef_from_view - m_gp * m_pb * m_bv * RotX(At(e, Term::kGimbalCollimation))).norm(), 1e-12);
+    EXPECT_LT((view.origin_m + view.ecef_from_view * Eigen::Vector3d(0, 0, rho) - expected).norm(), 1e-8);
   }
 }
 

@@ -254,14 +254,14 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
       const ObservationCost& cost = CostOf(i);
       cost.EvaluateAlways(parameters, r.data(), nullptr);
       whitened_squared[i] = r.squaredNorm();
-      // r = W e, W lower triangular.
+      // r = W e, W lower triangular (the kind's rows of it; the rest zero).
       const Eigen::Matrix3d& w = observations_->sqrt_information[i];
       if (cost.rows() == 3) {
         error_m[i] = w.triangularView<Eigen::Lower>().solve(r);
       } else {
-        error_m[i].setZero();
-        const int m = cost.rows();
-        error_m[i].head(m) = w.topLeftCorner(m, m).triangularView<Eigen::Lower>().solve(r.head(m));
+        const Eigen::Matrix2d w2 = w.topLeftCorner<2, 2>();
+        const Eigen::Vector2d r2 = r.head<2>();
+        error_m[i] << w2.triangularView<Eigen::Lower>().solve(r2), 0;
       }
     }
   });
@@ -301,7 +301,7 @@ std::vector<ReducedSystem> Bundle::Pass(const std::vector<PassRequest>& requests
     for (const PassRequest& q : requests) partial.emplace_back(k, q.want_gradient);
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, geo::kNumTerms> j(3, k);
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> j_p;
-    Eigen::Vector3d r;
+    Eigen::Vector3d r;  // a kind of fewer rows leaves the rest zero (set below)
     for (std::size_t i = begin; i < end; ++i) {
       bool wanted = false;
       for (const PassRequest& q : requests) wanted |= (*q.use)[i];
@@ -310,9 +310,10 @@ std::vector<ReducedSystem> Bundle::Pass(const std::vector<PassRequest>& requests
       ParametersOf(i, parameters);
       double* jacobians[] = {j.data(), parameters[1] != nullptr ? j_p.data() : nullptr};
       const ObservationCost& cost = CostOf(i);
+      if (cost.rows() < 3) r.setZero();
       cost.EvaluateAlways(parameters, r.data(), jacobians);
       double rho[3] = {1, 0, 0};
-      if (loss_) loss_->Evaluate(r.head(cost.rows()).squaredNorm(), rho);
+      if (loss_) loss_->Evaluate(r.squaredNorm(), rho);
       const WhitenedRows rows{cost.rows(), r.data(), j.data(), jacobians[1],
                               adjusted_index_[observations_->target[i]]};
       for (std::size_t q = 0; q < m; ++q) {

@@ -1,5 +1,6 @@
 #include "eocal/calib/checks/validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,8 +11,19 @@
 namespace eocal::calib {
 
 ValidationStatistics Validate(const CalibrationProblem& problem,
-                              const std::vector<std::size_t>& observations,
+                              const std::vector<std::size_t>& set,
                               const geo::SensorVector& terms, int threads) {
+  // The ranged sightings: what geo-locates a target by itself.
+  std::vector<std::size_t> ranged;
+  const bool all_ranged = std::all_of(set.begin(), set.end(), [&](std::size_t i) {
+    return problem.observations[i].kind == ObservationKind::kRangedSighting;
+  });
+  if (!all_ranged) {
+    for (const std::size_t i : set) {
+      if (problem.observations[i].kind == ObservationKind::kRangedSighting) ranged.push_back(i);
+    }
+  }
+  const std::vector<std::size_t>& observations = all_ranged ? set : ranged;
   const geo::Geolocator geolocator(terms);
   std::vector<geo::EnuFrame> frames;
   for (const Target& p : problem.targets) frames.emplace_back(p.position);

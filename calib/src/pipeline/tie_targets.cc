@@ -65,10 +65,11 @@ std::vector<TiePlacement> PlaceTieTargets(const CalibrationProblem& problem, con
   const geo::Geolocator geolocator(seed);
   std::vector<Eigen::Vector3d> sum(placements.size(), Eigen::Vector3d::Zero());
   std::vector<std::vector<std::size_t>> sightings(placements.size());
+  // (The ranged sightings: what geo-locates a target by itself.)
   for (const std::size_t i : set) {
     const Observation& o = problem.observations[i];
     const int t = placement_of[o.target];
-    if (t < 0) continue;
+    if (t < 0 || o.kind != ObservationKind::kRangedSighting) continue;
     sum[t] += geolocator.LocateInEcef(o.sighting);
     sightings[t].push_back(i);
   }
@@ -77,7 +78,7 @@ std::vector<TiePlacement> PlaceTieTargets(const CalibrationProblem& problem, con
     TiePlacement& tie = placements[t];
     tie.sightings = sightings[t].size();
     if (tie.sightings == 0) {
-      tie.left_out = "no sighting in the solve set";
+      tie.left_out = "no laser-ranged sighting in the solve set";
       continue;
     }
     const Eigen::Vector3d mean = sum[t] / static_cast<double>(tie.sightings);

@@ -84,6 +84,7 @@ class SelfContainedCost final : public ceres::CostFunction {
     one_.geometry = {observations.geometry[i]};
     one_.sqrt_information = {observations.sqrt_information[i]};
     one_.target = {0};
+    if (!observations.extras.empty()) one_.extras = {observations.extras[i]};
     one_.frames = {observations.frames[observations.target[i]]};
     one_.has_motion = observations.has_motion;
     store_ = MakeCosts(one_.kind[0], adjusted_target, 1, &one_, &sensor_, dynamic);

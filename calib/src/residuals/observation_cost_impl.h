@@ -112,7 +112,8 @@ class KindCost : public ObservationCost {
     } else {
       Eigen::Matrix<double, kRows, 3, Eigen::RowMajor> a;
       Kind::TargetJacobian(*observations_, index_, a.data());
-      Eigen::Map<Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>>(out) = w.topLeftCorner<kRows, kRows>() * a;
+      Eigen::Map<Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>> whitened(out);
+      whitened = w.topLeftCorner<kRows, kRows>() * a;
     }
   }
 

@@ -53,6 +53,14 @@ std::shared_ptr<const PreparedObservations> PrepareObservations(const Calibratio
   w->geometry.resize(n);
   w->sqrt_information.resize(n);
   w->target.resize(n);
+  // The extras, for the kinds that need them (every kind but a ranged sighting).
+  const bool extras = std::any_of(problem.observations.begin(), problem.observations.end(),
+                                  [](const Observation& o) { return o.kind != ObservationKind::kRangedSighting; });
+  if (extras) w->extras.resize(n);
+  std::vector<geo::EnuFrame> enu;
+  if (extras) {
+    for (const Target& p : problem.targets) enu.emplace_back(p.position);
+  }
   std::vector<std::size_t> singular(internal::NumChunks(n), n);  // per chunk: the first singular one
   internal::ForEachChunk(n, threads, [&](std::size_t begin, std::size_t end, std::size_t t) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -66,6 +74,13 @@ std::shared_ptr<const PreparedObservations> PrepareObservations(const Calibratio
       }
       const Eigen::Vector3d platform =
           geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+      if (extras) {
+        VisitKind(o.kind, [&]<class Kind>(Kind) {
+          if constexpr (requires { Kind::Prepare(o, enu[o.target], w->extras[i]); }) {
+            Kind::Prepare(o, enu[o.target], w->extras[i]);
+          }
+        });
+      }
       w->kind[i] = o.kind;
       w->geometry[i] = geo::GeometryOf(o.sighting, platform);
       w->target[i] = o.target;

@@ -34,10 +34,21 @@ struct Target {
   bool is_tie() const { return kind == TargetKind::kTie; }
 };
 
+/// Where a target appears in an image (an image observation): pixels from
+/// the principal point along the imaging frame's X and Y axes (geo::
+/// CorrectedViewInEcef), the lens's focal length in pixels and the
+/// measurement's own 1-sigma.
+struct ImagePoint {
+  double x_px = 0, y_px = 0;
+  double focal_length_px = 0;
+  double sigma_px = 0;
+};
+
 /// One observation of a target.
 struct Observation {
   geo::Sighting sighting;  ///< the pose, the encoders and (ranged) the laser's range
   ObservationKind kind = ObservationKind::kRangedSighting;
+  ImagePoint image;        ///< kImage only
   int target = -1;         ///< index into CalibrationProblem::targets
   std::size_t line = 0;    ///< line in the measurements file, for messages (0 = unknown)
   std::string route;       ///< flight-line label (may be empty)

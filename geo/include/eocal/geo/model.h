@@ -164,9 +164,20 @@ Vector3<T> CorrectedLineOfSightInBody(const SightingGeometry<U>& g, const Sensor
 /// The geometry's scalar U may differ from the model's T (double
 /// measurements, Jet terms: what a Ceres residual needs); the result is T.
 template <typename T, typename U>
+Vector3<T> TargetOffsetInNedAtDistance(const SightingGeometry<U>& g, const SensorModelT<T>& model, const T& range);
+
+template <typename T, typename U>
 Vector3<T> TargetOffsetInNed(const SightingGeometry<U>& g, const SensorModelT<T>& model) {
+  return TargetOffsetInNedAtDistance(g, model, T(g.measured.range_m * model.range_scale_factor + model.range_bias));
+}
+
+/// As TargetOffsetInNed, with the point `range` metres along the corrected
+/// line of sight from the gimbal's centre instead of at the laser's range
+/// (whose terms are then not applied): where a sighting without a range
+/// puts a target at a known distance.
+template <typename T, typename U>
+Vector3<T> TargetOffsetInNedAtDistance(const SightingGeometry<U>& g, const SensorModelT<T>& model, const T& range) {
   const Vector3<T> line_of_sight = CorrectedLineOfSightInBody(g, model);
-  const T range = g.measured.range_m * model.range_scale_factor + model.range_bias;
   const Vector3<T> offset_in_body = model.lever_arm_in_body_m + line_of_sight * range;
   if (!model.latency) return model.pos_misalignment * (g.ned_from_body * offset_in_body);
   const SightingT<U>& s = g.measured;
@@ -175,6 +186,38 @@ Vector3<T> TargetOffsetInNed(const SightingGeometry<U>& g, const SensorModelT<T>
                                   T(s.vel_down_mps) * model.time_offset);
   const Matrix3<T> ned_from_body = NedFromBodyAfterLatency(s, model.time_offset);
   return platform_moved + model.pos_misalignment * (ned_from_body * offset_in_body);
+}
+
+/// The imaging frame V of the sighting with the terms applied, in ECEF:
+/// its origin (the gimbal's centre, platform + ecef_from_ned (v_ned dt +
+/// ned_from_body' l)) and its axes ecef_from_view = ecef_from_ned *
+/// ned_from_body' * body_from_view', with
+///   body_from_view' = gimbal_misalignment * Rz(beta) Rx(t) Ry(alpha + i) Rx(c),
+/// whose third column is the corrected line of sight
+/// (CorrectedLineOfSightInBody): TargetInEcef is origin + ecef_from_view *
+/// [0, 0, rho']. An image's x and y axes are V's X and Y.
+template <typename T>
+struct ViewInEcef {
+  Vector3<T> origin_m;
+  Matrix3<T> ecef_from_view;
+};
+template <typename T, typename U>
+ViewInEcef<T> CorrectedViewInEcef(const SightingGeometry<U>& g, const SensorModelT<T>& model) {
+  const SightingT<U>& s = g.measured;
+  const T pitch = T(s.gimbal_pitch_rad) + model.pitch_index;
+  const Matrix3<T> body_from_view = model.gimbal_misalignment * RotZ(T(s.gimbal_azimuth_rad)) *
+                                    RotX(model.axis_tilt) * RotY(pitch) * RotX(model.collimation);
+  Matrix3<T> ned_from_body = model.pos_misalignment * g.ned_from_body.template cast<T>();
+  Vector3<T> moved = Vector3<T>::Zero();
+  if (model.latency) {
+    ned_from_body = model.pos_misalignment * NedFromBodyAfterLatency(s, model.time_offset);
+    moved = Vector3<T>(T(s.vel_north_mps), T(s.vel_east_mps), T(s.vel_down_mps)) * model.time_offset;
+  }
+  const Matrix3<T> ecef_from_ned = g.ecef_from_ned.template cast<T>();
+  ViewInEcef<T> view;
+  view.origin_m = g.platform_in_ecef_m.template cast<T>() + ecef_from_ned * (moved + ned_from_body * model.lever_arm_in_body_m);
+  view.ecef_from_view = ecef_from_ned * ned_from_body * body_from_view;
+  return view;
 }
 
 /// THE CHAIN: the target in ECEF (metres),

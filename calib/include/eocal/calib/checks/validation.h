@@ -27,7 +27,8 @@ struct ValidationStatistics {
   AxisStatistics mean;
 };
 
-/// The statistics over `observations` (indices into problem.observations)
+/// The statistics over the ranged sightings among `observations` (indices
+/// into problem.observations: what geo-locates a target by itself)
 /// geo-located with the sensor terms `terms` (zero: before correction), over
 /// `threads` threads (the statistics do not depend on how many).
 ValidationStatistics Validate(const CalibrationProblem& problem,

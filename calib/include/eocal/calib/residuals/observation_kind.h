@@ -12,6 +12,12 @@ enum class ObservationKind {
   /// A laser-ranged sighting: 3 rows, the target east, north and up of
   /// where the model puts it (residuals/ranged_sighting.h).
   kRangedSighting,
+  /// A sighting without a laser range: 2 rows, the target across the line
+  /// of sight (residuals/angle_only_sighting.h).
+  kAngleOnly,
+  /// The target's position in an image: 2 rows, pixels in the image plane
+  /// (residuals/image_observation.h).
+  kImage,
   kCount  ///< not a kind: how many there are
 };
 

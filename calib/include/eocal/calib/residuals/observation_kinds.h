@@ -5,16 +5,19 @@
 // order), and a test.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
 
 #include "eocal/calib/residuals/observation_kind.h"
+#include "eocal/calib/residuals/angle_only_sighting.h"
+#include "eocal/calib/residuals/image_observation.h"
 #include "eocal/calib/residuals/ranged_sighting.h"
 
 namespace eocal::calib {
 
-using ObservationKinds = std::tuple<RangedSighting>;
+using ObservationKinds = std::tuple<RangedSighting, AngleOnlySighting, ImageObservation>;
 
 static_assert(
     [] {
@@ -27,16 +30,18 @@ static_assert(
 /// f(Kind{}) for the kind `kind` names; its result.
 template <typename F>
 decltype(auto) VisitKind(ObservationKind kind, F&& f) {
-  return [&]<std::size_t... I>(std::index_sequence<I...>) -> decltype(auto) {
-    using Result = decltype(f(std::tuple_element_t<0, ObservationKinds>{}));
+  using First = std::tuple_element_t<0, ObservationKinds>;
+  using Result = decltype(f(First{}));
+  return [&]<std::size_t... I>(std::index_sequence<I...>) -> Result {
     if constexpr (std::is_void_v<Result>) {
       ((static_cast<std::size_t>(kind) == I ? (f(std::tuple_element_t<I, ObservationKinds>{}), true) : false) || ...);
     } else {
-      Result result{};
-      ((static_cast<std::size_t>(kind) == I ? (result = f(std::tuple_element_t<I, ObservationKinds>{}), true)
+      std::optional<Result> result;
+      ((static_cast<std::size_t>(kind) == I ? (result.emplace(f(std::tuple_element_t<I, ObservationKinds>{})), true)
                                             : false) ||
        ...);
-      return result;
+      if (!result) throw std::logic_error("VisitKind: not a kind");
+      return std::move(*result);
     }
   }(std::make_index_sequence<std::tuple_size_v<ObservationKinds>>{});
 }

@@ -21,11 +21,28 @@ namespace eocal::calib {
 /// target; the targets' frames and how each enters the bundle. A solve, its
 /// model check and an evaluation at another estimate then cost no second
 /// pass over the observations' trigonometry.
+/// What an observation of a kind other than a ranged sighting needs beside
+/// its geometry, computed once by its kind's Prepare.
+struct ObservationExtras {
+  /// Two unit vectors across the line of sight to the target's reference
+  /// (east-north-up at the target; columns), and its distance from the
+  /// platform (m): where a sighting without a range is compared.
+  Eigen::Matrix<double, 3, 2> across_enu = Eigen::Matrix<double, 3, 2>::Zero();
+  double distance_m = 0;
+  /// An image observation's measurement, and the derivative of its error
+  /// (pixels) with respect to the target's east-north-up offset (2 x 3,
+  /// at the terms the noise is propagated at).
+  ImagePoint image;
+  Eigen::Matrix<double, 2, 3> image_target_jacobian = Eigen::Matrix<double, 2, 3>::Zero();
+};
+
 struct PreparedObservations {
   std::vector<ObservationKind> kind;
   std::vector<geo::SightingGeometry<double>> geometry;
   std::vector<Eigen::Matrix3d> sqrt_information;
   std::vector<int> target;
+  /// Per observation when some kind needs them (empty otherwise).
+  std::vector<ObservationExtras> extras;
   std::vector<TargetFrame> frames;
   /// Per target: how it enters the bundle, and its survey's 1-sigma per
   /// axis (m) for a kSurveyed one (0 otherwise).
