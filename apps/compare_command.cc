@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "calibration_covariance.h"
 #include "command.h"
 #include "eocal/calib/checks/compare.h"
 #include "eocal/calib/checks/model_check.h"
@@ -36,7 +35,7 @@ calib::CalibrationEstimate EstimateOf(const std::string& path) {
   if (!file.std || file.estimated.empty()) {
     throw InputError(path + ": has no std of its estimate (a format 1 file without one): nothing to compare with");
   }
-  const FileCovariance covariance = CovarianceOf(file);
+  const calib::TermCovariance covariance = calib::InLayoutOrder(file.estimated, file.Covariance().value_or(Eigen::MatrixXd()));
   calib::CalibrationEstimate e;
   e.values = file.values;
   e.layout = covariance.layout;

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "calibration_covariance.h"
 #include "command.h"
 #include "progress_line.h"
 #include "eocal/calib/sensor_config.h"
@@ -55,7 +54,7 @@ int RunGeolocate(const GeolocateOptions& options) {
   const geo::Geolocator geolocator(calibration.values);
   // The calibration's covariance from its std and correlation (a format 1
   // file without std has none: the noise alone).
-  const FileCovariance file_covariance = CovarianceOf(calibration);
+  const calib::TermCovariance file_covariance = calib::InLayoutOrder(calibration.estimated, calibration.Covariance().value_or(Eigen::MatrixXd()));
   const calib::ParameterLayout& estimated = file_covariance.layout;
   const Eigen::MatrixXd& covariance = file_covariance.covariance;
   std::optional<calib::TargetUncertainty> target_uncertainty;

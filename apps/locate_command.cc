@@ -15,7 +15,6 @@
 #include <unordered_map>
 #include <vector>
 
-#include "calibration_covariance.h"
 #include "command.h"
 #include "eocal/calib/targets/locate.h"
 #include "eocal/calib/checks/model_check.h"
@@ -26,6 +25,7 @@
 #include "eocal/io/calibration_file.h"
 #include "eocal/io/control_points.h"
 #include "eocal/io/geojson_writer.h"
+#include "eocal/io/located_targets_file.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/noise_file.h"
 #include "eocal/io/number.h"
@@ -85,7 +85,7 @@ int RunLocate(const LocateOptions& options) {
   reader.CheckAnglesLookLikeDegrees();
   if (ids.empty()) throw InputError(options.measurements_path + ": no sighting has a target_id: nothing to locate");
 
-  const FileCovariance file_covariance = CovarianceOf(calibration);
+  const calib::TermCovariance file_covariance = calib::InLayoutOrder(calibration.estimated, calibration.Covariance().value_or(Eigen::MatrixXd()));
   const calib::TargetUncertainty uncertainty(calibration.values, noise, file_covariance.layout,
                                              file_covariance.covariance);
   const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -93,51 +93,23 @@ int RunLocate(const LocateOptions& options) {
       sightings, target_of, static_cast<int>(ids.size()), geo::Geolocator(calibration.values), uncertainty, threads);
 
   const bool with_errors = !control_frames.empty();
-  io::AtomicOutputFile out(options.output_path);
-  out.Write(std::string("target_id,lat_deg,lon_deg,height_m,sigma_east_m,sigma_north_m,sigma_up_m,ce90_m,le90_m,sightings") +
-            (with_errors ? ",error_east_m,error_north_m,error_up_m" : "") + ",chi2,chi2_dof,p_value,calibration_share\n");
+  std::vector<io::LocatedTargetRow> rows(ids.size());
   std::optional<io::GeoJsonWriter> map;
   if (!options.geojson_path.empty()) map.emplace(options.geojson_path);
   std::vector<std::string> inconsistent;
   std::size_t with_control_point = 0, calibration_bound = 0;
-  std::string row;
   for (std::size_t t = 0; t < ids.size(); ++t) {
     const calib::LocatedTarget& target = located[t];
     const calib::TargetErrorFigures f = calib::ErrorFiguresOf(target.covariance());
-    const double share = target.covariance().trace() > 0
-                             ? target.calibration_covariance.trace() / target.covariance().trace()
-                             : 0.0;
-    calibration_bound += share > 0.5;
-    row.clear();
-    io::AppendCsvField(ids[t], row);
-    for (const double v : {target.position.lat_rad * geo::kDegPerRad, target.position.lon_rad * geo::kDegPerRad,
-                           target.position.height_m, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m,
-                           f.le90_m}) {
-      row.push_back(',');
-      io::AppendDouble(v, row);
+    io::LocatedTargetRow& row = rows[t];
+    row = {ids[t], target.position, f.sigma_enu_m, f.ce90_m, f.le90_m, target.sightings, std::nullopt,
+           target.chi2, static_cast<std::size_t>(target.dof), target.p_value,
+           target.covariance().trace() > 0 ? target.calibration_covariance.trace() / target.covariance().trace() : 0.0};
+    calibration_bound += row.calibration_share > 0.5;
+    if (const auto frame = control_frames.find(ids[t]); with_errors && frame != control_frames.end()) {
+      row.error_enu_m = frame->second.EnuFromEcef(geo::EcefFromGeodetic(target.position));
+      ++with_control_point;
     }
-    row += ',' + std::to_string(target.sightings);
-    double error_m = -1;
-    if (with_errors) {
-      const auto frame = control_frames.find(ids[t]);
-      if (frame == control_frames.end()) {
-        row += ",,,";
-      } else {
-        const Eigen::Vector3d e = frame->second.EnuFromEcef(geo::EcefFromGeodetic(target.position));
-        for (int k = 0; k < 3; ++k) {
-          row.push_back(',');
-          io::AppendDouble(e[k], row);
-        }
-        error_m = e.norm();
-        ++with_control_point;
-      }
-    }
-    for (const double v : {target.chi2, static_cast<double>(target.dof), target.p_value, share}) {
-      row.push_back(',');
-      io::AppendDouble(v, row);
-    }
-    row.push_back('\n');
-    out.Write(row);
     if (target.dof > 0 && target.p_value < kInconsistentP) {
       inconsistent.push_back(ids[t] + " (" + std::to_string(target.sightings) + " sightings, chi-square " +
                              io::FormatDouble(std::round(target.chi2 * 10) / 10) + " for " + std::to_string(target.dof) +
@@ -146,11 +118,11 @@ int RunLocate(const LocateOptions& options) {
     if (map) {
       nlohmann::json properties = {{"target_id", ids[t]}, {"ce90_m", f.ce90_m}, {"le90_m", f.le90_m},
                                    {"sightings", target.sightings}, {"p_value", target.p_value}};
-      if (error_m >= 0) properties["error_m"] = error_m;
+      if (row.error_enu_m) properties["error_m"] = row.error_enu_m->norm();
       map->AddPoint(target.position, properties);
     }
   }
-  out.Commit();
+  io::WriteLocatedTargets(options.output_path, rows, with_errors);
   if (map) map->Commit();
 
   std::cout << "located " << ids.size() << " targets from " << sightings.size() << " sightings"

@@ -16,6 +16,7 @@ add_library(eocal_io
   src/scenario_file.cc
   src/sightings_file.cc
   src/targets_file.cc
+  src/located_targets_file.cc
   src/text.cc
   src/trajectory_file.cc
   src/trajectory_writer.cc

@@ -15,7 +15,6 @@
 #include "eocal/geo/geolocator.h"
 #include "eocal/io/file_digest.h"
 #include "eocal/version.h"
-#include "../calibration_covariance.h"
 #include "../model_check_output.h"
 #include "eocal/calib/checks/model_check.h"
 #include "gnuplot_chart.h"
@@ -738,7 +737,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
       layout = stated->layout;
       covariance = stated->covariance;
     } else {
-      const FileCovariance file = CovarianceOf(*in.calibration);
+      const calib::TermCovariance file = calib::InLayoutOrder(in.calibration->estimated, in.calibration->Covariance().value_or(Eigen::MatrixXd()));
       layout = file.layout;
       covariance = file.covariance;
     }

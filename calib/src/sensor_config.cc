@@ -80,6 +80,20 @@ Eigen::MatrixXd CorrelationOf(const Eigen::MatrixXd& covariance) {
   return correlation;
 }
 
+TermCovariance InLayoutOrder(const std::vector<geo::Term>& terms, const Eigen::MatrixXd& covariance) {
+  TermCovariance out;
+  if (covariance.size() == 0 || terms.empty()) return out;
+  out.layout = ParameterLayout(terms);
+  const int n = out.layout.size();
+  std::vector<int> at(terms.size());
+  for (std::size_t a = 0; a < terms.size(); ++a) at[a] = out.layout.IndexOf(terms[a]);
+  out.covariance = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t a = 0; a < terms.size(); ++a) {
+    for (std::size_t b = 0; b < terms.size(); ++b) out.covariance(at[a], at[b]) = covariance(a, b);
+  }
+  return out;
+}
+
 }  // namespace eocal::calib
 
 namespace eocal::calib {

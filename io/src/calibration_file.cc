@@ -31,10 +31,11 @@ void EmitAngles(YAML::Emitter& out, const char* key, const geo::SensorVector& va
 
 std::optional<Eigen::MatrixXd> CalibrationFile::Covariance() const {
   const Eigen::Index n = static_cast<Eigen::Index>(estimated.size());
-  if (!std || !correlation || correlation->rows() != n) return std::nullopt;
+  if (!std || n == 0) return std::nullopt;
   Eigen::VectorXd sigma(n);
   for (Eigen::Index i = 0; i < n; ++i) sigma[i] = geo::At(*std, estimated[i]);
-  return Eigen::MatrixXd(sigma.asDiagonal() * *correlation * sigma.asDiagonal());
+  const Eigen::MatrixXd r = correlation && correlation->rows() == n ? *correlation : Eigen::MatrixXd::Identity(n, n);
+  return Eigen::MatrixXd(sigma.asDiagonal() * r * sigma.asDiagonal());
 }
 
 CalibrationFile ReadCalibrationFile(const std::string& path) {

@@ -79,6 +79,17 @@ struct SensorConfig {
   TermPrior prior;
 };
 
+/// A covariance over some terms, in the order of their layout (catalogue
+/// order): what a calibration file's estimate is to the library.
+struct TermCovariance {
+  ParameterLayout layout;      ///< the terms (empty: no covariance)
+  Eigen::MatrixXd covariance;  ///< internal units^2, in layout's order
+};
+
+/// `covariance` over `terms` (any order, each once) in the order of
+/// ParameterLayout(terms); empty when `covariance` is.
+TermCovariance InLayoutOrder(const std::vector<geo::Term>& terms, const Eigen::MatrixXd& covariance);
+
 /// The square roots of the covariance's diagonal, as a SensorVector over
 /// `layout` (held terms 0).
 geo::SensorVector StdOf(const ParameterLayout& layout, const Eigen::MatrixXd& covariance);

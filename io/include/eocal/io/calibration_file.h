@@ -59,8 +59,10 @@ struct CalibrationFile {
   std::vector<std::string> warnings;
   std::vector<CalibrationOutlier> outliers;
 
-  /// The covariance of the estimated terms (internal units^2), when the file
-  /// has their std and correlation.
+  /// The covariance of the estimated terms (internal units^2) in the order
+  /// of `estimated`: diag(std) R diag(std), R the file's correlation, or the
+  /// identity where it has none (a file's std alone says nothing of how its
+  /// terms are correlated); nothing when the file has no std.
   std::optional<Eigen::MatrixXd> Covariance() const;
 };
 
