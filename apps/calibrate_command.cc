@@ -294,7 +294,7 @@ io::CalibrationFile CalibrationFileOf(const CalibrationInputs& in, const calib::
 
 // The control points the bundle adjusted (survey sigma > 0): the position
 // the flight and the survey agree on, its shift from the survey east,
-// north and up, and the 1-sigma of each (INTERFACE.md section 5).
+// north and up, and the 1-sigma of each (docs/command_line.md, calibrate).
 YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::NonlinearSummary& s) {
   YAML::Node list(YAML::NodeType::Sequence);
   for (const calib::AdjustedTarget& t : s.adjusted_targets) {
@@ -318,7 +318,7 @@ YAML::Node AdjustedPointsYaml(const CalibrationInputs& in, const calib::Nonlinea
 }
 
 // The tie targets solved for: position, 1-sigma east, north, up (marginal
-// over the calibration), sightings (INTERFACE.md section 5).
+// over the calibration), sightings (docs/command_line.md, calibrate).
 std::vector<io::TargetRow> TargetRows(const CalibrationInputs& in, const calib::CalibrationResult& r) {
   std::vector<io::TargetRow> rows;
   for (const calib::TieTarget& t : r.tie_targets) {
@@ -363,8 +363,8 @@ YAML::Node LeftOutYaml(const CalibrationInputs& in, const calib::CalibrationResu
 
 // The priors of the nonlinear solve, per estimated term: which (the user's
 // from --prior, or the default), its mean and std, the posterior, and the
-// share of the term's information that came from the prior (INTERFACE.md
-// section 5).
+// share of the term's information that came from the prior (docs/formats.md,
+// calibration: priors).
 YAML::Node PriorsYaml(const calib::NonlinearSummary& s, const calib::CalibrateOptions& calibrate) {
   YAML::Node node;
   const calib::ParameterLayout& layout = s.layout;

@@ -1,6 +1,6 @@
 // eocal compare A.yaml B.yaml [--json out.json] [--at-range-m 5000]
 //
-// Calibration drift (INTERFACE.md section 6): per term both files estimate,
+// Calibration drift (docs/command_line.md): per term both files estimate,
 // B - A and its 1-sigma (the flights independent), the chi-square over all
 // of them with the full covariances, and what the difference does to a
 // target at a reference sighting.

@@ -118,7 +118,7 @@ Command AddGeolocateCommand(CLI::App& app) {
       "Writes every input column, in input order, then target_lat_deg, target_lon_deg,\n"
       "target_height_m (WGS-84 degrees and ellipsoidal metres); rows in input order.");
   sub->add_option("--measurements", options->measurements_path,
-                  "measurements CSV (INTERFACE.md: lat_deg, lon_deg, height_m, roll_deg, "
+                  "measurements CSV (docs/formats.md: lat_deg, lon_deg, height_m, roll_deg, "
                   "pitch_deg, yaw_deg, gimbal_azimuth_deg, gimbal_pitch_deg, range_m)")
       ->required();
   sub->add_option("--calibration", options->calibration_path,

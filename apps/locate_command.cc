@@ -1,7 +1,7 @@
 // eocal locate --measurements M.csv [--calibration C.yaml] -o targets.csv
 //              [--noise noise.yaml] [--control-points G.csv] [--geojson map.geojson]
 //
-// Stationary targets (INTERFACE.md section 6): one row per target_id, its
+// Stationary targets (docs/command_line.md): one row per target_id, its
 // position from all its sightings with the calibration held, its
 // uncertainty (the sightings' noise averaged, the calibration's added once)
 // and whether its sightings agree with one point.

@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
       "(POS yaw, pitch, roll; gimbal azimuth, pitch) from sightings of surveyed control\n"
       "points, and geo-locates targets with the calibration applied.",
       "eocal");
+  app.footer(
+      "Units, frames and the model: docs/geometry.md; every file format: docs/formats.md; every command:\n"
+      "docs/command_line.md (in the source tree, and installed in share/doc/eocal). Exit status: 0 success,\n"
+      "1 the work could not be done, 2 bad usage or bad input.");
   app.set_version_flag("--version", std::string(eocal::kVersion));
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet,

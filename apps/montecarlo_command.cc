@@ -42,7 +42,7 @@ nlohmann::json InFileUnits(const calib::ParameterLayout& layout, const Eigen::Ve
   return j;
 }
 
-// The paper's angles among the free terms, in degrees (INTERFACE.md's *_deg keys).
+// The paper's angles among the free terms, in degrees (docs/formats.md's *_deg keys).
 nlohmann::json AnglesDeg(const calib::ParameterLayout& layout, const Eigen::VectorXd& internal) {
   nlohmann::json j = nlohmann::json::object();
   for (int i = 0; i < layout.size(); ++i) {

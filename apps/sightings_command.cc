@@ -70,7 +70,7 @@ Command AddSightingsCommand(CLI::App& app) {
       "Join a POS trajectory with the gimbal and laser events into a measurements file.\n"
       "Writes every events column, in the events file's order, then lat_deg, lon_deg, height_m, roll_deg,\n"
       "pitch_deg, yaw_deg, vel_north_mps, vel_east_mps, vel_down_mps, roll_rate_dps, pitch_rate_dps,\n"
-      "yaw_rate_dps interpolated at each event's time (INTERFACE.md section 7).");
+      "yaw_rate_dps interpolated at each event's time (docs/command_line.md, sightings).");
   sub->add_option("--trajectory", options->trajectory_path,
                   "trajectory: CSV (time_s, lat_deg, lon_deg, height_m, roll_deg, pitch_deg, yaw_deg) or "
                   "Applanix SBET (136-byte records)")

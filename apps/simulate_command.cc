@@ -35,7 +35,7 @@ struct SimulateOptions {
   double trajectory_rate_hz = 50;
 };
 
-// The raw logs of the flight (INTERFACE.md section 7): the true trajectory
+// The raw logs of the flight (docs/command_line.md, sightings): the true trajectory
 // and the events, stamped in the POS's time: a latency dt means the POS
 // state at an event's stamp is the one dt before the gimbal and laser read,
 // so each event is stamped dt before its sighting. Returns the files'

@@ -8,7 +8,7 @@
 
 namespace eocal::apps {
 
-/// The terms whose keys are `keys` (INTERFACE.md section 4). Throws
+/// The terms whose keys are `keys` (docs/geometry.md, the terms). Throws
 /// InputError naming `option` and the key for one that is not a term, or
 /// that is given twice, listing the known keys.
 std::vector<geo::Term> ParseTermList(const std::vector<std::string>& keys, const std::string& option);

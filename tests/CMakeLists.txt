@@ -48,3 +48,8 @@ set_tests_properties(golden/examples PROPERTIES TIMEOUT 300)
 # to): scripts/function_lengths.py names any that grows past it.
 add_test(NAME lint/calib_function_lengths
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --limit 80 ${PROJECT_SOURCE_DIR}/calib)
+
+# docs/ describes every key and column the readers accept, every term,
+# quantity, command and option (tests/docs/docs_cover_the_readers.py).
+add_test(NAME docs/cover_the_readers
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/docs_cover_the_readers.py ${PROJECT_SOURCE_DIR})

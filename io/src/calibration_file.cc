@@ -162,7 +162,7 @@ std::string CalibrationYaml(const CalibrationFile& c, const YAML::Node& extra) {
     }
     out << YAML::EndSeq;
   }
-  // Empty lists as `[]`, as INTERFACE.md shows them.
+  // Empty lists as `[]`, as docs/formats.md shows them.
   out << YAML::Key << "warnings" << YAML::Value;
   if (c.warnings.empty()) out << YAML::Flow;
   out << YAML::BeginSeq;

@@ -5,6 +5,7 @@
 #include "eocal/version.h"
 #include "testing/program_matchers.h"
 #include "testing/run_program.h"
+#include "testing/temp_dir.h"
 
 namespace eocal {
 namespace {
@@ -16,6 +17,16 @@ TEST(Cli, HelpListsTheSubCommandsAndExitsZero) {
   const auto r = RunEocal({"--help"});
   EXPECT_THAT(r, testing::Succeeded());
   EXPECT_THAT(r.out, HasSubstr("geolocate"));
+}
+
+// The help points to the repository's own description of the files and
+// commands, each of which exists.
+TEST(Cli, HelpPointsToTheDocsThatDescribeTheFormatsAndCommands) {
+  const auto r = RunEocal({"--help"});
+  for (const char* page : {"docs/geometry.md", "docs/formats.md", "docs/command_line.md"}) {
+    EXPECT_THAT(r.out, HasSubstr(page));
+    EXPECT_FALSE(testing::ReadFile(std::string(EOCAL_SOURCE_DIR) + "/" + page).empty()) << page;
+  }
 }
 
 TEST(Cli, EverySubCommandHasItsOwnHelp) {

@@ -1,4 +1,4 @@
-// eocal compare through the program (INTERFACE.md section 6).
+// eocal compare through the program (docs/command_line.md).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

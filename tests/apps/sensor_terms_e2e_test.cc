@@ -1,4 +1,4 @@
-// The extended sensor model through the program (INTERFACE.md section 4):
+// The extended sensor model through the program (docs/geometry.md, the terms):
 // format 1 files give the targets they always gave, format 2 files carry and
 // apply every term, and --estimate and --model say what is free and held.
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// Tie targets through the program (INTERFACE.md section 5): simulate the
+// Tie targets through the program (docs/command_line.md, calibrate): simulate the
 // tie-target example, calibrate with --tie-targets, and read what the
 // calibration file, --targets-out and the map say.
 #include <gmock/gmock.h>

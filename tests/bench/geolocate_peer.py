@@ -5,7 +5,7 @@ What an engineer would write without eocal, vectorised as well as numpy
 allows: read the measurements with pandas, turn the platform's WGS-84
 position into ECEF with pyproj, apply the five installation angles of a
 calibration (format 2, every other term zero) through the same rotation
-chain (INTERFACE.md section 1), turn the targets back into WGS-84 with
+chain (docs/geometry.md), turn the targets back into WGS-84 with
 pyproj and write every input column and the three target columns with
 pandas (floats in Python's shortest round-trip form, as eocal writes them).
 

@@ -1,4 +1,4 @@
-// The terms beyond the paper's five angles (INTERFACE.md section 4): every
+// The terms beyond the paper's five angles (docs/geometry.md, the terms): every
 // one is recovered from a flight that determines it, and the flights that
 // do not determine a pair are warned about by the pair's keys.
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// The model of INTERFACE.md section 1, checked against geometry a person can
+// The model of docs/geometry.md, checked against geometry a person can
 // work out by hand.
 #include "eocal/geo/model.h"
 #include "eocal/geo/units.h"
@@ -241,7 +241,7 @@ TEST(Model, PitchIndexIsTheGimbalPitchErrorAtZeroAzimuthAndNotAtNinety) {
 }
 
 TEST(Model, MatchesTheContractsChainWrittenOutWithFullMatricesForEveryTerm) {
-  // INTERFACE.md section 4, each matrix from RotX/RotY/RotZ:
+  // docs/geometry.md, the terms, each matrix from RotX/RotY/RotZ:
   //   T = P + M_gp v dt + M_gp * Rz(dpsi)Ry(dtheta)Rx(dphi) Rz(psi')Ry(theta')Rx(phi') *
   //       (l + Rz(dbeta)Ry(dalpha) Rz(beta)Rx(t)Ry(alpha + i) Rx(c) [0 0 1]^T (rho (1 + s) + b))
   std::mt19937_64 rng(11);

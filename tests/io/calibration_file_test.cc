@@ -62,7 +62,7 @@ TEST(CalibrationFile, ReadsTheContractsExample) {
   }
 }
 
-// INTERFACE.md section 4's format 2: the five angles, the other terms, what
+// docs/formats.md's format 2: the five angles, the other terms, what
 // was estimated with its std and correlation.
 const std::string kFormat2Example = R"(format: eocal-calibration/2
 method: nonlinear

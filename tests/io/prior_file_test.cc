@@ -20,7 +20,7 @@ using testing::TempDir;
 
 using geo::kRadPerDeg;
 
-// A lab calibration of the laser and the lever arm (INTERFACE.md section 5).
+// A lab calibration of the laser and the lever arm (docs/command_line.md, calibrate).
 const std::string kLab = R"(format: eocal-prior/1
 mean: { range_bias_m: 1.2, lever_arm_x_m: 0.35, gimbal_pitch_index: 0.02 }
 std: { range_bias_m: 0.1, lever_arm_x_m: 0.05, gimbal_pitch_index: 0.005 }

@@ -24,7 +24,7 @@ MATCHER_P(ExitedWith, status, "exited with status " + ::testing::PrintToString(s
 /// Exit status 0 (the work was done).
 inline auto Succeeded() { return ExitedWith(0); }
 
-/// Refused as bad input, as INTERFACE.md says: exit status 2 and exactly
+/// Refused as bad input, as docs/command_line.md says: exit status 2 and exactly
 /// one line on standard error, "eocal: error: ...", holding `text`.
 MATCHER_P(RefusedAsBadInput, text, "exit status 2 and one 'eocal: error:' line holding " +
                                        ::testing::PrintToString(std::string(text))) {

@@ -239,7 +239,7 @@ SimulatedFlight FlyScenario(const geo::Scenario& scenario, std::uint64_t seed, c
   }
   std::mt19937_64 rng(seed);
   // The latency is physical: the POS record logged at a sighting holds the
-  // state dt earlier (INTERFACE.md: "the POS state is taken dt later than
+  // state dt earlier (docs/formats.md: "the POS state is taken dt later than
   // logged"), and the gimbal and laser read what the true state at the
   // sighting sees, through every other term.
   const double latency_s = geo::At(scenario.truth, geo::Term::kTimeOffset);

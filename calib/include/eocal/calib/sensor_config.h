@@ -53,7 +53,7 @@ class ParameterLayout {
 };
 
 /// A Gaussian prior on some of the terms: a lab calibration, or an earlier
-/// flight's estimate (INTERFACE.md section 5, `--prior`).
+/// flight's estimate (docs/command_line.md, calibrate, `--prior`).
 struct TermPrior {
   std::vector<geo::Term> terms;  ///< the keys it covers, in the order of mean and covariance
   Eigen::VectorXd mean;          ///< internal units

@@ -1,6 +1,6 @@
 // The measured quantities of a sighting: the one place that names them.
 //
-// Each row is a column of the measurements file (INTERFACE.md section 2,
+// Each row is a column of the measurements file (docs/formats.md,
 // docs/formats.md): its name, the unit it carries there, the scale to
 // eocal's internal units, the values the reader accepts, whether it has a
 // random error (a key of the noise file, with the paper's Table 1 as its
@@ -45,7 +45,7 @@ enum class Quantity : int {
 inline constexpr int kNumQuantities = static_cast<int>(Quantity::kCount);
 
 /// Which instrument a quantity comes from: the groups of the noise model
-/// (a variance factor per group, INTERFACE.md section 8).
+/// (a variance factor per group, docs/formats.md, noise).
 enum class QuantityGroup {
   kPosPosition,  ///< the POS's position (GNSS)
   kPosAttitude,  ///< the POS's attitude (IMU)

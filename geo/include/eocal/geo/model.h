@@ -11,7 +11,7 @@
 //   ned_from_body  = Rz(psi) * Ry(theta) * Rx(phi)           paper eq. (4)
 //   ecef_from_ned  = Rz(L) * Ry(-B - pi/2)                   paper eq. (5)
 //
-// The terms of the sensor model (sensor_model.h; INTERFACE.md section 4)
+// The terms of the sensor model (sensor_model.h; docs/geometry.md, the terms)
 // enter exactly; the five installation angles as rotations (their
 // first-order forms are the paper's equations (11) and (12)):
 //

@@ -286,7 +286,7 @@ Matrix3<T> RotZY(const T& z, const T& y) {
 }
 
 /// The sensor model's terms in the form the chain (model.h) applies them,
-/// INTERFACE.md section 4:
+/// docs/geometry.md, the terms:
 ///
 ///   rho'  = rho * (1 + s) + b                                (s dimensionless here, ppm in files)
 ///   phi'  = phi + phi_dot * dt, theta' = ..., psi' = ...      (the POS state dt later)

@@ -1,5 +1,5 @@
 // A POS trajectory sampled at 50-200 Hz, and the state at a time between
-// two of its records (INTERFACE.md section 7): what `eocal sightings` puts
+// two of its records (docs/command_line.md, sightings): what `eocal sightings` puts
 // in each event's row.
 //
 // Position: a cubic Hermite in time between the two bracketing records, in

@@ -1,4 +1,4 @@
-// The calibration file (INTERFACE.md sections 2 and 4), written by
+// The calibration file (docs/formats.md, calibration), written by
 // `calibrate` and read by `geolocate`, `validate`, `report` and `--model`:
 //
 //   format: eocal-calibration/2

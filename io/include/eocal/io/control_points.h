@@ -1,4 +1,4 @@
-// The control-points file (INTERFACE.md section 2): surveyed ground points.
+// The control-points file (docs/formats.md): surveyed ground points.
 //
 // Columns: id, lat_deg, lon_deg, height_m (WGS-84), sigma_m (optional 1-sigma
 // survey uncertainty, metres, >= 0). Ids are unique and non-empty.

@@ -1,6 +1,6 @@
 // A streaming CSV reader that knows the file, line and column of every value.
 //
-// The format of INTERFACE.md section 2: UTF-8, comma-separated, one header
+// The format of docs/formats.md: UTF-8, comma-separated, one header
 // row, lines starting with '#' are comments, blank lines are ignored, column
 // order is free. A field may be quoted ("a, b" and "say ""hi""") but may not
 // span lines. A UTF-8 byte-order mark and CRLF line ends are accepted. Memory

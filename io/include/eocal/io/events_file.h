@@ -1,4 +1,4 @@
-// Writing a gimbal and laser events file (INTERFACE.md section 7), the
+// Writing a gimbal and laser events file (docs/command_line.md, sightings), the
 // input `eocal sightings` joins with a trajectory: what `eocal simulate
 // --raw` writes. (Reading is WriteSightings', which passes every column
 // through.)

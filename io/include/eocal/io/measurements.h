@@ -1,4 +1,4 @@
-// The measurements file (INTERFACE.md section 2): one laser-ranged sighting per row.
+// The measurements file (docs/formats.md): one laser-ranged sighting per row.
 //
 // Columns (order free, unknown ones kept for pass-through):
 //   target_id                      control point sighted (may be empty)

@@ -1,8 +1,8 @@
-// What is known of the sensor's terms before a flight (INTERFACE.md section 5):
+// What is known of the sensor's terms before a flight (docs/command_line.md, calibrate):
 // a lab calibration as a prior file, or an earlier calibration file.
 //
 //   format: eocal-prior/1
-//   mean: { key: value, ... }         # any terms of INTERFACE.md section 4, in their units
+//   mean: { key: value, ... }         # any terms of docs/geometry.md, the terms, in their units
 //   std: { key: 1-sigma, ... }        # every key of `mean`, > 0
 //   correlation: [[...], ...]         # optional, in the order of `mean`
 //

@@ -1,5 +1,5 @@
 // `eocal sightings`: a trajectory joined with the gimbal and laser events
-// into a measurements file (INTERFACE.md section 7).
+// into a measurements file (docs/command_line.md, sightings).
 //
 // Events CSV: time_s, gimbal_azimuth_deg, gimbal_pitch_deg, range_m, and
 // optional target_id, route; every column is passed through. The events

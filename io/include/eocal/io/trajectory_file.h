@@ -1,4 +1,4 @@
-// POS trajectories (INTERFACE.md section 7), read once, in order, in a fixed
+// POS trajectories (docs/command_line.md, sightings), read once, in order, in a fixed
 // amount of memory whatever their length:
 //  - CSV: time_s, lat_deg, lon_deg, height_m, roll_deg, pitch_deg, yaw_deg
 //    (section 2 units; other columns are ignored);

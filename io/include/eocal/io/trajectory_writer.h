@@ -1,5 +1,5 @@
 // Writing a POS trajectory in either format TrajectoryReader reads
-// (INTERFACE.md section 7), one record at a time, atomically: what
+// (docs/command_line.md, sightings), one record at a time, atomically: what
 // `eocal simulate --raw` writes, and the benchmarks' synthetic SBETs.
 #pragma once
 

@@ -2,7 +2,7 @@
 //
 //   format: eocal-truth/2
 //   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }
-//   terms: { key: value, ... }           # every other term, in its unit (INTERFACE.md section 4)
+//   terms: { key: value, ... }           # every other term, in its unit (docs/geometry.md, the terms)
 //   noise: { lat_deg, ... range_m }      # the input sigmas used, keyed by column name
 //   ... what else the simulation knows (scenario, seed, routes, drops, outliers)
 //

@@ -54,7 +54,7 @@ class YamlFile {
   /// `values` (radians). `key` names it in messages.
   void PaperAnglesDeg(const YAML::Node& node, std::string_view key, geo::SensorVector& values) const;
 
-  /// Reads the mapping `node` of terms keyed as INTERFACE.md section 4 (each
+  /// Reads the mapping `node` of terms keyed as docs/geometry.md, the terms (each
   /// in its file unit) into `values` (internal units) and returns the keys in
   /// the file's order. An unknown key, a key twice or a value that is not a
   /// finite number is refused; so is one of the paper's five angles unless

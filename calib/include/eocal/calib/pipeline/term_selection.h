@@ -12,7 +12,7 @@ namespace eocal::calib {
 
 struct AutoEstimateOptions {
   /// A flagged term is added only while its multiple correlation with the
-  /// terms already estimated stays below this (INTERFACE.md section 4:
+  /// terms already estimated stays below this (docs/geometry.md, the terms:
   /// 0.99), and, once re-solved, it is in no poorly determined direction (no
   /// new confounded pair); otherwise it is refused, saying why.
   double max_correlation = 0.99;

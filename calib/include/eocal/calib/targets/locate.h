@@ -2,7 +2,7 @@
 // weighted least squares over its sightings with the calibration held, and
 // how well it is known. The sightings' noise averages down with their
 // number; the calibration's error is common to all of them and does not:
-// it is added once, as A C A^T (INTERFACE.md section 6).
+// it is added once, as A C A^T (docs/command_line.md).
 #pragma once
 
 #include <Eigen/Core>
