@@ -3,12 +3,15 @@
 # model check, statistics, write) on synthetic flights of 10^3 to 10^6
 # sightings from make_bench_calibration, and reports its peak memory.
 #
-#   bash tests/bench/calibrate_process.sh [BUILD_DIR] [WORK_DIR] [--every-term | --tie-targets]
+#   bash tests/bench/calibrate_process.sh [BUILD_DIR] [WORK_DIR] [--every-term | --tie-targets | --tie-targets-in-time-order]
 #
 # Default: the five angles, default options, Table 1 noise. --every-term:
 # today's noise, every term non-zero in the data and all 14 estimated.
 # --tie-targets: today's noise, the five angles, a hundred sightings per
-# tie target (10 to 10^4 of them) and three control points, --tie-targets.
+# tie target (10 to 10^4 of them) and three control points, --tie-targets,
+# each target's rows together. --tie-targets-in-time-order: the same
+# sightings as a flight logs them, the tracker moving from target to
+# target (round robin): the speed must not depend on the order.
 # BUILD_DIR defaults to build/, WORK_DIR to a fresh temporary folder (the
 # 10^6-sighting input is ~250 MB). Five runs per size (three at 10^6); the
 # minimum and the median wall time are printed last, beside the median user
@@ -21,7 +24,7 @@ mode=${3:-}
 eocal="$build/apps/eocal"
 make_flight="$build/tests/bench/make_bench_calibration"
 extra=()
-if [[ "$mode" == "--tie-targets" ]]; then
+if [[ "$mode" == "--tie-targets" || "$mode" == "--tie-targets-in-time-order" ]]; then
   extra=(--tie-targets --noise "$(dirname "$0")/../../examples/noise_modern.yaml")
 elif [[ "$mode" == "--every-term" ]]; then
   extra=(--estimate pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,gimbal_pitch_index,gimbal_collimation,gimbal_axis_tilt,range_bias_m,range_scale_ppm,lever_arm_x_m,lever_arm_y_m,lever_arm_z_m,time_offset_s)

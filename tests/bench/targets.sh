@@ -99,6 +99,9 @@ bash "$here/calibrate_process.sh" "$build" "$(folder t)" --tie-targets >"$work/t
 row "calibrate --tie-targets 10^4 sightings, 100 targets (median)" "$(median "$work/tie.txt" 10000 3)" s max 0.3
 row "calibrate --tie-targets 10^6 sightings, 10^4 targets (median)" "$(median "$work/tie.txt" 1000000 3)" s max 15
 row "calibrate --tie-targets 10^6: peak memory" "$(largest "$work/tie.txt" 1000000 6 | awk '{ print $1 / 1024 }')" GiB max 4
+bash "$here/calibrate_process.sh" "$build" "$(folder tt)" --tie-targets-in-time-order >"$work/tie_time.txt" 2>>"$log"
+row "  the same 10^6 in time order, targets interleaved (median)" "$(median "$work/tie_time.txt" 1000000 3)" s max 15
+row "  in time order: peak memory" "$(largest "$work/tie_time.txt" 1000000 6 | awk '{ print $1 / 1024 }')" GiB max 4
 
 bash "$here/simulation.sh" "$build" >"$work/simulation.txt" 2>>"$log"
 row "montecarlo paper_flight --trials 1000 (median)" \
