@@ -55,6 +55,7 @@ add_library(eocal_calib
   src/residuals/observation_cost.cc
   src/residuals/observation_kinds.cc
   src/residuals/prepared_observations.cc
+  src/problem.cc
   src/sensor_config.cc
   src/simulate/fisher_information.cc
   src/simulate/flight_plan.cc

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "calib/cost_checks.h"
 #include "calib/synthetic.h"
 #include "eocal/calib/simulate/simulation.h"
 
@@ -59,29 +60,12 @@ TEST_F(ObservationCostTest, AutomaticDerivativesPassCeresGradientCheckerForEvery
         pose.roll_rate_rps = 0.03, pose.pitch_rate_rps = -0.01, pose.yaw_rate_rps = 0.02;
         const geo::Sighting s = SightingOf(pose, frame_.origin_in_ecef_m(), held);
         const std::unique_ptr<ceres::CostFunction> cost = CostOf(s, sensor, w, adjusted);
-        ceres::NumericDiffOptions numeric;
-        const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-        ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
-        ceres::GradientChecker::ProbeResults results;
         const Eigen::VectorXd at = sensor.layout.Gather(held * 0.7);
         const Eigen::Vector3d offset(0.3, -0.2, 0.1);
         std::vector<const double*> parameters = {at.data()};
         if (adjusted) parameters.push_back(offset.data());
-        // The checker's own test is per entry, relative to the entry: a
-        // near-zero one (3e-4 per metre for a lever arm across a long line of
-        // sight) misses it by the central differences' ~1e-10 of rounding.
-        // Judge each column against its own size instead: 1e-7 of it.
-        checker.Probe(parameters.data(), 1e-7, &results);
-        ASSERT_TRUE(results.return_value);
-        for (std::size_t b = 0; b < results.jacobians.size(); ++b) {
-          for (Eigen::Index c = 0; c < results.jacobians[b].cols(); ++c) {
-            const double scale = results.numeric_jacobians[b].col(c).norm();
-            EXPECT_LE((results.jacobians[b].col(c) - results.numeric_jacobians[b].col(c)).norm(),
-                      1e-7 * scale + 1e-12)
-                << sensor.layout.Keys() << (adjusted ? " + target" : "") << ", block " << b << ", column "
-                << c << ": " << results.error_log;
-          }
-        }
+        testing::ExpectJacobiansMatchNumericDifferences(*cost, parameters,
+                                                        sensor.layout.Keys() + (adjusted ? " + target" : ""));
       }
     }
   }

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <random>
 
+#include "calib/cost_checks.h"
 #include "calib/synthetic.h"
 #include "eocal/calib/blocks/bundle.h"
 #include "eocal/calib/checks/chi_square.h"
@@ -50,13 +51,16 @@ void AddObservations(CalibrationProblem& p, int t, const std::vector<geo::Sighti
       const geo::ViewInEcef<double> view = geo::CorrectedViewInEcef(
           geo::GeometryOf(s, geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m})), geo::SensorModelFrom(truth));
       const Eigen::Vector3d in_view = view.ecef_from_view.transpose() * (target - view.origin_m);
-      o.image = {kFocalLengthPx * in_view.x() / in_view.z() + pixel_sigma * gauss(rng),
-                 kFocalLengthPx * in_view.y() / in_view.z() + pixel_sigma * gauss(rng), kFocalLengthPx, pixel_sigma};
+      p.images.resize(p.observations.size() + 1);
+      p.images.back() = {kFocalLengthPx * in_view.x() / in_view.z() + pixel_sigma * gauss(rng),
+                         kFocalLengthPx * in_view.y() / in_view.z() + pixel_sigma * gauss(rng), kFocalLengthPx,
+                         pixel_sigma};
     }
     AddNoise(noise, rng, o.sighting);
     o.target = t;
     o.line = p.observations.size() + 2;
     p.observations.push_back(o);
+    p.images.resize(p.observations.size());  // beside every observation
   }
 }
 
@@ -127,26 +131,14 @@ TEST_F(ObservationKindsTest, EveryKindsDerivativesPassCeresGradientChecker) {
   for (std::size_t i = 0; i < 9; ++i) {  // three of each kind
     for (const bool adjusted : {false, true}) {
       const std::unique_ptr<ceres::CostFunction> cost(MakeObservationCost(*prepared, i, sensor, adjusted));
-      ceres::NumericDiffOptions numeric;
-      const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-      ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
-      ceres::GradientChecker::ProbeResults results;
       std::vector<const double*> parameters = {at.data()};
       if (adjusted) parameters.push_back(offset.data());
-      checker.Probe(parameters.data(), 1e-7, &results);
-      ASSERT_TRUE(results.return_value);
-      for (std::size_t b = 0; b < results.jacobians.size(); ++b) {
-        for (Eigen::Index c = 0; c < results.jacobians[b].cols(); ++c) {
-          const double scale = results.numeric_jacobians[b].col(c).norm();
-          // The target block of a kind whose offset enters through a fixed
-          // Jacobian (an image's, at the logged geometry) is exact to that
-          // linearisation: a part in 10^3 of the column.
-          const double tolerance = b == 1 && p.observations[i].kind == ObservationKind::kImage ? 2e-3 : 1e-7;
-          EXPECT_LE((results.jacobians[b].col(c) - results.numeric_jacobians[b].col(c)).norm(),
-                    tolerance * scale + 1e-12)
-              << "observation " << i << ", block " << b << ", column " << c;
-        }
-      }
+      // The target block of a kind whose offset enters through a fixed
+      // Jacobian (an image's, at the logged geometry) is exact to that
+      // linearisation: a part in 10^3 of the column.
+      const double target_tolerance = p.observations[i].kind == ObservationKind::kImage ? 2e-3 : 1e-7;
+      testing::ExpectJacobiansMatchNumericDifferences(*cost, parameters, "observation " + std::to_string(i), 1e-7,
+                                                      target_tolerance);
     }
   }
 }

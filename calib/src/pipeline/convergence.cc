@@ -5,18 +5,6 @@
 #include "eocal/calib/pipeline/flight_order.h"
 
 namespace eocal::calib {
-namespace {
-
-CalibrationProblem FirstOf(const CalibrationProblem& p, const std::vector<std::size_t>& ordered, std::size_t n) {
-  CalibrationProblem out;
-  out.targets = p.targets;
-  out.has_motion = p.has_motion;
-  for (std::size_t k = 0; k < n && k < ordered.size(); ++k) out.observations.push_back(p.observations[ordered[k]]);
-  return out;
-}
-
-}  // namespace
-
 Convergence EstimatesAlongTheFlight(const CalibrationProblem& problem, const std::vector<std::size_t>& solve,
                                     const CalibrateOptions& options, int points) {
   Convergence c;
@@ -33,7 +21,7 @@ Convergence EstimatesAlongTheFlight(const CalibrationProblem& problem, const std
   for (int k = 1; k <= points; ++k) {
     const std::size_t n = ordered.size() * k / points;
     if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
-    const CalibrationProblem prefix = FirstOf(problem, ordered, n);
+    const CalibrationProblem prefix = Subset(problem, ordered, n);
     ObservationSets sets;
     for (std::size_t i = 0; i < n; ++i) sets.solve.push_back(i);
     try {

@@ -59,15 +59,6 @@ void RefuseTooFewObservations(const CalibrationProblem& problem, const std::vect
   }
 }
 
-CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set) {
-  CalibrationProblem sub;
-  sub.targets = problem.targets;
-  sub.has_motion = problem.has_motion;
-  sub.observations.reserve(set.size());
-  for (const std::size_t i : set) sub.observations.push_back(problem.observations[i]);
-  return sub;
-}
-
 // Leaves the tie targets marked left out of `set`: their observations go.
 void RemoveLeftOut(const CalibrationProblem& problem, const std::vector<TiePlacement>& ties,
                    std::vector<std::size_t>& set) {

@@ -46,7 +46,7 @@ std::vector<Eigen::Matrix3d> ObservationCovariances(const CalibrationProblem& pr
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
       covariances[i] = VisitKind(o.kind, [&]<class Kind>(Kind) {
-        return Kind::Covariance(o, frames[o.target], at, noise);
+        return Kind::Covariance(problem, i, frames[o.target], at, noise);
       });
     }
   });

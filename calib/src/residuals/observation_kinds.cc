@@ -1,6 +1,7 @@
 // The parts of the observation kinds that are not templates.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <stdexcept>
 
 #include "eocal/calib/residuals/angle_only_sighting.h"
 #include "eocal/calib/residuals/image_observation.h"
@@ -41,8 +42,7 @@ struct LoggedView {
   Eigen::Vector3d target_in_view;
 };
 
-LoggedView LoggedViewOf(const Observation& o, const geo::EnuFrame& frame) {
-  const geo::Sighting& s = o.sighting;
+LoggedView LoggedViewOf(const geo::Sighting& s, const geo::EnuFrame& frame) {
   const Eigen::Vector3d platform = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
   const geo::ViewInEcef<double> view = geo::CorrectedViewInEcef(geo::GeometryOf(s, platform), geo::SensorModel());
   const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
@@ -50,29 +50,40 @@ LoggedView LoggedViewOf(const Observation& o, const geo::EnuFrame& frame) {
           view.ecef_from_view.transpose() * (frame.origin_in_ecef_m() - view.origin_m)};
 }
 
+// Observation i's measurement (CalibrationProblem::images beside the
+// observations).
+const ImagePoint& ImageOf(const CalibrationProblem& p, std::size_t i) {
+  if (i >= p.images.size()) {
+    throw std::logic_error("an image observation needs its ImagePoint in CalibrationProblem::images");
+  }
+  return p.images[i];
+}
+
 }  // namespace
 
-void ImageObservation::Prepare(const Observation& o, const geo::EnuFrame& frame, ObservationExtras& extras) {
-  extras.image = o.image;
-  const LoggedView v = LoggedViewOf(o, frame);
+void ImageObservation::Prepare(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
+                               ObservationExtras& extras) {
+  extras.image = ImageOf(p, i);
+  const LoggedView v = LoggedViewOf(p.observations[i].sighting, frame);
   extras.distance_m = v.target_in_view.norm();
   // e = f [x / z, y / z]: de/dp = f / z^2 [z, 0, -x; 0, z, -y], p = V^T (target - origin).
-  const double f = o.image.focal_length_px, z = v.target_in_view.z();
+  const double f = extras.image.focal_length_px, z = v.target_in_view.z();
   Eigen::Matrix<double, 2, 3> projection;
   projection << z, 0, -v.target_in_view.x(), 0, z, -v.target_in_view.y();
   extras.image_target_jacobian = f / (z * z) * projection * v.enu_from_view.transpose();
 }
 
-Eigen::Matrix3d ImageObservation::Covariance(const Observation& o, const geo::EnuFrame& frame,
+Eigen::Matrix3d ImageObservation::Covariance(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
                                              const geo::SensorVector& at, const SightingNoise& noise) {
-  const LoggedView v = LoggedViewOf(o, frame);
+  const ImagePoint& image = ImageOf(p, i);
+  const LoggedView v = LoggedViewOf(p.observations[i].sighting, frame);
   const double distance = v.target_in_view.norm(), z = v.target_in_view.z();
-  const Eigen::Matrix3d s = CovarianceAtDistance(o.sighting, distance, frame, at, noise);
+  const Eigen::Matrix3d s = CovarianceAtDistance(p.observations[i].sighting, distance, frame, at, noise);
   const Eigen::Matrix<double, 3, 2> axes = v.enu_from_view.leftCols<2>();
-  const double scale = o.image.focal_length_px / z;
+  const double scale = image.focal_length_px / z;
   Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
   out.topLeftCorner<2, 2>() = scale * scale * axes.transpose() * s * axes +
-                              o.image.sigma_px * o.image.sigma_px * Eigen::Matrix2d::Identity();
+                              image.sigma_px * image.sigma_px * Eigen::Matrix2d::Identity();
   return out;
 }
 

@@ -76,8 +76,8 @@ std::shared_ptr<const PreparedObservations> PrepareObservations(const Calibratio
           geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
       if (extras) {
         VisitKind(o.kind, [&]<class Kind>(Kind) {
-          if constexpr (requires { Kind::Prepare(o, enu[o.target], w->extras[i]); }) {
-            Kind::Prepare(o, enu[o.target], w->extras[i]);
+          if constexpr (requires { Kind::Prepare(problem, i, enu[o.target], w->extras[i]); }) {
+            Kind::Prepare(problem, i, enu[o.target], w->extras[i]);
           }
         });
       }

@@ -72,12 +72,7 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   const SimulatedFlight flight = FlyScenario(scenario, seed);
   PlanSummary plan;
   plan.dropped_by_gimbal_limits = flight.dropped_by_gimbal_limits;
-  CalibrationProblem solve;
-  solve.targets = flight.problem.targets;
-  solve.has_motion = flight.problem.has_motion;
-  for (const std::size_t i : ObservationsFor(flight, false)) {
-    solve.observations.push_back(flight.problem.observations[i]);
-  }
+  const CalibrationProblem solve = Subset(flight.problem, ObservationsFor(flight, false));
   plan.solve_sightings = solve.observations.size();
   plan.validate_sightings = flight.problem.observations.size() - plan.solve_sightings;
   plan.layout = layout;

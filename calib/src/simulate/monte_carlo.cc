@@ -28,17 +28,6 @@ struct TrialResult {
   std::vector<geo::SensorVector> convergence;  // linear estimate at each point
 };
 
-CalibrationProblem Select(const CalibrationProblem& p, const std::vector<std::size_t>& indices,
-                          std::size_t first_n) {
-  CalibrationProblem out;
-  out.targets = p.targets;
-  out.has_motion = p.has_motion;
-  for (std::size_t k = 0; k < first_n && k < indices.size(); ++k) {
-    out.observations.push_back(p.observations[indices[k]]);
-  }
-  return out;
-}
-
 struct Study {
   const geo::Scenario& scenario;
   const SimulatedFlight& flight;
@@ -59,7 +48,7 @@ TrialResult RunTrial(const Study& study, int trial) {
                     static_cast<std::uint32_t>(trial)};
   std::mt19937_64 rng(seq);
   const NoisyFlight noisy = AddMeasurementNoise(study.flight, study.scenario, rng);
-  const CalibrationProblem solve = Select(noisy.problem, study.solve_set, study.solve_set.size());
+  const CalibrationProblem solve = Subset(noisy.problem, study.solve_set, study.solve_set.size());
   const SensorConfig& sensor = study.sensor;
   ObservationSets sets;
   for (std::size_t i = 0; i < solve.observations.size(); ++i) sets.solve.push_back(i);
@@ -96,7 +85,7 @@ TrialResult RunTrial(const Study& study, int trial) {
   for (const std::size_t n : study.checkpoints) {
     r.convergence.push_back(WithPaperAngles(
         sensor.values,
-        EstimateLinear(Select(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}, {}, sensor.values)
+        EstimateLinear(Subset(solve, in_time_order, n), std::vector<Eigen::Matrix3d>{}, {}, sensor.values)
             .angles_rad));
   }
   return r;
@@ -233,7 +222,7 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   }
 
   // The bound: the noise-free solve set at the truth.
-  const CalibrationProblem truth_solve = Select(flight.problem, study.solve_set, study.solve_set.size());
+  const CalibrationProblem truth_solve = Subset(flight.problem, study.solve_set, study.solve_set.size());
   SensorConfig at_truth{layout, scenario.truth, {}};
   const Eigen::MatrixXd information = FisherInformation(
       truth_solve, ObservationCovariances(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values)),

@@ -47,9 +47,8 @@ struct ImagePoint {
 /// One observation of a target.
 struct Observation {
   geo::Sighting sighting;  ///< the pose, the encoders and (ranged) the laser's range
-  ObservationKind kind = ObservationKind::kRangedSighting;
-  ImagePoint image;        ///< kImage only
   int target = -1;         ///< index into CalibrationProblem::targets
+  ObservationKind kind = ObservationKind::kRangedSighting;
   std::size_t line = 0;    ///< line in the measurements file, for messages (0 = unknown)
   std::string route;       ///< flight-line label (may be empty)
   double time_s = 0;       ///< time of the sighting, for ordering (0 = unknown)
@@ -60,9 +59,19 @@ struct Observation {
 struct CalibrationProblem {
   std::vector<Target> targets;
   std::vector<Observation> observations;
+  /// Beside observations, one per observation, when any is an image
+  /// observation (its measurement: ImagePoint); empty otherwise, so that a
+  /// flight of sightings carries nothing for it.
+  std::vector<ImagePoint> images;
   /// Every sighting carries the platform's velocity and attitude rates (the
   /// measurements file has their columns): what time_offset_s needs.
   bool has_motion = false;
 };
+
+/// The problem of the observations `set` (indices into problem.observations,
+/// in that order; the first `first` of them when given), with every target
+/// and what travels with each observation.
+CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set,
+                          std::size_t first = static_cast<std::size_t>(-1));
 
 }  // namespace eocal::calib

@@ -47,8 +47,9 @@ struct AngleOnlySighting {
   static constexpr bool kOffsetEntersAsMinusIdentity = false;
 
   /// B and d, from the sighting's platform and its target's reference.
-  static void Prepare(const Observation& o, const geo::EnuFrame& frame, ObservationExtras& extras) {
-    const Eigen::Vector3d platform = geo::EcefFromGeodetic({o.sighting.lat_rad, o.sighting.lon_rad, o.sighting.height_m});
+  static void Prepare(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame, ObservationExtras& extras) {
+    const geo::Sighting& s = p.observations[i].sighting;
+    const Eigen::Vector3d platform = geo::EcefFromGeodetic({s.lat_rad, s.lon_rad, s.height_m});
     AcrossTheLineOfSight(platform, frame, extras.across_enu, extras.distance_m);
   }
 
@@ -82,11 +83,11 @@ struct AngleOnlySighting {
   }
 
   /// B^T S B in the top-left 2 x 2, S the noise at the target's distance.
-  static Eigen::Matrix3d Covariance(const Observation& o, const geo::EnuFrame& frame, const geo::SensorVector& at,
-                                    const SightingNoise& noise) {
+  static Eigen::Matrix3d Covariance(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
+                                    const geo::SensorVector& at, const SightingNoise& noise) {
     ObservationExtras extras;
-    Prepare(o, frame, extras);
-    const Eigen::Matrix3d s = CovarianceAtDistance(o.sighting, extras.distance_m, frame, at, noise);
+    Prepare(p, i, frame, extras);
+    const Eigen::Matrix3d s = CovarianceAtDistance(p.observations[i].sighting, extras.distance_m, frame, at, noise);
     Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
     out.topLeftCorner<2, 2>() = extras.across_enu.transpose() * s * extras.across_enu;
     return out;

@@ -35,7 +35,7 @@ struct ImageObservation {
 
   /// The measurement, the target's distance, the image axes and A at the
   /// logged geometry (no term applied).
-  static void Prepare(const Observation& o, const geo::EnuFrame& frame, ObservationExtras& extras);
+  static void Prepare(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame, ObservationExtras& extras);
 
   template <typename T>
   static void Error(const PreparedObservations& p, std::size_t i, const geo::SensorModelT<T>& model, T* error) {
@@ -61,8 +61,8 @@ struct ImageObservation {
     out = p.extras[i].image_target_jacobian;
   }
 
-  static Eigen::Matrix3d Covariance(const Observation& o, const geo::EnuFrame& frame, const geo::SensorVector& at,
-                                    const SightingNoise& noise);
+  static Eigen::Matrix3d Covariance(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
+                                    const geo::SensorVector& at, const SightingNoise& noise);
 };
 
 }  // namespace eocal::calib

@@ -52,9 +52,9 @@ struct RangedSighting {
 
   /// The covariance of e (m^2, east-north-up at the target `frame`): the
   /// input noise propagated through the model at the terms `at`.
-  static Eigen::Matrix3d Covariance(const Observation& o, const geo::EnuFrame& frame, const geo::SensorVector& at,
-                                    const SightingNoise& noise) {
-    return TargetCovarianceInEnu(o.sighting, frame, at, noise);
+  static Eigen::Matrix3d Covariance(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
+                                    const geo::SensorVector& at, const SightingNoise& noise) {
+    return TargetCovarianceInEnu(p.observations[i].sighting, frame, at, noise);
   }
 
   /// de/d(offset), row-major 3 x 3: -I.
