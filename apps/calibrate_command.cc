@@ -521,7 +521,10 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
       options.measurements_path, options.control_points_path,
       {.ignore_unknown_targets = options.ignore_unknown_targets,
        .tie_targets = options.tie_targets,
-       .motion_required_by = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values)});
+       .motion_required_by = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values),
+       .time_required_by = calibrate.noise.IsCorrelated()
+                               ? options.noise_path + " gives errors a correlation time (correlation_time_s)"
+                               : std::string()});
   std::optional<calib::AutoEstimate> automatic;
   std::optional<calib::CalibrationResult> solved;
   {

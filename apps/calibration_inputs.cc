@@ -94,6 +94,11 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
       if (rows++ == 0) first = m.line;
       continue;
     }
+    if (!options.time_required_by.empty() && !m.time_s) {
+      throw InputError(measurements_path + ":" + std::to_string(m.line) + ": " + options.time_required_by +
+                       ", which needs each sighting's time, but this row has no time_s" +
+                       (reader.has_time() ? "" : " (the file has no time_s column)"));
+    }
     calib::Observation& o = rows.emplace_back();
     o.sighting = m.sighting;
     o.target = it->second;

@@ -34,6 +34,10 @@ struct CalibrationInputOptions {
   /// Not empty: what needs the velocity and rate columns (for example
   /// "time_offset_s is estimated"); a file without them is refused.
   std::string motion_required_by;
+  /// Not empty: what needs every row's time (for example "the noise file
+  /// correlates errors in time"); a file without a time_s column, or a row
+  /// without a time, is refused.
+  std::string time_required_by;
 };
 
 /// Reads the measurements and control points (none when

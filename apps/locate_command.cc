@@ -140,6 +140,14 @@ int RunLocate(const LocateOptions& options) {
     std::cout << "the calibration has no covariance: each target's uncertainty is its sightings' noise alone\n";
   }
   if (with_errors) std::cout << with_control_point << " targets name a control point (error columns)\n";
+  if (noise.IsCorrelated()) {
+    // Not yet the chain of POS error states the calibration uses: say so
+    // rather than print a std that looks as good as an honest one.
+    std::cout << "warning: " << options.noise_path
+              << " gives correlation times, which locate does not use yet: each target's std takes its sightings "
+                 "as independent and is optimistic by up to the square root of the sightings per correlation "
+                 "time; treat CE90 and LE90 as lower bounds\n";
+  }
   for (std::size_t k = 0; k < inconsistent.size() && k < 20; ++k) {
     std::cout << "warning: target " << inconsistent[k]
               << ": its sightings do not agree with one point (a moving target, or one id given to two features?)\n";

@@ -41,7 +41,13 @@ int RunReport(const ReportOptions& options) {
   std::string motion = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values);
   if (motion.empty()) motion = geo::WhyMotionIsNeeded({}, file.values);
   const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                                                         {.tie_targets = options.tie_targets, .motion_required_by = motion});
+                                                         {.tie_targets = options.tie_targets,
+                                                          .motion_required_by = motion,
+                                                          .time_required_by = calibrate.noise.IsCorrelated()
+                                                                                  ? options.noise_path +
+                                                                                        " gives errors a correlation "
+                                                                                        "time (correlation_time_s)"
+                                                                                  : std::string()});
   std::optional<calib::AutoEstimate> automatic;
   if (EstimateAuto(options)) automatic = calib::EstimateAutomatically(inputs.problem, calibrate);
   const calib::CalibrationResult result = automatic ? automatic->result : calib::Calibrate(inputs.problem, calibrate);

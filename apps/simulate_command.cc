@@ -68,8 +68,8 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   io::WriteFileAtomically(options.output_dir + "/raw_noise.yaml",
                           "# The noise of events.csv joined with " + trajectory_name +
                               " (eocal simulate --raw): the\n# scenario's gimbal and laser noise; the "
-                              "trajectory is the true one, without the POS's.\nformat: " +
-                              std::string(io::kNoiseFormat) + "\nnoise: " + io::NoiseYamlMap(noise) + "\n");
+                              "trajectory is the true one, without the POS's.\n" +
+                              io::NoiseFileText(noise));
   YAML::Node raw;
   raw["trajectory"] = trajectory_name;
   raw["trajectory_rate_hz"] = io::FormatDouble(options.trajectory_rate_hz);

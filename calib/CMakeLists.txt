@@ -34,12 +34,14 @@ endif()
 add_library(eocal_calib
   ${observation_cost_sources}
   src/blocks/bundle.cc
+  src/blocks/pos_error_chain.cc
   src/blocks/reduced_system.cc
   src/blocks/scaled_inverse.cc
   src/blocks/sensor_block.cc
   src/ceres_logging.cc
   src/checks/chi_square.cc
   src/checks/compare.cc
+  src/checks/correlation_in_time.cc
   src/checks/model_check.cc
   src/checks/observability.cc
   src/checks/validation.cc

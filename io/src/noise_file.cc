@@ -5,10 +5,46 @@
 
 namespace eocal::io {
 
+namespace {
+
+constexpr std::string_view kCorrelationKey = "correlation_time_s";
+
+int ColumnIndex(const std::string& key) {
+  for (int i = 0; i < geo::kNumNoisy; ++i) {
+    if (key == geo::kQuantities[i].column) return i;
+  }
+  return -1;
+}
+
+// The correlation times of the map `node` (any of the nine columns, each
+// finite and >= 0) into `noise`.
+void ReadCorrelationTimes(const YamlFile& file, const YAML::Node& node, const std::string& where,
+                          geo::SightingNoise& noise) {
+  file.RequireMap(node, "key '" + where + "'");
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    const int i = ColumnIndex(key);
+    if (i < 0) file.Fail(entry.first, "key '" + where + "." + key + "': not a measured column with a noise");
+    const double tau = file.Number(entry.second, "key '" + where + "." + key + "'");
+    if (tau < 0) file.Fail(entry.second, "key '" + where + "." + key + "': a correlation time must be >= 0 (s)");
+    noise.correlation_time_s[i] = tau;
+  }
+}
+
+}  // namespace
+
 geo::SightingNoise ReadNoiseFile(const std::string& path) {
   const YamlFile file(path);
-  file.RequireFormat(kNoiseFormat);
-  return ReadNoiseMap(file, file.Require(file.root(), "noise"), "noise");
+  const int version = file.RequireFormatVersion(kNoiseKind, 2);
+  geo::SightingNoise noise = ReadNoiseMap(file, file.Require(file.root(), "noise"), "noise");
+  if (const YAML::Node tau = file.root()[std::string(kCorrelationKey)]) {
+    if (version < 2) {
+      file.Fail(tau, "key 'correlation_time_s' needs 'format: " + std::string(kCorrelatedNoiseFormat) + "'");
+    }
+    if (noise.IsCorrelated()) file.Fail(tau, "key 'correlation_time_s' given twice (here and inside 'noise')");
+    ReadCorrelationTimes(file, tau, std::string(kCorrelationKey), noise);
+  }
+  return noise;
 }
 
 geo::SightingNoise ReadNoiseMap(const YamlFile& file, const YAML::Node& noise,
@@ -23,9 +59,33 @@ geo::SightingNoise ReadNoiseMap(const YamlFile& file, const YAML::Node& noise,
     if (v < 0) file.Fail(value, "key '" + name + "." + key + "': a standard deviation must be >= 0");
     result.sigma[i] = v * geo::kQuantities[i].internal_per_file_unit;
   }
+  for (const auto& entry : noise) {
+    const std::string key = entry.first.as<std::string>();
+    if (key == kCorrelationKey) {
+      ReadCorrelationTimes(file, entry.second, name + "." + key, result);
+    } else if (ColumnIndex(key) < 0) {
+      file.Fail(entry.first, "key '" + name + "." + key + "': not a measured column with a noise");
+    }
+  }
   if (!(result.sigma.array() > 0).any()) file.Fail(noise, "key '" + name + "': every sigma is zero");
   return result;
 }
+
+namespace {
+
+std::string CorrelationTimesMap(const geo::SightingNoise& noise) {
+  std::string text = "{";
+  bool first = true;
+  for (int i = 0; i < geo::kNumNoisy; ++i) {
+    if (noise.correlation_time_s[i] <= 0) continue;
+    text += (first ? "" : ", ") + std::string(geo::kQuantities[i].column) + ": " +
+            FormatDouble(noise.correlation_time_s[i]);
+    first = false;
+  }
+  return text + "}";
+}
+
+}  // namespace
 
 std::string NoiseYamlMap(const geo::SightingNoise& noise) {
   std::string text = "{";
@@ -33,7 +93,16 @@ std::string NoiseYamlMap(const geo::SightingNoise& noise) {
     text += (i ? ", " : "") + std::string(geo::kQuantities[i].column) + ": " +
             FormatDouble(noise.sigma[i] / geo::kQuantities[i].internal_per_file_unit);
   }
+  if (noise.IsCorrelated()) text += ", " + std::string(kCorrelationKey) + ": " + CorrelationTimesMap(noise);
   return text + "}";
+}
+
+std::string NoiseFileText(const geo::SightingNoise& noise) {
+  geo::SightingNoise sigmas = noise;
+  sigmas.correlation_time_s.setZero();
+  if (!noise.IsCorrelated()) return "format: " + std::string(kNoiseFormat) + "\nnoise: " + NoiseYamlMap(sigmas) + "\n";
+  return "format: " + std::string(kCorrelatedNoiseFormat) + "\nnoise: " + NoiseYamlMap(sigmas) + "\n" +
+         std::string(kCorrelationKey) + ": " + CorrelationTimesMap(noise) + "\n";
 }
 
 }  // namespace eocal::io

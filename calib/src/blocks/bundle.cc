@@ -70,6 +70,7 @@ Bundle::Bundle(std::shared_ptr<const PreparedObservations> observations, const S
   excluded_.assign(failure_.empty() ? observations_->size() : 0, 0);
   MakeTargetBlocks();
   MakeCosts();
+  if (failure_.empty() && has_chain()) MakeChainCosts();
   if (!prior_.empty()) prior_cost_ = std::make_unique<ceres::NormalPrior>(prior_.sqrt_information, prior_.mean);
 }
 
@@ -122,6 +123,20 @@ void Bundle::MakeCosts() {
   }
 }
 
+void Bundle::MakeChainCosts() {
+  const CorrelatedErrors& chain = observations_->correlated;
+  const int c = chain.size();
+  states_.assign(static_cast<std::size_t>(c) * chain.num_knots(), 0.0);
+  chained_costs_.resize(cost_of_.size());
+  for (std::size_t i = 0; i < cost_of_.size(); ++i) {
+    chained_costs_[i] = std::make_unique<ChainedObservationCost>(cost_of_[i], &chain, i, &excluded_);
+  }
+  chain_priors_.push_back(std::make_unique<ceres::NormalPrior>(ceres::Matrix::Identity(c, c), ceres::Vector::Zero(c)));
+  for (std::size_t k = 1; k < chain.num_knots(); ++k) {
+    chain_priors_.push_back(std::make_unique<GaussMarkovStepCost>(chain, k));
+  }
+}
+
 std::vector<std::size_t> Bundle::GroupedByAdjustedTarget() const {
   // A counting sort by adjusted target (the observations of fixed targets
   // last), stable: each target's observations keep their order.
@@ -171,6 +186,10 @@ void Bundle::BuildCeresProblem() {
       ceres_problem_->AddResidualBlock(offset_priors_[a].get(), nullptr, offsets_.data() + 3 * a);
     }
   }
+  if (has_chain()) {
+    AddChainToCeresProblem();
+    return;
+  }
   for (const std::size_t i : grouped_order_) {
     const double* parameters[2];
     ParametersOf(i, parameters);
@@ -180,6 +199,28 @@ void Bundle::BuildCeresProblem() {
     } else {
       ceres_problem_->AddResidualBlock(cost, loss_.get(), free_.data(), const_cast<double*>(parameters[1]));
     }
+  }
+  if (prior_cost_) ceres_problem_->AddResidualBlock(prior_cost_.get(), nullptr, free_.data());
+}
+
+// The observations with their knots' states, and the chain's priors.
+void Bundle::AddChainToCeresProblem() {
+  const CorrelatedErrors& chain = observations_->correlated;
+  const int c = chain.size();
+  for (std::size_t k = 0; k < chain.num_knots(); ++k) ceres_problem_->AddParameterBlock(states_.data() + c * k, c);
+  for (std::size_t i = 0; i < cost_of_.size(); ++i) {
+    const double* parameters[2];
+    ParametersOf(i, parameters);
+    double* state = states_.data() + c * static_cast<std::size_t>(chain.knot_of[i]);
+    std::vector<double*> blocks = {free_.data()};
+    if (parameters[1] != nullptr) blocks.push_back(const_cast<double*>(parameters[1]));
+    blocks.push_back(state);
+    ceres_problem_->AddResidualBlock(chained_costs_[i].get(), loss_.get(), blocks);
+  }
+  ceres_problem_->AddResidualBlock(chain_priors_[0].get(), nullptr, states_.data());
+  for (std::size_t k = 1; k < chain.num_knots(); ++k) {
+    ceres_problem_->AddResidualBlock(chain_priors_[k].get(), nullptr, states_.data() + c * (k - 1),
+                                     states_.data() + c * k);
   }
   if (prior_cost_) ceres_problem_->AddResidualBlock(prior_cost_.get(), nullptr, free_.data());
 }
@@ -216,6 +257,16 @@ BundleSolveReport Bundle::Solve() {
     solver_options.linear_solver_type = ceres::DENSE_SCHUR;
     solver_options.linear_solver_ordering = ordering;
   }
+  if (has_chain()) {
+    // The states chain every knot to the next and touch the terms and the
+    // targets: a sparse problem, factorised whole (SuiteSparse's CHOLMOD
+    // where Ceres has it, Eigen's otherwise).
+    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver_options.linear_solver_ordering = nullptr;
+    solver_options.sparse_linear_algebra_library_type =
+        ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
+                                                                               : ceres::EIGEN_SPARSE;
+  }
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.num_threads = options_.num_threads;
   // Ceres' Schur eliminator adds the points' contributions to the reduced
@@ -242,10 +293,12 @@ BundleSolveReport Bundle::Solve() {
   return report;
 }
 
-void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& error_m) const {
+void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& error_m,
+                      std::vector<Eigen::Vector3d>* decorrelated) const {
   const std::size_t n = num_observations();
   whitened_squared.resize(n);
   error_m.resize(n);
+  std::vector<double> residuals(has_chain() || decorrelated != nullptr ? 3 * n : 0, 0.0);
   internal::ForEachChunk(n, options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       Eigen::Vector3d r = Eigen::Vector3d::Zero();
@@ -254,6 +307,7 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
       const ObservationCost& cost = CostOf(i);
       cost.EvaluateAlways(parameters, r.data(), nullptr);
       whitened_squared[i] = r.squaredNorm();
+      if (!residuals.empty()) Eigen::Map<Eigen::Vector3d>(residuals.data() + 3 * i) = r;
       // r = W e, W lower triangular (the kind's rows of it; the rest zero).
       const Eigen::Matrix3d& w = observations_->sqrt_information[i];
       if (cost.rows() == 3) {
@@ -265,6 +319,19 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
       }
     }
   });
+  // Correlated in time: the decorrelated residuals' chi-square (the
+  // innovations), what the outlier test and the variance factor see.
+  if (has_chain()) {
+    std::vector<int> rows(n);
+    for (std::size_t i = 0; i < n; ++i) rows[i] = CostOf(i).rows();
+    std::vector<double> innovations;
+    whitened_squared = Innovations(observations_->correlated, rows, residuals, excluded_,
+                                   decorrelated != nullptr ? &innovations : nullptr);
+    residuals.swap(innovations);
+  }
+  if (decorrelated == nullptr) return;
+  decorrelated->resize(n);
+  for (std::size_t i = 0; i < n; ++i) (*decorrelated)[i] = Eigen::Map<const Eigen::Vector3d>(residuals.data() + 3 * i);
 }
 
 void Bundle::NormalEquations(const std::vector<bool>& use, Eigen::MatrixXd& information,
@@ -280,7 +347,7 @@ Eigen::MatrixXd Bundle::Information(const std::vector<bool>& use, bool with_loss
 
 std::vector<Eigen::MatrixXd> Bundle::Informations(const std::vector<InformationRequest>& requests) const {
   std::vector<PassRequest> pass;
-  for (const InformationRequest& q : requests) pass.push_back({q.use, q.with_loss, false});
+  for (const InformationRequest& q : requests) pass.push_back({q.use, q.with_loss, false, q.targets != nullptr});
   std::vector<ReducedSystem> reduced = Pass(pass);
   std::vector<Eigen::MatrixXd> informations;
   for (std::size_t q = 0; q < requests.size(); ++q) {
@@ -291,7 +358,47 @@ std::vector<Eigen::MatrixXd> Bundle::Informations(const std::vector<InformationR
   return informations;
 }
 
+std::vector<ReducedSystem> Bundle::ChainPass(const std::vector<PassRequest>& requests) const {
+  const int k = sensor_.layout.size();
+  const std::size_t n = num_observations();
+  // Every wanted observation's whitened rows before its state, once.
+  std::vector<char> wanted(n, 0);
+  for (const PassRequest& q : requests) {
+    for (std::size_t i = 0; i < n; ++i) wanted[i] |= (*q.use)[i] ? 1 : 0;
+  }
+  const std::size_t stride = 3 + 3 * static_cast<std::size_t>(k) + 9;
+  std::vector<double> buffer(stride * n, 0.0), rho1(n, 1.0);
+  internal::ForEachChunk(n, options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!wanted[i]) continue;
+      double* r = buffer.data() + stride * i;
+      const double* parameters[2];
+      ParametersOf(i, parameters);
+      double* jacobians[] = {r + 3, parameters[1] != nullptr ? r + 3 + 3 * k : nullptr};
+      CostOf(i).EvaluateAlways(parameters, r, jacobians);
+      double rho[3] = {1, 0, 0};
+      if (loss_) loss_->Evaluate(Eigen::Map<const Eigen::Vector3d>(r).squaredNorm(), rho);
+      rho1[i] = rho[1];
+    }
+  });
+  std::vector<ReducedSystem> reduced;
+  for (const PassRequest& q : requests) {
+    std::vector<ChainedRows> rows;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(*q.use)[i]) continue;
+      const double* r = buffer.data() + stride * i;
+      const int a = adjusted_index_[observations_->target[i]];
+      rows.push_back({{CostOf(i).rows(), r, r + 3, a >= 0 ? r + 3 + 3 * k : nullptr, a},
+                      q.with_loss && loss_ ? rho1[i] : 1.0, i});
+    }
+    reduced.push_back(ReduceWithChain(k, rows, observations_->correlated, block_priors_, offsets_, q.want_gradient,
+                                      q.want_targets));
+  }
+  return reduced;
+}
+
 std::vector<ReducedSystem> Bundle::Pass(const std::vector<PassRequest>& requests) const {
+  if (has_chain()) return ChainPass(requests);
   const int k = sensor_.layout.size();
   const std::size_t m = requests.size();
   std::vector<NormalEquationSums> totals;

@@ -44,7 +44,7 @@ namespace {
 // Every observation's residual and chi-square at the bundle's current
 // values, and the outliers among them.
 void Classify(const Bundle& bundle, double outlier_chi_square, NonlinearSummary& summary) {
-  bundle.Evaluate(summary.whitened_squared, summary.residual_enu_m);
+  bundle.Evaluate(summary.whitened_squared, summary.residual_enu_m, &summary.decorrelated);
   summary.outliers.clear();
   for (std::size_t i = 0; i < summary.whitened_squared.size(); ++i) {
     if (summary.whitened_squared[i] > outlier_chi_square) {

@@ -337,12 +337,45 @@ void Warn(const CalibrationProblem& problem, const ValidationSets& validation, c
   WarnVarianceFactor(nonlinear, options, warnings);
   // With tie targets the linear estimate uses the control points' sightings
   // only: its difference from the bundle's is not on the bundle's scale.
-  if (result.linear && !has_ties) CrossCheck(result, options, warnings);
+  // Nor with noise correlated in time: the linear estimate takes the
+  // sightings as independent, so its difference from the generalised
+  // least-squares one has no scale from either's std.
+  if (result.linear && !has_ties && !options.noise.IsCorrelated()) CrossCheck(result, options, warnings);
   if (!nonlinear.outliers.empty()) {
     warnings.push_back(std::to_string(nonlinear.outliers.size()) + " of " + std::to_string(result.solve_set.size()) +
                        " sightings are outliers (chi-square above " +
                        Format("%.3f", options.nonlinear.outlier_chi_square) + ", 3 dof) and are listed under outliers");
   }
+}
+
+// The residual check for errors correlated in time, and its warning: what
+// it found, what it does to the std, and what to give.
+void CheckCorrelationInTime(const SolveInputs& solve, const CalibrateOptions& options,
+                            const NonlinearSummary& nonlinear, CalibrationResult& result) {
+  if (nonlinear.decorrelated.size() != solve.problem().observations.size()) return;
+  std::vector<bool> kept = nonlinear.used;
+  if (!nonlinear.outliers.empty()) {  // their indices are the input's by now
+    std::vector<bool> outlier(*std::max_element(result.solve_set.begin(), result.solve_set.end()) + 1, false);
+    for (const Outlier& o : nonlinear.outliers) outlier[o.observation] = true;
+    for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = kept[i] && !outlier[result.solve_set[i]];
+  }
+  const CorrelationInTime check = calib::CheckCorrelationInTime(solve.problem(), nonlinear.decorrelated, kept);
+  result.correlation_in_time = check;
+  if (!check.significant) return;
+  const bool correlated = options.noise.IsCorrelated();
+  result.warnings.push_back(
+      Format("the residuals of sightings consecutive in time are correlated in time (lag-1 correlation %.2f over ",
+             check.lag1) +
+      std::to_string(check.pairs) + " pairs in " + std::to_string(check.passes) +
+      Format(" passes, z = %.1f): ", check.z) +
+      "every std here is likely optimistic by a factor of about " + Format("%.1f", check.optimism) +
+      ", and the model check, which takes the residuals as independent, may name terms that are not there. "
+      "Either the POS's errors wander in time while the noise file " +
+      (correlated ? std::string("gives them too short a correlation time")
+                  : std::string("calls them independent")) +
+      " (give each POS column's correlation_time_s in the noise file, format eocal-noise/2, docs/formats.md, "
+      "and run calibrate again with --noise), or the model misses a systematic error (estimate the term the "
+      "model check names, if it still does)");
 }
 
 }  // namespace
@@ -390,6 +423,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   AcceptTheNonlinearEstimate(problem, validation, solve, options, linear_sound, nonlinear, result);
   result.observability = WhatIsDetermined(result, nonlinear, options.observability);
   Warn(problem, validation, options, linear_sound, nonlinear, result);
+  CheckCorrelationInTime(solve, options, nonlinear, result);
   result.nonlinear_summary = std::move(nonlinear);
   // The check needs whitened residuals: none when the nonlinear solve failed.
   if (options.check_model && result.nonlinear_failure.empty()) {

@@ -185,7 +185,11 @@ SolveInputs PrepareSolve(const CalibrationProblem& problem, ObservationSets& set
     if (options.refuse) RefuseTooFewObservations(problem, sets.solve, config.free);
     build();
   }
-  out.observations = PrepareObservations(out.problem(), covariances, threads);
+  // Noise correlated in time: whitened by its white part, with the chain
+  // of POS error states for the rest (residuals/correlated_errors.h). The
+  // seed above took each sighting's whole covariance, as if independent.
+  out.observations = noise.IsCorrelated() ? PrepareObservations(out.problem(), noise, noise_at, threads)
+                                          : PrepareObservations(out.problem(), covariances, threads);
   return out;
 }
 

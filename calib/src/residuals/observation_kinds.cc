@@ -21,8 +21,8 @@ void AcrossTheLineOfSight(const Eigen::Vector3d& platform_in_ecef_m, const geo::
   across_enu.col(1) = u.cross(first);
 }
 
-Eigen::Matrix3d CovarianceAtDistance(const geo::Sighting& s, double distance_m, const geo::EnuFrame& frame,
-                                     const geo::SensorVector& at, const SightingNoise& noise) {
+geo::MeasurementsJacobian JacobianAtDistance(const geo::Sighting& s, double distance_m, const geo::EnuFrame& frame,
+                                             const geo::SensorVector& at) {
   geo::Sighting at_distance = s;
   at_distance.range_m = distance_m;
   geo::SensorVector without_laser = at;
@@ -31,6 +31,12 @@ Eigen::Matrix3d CovarianceAtDistance(const geo::Sighting& s, double distance_m, 
   }
   geo::MeasurementsJacobian j = TargetJacobianInEnu(at_distance, frame, without_laser);
   j.col(geo::IndexOf(geo::Quantity::kRange)).setZero();
+  return j;
+}
+
+Eigen::Matrix3d CovarianceAtDistance(const geo::Sighting& s, double distance_m, const geo::EnuFrame& frame,
+                                     const geo::SensorVector& at, const SightingNoise& noise) {
+  const geo::MeasurementsJacobian j = JacobianAtDistance(s, distance_m, frame, at);
   return j * noise.sigma.cwiseAbs2().asDiagonal() * j.transpose();
 }
 
@@ -85,6 +91,19 @@ Eigen::Matrix3d ImageObservation::Covariance(const CalibrationProblem& p, std::s
   out.topLeftCorner<2, 2>() = scale * scale * axes.transpose() * s * axes +
                               image.sigma_px * image.sigma_px * Eigen::Matrix2d::Identity();
   return out;
+}
+
+geo::MeasurementsJacobian ImageObservation::MeasurementJacobian(const CalibrationProblem& p, std::size_t i,
+                                                                const geo::EnuFrame& frame,
+                                                                const geo::SensorVector& at) {
+  const ImagePoint& image = ImageOf(p, i);
+  const LoggedView v = LoggedViewOf(p.observations[i].sighting, frame);
+  const double distance = v.target_in_view.norm(), z = v.target_in_view.z();
+  const Eigen::Matrix<double, 3, 2> axes = v.enu_from_view.leftCols<2>();
+  geo::MeasurementsJacobian e = geo::MeasurementsJacobian::Zero();
+  e.topRows<2>() = image.focal_length_px / z * axes.transpose() *
+                   JacobianAtDistance(p.observations[i].sighting, distance, frame, at);
+  return e;
 }
 
 }  // namespace eocal::calib

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 
 #include "eocal/calib/residuals/observation_kinds.h"
 #include "eocal/geo/wgs84.h"
@@ -34,9 +35,10 @@ bool SqrtInformation(const Eigen::Matrix3d& covariance, Eigen::Matrix3d& w) {
 
 }  // namespace
 
-std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
-                                                                const std::vector<Eigen::Matrix3d>& covariances,
-                                                                int threads) {
+namespace {
+
+std::shared_ptr<PreparedObservations> Prepare(const CalibrationProblem& problem,
+                                              const std::vector<Eigen::Matrix3d>& covariances, int threads) {
   auto w = std::make_shared<PreparedObservations>();
   w->has_motion = problem.has_motion;
   for (const Target& p : problem.targets) {
@@ -92,6 +94,88 @@ std::shared_ptr<const PreparedObservations> PrepareObservations(const Calibratio
                  std::to_string(problem.observations[first].line) +
                  " singular, so it cannot be whitened (give every measurement a sigma > 0)";
   }
+  return w;
+}
+
+// The knots: the distinct times, ascending (closer than kSameKnotS: one),
+// each observation's, and the observations at each.
+void MakeKnots(const CalibrationProblem& problem, CorrelatedErrors& c) {
+  const std::size_t n = problem.observations.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return problem.observations[a].time_s < problem.observations[b].time_s;
+  });
+  c.knot_of.assign(n, -1);
+  c.by_knot = order;
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::size_t i = order[s];
+    const double t = problem.observations[i].time_s;
+    if (c.knot_time_s.empty() || t - c.knot_time_s.back() > kSameKnotS) {
+      c.knot_time_s.push_back(t);
+      c.knot_start.push_back(s);
+    }
+    c.knot_of[i] = static_cast<int>(c.knot_time_s.size()) - 1;
+  }
+  c.knot_start.push_back(n);
+}
+
+// M_i = W_i E_i,c diag(sigma_c) for every observation.
+void MakeEffects(const CalibrationProblem& problem, const SightingNoise& noise, const geo::SensorVector& at,
+                 int threads, PreparedObservations& w) {
+  CorrelatedErrors& c = w.correlated;
+  const std::size_t n = problem.observations.size();
+  const int size = c.size();
+  c.effect.assign(3 * static_cast<std::size_t>(size) * n, 0.0);
+  std::vector<geo::EnuFrame> frames;
+  for (const Target& p : problem.targets) frames.emplace_back(p.position);
+  internal::ForEachChunk(n, threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Observation& o = problem.observations[i];
+      const geo::MeasurementsJacobian e = VisitKind(o.kind, [&]<class Kind>(Kind) {
+        return Kind::MeasurementJacobian(problem, i, frames[o.target], at);
+      });
+      const geo::MeasurementsJacobian we = w.sqrt_information[i] * e;
+      double* out = c.effect.data() + 3 * static_cast<std::size_t>(size) * i;
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < size; ++q) out[r * size + q] = we(r, c.quantities[q]) * noise.sigma[c.quantities[q]];
+      }
+    }
+  });
+}
+
+}  // namespace
+
+double CorrelatedErrors::Decay(std::size_t k, int q) const {
+  return std::exp(-(knot_time_s[k] - knot_time_s[k - 1]) / tau_s[q]);
+}
+
+std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
+                                                                const std::vector<Eigen::Matrix3d>& covariances,
+                                                                int threads) {
+  return Prepare(problem, covariances, threads);
+}
+
+std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
+                                                                const SightingNoise& noise,
+                                                                const geo::SensorVector& at, int threads) {
+  if (!noise.IsCorrelated()) return Prepare(problem, ObservationCovariances(problem, noise, at, threads), threads);
+  std::shared_ptr<PreparedObservations> w =
+      Prepare(problem, ObservationCovariances(problem, noise.WhitePart(), at, threads), threads);
+  if (!w->failure.empty()) {
+    w->failure += "; the noise correlated in time is not part of what can be whitened";
+    return w;
+  }
+  CorrelatedErrors& c = w->correlated;
+  for (int q = 0; q < geo::kNumNoisy; ++q) {
+    if (noise.correlation_time_s[q] > 0 && noise.sigma[q] > 0) {
+      c.quantities.push_back(q);
+      c.tau_s.push_back(noise.correlation_time_s[q]);
+    }
+  }
+  if (c.empty()) return w;
+  MakeKnots(problem, c);
+  MakeEffects(problem, noise, at, threads, *w);
   return w;
 }
 

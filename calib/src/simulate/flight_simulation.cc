@@ -288,9 +288,22 @@ NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenar
   noisy.problem = flight.problem;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const geo::OutlierModel& outliers = scenario.outliers;
+  // The errors correlated in time first (none without a correlation time:
+  // the draws are then those of every earlier version), then each
+  // sighting's independent ones.
+  std::vector<geo::NoiseVector> correlated;
+  if (scenario.noise.IsCorrelated()) {
+    std::vector<double> times;
+    for (const Observation& o : noisy.problem.observations) times.push_back(o.time_s);
+    correlated = DrawCorrelatedErrors(times, scenario.noise, rng);
+  }
+  const geo::SightingNoise white = scenario.noise.WhitePart();
   for (std::size_t i = 0; i < noisy.problem.observations.size(); ++i) {
     geo::Sighting& s = noisy.problem.observations[i].sighting;
-    AddNoise(scenario.noise, rng, s);
+    AddNoise(white, rng, s);
+    if (!correlated.empty()) {
+      for (int q = 0; q < geo::kNumNoisy; ++q) s[geo::kQuantities[q].quantity] += correlated[i][q];
+    }
     if (outliers.fraction > 0 && uniform(rng) < outliers.fraction) {
       const double shortfall = outliers.shortfall_min_m +
                                (outliers.shortfall_max_m - outliers.shortfall_min_m) * uniform(rng);

@@ -224,9 +224,13 @@ MonteCarloSummary RunMonteCarlo(const geo::Scenario& scenario, const MonteCarloO
   // The bound: the noise-free solve set at the truth.
   const CalibrationProblem truth_solve = Subset(flight.problem, study.solve_set, study.solve_set.size());
   SensorConfig at_truth{layout, scenario.truth, {}};
-  const Eigen::MatrixXd information = FisherInformation(
-      truth_solve, ObservationCovariances(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values)),
-      at_truth);
+  const Eigen::MatrixXd information =
+      scenario.noise.IsCorrelated()
+          ? FisherInformation(truth_solve, scenario.noise, NoisePropagatedAt(options.sensor.values), at_truth)
+          : FisherInformation(truth_solve,
+                              ObservationCovariances(truth_solve, scenario.noise,
+                                                     NoisePropagatedAt(options.sensor.values)),
+                              at_truth);
   summary.crlb_std = AnalyseObservability(information, layout, scenario.truth).covariance.diagonal().cwiseSqrt();
 
   // The convergence curve is the paper's linear estimate over the flight so

@@ -83,6 +83,8 @@ class MeasurementReader {
   /// The file has the six motion columns (velocity north, east, down and
   /// the Euler angles' rates), so every sighting carries them.
   bool has_motion() const { return has_motion_; }
+  /// The file has a time_s column.
+  bool has_time() const { return time_s_.has_value(); }
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }

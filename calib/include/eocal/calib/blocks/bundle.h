@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "eocal/calib/blocks/pos_error_chain.h"
 #include "eocal/calib/blocks/reduced_system.h"
 #include "eocal/calib/blocks/sensor_block.h"
 #include "eocal/calib/blocks/target_block.h"
@@ -153,7 +154,14 @@ class Bundle {
   /// as many degrees of freedom as the kind has rows) and its error in
   /// metres (W^-1 r; east, north, up for a ranged sighting; rows past the
   /// kind's zero), at the current values.
-  void Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& error_m) const;
+  ///
+  /// With noise correlated in time, whitened_squared is each observation's
+  /// decorrelated residual's (its innovation's: blocks/pos_error_chain.h).
+  /// With `decorrelated`, also each observation's decorrelated residual
+  /// (the whitened one without a chain, the whitened innovation with one;
+  /// rows past the kind's zero): independent unit normals under the model.
+  void Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& error_m,
+                std::vector<Eigen::Vector3d>* decorrelated = nullptr) const;
 
   /// The information over the free terms from the observations marked in
   /// `use`: sum_i w_i J_i^T J_i of the whitened Jacobians at the current
@@ -195,8 +203,14 @@ class Bundle {
     const std::vector<bool>* use;
     bool with_loss;
     bool want_gradient;
+    bool want_targets = false;
   };
   std::vector<ReducedSystem> Pass(const std::vector<PassRequest>& requests) const;
+  // The same with the chain of POS error states eliminated too.
+  std::vector<ReducedSystem> ChainPass(const std::vector<PassRequest>& requests) const;
+  bool has_chain() const { return !observations_->correlated.empty(); }
+  void MakeChainCosts();
+  void AddChainToCeresProblem();
   // The observations in the order their costs are stored and given to
   // Ceres: grouped by adjusted target, each target's in file order (Ceres
   // orders the residuals of a Schur solve by target anyway; storing them so
@@ -219,6 +233,12 @@ class Bundle {
   std::vector<std::size_t> grouped_order_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::CostFunction> prior_cost_;
+  // The chain of POS error states (blocks/pos_error_chain.h), when the
+  // noise has a part correlated in time: c per knot, zero at the start;
+  // each observation's cost with its knot's state, and the chain's priors.
+  std::vector<double> states_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> chained_costs_;  // per observation
+  std::vector<std::unique_ptr<ceres::CostFunction>> chain_priors_;   // per knot
   std::vector<char> excluded_;  // read by the costs: char, not vector<bool>'s bits
   std::unique_ptr<ceres::Problem> ceres_problem_;  // built on the first Solve
   std::string failure_;

@@ -114,6 +114,10 @@ struct NonlinearSummary {
   /// Per observation: the residual east, north, up (m) and its chi-square.
   std::vector<Eigen::Vector3d> residual_enu_m;
   std::vector<double> whitened_squared;
+  /// Per observation: its decorrelated residual (the whitened residual, or
+  /// with noise correlated in time its whitened innovation; Bundle::Evaluate):
+  /// what the residual check tests for correlation in time.
+  std::vector<Eigen::Vector3d> decorrelated;
   /// Per observation: whether the final solve used it (not an outlier set
   /// aside by the rejection rounds).
   std::vector<bool> used;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "eocal/calib/checks/correlation_in_time.h"
 #include "eocal/calib/checks/model_check.h"
 #include "eocal/calib/checks/observability.h"
 #include "eocal/calib/checks/validation.h"
@@ -97,6 +98,10 @@ struct CalibrationResult {
   /// The same on every sighting with the plain loss, when the robust solve
   /// set aside more than model_failure_share of them.
   std::optional<ModelCheck> model_check_all_sightings;
+  /// The residual check for errors correlated in time, on the kept
+  /// sightings' decorrelated residuals (checks/correlation_in_time.h),
+  /// when the nonlinear estimate was computed.
+  std::optional<CorrelationInTime> correlation_in_time;
   std::vector<std::string> warnings;
   /// Not empty when the nonlinear estimate was asked for and failed while the
   /// linear one is sound: the result then carries the linear estimate (a

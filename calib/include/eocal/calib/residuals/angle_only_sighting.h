@@ -38,6 +38,13 @@ void AcrossTheLineOfSight(const Eigen::Vector3d& platform_in_ecef_m, const geo::
 /// The input noise of every quantity but the range propagated to the point
 /// at `distance_m` along the line of sight (m^2, east-north-up at `frame`),
 /// at the terms `at` without the laser's.
+/// The 3 x 9 derivative of the target's east-north-up position with
+/// respect to the noisy quantities for the sighting `s` at `distance_m`
+/// instead of its range, without the laser (its terms and its range's
+/// column zero): what a sighting without a range is compared with.
+geo::MeasurementsJacobian JacobianAtDistance(const geo::Sighting& s, double distance_m, const geo::EnuFrame& frame,
+                                             const geo::SensorVector& at);
+
 Eigen::Matrix3d CovarianceAtDistance(const geo::Sighting& s, double distance_m, const geo::EnuFrame& frame,
                                      const geo::SensorVector& at, const SightingNoise& noise);
 
@@ -80,6 +87,18 @@ struct AngleOnlySighting {
     for (int r = 0; r < 2; ++r) {
       for (int k = 0; k < 3; ++k) a[r * 3 + k] = -b(k, r);
     }
+  }
+
+  /// de/d(measurements), the top 2 rows of a 3 x 9: B^T J at the target's
+  /// distance (JacobianAtDistance).
+  static geo::MeasurementsJacobian MeasurementJacobian(const CalibrationProblem& p, std::size_t i,
+                                                       const geo::EnuFrame& frame, const geo::SensorVector& at) {
+    ObservationExtras extras;
+    Prepare(p, i, frame, extras);
+    geo::MeasurementsJacobian e = geo::MeasurementsJacobian::Zero();
+    e.topRows<2>() = extras.across_enu.transpose() *
+                     JacobianAtDistance(p.observations[i].sighting, extras.distance_m, frame, at);
+    return e;
   }
 
   /// B^T S B in the top-left 2 x 2, S the noise at the target's distance.

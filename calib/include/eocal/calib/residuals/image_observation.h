@@ -63,6 +63,11 @@ struct ImageObservation {
 
   static Eigen::Matrix3d Covariance(const CalibrationProblem& p, std::size_t i, const geo::EnuFrame& frame,
                                     const geo::SensorVector& at, const SightingNoise& noise);
+  /// de/d(measurements), the top 2 rows of a 3 x 9 (pixels per internal
+  /// unit): the imaging axes' projection of the target's error at its
+  /// distance, as Covariance propagates it (without the pixel noise).
+  static geo::MeasurementsJacobian MeasurementJacobian(const CalibrationProblem& p, std::size_t i,
+                                                       const geo::EnuFrame& frame, const geo::SensorVector& at);
 };
 
 }  // namespace eocal::calib

@@ -9,6 +9,8 @@
 
 #include "eocal/calib/blocks/target_block.h"
 #include "eocal/calib/problem.h"
+#include "eocal/calib/residuals/correlated_errors.h"
+#include "eocal/calib/residuals/noise_model.h"
 #include "eocal/calib/residuals/observation_kind.h"
 #include "eocal/geo/model.h"
 
@@ -49,6 +51,9 @@ struct PreparedObservations {
   std::vector<TargetBlockKind> target_block;
   std::vector<double> target_sigma_m;
   bool has_motion = false;
+  /// The part of the noise correlated in time, when the noise has one
+  /// (then sqrt_information whitens the rest alone); empty otherwise.
+  CorrelatedErrors correlated;
   /// Why they cannot be whitened (a singular covariance, naming the
   /// observation's line); empty when they can.
   std::string failure;
@@ -64,5 +69,14 @@ int RowsOf(ObservationKind kind);
 std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
                                                                 const std::vector<Eigen::Matrix3d>& covariances,
                                                                 int threads = 1);
+
+/// Prepares the observations of `problem` with the noise `noise`
+/// propagated at the terms `at` (NoisePropagatedAt): as above with
+/// ObservationCovariances when nothing is correlated in time; otherwise
+/// whitened by the white part of the noise, with the correlated part as
+/// CorrelatedErrors (each observation's time_s its time).
+std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
+                                                                const SightingNoise& noise,
+                                                                const geo::SensorVector& at, int threads = 1);
 
 }  // namespace eocal::calib

@@ -57,6 +57,15 @@ struct RangedSighting {
     return TargetCovarianceInEnu(p.observations[i].sighting, frame, at, noise);
   }
 
+  /// de/d(measurements): the 3 x 9 derivative of e with respect to the
+  /// noisy quantities (internal units) at the terms `at`, so that
+  /// Covariance = E diag(sigma^2) E^T: what an error correlated in time
+  /// does to e (residuals/correlated_errors.h).
+  static geo::MeasurementsJacobian MeasurementJacobian(const CalibrationProblem& p, std::size_t i,
+                                                       const geo::EnuFrame& frame, const geo::SensorVector& at) {
+    return TargetJacobianInEnu(p.observations[i].sighting, frame, at);
+  }
+
   /// de/d(offset), row-major 3 x 3: -I.
   static void TargetJacobian(const PreparedObservations&, std::size_t, double* a) {
     for (int k = 0; k < 9; ++k) a[k] = k % 4 == 0 ? -1.0 : 0.0;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eocal/calib/problem.h"
+#include "eocal/calib/residuals/noise_model.h"
 #include "eocal/calib/sensor_config.h"
 
 namespace eocal::calib {
@@ -19,5 +20,13 @@ namespace eocal::calib {
 Eigen::MatrixXd FisherInformation(const CalibrationProblem& problem,
                                   const std::vector<Eigen::Matrix3d>& covariances,
                                   const SensorConfig& config);
+
+/// The same for the noise `noise` propagated at `at` (NoisePropagatedAt):
+/// with a part correlated in time, J^T Sigma^-1 J over the whole flight
+/// (Sigma the observations' joint covariance; blocks/pos_error_chain.h),
+/// the bound a solve that knows the correlation can reach. Without one,
+/// the same as above with ObservationCovariances.
+Eigen::MatrixXd FisherInformation(const CalibrationProblem& problem, const SightingNoise& noise,
+                                  const geo::SensorVector& at, const SensorConfig& config);
 
 }  // namespace eocal::calib

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <random>
+#include <vector>
 
 #include "eocal/geo/sensor_model.h"
 #include "eocal/geo/sighting.h"
@@ -22,5 +23,15 @@ geo::Sighting SightingOf(const geo::Sighting& pose, const Eigen::Vector3d& targe
 /// Adds independent normal noise of `noise` to each of the nine
 /// measurements (one draw each, in SightingT field order).
 void AddNoise(const geo::SightingNoise& noise, std::mt19937_64& rng, geo::Sighting& s);
+
+/// The errors of the quantities `noise` correlates in time, one vector per
+/// sighting time of `time_s` (any order; equal times share their error),
+/// zero for the others: for each such quantity a stationary first-order
+/// Gauss-Markov process, sigma at the first time in time order and then
+/// e(t') = a e(t) + sigma sqrt(1 - a^2) w, a = exp(-(t' - t) / tau), w a
+/// fresh unit normal: exactly the covariance sigma^2 exp(-|dt| / tau) at any
+/// spacing. Draws quantity by quantity, in time order.
+std::vector<geo::NoiseVector> DrawCorrelatedErrors(const std::vector<double>& time_s,
+                                                   const geo::SightingNoise& noise, std::mt19937_64& rng);
 
 }  // namespace eocal::calib

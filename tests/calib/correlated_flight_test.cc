@@ -1,0 +1,126 @@
+// A reported uncertainty is a promise, with the POS's errors correlated in
+// time: over flights with fresh Gauss-Markov errors (the example's 10 Hz
+// flight and the same lines at 0.1 Hz; correlation times 30 s and 300 s),
+// the solve that knows the correlation reports the spread it has.
+//
+// Tolerances from the sampling error of the trials: the coverage of a 95 %
+// region over N trials has a standard error sqrt(0.95 * 0.05 / N) (0.013 at
+// 300), and the ratio of a spread to a mean std sqrt(1 / 2N) (0.04).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/simulate/flight_simulation.h"
+#include "eocal/calib/simulate/monte_carlo.h"
+#include "eocal/io/scenario_file.h"
+#include "testing/examples.h"
+
+namespace eocal::calib {
+namespace {
+
+const std::string kExamples = eocal::testing::ExamplePath("");
+
+geo::Scenario CorrelatedFlight(double every_s, double tau_s) {
+  geo::Scenario s = io::ReadScenarioFile(kExamples + "correlated_flight.yaml");
+  for (geo::Segment& segment : s.segments) segment.spacing.every_s = every_s;
+  for (const geo::QuantityInfo& q : geo::kQuantities) {
+    if (q.noisy && (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
+      s.noise.correlation_time_s[geo::IndexOf(q.quantity)] = tau_s;
+    }
+  }
+  return s;
+}
+
+MonteCarloSummary Study(const geo::Scenario& s, int trials) {
+  MonteCarloOptions options;
+  options.trials = trials;
+  options.seed = 77;
+  options.threads = 2;
+  options.convergence_points = 0;
+  return RunMonteCarlo(s, options);
+}
+
+void ExpectHonest(const MonteCarloSummary& m) {
+  const int n = m.trials;
+  const ReportedUncertainty& r = m.huber_reported;
+  EXPECT_EQ(m.nonlinear_huber.failures, 0);
+  std::printf("%d trials, %zu sightings: coverage %.3f, mean Mahalanobis^2 %.2f, spread / reported std", n,
+              m.solve_sightings, r.coverage_95, r.mean_mahalanobis2);
+  for (int j = 0; j < m.layout.size(); ++j) std::printf(" %.2f", m.nonlinear_huber.std[j] / r.mean_std[j]);
+  std::printf(" (CRLB / reported %.2f)\n", m.crlb_std[0] / r.mean_std[0]);
+  EXPECT_NEAR(r.coverage_95, 0.95, 0.03) << "mean Mahalanobis^2 " << r.mean_mahalanobis2 << " over " << n;
+  for (int j = 0; j < m.layout.size(); ++j) {
+    const double ratio = m.nonlinear_huber.std[j] / r.mean_std[j];
+    EXPECT_GT(ratio, 0.85) << geo::InfoOf(m.layout.term(j)).key << " spread / reported std";
+    EXPECT_LT(ratio, 1.15) << geo::InfoOf(m.layout.term(j)).key << " spread / reported std";
+  }
+}
+
+TEST(CorrelatedFlight, AtTenHertzAndTauThreeHundredSecondsTheReportedStdIsTheSpread) {
+  ExpectHonest(Study(CorrelatedFlight(0.1, 300), 300));
+}
+
+TEST(CorrelatedFlight, AtTenHertzAndTauThirtySecondsTheReportedStdIsTheSpread) {
+  ExpectHonest(Study(CorrelatedFlight(0.1, 30), 300));
+}
+
+TEST(CorrelatedFlight, AtATenthOfAHertzTheReportedStdIsTheSpread) {
+  ExpectHonest(Study(CorrelatedFlight(10, 300), 300));
+  ExpectHonest(Study(CorrelatedFlight(10, 30), 300));
+}
+
+// How many of `flights` fresh flights of `truth_noise` the residual check
+// fires on when calibrate is given `file_noise`.
+int ResidualCheckFires(const geo::Scenario& truth, const geo::SightingNoise& file_noise, int flights) {
+  const SimulatedFlight flight = FlyScenario(truth, truth.seed);
+  CalibrateOptions options;
+  options.noise = file_noise;
+  options.holdout_routes = {"V1", "V2"};
+  options.check_model = false;
+  options.method = Method::kNonlinear;
+  int fired = 0;
+  for (int f = 0; f < flights; ++f) {
+    std::mt19937_64 rng(1000 + f);
+    const CalibrationResult result = Calibrate(AddMeasurementNoise(flight, truth, rng).problem, options);
+    EXPECT_TRUE(result.correlation_in_time.has_value());
+    const bool warned = std::any_of(result.warnings.begin(), result.warnings.end(), [](const std::string& w) {
+      return w.find("correlated in time") != std::string::npos;
+    });
+    EXPECT_EQ(warned, result.correlation_in_time && result.correlation_in_time->significant);
+    // The decorrelated residuals' chi-square over its degrees of freedom:
+    // 1 with a standard deviation sqrt(2 / dof) (0.018 at ~6,000) when the
+    // file is right; far above it when it is not.
+    const NonlinearSummary& s = *result.nonlinear_summary;
+    if (file_noise.correlation_time_s == truth.noise.correlation_time_s) {
+      EXPECT_NEAR(s.variance_factor, 1.0, 5 * std::sqrt(2.0 / s.degrees_of_freedom)) << "flight " << f;
+    }
+    fired += warned ? 1 : 0;
+  }
+  return fired;
+}
+
+// 60 flights each: the check is at p < 0.001, so on a right noise model it
+// fires on ~0.06 of them; >= 1 in 60 (1.7 %) would be a false-alarm rate
+// far above its level.
+TEST(ResidualCheck, AWhiteNoiseFileOnCorrelatedErrorsAtTenHertzIsFoundInAlmostEveryFlight) {
+  const geo::Scenario truth = CorrelatedFlight(0.1, 300);
+  geo::SightingNoise white = truth.noise;
+  white.correlation_time_s.setZero();
+  EXPECT_GE(ResidualCheckFires(truth, white, 60), 57);
+}
+
+TEST(ResidualCheck, TheRightCorrelatedFileOrWhiteErrorsRaiseNoAlarm) {
+  const geo::Scenario truth = CorrelatedFlight(0.1, 300);
+  EXPECT_LE(ResidualCheckFires(truth, truth.noise, 60), 1);
+  geo::Scenario white = truth;
+  white.noise.correlation_time_s.setZero();
+  EXPECT_LE(ResidualCheckFires(white, white.noise, 60), 1);
+}
+
+}  // namespace
+}  // namespace eocal::calib
