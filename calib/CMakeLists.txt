@@ -35,6 +35,7 @@ add_library(eocal_calib
   ${observation_cost_sources}
   src/blocks/bundle.cc
   src/blocks/pos_error_chain.cc
+  src/blocks/chain_elimination.cc
   src/blocks/reduced_system.cc
   src/blocks/scaled_inverse.cc
   src/blocks/sensor_block.cc

@@ -12,17 +12,22 @@
 //
 //   make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order]
 #include <iostream>
+#include <random>
 #include <string>
 
 #include "bench_flight.h"
 #include "eocal/io/control_points.h"
+#include "eocal/io/atomic_file.h"
 #include "eocal/io/measurements.h"
+#include "eocal/io/noise_file.h"
 
 int main(int argc, char** argv) {
   const std::string mode = argc == 4 ? argv[3] : "";
   if (argc < 3 || argc > 4 ||
-      (argc == 4 && mode != "--every-term" && mode != "--tie-targets" && mode != "--tie-targets-in-time-order")) {
-    std::cerr << "usage: make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order]\n";
+      (argc == 4 && mode != "--every-term" && mode != "--tie-targets" && mode != "--tie-targets-in-time-order" &&
+       mode != "--correlated")) {
+    std::cerr << "usage: make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order | "
+                 "--correlated]\n";
     return 2;
   }
   const std::size_t n = std::stoul(argv[1]);
@@ -36,6 +41,26 @@ int main(int argc, char** argv) {
                     : eocal::bench::BenchFlight(n, every_term ? eocal::bench::EveryTermTruth() : angles,
                                                 every_term ? eocal::bench::ModernNoise() : eocal::geo::SightingNoise());
     if (in_time_order) p.observations = eocal::bench::InTurnByTarget(p);
+    if (mode == "--correlated") {
+      // Today's noise, the POS's six columns Gauss-Markov in time (300 s
+      // position, 100 s attitude) at 10 Hz; the noise file that says so
+      // (noise.yaml) and the one that calls them independent (noise_white.yaml).
+      eocal::geo::SightingNoise noise = eocal::bench::ModernNoise();
+      for (int q = 0; q < 6; ++q) noise.correlation_time_s[q] = q < 3 ? 300 : 100;
+      p = eocal::bench::BenchFlight(n, angles, noise.WhitePart());
+      std::vector<double> times(p.observations.size());
+      for (std::size_t i = 0; i < times.size(); ++i) times[i] = 0.1 * static_cast<double>(i);
+      std::mt19937_64 rng(11);
+      const std::vector<eocal::geo::NoiseVector> errors = eocal::calib::DrawCorrelatedErrors(times, noise, rng);
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        for (int q = 0; q < eocal::geo::kNumNoisy; ++q) {
+          p.observations[i].sighting[eocal::geo::kQuantities[q].quantity] += errors[i][q];
+        }
+      }
+      eocal::io::WriteFileAtomically(dir + "/noise.yaml", eocal::io::NoiseFileText(noise));
+      noise.correlation_time_s.setZero();
+      eocal::io::WriteFileAtomically(dir + "/noise_white.yaml", eocal::io::NoiseFileText(noise));
+    }
     std::vector<eocal::io::Measurement> rows(p.observations.size());
     const std::string solve_route = "S", validate_route = "V";  // (a const char* here trips GCC 12's -Wrestrict)
     for (std::size_t i = 0; i < rows.size(); ++i) {

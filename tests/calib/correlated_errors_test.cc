@@ -153,7 +153,9 @@ TEST(ReduceWithChain, IsTheGeneralisedLeastSquaresInformationAndGradientOverTheT
     rows.push_back({{3, r.data() + 3 * i, j.data() + 3 * k * i, seen ? jp.data() + 9 * i : nullptr, seen ? 0 : -1},
                     1.0, static_cast<std::size_t>(i)});
   }
-  const ReducedSystem reduced = ReduceWithChain(k, rows, c, {BlockPrior{sigma}}, {0, 0, 0}, true, true);
+  for (const ChainElimination how : {ChainElimination::kBanded, ChainElimination::kSparse}) {
+  SCOPED_TRACE(how == ChainElimination::kBanded ? "banded" : "sparse");
+  const ReducedSystem reduced = ReduceWithChain(k, rows, c, {BlockPrior{sigma}}, {0, 0, 0}, true, true, how);
   // Dense: the target's survey is common to its observations, sigma^2 J_p J_p^T.
   Eigen::MatrixXd cov = DenseCovariance(c, kTimes);
   for (const int a : of_target) {
@@ -176,6 +178,7 @@ TEST(ReduceWithChain, IsTheGeneralisedLeastSquaresInformationAndGradientOverTheT
   const Eigen::Matrix3d target = TargetCovariance(reduced.targets[0], joint_covariance.topLeftCorner(k, k));
   const Eigen::Matrix3d dense_target = joint_covariance.bottomRightCorner(3, 3);
   EXPECT_LT((target - dense_target).norm(), 1e-8 * dense_target.norm());
+  }
 }
 
 TEST(GaussMarkovStepCost, ItsInformationOverTheChainIsTheInverseOfTheProcessCovariance) {

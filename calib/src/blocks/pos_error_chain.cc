@@ -108,6 +108,12 @@ std::vector<double> Innovations(const CorrelatedErrors& chain, const std::vector
   return chi_square;
 }
 
+namespace internal {
+ReducedSystem ReduceWithChainBanded(int k, const std::vector<ChainedRows>& observations,
+                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
+                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets);
+}  // namespace internal
+
 namespace {
 
 using Triplets = std::vector<Eigen::Triplet<double>>;
@@ -139,9 +145,10 @@ void AddChainPriors(const CorrelatedErrors& chain, int first_state, Triplets& t)
 
 }  // namespace
 
-ReducedSystem ReduceWithChain(int k, const std::vector<ChainedRows>& observations, const CorrelatedErrors& chain,
-                              const std::vector<BlockPrior>& priors, const std::vector<double>& offsets,
-                              bool with_gradient, bool want_targets) {
+// The general path: states and targets in one sparse LDLT.
+ReducedSystem ReduceWithChainSparse(int k, const std::vector<ChainedRows>& observations,
+                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
+                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets) {
   const int c = chain.size();
   const int blocks = static_cast<int>(priors.size());
   const int first_state = 3 * blocks;
@@ -212,6 +219,16 @@ ReducedSystem ReduceWithChain(int k, const std::vector<ChainedRows>& observation
     target.h_ps = target.h_pp * y.middleRows(3 * b, 3);
   }
   return out;
+}
+
+ReducedSystem ReduceWithChain(int k, const std::vector<ChainedRows>& observations, const CorrelatedErrors& chain,
+                              const std::vector<BlockPrior>& priors, const std::vector<double>& offsets,
+                              bool with_gradient, bool want_targets, ChainElimination how) {
+  const bool banded = how == ChainElimination::kBanded ||
+                      (how == ChainElimination::kAutomatic &&
+                       k + 3 * static_cast<int>(priors.size()) <= kLargestBorderForBandedChain);
+  return banded ? internal::ReduceWithChainBanded(k, observations, chain, priors, offsets, with_gradient, want_targets)
+                : ReduceWithChainSparse(k, observations, chain, priors, offsets, with_gradient, want_targets);
 }
 
 }  // namespace eocal::calib

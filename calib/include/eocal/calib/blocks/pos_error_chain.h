@@ -90,8 +90,19 @@ struct ChainedRows {
 /// keeps of each target block (TargetInformation: H_pp is the inverse of
 /// the block's covariance given the terms, from the joint factorisation;
 /// zero for a tie target none of whose observations is given).
+///
+/// How: with few target blocks (at most kLargestBorderForBandedChain
+/// terms and target coordinates together) the states are eliminated by a
+/// block-tridiagonal Cholesky factorisation in time order, the terms and
+/// the targets a dense border (time and memory linear in the knots); with
+/// more (a flight of many tie targets) by a sparse LDLT of the states and
+/// the targets together (Eigen's, with a fill-reducing ordering).
+enum class ChainElimination { kAutomatic, kBanded, kSparse };
+inline constexpr int kLargestBorderForBandedChain = 64;
+
 ReducedSystem ReduceWithChain(int free_terms, const std::vector<ChainedRows>& observations,
                               const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
-                              const std::vector<double>& offsets, bool with_gradient, bool want_targets);
+                              const std::vector<double>& offsets, bool with_gradient, bool want_targets,
+                              ChainElimination how = ChainElimination::kAutomatic);
 
 }  // namespace eocal::calib
