@@ -36,11 +36,21 @@ int RunPlan(const PlanOptions& options) {
               plan.solve_sightings, plan.validate_sightings);
   if (plan.dropped_by_gimbal_limits) std::printf(", %zu past the gimbal limits", plan.dropped_by_gimbal_limits);
   const calib::ParameterLayout& layout = plan.layout;
-  std::printf("\n\n  predicted 1-sigma (Cramer-Rao bound)\n");
+  const bool correlated = plan.predicted_std_if_white.size() > 0;
+  std::printf("\n\n  predicted 1-sigma (Cramer-Rao bound)%s\n",
+              correlated ? "; beside it, as if the errors were independent: what a solve that ignores the\n"
+                           "  scenario's correlation times would claim (more sightings per pass shrink it far more than the honest one)"
+                         : "");
   for (int i = 0; i < layout.size(); ++i) {
     const geo::TermInfo& info = geo::InfoOf(layout.term(i));
-    std::printf("  %-16s %9.*f %s\n", std::string(info.key).c_str(), info.decimals,
+    std::printf("  %-16s %9.*f %s", std::string(info.key).c_str(), info.decimals,
                 plan.predicted_std[i] / info.internal_per_file_unit, std::string(info.unit).c_str());
+    if (correlated) {
+      std::printf("   if white %9.*f %s (%.1fx too small)", info.decimals,
+                  plan.predicted_std_if_white[i] / info.internal_per_file_unit, std::string(info.unit).c_str(),
+                  plan.predicted_std[i] / plan.predicted_std_if_white[i]);
+    }
+    std::printf("\n");
   }
   // What the planned calibration will give a target: one sighting at the
   // scenario's noise, the calibration's error at the bound.
@@ -80,6 +90,10 @@ int RunPlan(const PlanOptions& options) {
       json["estimated"].push_back(std::string(info.key));
       if (info.paper_angle) json["predicted_std_deg"][std::string(info.key)] = plan.predicted_std[i] * geo::kDegPerRad;
       json["predicted_std"][std::string(info.key)] = plan.predicted_std[i] / info.internal_per_file_unit;
+      if (correlated) {
+        json["predicted_std_if_white"][std::string(info.key)] =
+            plan.predicted_std_if_white[i] / info.internal_per_file_unit;
+      }
     }
     json["correlation"] = nlohmann::json::array();
     for (int i = 0; i < layout.size(); ++i) {

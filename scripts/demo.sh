@@ -83,9 +83,24 @@ echo "(truth: the five angles as above; the tie targets' true positions are in"
 echo " $out/tie_targets/truth.yaml; T13, seen from one short line, is left out)"
 
 echo
+echo "== a 10 Hz flight whose POS errors wander in time: simulate examples/correlated_flight.yaml =="
+"$eocal" simulate "$root/examples/correlated_flight.yaml" -o "$out/correlated_flight" | head -1
+correlated=(--measurements "$out/correlated_flight/measurements.csv"
+            --control-points "$out/correlated_flight/control_points.csv" --holdout-routes V1,V2)
+echo "-- with a noise file that calls the POS's errors independent: a std ~5-13x too small, and the check says so"
+"$eocal" calibrate "${correlated[@]}" --noise "$root/examples/noise_modern.yaml" \
+  -o "$out/correlated_white.yaml" | grep -E '^  (pos_|gimbal_)|correlated in time' | cut -c1-240
+echo "-- with examples/correlated_noise.yaml (the same sigmas and each column's correlation_time_s): the honest std"
+"$eocal" calibrate "${correlated[@]}" --noise "$root/examples/correlated_noise.yaml" \
+  -o "$out/correlated_calibration.yaml" | grep -E '^  (pos_|gimbal_)|variance factor' | head -6
+echo "(truth: the five angles as above; eocal plan examples/correlated_flight.yaml shows the"
+echo " std as if white beside the honest one before flying)"
+
+echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
 echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"
 echo "         $out/modern_flight/, $out/modern_five_angles.yaml, $out/modern_calibration.yaml,"
 echo "         $out/modern_report.html; $out/modern_raw/, $out/modern_raw_calibration.yaml;"
 echo "         $out/tie_targets/, $out/tie_calibration.yaml,"
-echo "         $out/tie_targets/targets.csv, $out/tie_report.html"
+echo "         $out/tie_targets/targets.csv, $out/tie_report.html;"
+echo "         $out/correlated_flight/, $out/correlated_white.yaml, $out/correlated_calibration.yaml"

@@ -11,6 +11,7 @@
 
 #include "calib/synthetic.h"
 #include "eocal/calib/blocks/pos_error_chain.h"
+#include "eocal/calib/checks/correlation_in_time.h"
 #include "eocal/calib/residuals/prepared_observations.h"
 #include "eocal/calib/residuals/correlated_errors.h"
 #include "eocal/calib/simulate/simulation.h"
@@ -233,6 +234,26 @@ TEST(PrepareObservations, TheKnotsAreTheDistinctTimesInOrderEachWithItsObservati
   const auto white = PrepareObservations(problem, noise.WhitePart(), geo::SensorVector::Zero());
   EXPECT_EQ(prepared->sqrt_information[0], white->sqrt_information[0]);
   EXPECT_TRUE(white->correlated.empty());
+}
+
+}  // namespace
+}  // namespace eocal::calib
+
+namespace eocal::calib {
+namespace {
+
+TEST(LikelyOptimism, IsTheAr1FactorForLongPassesAndOneWithoutCorrelation) {
+  EXPECT_EQ(LikelyOptimism(0, 0, 100), 1.0);
+  EXPECT_EQ(LikelyOptimism(-0.1, 0.01, 100), 1.0);
+  // An AR(1) series (f = 1): a long pass's mean has (1 + rho) / (1 - rho)
+  // times the variance independence says.
+  for (const double rho : {0.3, 0.8}) {
+    EXPECT_NEAR(LikelyOptimism(rho, rho * rho, 1e5), std::sqrt((1 + rho) / (1 - rho)), 1e-3) << rho;
+  }
+  // Half of the variance shared by a whole pass of 100 (a -> 1): a mean's
+  // variance is 0.5 / n + 0.5 of one residual's, 1 + 0.5 (n - 1) = 50.5
+  // times independence.
+  EXPECT_NEAR(LikelyOptimism(0.5, 0.5, 100), std::sqrt(50.5), 0.05);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <string>
 
 #include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/pipeline/term_selection.h"
+#include "eocal/calib/simulate/flight_plan.h"
 #include "eocal/calib/simulate/flight_simulation.h"
 #include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/io/scenario_file.h"
@@ -120,6 +122,52 @@ TEST(ResidualCheck, TheRightCorrelatedFileOrWhiteErrorsRaiseNoAlarm) {
   geo::Scenario white = truth;
   white.noise.correlation_time_s.setZero();
   EXPECT_LE(ResidualCheckFires(white, white.noise, 60), 1);
+}
+
+// The planner sees what a logging rate buys: ten times the sightings per
+// pass shrink the std a white solve would claim by sqrt(10), the honest one
+// much less (only the gimbal's and the laser's independent noise averages
+// down; the POS's, shared within a pass shorter than its correlation
+// times, does not).
+TEST(PlanFlight, MoreSightingsPerPassShrinkTheStdAsIfWhiteButNotTheHonestOne) {
+  const PlanSummary slow = PlanFlight(CorrelatedFlight(1.0, 300), 1, {}, ParameterLayout::PaperAngles());
+  const PlanSummary fast = PlanFlight(CorrelatedFlight(0.1, 300), 1, {}, ParameterLayout::PaperAngles());
+  ASSERT_EQ(fast.predicted_std_if_white.size(), 5);
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_NEAR(slow.predicted_std_if_white[j] / fast.predicted_std_if_white[j], std::sqrt(10.0), 0.35) << j;
+    EXPECT_LT(slow.predicted_std[j] / fast.predicted_std[j], 0.6 * std::sqrt(10.0)) << j;
+    EXPECT_GT(fast.predicted_std[j] / fast.predicted_std_if_white[j], 2.0) << j;
+  }
+}
+
+// --estimate auto on flights that have only the five angles: how many of
+// `flights` it adds a term to when given `file_noise`.
+int AutoAddsATerm(const geo::Scenario& truth, const geo::SightingNoise& file_noise, int flights) {
+  const SimulatedFlight flight = FlyScenario(truth, truth.seed);
+  CalibrateOptions options;
+  options.noise = file_noise;
+  options.holdout_routes = {"V1", "V2"};
+  options.method = Method::kNonlinear;
+  int added = 0;
+  for (int f = 0; f < flights; ++f) {
+    std::mt19937_64 rng(5000 + f);
+    const AutoEstimate a = EstimateAutomatically(AddMeasurementNoise(flight, truth, rng).problem, options);
+    added += a.path.size() > 1 ? 1 : 0;
+  }
+  return added;
+}
+
+// Each flight's model check tests the nine other terms with a family-wise
+// false-alarm probability of 0.001 (Bonferroni): with the right noise model
+// a flight with none adds one in ~0.1 % of flights, so 2 of 40 (5 %, the
+// issue's bound) would be far above it; the white file adds terms that are
+// not there in nearly every flight.
+TEST(EstimateAuto, WithTheRightCorrelatedFileAddsNoTermThatIsNotInTheFlight) {
+  const geo::Scenario truth = CorrelatedFlight(0.1, 300);
+  EXPECT_LE(AutoAddsATerm(truth, truth.noise, 40), 2);
+  geo::SightingNoise white = truth.noise;
+  white.correlation_time_s.setZero();
+  EXPECT_GE(AutoAddsATerm(truth, white, 10), 8);
 }
 
 }  // namespace

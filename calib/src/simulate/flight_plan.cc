@@ -76,8 +76,15 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
   plan.solve_sightings = solve.observations.size();
   plan.validate_sightings = flight.problem.observations.size() - plan.solve_sightings;
   plan.layout = layout;
-  plan.information = FisherInformation(solve, ObservationCovariances(solve, scenario.noise),
-                                       SensorConfig{layout, scenario.truth, {}});
+  const SensorConfig at_truth{layout, scenario.truth, {}};
+  plan.information = scenario.noise.IsCorrelated()
+                         ? FisherInformation(solve, scenario.noise, geo::SensorVector::Zero(), at_truth)
+                         : FisherInformation(solve, ObservationCovariances(solve, scenario.noise), at_truth);
+  if (scenario.noise.IsCorrelated()) {
+    const Eigen::MatrixXd white = FisherInformation(solve, ObservationCovariances(solve, scenario.noise), at_truth);
+    plan.predicted_std_if_white =
+        AnalyseObservability(white, layout, scenario.truth, options).covariance.diagonal().cwiseSqrt();
+  }
   plan.observability = AnalyseObservability(plan.information, layout, scenario.truth, options);
   plan.predicted_std = plan.observability.covariance.diagonal().cwiseSqrt();
   plan.correlation = plan.observability.correlation;

@@ -30,11 +30,18 @@ struct CorrelationInTime {
   std::size_t pairs = 0;    ///< consecutive pairs tested
   std::size_t passes = 0;   ///< the passes they come from
   bool significant = false; ///< z above the one-sided p < 0.001 point (3.09)
-  /// The factor by which a std from these residuals is likely optimistic:
-  /// for an AR(1) sequence of lag-1 correlation rho, a mean's variance is
-  /// (1 + rho) / (1 - rho) times what independence says; its square root.
+  /// The factor by which a std from these residuals is likely optimistic
+  /// (LikelyOptimism).
   double optimism = 1;
 };
+
+/// How much larger the std of a pass's mean is than independence says, when
+/// the residuals' correlation at lags 1 and 2 is `lag1` and `lag2` and a
+/// pass has `per_pass` sightings: with rho(L) = f a^L (a part f of each
+/// residual's variance decaying by a per sighting, a = lag2 / lag1, the rest
+/// independent) a mean of n has 1 + 2 f sum_{L<n} (1 - L/n) a^L times the
+/// variance independence says; its square root. 1 without correlation.
+double LikelyOptimism(double lag1, double lag2, double per_pass);
 
 /// The one-sided p < 0.001 point of a standard normal.
 inline constexpr double kCorrelationInTimeZ = 3.090232;

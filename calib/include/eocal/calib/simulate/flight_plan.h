@@ -17,6 +17,11 @@ struct PlanSummary {
   ParameterLayout layout;              ///< the terms planned for, the order of the matrices
   Eigen::MatrixXd information;         ///< of the solve set, at the true terms
   Eigen::VectorXd predicted_std;       ///< sqrt of the Cramer-Rao bound's diagonal (internal units)
+  /// With noise correlated in time: the same as if every error were
+  /// independent (what a solve that ignores the correlation would claim;
+  /// empty otherwise). More sightings per pass shrink it; only more passes,
+  /// further apart than the correlation times, shrink predicted_std.
+  Eigen::VectorXd predicted_std_if_white;
   Eigen::MatrixXd correlation;
   Observability observability;
   /// What to add to the plan, one sentence per poorly separated set.
