@@ -36,6 +36,7 @@ add_library(eocal_calib
   src/blocks/bundle.cc
   src/blocks/pos_error_chain.cc
   src/blocks/chain_elimination.cc
+  src/blocks/chain_solve.cc
   src/blocks/reduced_system.cc
   src/blocks/scaled_inverse.cc
   src/blocks/sensor_block.cc

@@ -8,12 +8,14 @@
 // 300), and the ratio of a spread to a mean std sqrt(1 / 2N) (0.04).
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
 
+#include "eocal/calib/blocks/bundle.h"
 #include "eocal/calib/pipeline/calibrate.h"
 #include "eocal/calib/pipeline/term_selection.h"
 #include "eocal/calib/simulate/flight_plan.h"
@@ -74,6 +76,28 @@ TEST(CorrelatedFlight, AtTenHertzAndTauThirtySecondsTheReportedStdIsTheSpread) {
 TEST(CorrelatedFlight, AtATenthOfAHertzTheReportedStdIsTheSpread) {
   ExpectHonest(Study(CorrelatedFlight(10, 300), 300));
   ExpectHonest(Study(CorrelatedFlight(10, 30), 300));
+}
+
+// The two ways of solving with the chain, Ceres' sparse one (the states as
+// parameter blocks) and the bundle's own (the states eliminated in time
+// order each step), find the same minimum: the same generalised
+// least-squares estimate, to far below its std.
+TEST(Bundle, CeresAndTheTimeOrderedEliminationFindTheSameGeneralisedLeastSquaresEstimate) {
+  const geo::Scenario truth = CorrelatedFlight(0.1, 100);
+  std::mt19937_64 rng(3);
+  const CalibrationProblem problem = AddMeasurementNoise(FlyScenario(truth, truth.seed), truth, rng).problem;
+  const auto prepared = PrepareObservations(problem, truth.noise, geo::SensorVector::Zero());
+  const SensorConfig config{ParameterLayout::PaperAngles(), geo::SensorVector::Zero(), {}};
+  BundleOptions own, ceres;
+  own.loss = ceres.loss = Loss::kNone;
+  ceres.eliminate_chain_in_time_order = false;
+  Bundle a(prepared, config, own), b(prepared, config, ceres);
+  ASSERT_TRUE(a.Solve().converged);
+  ASSERT_TRUE(b.Solve().converged);
+  const std::vector<bool> all(problem.observations.size(), true);
+  const Eigen::MatrixXd covariance = a.Information(all, false, true).inverse();
+  const Eigen::VectorXd d = config.free.Gather(a.values()) - config.free.Gather(b.values());
+  for (int j = 0; j < 5; ++j) EXPECT_LT(std::abs(d[j]), 1e-3 * std::sqrt(covariance(j, j))) << j;
 }
 
 // How many of `flights` fresh flights of `truth_noise` the residual check

@@ -228,6 +228,7 @@ void Bundle::AddChainToCeresProblem() {
 BundleSolveReport Bundle::Solve() {
   BundleSolveReport report;
   if (!failure_.empty()) return report;
+  if (SolvesChainItself()) return SolveWithChain();
   if (!ceres_problem_) BuildCeresProblem();
   // A tie target with every observation excluded has no residual left to
   // place it: it is held where it is until an observation comes back.
@@ -363,35 +364,22 @@ std::vector<ReducedSystem> Bundle::ChainPass(const std::vector<PassRequest>& req
   const std::size_t n = num_observations();
   // Every wanted observation's whitened rows before its state, once.
   std::vector<char> wanted(n, 0);
+  bool with_loss = false;
   for (const PassRequest& q : requests) {
     for (std::size_t i = 0; i < n; ++i) wanted[i] |= (*q.use)[i] ? 1 : 0;
+    with_loss |= q.with_loss && loss_ != nullptr;
   }
-  const std::size_t stride = 3 + 3 * static_cast<std::size_t>(k) + 9;
-  std::vector<double> buffer(stride * n, 0.0), rho1(n, 1.0);
-  internal::ForEachChunk(n, options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
-    for (std::size_t i = begin; i < end; ++i) {
-      if (!wanted[i]) continue;
-      double* r = buffer.data() + stride * i;
-      const double* parameters[2];
-      ParametersOf(i, parameters);
-      double* jacobians[] = {r + 3, parameters[1] != nullptr ? r + 3 + 3 * k : nullptr};
-      CostOf(i).EvaluateAlways(parameters, r, jacobians);
-      double rho[3] = {1, 0, 0};
-      if (loss_) loss_->Evaluate(Eigen::Map<const Eigen::Vector3d>(r).squaredNorm(), rho);
-      rho1[i] = rho[1];
-    }
-  });
+  std::vector<double> buffer;
+  EvaluateChainRows(wanted, buffer);
+  // The loss's weights are those of the decorrelated residuals, as the solve's.
+  const std::vector<double> unit(n, 1.0);
+  const std::vector<double> weights = with_loss ? LossWeights(InnovationChiSquares()) : unit;
   std::vector<ReducedSystem> reduced;
   for (const PassRequest& q : requests) {
-    std::vector<ChainedRows> rows;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!(*q.use)[i]) continue;
-      const double* r = buffer.data() + stride * i;
-      const int a = adjusted_index_[observations_->target[i]];
-      rows.push_back({{CostOf(i).rows(), r, r + 3, a >= 0 ? r + 3 + 3 * k : nullptr, a},
-                      q.with_loss && loss_ ? rho1[i] : 1.0, i});
-    }
-    reduced.push_back(ReduceWithChain(k, rows, observations_->correlated, block_priors_, offsets_, q.want_gradient,
+    std::vector<char> use(n, 0);
+    for (std::size_t i = 0; i < n; ++i) use[i] = (*q.use)[i] ? 1 : 0;
+    reduced.push_back(ReduceWithChain(k, ChainRowsOf(buffer, use, q.with_loss ? weights : unit),
+                                      observations_->correlated, block_priors_, offsets_, q.want_gradient,
                                       q.want_targets));
   }
   return reduced;

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "eocal/calib/blocks/pos_error_chain.h"
+#include "chain_elimination.h"
 
 namespace eocal::calib::internal {
 
@@ -91,9 +91,9 @@ ReducedSystem ReduceTheBorder(int k, const Border& b, const std::vector<BlockPri
 
 }  // namespace
 
-ReducedSystem ReduceWithChainBanded(int k, const std::vector<ChainedRows>& observations,
-                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
-                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets) {
+ChainBorder EliminateChainToBorder(int k, const std::vector<ChainedRows>& observations,
+                                   const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
+                                   const std::vector<double>& offsets, bool with_gradient) {
   const int c = chain.size(), m = k + 3 * static_cast<int>(priors.size());
   const std::size_t knots = chain.num_knots();
   std::vector<int> entry(chain.knot_of.size(), -1);
@@ -155,7 +155,15 @@ ReducedSystem ReduceWithChainBanded(int k, const std::vector<ChainedRows>& obser
     if (with_gradient) b.g.noalias() -= zb.transpose() * z_before.col(m);
   }
   AddTargetPriors(k, priors, offsets, used, with_gradient, b);
-  return ReduceTheBorder(k, b, priors, used, with_gradient, want_targets);
+  return {std::move(b.h), std::move(b.g), std::move(used)};
+}
+
+ReducedSystem ReduceWithChainBanded(int k, const std::vector<ChainedRows>& observations,
+                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
+                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets) {
+  ChainBorder border = EliminateChainToBorder(k, observations, chain, priors, offsets, with_gradient);
+  return ReduceTheBorder(k, Border{std::move(border.h), std::move(border.g)}, priors, border.used, with_gradient,
+                         want_targets);
 }
 
 }  // namespace eocal::calib::internal

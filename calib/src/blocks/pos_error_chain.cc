@@ -8,6 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "chain_elimination.h"
+
 namespace eocal::calib {
 
 ChainedObservationCost::ChainedObservationCost(const ObservationCost* inner, const CorrelatedErrors* chain,
@@ -107,12 +109,6 @@ std::vector<double> Innovations(const CorrelatedErrors& chain, const std::vector
   }
   return chi_square;
 }
-
-namespace internal {
-ReducedSystem ReduceWithChainBanded(int k, const std::vector<ChainedRows>& observations,
-                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
-                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets);
-}  // namespace internal
 
 namespace {
 

@@ -77,6 +77,12 @@ struct BundleOptions {
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-8;
+  /// With a chain of POS error states (noise correlated in time) and at
+  /// most kLargestBorderForBandedChain terms and target coordinates, the
+  /// bundle solves itself, eliminating the chain in time order at every
+  /// step (linear in the flight); beyond that, or with this false, Ceres
+  /// solves the whole sparse problem (the states as parameter blocks).
+  bool eliminate_chain_in_time_order = true;
   /// Threads for the residual and Jacobian evaluations: Ceres' own, and
   /// eocal's passes over the observations (which add up per chunk of a
   /// fixed size, in order, so that their sums do not depend on the count).
@@ -211,6 +217,23 @@ class Bundle {
   bool has_chain() const { return !observations_->correlated.empty(); }
   void MakeChainCosts();
   void AddChainToCeresProblem();
+  // With a chain and few target blocks: Gauss-Newton on the terms and the
+  // targets with the states eliminated exactly at every step (the residuals
+  // are linear in them), robust by reweighting each observation by the
+  // loss of its decorrelated residual (blocks/chain_solve.cc).
+  BundleSolveReport SolveWithChain();
+  bool SolvesChainItself() const;
+  // Each wanted observation's whitened residual and Jacobians (terms, then
+  // target) at the current values, `ChainRowStride()` doubles apart.
+  std::size_t ChainRowStride() const;
+  void EvaluateChainRows(const std::vector<char>& wanted, std::vector<double>& buffer) const;
+  std::vector<ChainedRows> ChainRowsOf(const std::vector<double>& buffer, const std::vector<char>& use,
+                                       const std::vector<double>& weights) const;
+  // The innovations' chi-square per observation at the current values, and
+  // the robust cost of them with every prior.
+  std::vector<double> InnovationChiSquares() const;
+  double ChainCost(const std::vector<double>& chi_square) const;
+  std::vector<double> LossWeights(const std::vector<double>& chi_square) const;
   // The observations in the order their costs are stored and given to
   // Ceres: grouped by adjusted target, each target's in file order (Ceres
   // orders the residuals of a Schur solve by target anyway; storing them so
