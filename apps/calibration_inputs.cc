@@ -105,6 +105,7 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     o.line = m.line;
     o.route = m.route;
     o.time_s = m.time_s.value_or(0.0);
+    if (reader.has_row_sigma()) in.problem.row_sigma.push_back(m.row_sigma);
     if (const auto [earlier, inserted] = distinct.insert(rows.size() - 1); !inserted) {
       throw InputError(measurements_path + ":" + std::to_string(m.line) + ": repeats line " +
                        std::to_string(rows[*earlier].line) +

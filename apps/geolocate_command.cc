@@ -94,6 +94,11 @@ int RunGeolocate(const GeolocateOptions& options) {
                 << "'); their error columns are empty\n";
     }
   }
+  if (options.uncertainty && summary.has_row_sigma) {
+    std::cout << "warning: " << options.measurements_path
+              << " has per-row sigma columns (sigma_*), which --uncertainty does not use yet: each row's "
+                 "uncertainty takes the noise file's sigmas\n";
+  }
   if (options.uncertainty) {
     std::cout << "each target's 1-sigma east, north, up, CE90 and LE90 (m): the input noise ("
               << (options.noise_path.empty() ? std::string("the paper's Table 1") : options.noise_path) << ")"

@@ -63,6 +63,7 @@ int RunLocate(const LocateOptions& options) {
 
   // Every sighting with a target_id, grouped by it in order of first sight.
   io::MeasurementReader reader(options.measurements_path, {.require_target_id = true});
+  const bool has_row_sigma = reader.has_row_sigma();
   if (const std::string why = geo::WhyMotionIsNeeded({}, calibration.values, "the calibration's"); !why.empty()) {
     io::RequireMotionColumns(reader, why);
   }
@@ -140,6 +141,11 @@ int RunLocate(const LocateOptions& options) {
     std::cout << "the calibration has no covariance: each target's uncertainty is its sightings' noise alone\n";
   }
   if (with_errors) std::cout << with_control_point << " targets name a control point (error columns)\n";
+  if (has_row_sigma) {
+    std::cout << "warning: " << options.measurements_path
+              << " has per-row sigma columns (sigma_*), which locate does not use yet: each target's std takes "
+                 "the noise file's sigmas\n";
+  }
   if (noise.IsCorrelated()) {
     // Not yet the chain of POS error states the calibration uses: say so
     // rather than print a std that looks as good as an honest one.

@@ -1,6 +1,7 @@
 #include "eocal/calib/problem.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace eocal::calib {
 
@@ -15,7 +16,20 @@ CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<s
     sub.images.reserve(n);
     for (std::size_t k = 0; k < n; ++k) sub.images.push_back(problem.images[set[k]]);
   }
+  if (!problem.row_sigma.empty()) {
+    sub.row_sigma.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) sub.row_sigma.push_back(problem.row_sigma[set[k]]);
+  }
   return sub;
+}
+
+geo::SightingNoise NoiseOfRow(const CalibrationProblem& problem, std::size_t i, const geo::SightingNoise& noise) {
+  if (problem.row_sigma.empty()) return noise;
+  geo::SightingNoise row = noise;
+  for (int q = 0; q < geo::kNumNoisy; ++q) {
+    if (std::isfinite(problem.row_sigma[i][q])) row.sigma[q] = problem.row_sigma[i][q];
+  }
+  return row;
 }
 
 }  // namespace eocal::calib

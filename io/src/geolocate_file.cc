@@ -347,6 +347,7 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
   }
 
   GeolocateFileSummary summary;
+  summary.has_row_sigma = reader.has_row_sigma();
   AtomicOutputFile out(output_path);
   std::string header = reader.csv().header_text();
   for (const char* column : appended) header.append(",").append(column);

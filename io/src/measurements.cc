@@ -1,5 +1,7 @@
 #include "eocal/io/measurements.h"
 
+#include <GeographicLib/Ellipsoid.hpp>
+
 #include <cmath>
 #include <numbers>
 
@@ -66,6 +68,10 @@ MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions 
                      ": the platform's velocity and attitude rates come together (all six or none)");
   }
   has_motion_ = missing.empty();
+  for (std::size_t c = 0; c < kRowSigmaColumns.size(); ++c) {
+    sigma_column_[c] = csv_.FindColumn(kRowSigmaColumns[c].column).value_or(-1);
+    has_row_sigma_ = has_row_sigma_ || sigma_column_[c] >= 0;
+  }
 }
 
 void AngleSpread::Add(const double (&deg)[5]) {
@@ -117,10 +123,31 @@ void MeasurementReader::Parse(const CsvRow& row, Measurement& m, AngleSpread& sp
   // whose clocks both start at 0. What needs time order sorts within each
   // route (calib::InFlightOrder).
   m.route.assign(route_ ? TrimBlanks(row.field(*route_)) : std::string_view());
+  if (has_row_sigma_) ParseRowSigma(row, m);
   m.line = row.line_number();
   m.target_id_column = target_id_ ? row.TextColumnOf(*target_id_) : 0;
   // Last: a row that fails is not counted.
   spread.Add(deg);
+}
+
+void MeasurementReader::ParseRowSigma(const CsvRow& row, Measurement& m) const {
+  m.row_sigma.setConstant(std::numeric_limits<double>::quiet_NaN());
+  const geo::Sighting& s = m.sighting;
+  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
+  const double lat_deg = s.lat_rad * geo::kDegPerRad;
+  for (std::size_t c = 0; c < kRowSigmaColumns.size(); ++c) {
+    if (sigma_column_[c] < 0) continue;
+    const std::optional<double> value = row.OptionalNumber(sigma_column_[c]);
+    if (!value) continue;  // an empty cell: the noise file's sigma for this row
+    if (*value < 0) row.Fail(sigma_column_[c], "a standard deviation must be >= 0");
+    const geo::Quantity q = kRowSigmaColumns[c].quantity;
+    double sigma = *value * kQuantities[geo::IndexOf(q)].internal_per_file_unit;
+    if (q == geo::Quantity::kLat) sigma = *value / (wgs84.MeridionalCurvatureRadius(lat_deg) + s.height_m);
+    if (q == geo::Quantity::kLon) {
+      sigma = *value / ((wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad));
+    }
+    m.row_sigma[geo::IndexOf(q)] = sigma;
+  }
 }
 
 void MeasurementReader::CheckAnglesLookLikeDegrees() const {

@@ -11,7 +11,9 @@
 // target's rows together.
 //
 //   make_bench_calibration N DIR [--every-term | --tie-targets | --tie-targets-in-time-order]
+#include <cmath>
 #include <iostream>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -56,6 +58,9 @@ int main(int argc, char** argv) {
         for (int q = 0; q < eocal::geo::kNumNoisy; ++q) {
           p.observations[i].sighting[eocal::geo::kQuantities[q].quantity] += errors[i][q];
         }
+        // As a POS logs it: yaw in [0, 360) deg, whatever its error.
+        double& yaw = p.observations[i].sighting.yaw_rad;
+        yaw = std::fmod(yaw + 4 * std::numbers::pi, 2 * std::numbers::pi);
       }
       eocal::io::WriteFileAtomically(dir + "/noise.yaml", eocal::io::NoiseFileText(noise));
       noise.correlation_time_s.setZero();

@@ -5,13 +5,16 @@
 //
 // Tolerances from the sampling error of the trials: the coverage of a 95 %
 // region over N trials has a standard error sqrt(0.95 * 0.05 / N) (0.013 at
-// 300), and the ratio of a spread to a mean std sqrt(1 / 2N) (0.04).
+// 300, 0.010 at 500), and the ratio of a spread to a mean std sqrt(1 / 2N)
+// (0.04 at 300).
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -21,6 +24,7 @@
 #include "eocal/calib/simulate/flight_plan.h"
 #include "eocal/calib/simulate/flight_simulation.h"
 #include "eocal/calib/simulate/monte_carlo.h"
+#include "eocal/calib/simulate/simulation.h"
 #include "eocal/io/scenario_file.h"
 #include "testing/examples.h"
 
@@ -98,6 +102,73 @@ TEST(Bundle, CeresAndTheTimeOrderedEliminationFindTheSameGeneralisedLeastSquares
   const Eigen::MatrixXd covariance = a.Information(all, false, true).inverse();
   const Eigen::VectorXd d = config.free.Gather(a.values()) - config.free.Gather(b.values());
   for (int j = 0; j < 5; ++j) EXPECT_LT(std::abs(d[j]), 1e-3 * std::sqrt(covariance(j, j))) << j;
+}
+
+// Per-row sigmas: the passes N1 and S1 flown with a POS three times worse
+// (a GNSS outage, a poor IMU alignment), their rows saying so, the errors
+// sigma(t) u(t) with u Gauss-Markov. With the rows' sigmas the reported
+// std is the spread; with the noise file's alone it would not be.
+struct RowSigmaStudy {
+  double coverage = 0;
+  Eigen::VectorXd spread_over_std;
+};
+
+RowSigmaStudy StudyWithWorsePasses(bool give_row_sigma, int flights) {
+  const geo::Scenario truth = CorrelatedFlight(0.1, 100);
+  geo::Scenario white = truth;
+  white.noise = truth.noise.WhitePart();
+  const SimulatedFlight flight = FlyScenario(truth, truth.seed);
+  CalibrateOptions options;
+  options.noise = truth.noise;
+  options.holdout_routes = {"V1", "V2"};
+  options.check_model = false;
+  options.method = Method::kNonlinear;
+  const ParameterLayout layout = ParameterLayout::PaperAngles();
+  std::vector<Eigen::VectorXd> errors;
+  Eigen::VectorXd mean_std = Eigen::VectorXd::Zero(5);
+  int covered = 0;
+  for (int f = 0; f < flights; ++f) {
+    std::mt19937_64 rng(9000 + f);
+    CalibrationProblem p = AddMeasurementNoise(flight, white, rng).problem;
+    std::vector<double> times;
+    for (const Observation& o : p.observations) times.push_back(o.time_s);
+    const std::vector<geo::NoiseVector> e = DrawCorrelatedErrors(times, truth.noise, rng);
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      const bool worse = p.observations[i].route == "N1" || p.observations[i].route == "S1";
+      geo::NoiseVector row = geo::NoiseVector::Constant(std::numeric_limits<double>::quiet_NaN());
+      for (int q = 0; q < 6; ++q) {
+        p.observations[i].sighting[geo::kQuantities[q].quantity] += (worse ? 3 : 1) * e[i][q];
+        if (worse) row[q] = 3 * truth.noise.sigma[q];
+      }
+      if (give_row_sigma) p.row_sigma.push_back(row);
+    }
+    const CalibrationResult r = Calibrate(p, options);
+    const Eigen::VectorXd error = layout.Gather(r.nonlinear->values) - layout.Gather(truth.truth);
+    covered += error.dot(r.nonlinear->covariance.ldlt().solve(error)) < 11.0705 ? 1 : 0;  // chi2(5) 95 %
+    errors.push_back(error);
+    mean_std += r.nonlinear->covariance.diagonal().cwiseSqrt() / flights;
+  }
+  RowSigmaStudy study;
+  study.coverage = static_cast<double>(covered) / flights;
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(5);
+  for (const Eigen::VectorXd& e : errors) spread += e.cwiseAbs2() / flights;
+  study.spread_over_std = spread.cwiseSqrt().cwiseQuotient(mean_std);
+  return study;
+}
+
+TEST(RowSigma, PassesFlownWithAWorsePosThatSaySoGiveTheSpreadTheyClaim) {
+  const RowSigmaStudy given = StudyWithWorsePasses(true, 500);
+  std::printf("row sigmas given: coverage %.3f, spread / std %.2f %.2f %.2f %.2f %.2f\n", given.coverage,
+              given.spread_over_std[0], given.spread_over_std[1], given.spread_over_std[2], given.spread_over_std[3],
+              given.spread_over_std[4]);
+  EXPECT_NEAR(given.coverage, 0.95, 0.03);
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_GT(given.spread_over_std[j], 0.85) << j;
+    EXPECT_LT(given.spread_over_std[j], 1.15) << j;
+  }
+  // Without them the noise file's sigma is a third of those passes' error.
+  const RowSigmaStudy ignored = StudyWithWorsePasses(false, 100);
+  EXPECT_LT(ignored.coverage, 0.85);
 }
 
 // How many of `flights` fresh flights of `truth_noise` the residual check

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <numbers>
 
 #include "testing/input_error.h"
@@ -50,6 +52,31 @@ TEST(Measurements, ReadsDegreesAsRadiansAndOptionalColumns) {
   EXPECT_EQ(rows[1].target_id, "");
   EXPECT_FALSE(rows[1].time_s.has_value());
   EXPECT_EQ(rows[1].line, 4u);
+}
+
+TEST(Measurements, PerRowSigmasAreReadInInternalUnitsAndAnEmptyCellLeavesTheNoiseFiles) {
+  TempDir dir;
+  const std::string p = dir.Write("m.csv", "target_id,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,"
+                                           "gimbal_azimuth_deg,gimbal_pitch_deg,range_m,sigma_north_m,sigma_east_m,"
+                                           "sigma_yaw_deg\n"
+                                           "P3,45,124.58,3155,1,2,90,45,30,5000,0.1,0.2,0.008\n"
+                                           "P3,45,124.58,3155,1,2,91,45,30,5000,,0.2,\n");
+  MeasurementReader reader(p);
+  EXPECT_TRUE(reader.has_row_sigma());
+  Measurement m;
+  ASSERT_TRUE(reader.Next(m));
+  // At 45 deg the meridional radius is 6,367,382 m and the transverse 6,388,838 m (WGS-84).
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kLat)], 0.1 / (6367381.8 + 3155), 1e-14);
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kLon)], 0.2 / ((6388838.3 + 3155) * std::cos(M_PI / 4)), 1e-14);
+  EXPECT_DOUBLE_EQ(m.row_sigma[geo::IndexOf(geo::Quantity::kYaw)], 0.008 * kRadPerDeg);
+  EXPECT_TRUE(std::isnan(m.row_sigma[geo::IndexOf(geo::Quantity::kRoll)]));  // no column
+  ASSERT_TRUE(reader.Next(m));
+  EXPECT_TRUE(std::isnan(m.row_sigma[geo::IndexOf(geo::Quantity::kLat)]));  // an empty cell
+  EXPECT_TRUE(std::isnan(m.row_sigma[geo::IndexOf(geo::Quantity::kYaw)]));
+  const std::string bad = dir.Write("bad.csv", kHeader.substr(0, kHeader.size() - 1) + ",sigma_roll_deg\n" +
+                                                   kGoodRow.substr(0, kGoodRow.size() - 1) + ",-0.1\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(bad); }),
+              HasSubstr(bad + ":2:40: column 'sigma_roll_deg' value '-0.1': a standard deviation must be >= 0"));
 }
 
 TEST(Measurements, WriteThenReadGivesTheSameRows) {

@@ -24,6 +24,14 @@ namespace eocal::calib::internal {
 namespace {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// Fixed upper bounds on the sizes (no allocation per knot or observation):
+// c <= the noisy quantities, the border <= kLargestBorderForBandedChain.
+constexpr int kMaxStates = geo::kNumNoisy, kMaxBorder = kLargestBorderForBandedChain;
+using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStates, kMaxStates>;
+using StateByBorder = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStates, kMaxBorder + 1>;
+using RowsByBorder = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxBorder>;
+using RowsByStates = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxStates>;
+using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
 
 // The border's part of the sums: the information over terms and targets,
 // and its gradient.
@@ -34,9 +42,9 @@ struct Border {
 
 // One observation's rows over the border: its terms' Jacobian, and its
 // target's in that target's three columns.
-Eigen::MatrixXd BorderJacobian(const ChainedRows& o, int k, int m) {
+RowsByBorder BorderJacobian(const ChainedRows& o, int k, int m) {
   const int rows = o.rows.rows;
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(rows, m);
+  RowsByBorder j = RowsByBorder::Zero(rows, m);
   j.leftCols(k) = Eigen::Map<const RowMajor>(o.rows.sensor_jacobian, rows, k);
   if (o.rows.block >= 0) {
     j.middleCols(k + 3 * o.rows.block, 3) = Eigen::Map<const RowMajor>(o.rows.target_jacobian, rows, 3);
@@ -100,12 +108,14 @@ ChainBorder EliminateChainToBorder(int k, const std::vector<ChainedRows>& observ
   for (std::size_t e = 0; e < observations.size(); ++e) entry[observations[e].observation] = static_cast<int>(e);
   std::vector<char> used(priors.size(), 0);
   Border b{Eigen::MatrixXd::Zero(m, m), Eigen::VectorXd::Zero(m)};
-  Eigen::MatrixXd l_before, z_before;  // L_{k-1} and Z_{k-1}
+  StateMatrix l_before;  // L_{k-1}
+  StateByBorder z_before;  // Z_{k-1}
   for (std::size_t knot = 0; knot < knots; ++knot) {
     // Knot k's block of the states' information, with both of its priors:
     // (u_k - a u_{k-1}) / s and (u_{k+1} - a' u_k) / s'.
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(c, c), r = Eigen::MatrixXd::Zero(c, m + 1);
-    Eigen::VectorXd coupling = Eigen::VectorXd::Zero(c);  // C_k's diagonal
+    StateMatrix a = StateMatrix::Zero(c, c);
+    StateByBorder r = StateByBorder::Zero(c, m + 1);
+    StateVector coupling = StateVector::Zero(c);  // C_k's diagonal
     for (int q = 0; q < c; ++q) {
       if (knot == 0) {
         a(q, q) += 1;
@@ -124,8 +134,8 @@ ChainBorder EliminateChainToBorder(int k, const std::vector<ChainedRows>& observ
       if (e < 0) continue;
       const ChainedRows& o = observations[e];
       const int rows = o.rows.rows;
-      const Eigen::MatrixXd ju = -Eigen::Map<const RowMajor>(chain.EffectOf(o.observation), 3, c).topRows(rows);
-      const Eigen::MatrixXd jb = BorderJacobian(o, k, m);
+      const RowsByStates ju = -Eigen::Map<const RowMajor>(chain.EffectOf(o.observation), 3, c).topRows(rows);
+      const RowsByBorder jb = BorderJacobian(o, k, m);
       const Eigen::Map<const Eigen::VectorXd> res(o.rows.residual, rows);
       const double w = o.weight;
       a.noalias() += w * ju.transpose() * ju;
@@ -139,12 +149,12 @@ ChainBorder EliminateChainToBorder(int k, const std::vector<ChainedRows>& observ
     }
     if (knot > 0) {
       // E_k = C_k L_{k-1}^-T: C_k is diagonal.
-      const Eigen::MatrixXd e =
-          coupling.asDiagonal() * l_before.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(c, c)).transpose();
+      const StateMatrix e =
+          coupling.asDiagonal() * l_before.triangularView<Eigen::Lower>().solve(StateMatrix::Identity(c, c)).transpose();
       a.noalias() -= e * e.transpose();
       r.noalias() -= e * z_before;
     }
-    const Eigen::LLT<Eigen::MatrixXd> llt(a);
+    const Eigen::LLT<StateMatrix> llt(a);
     if (llt.info() != Eigen::Success) {
       throw std::runtime_error("the chain of POS error states could not be eliminated (its information is singular)");
     }

@@ -68,6 +68,18 @@ std::vector<double> Bundle::InnovationChiSquares() const {
   return chi_square;
 }
 
+// The same from rows EvaluateChainRows has just computed.
+std::vector<double> Bundle::InnovationChiSquaresOf(const std::vector<double>& buffer) const {
+  const std::size_t n = num_observations(), stride = ChainRowStride();
+  std::vector<double> residuals(3 * n);
+  std::vector<int> rows(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int r = 0; r < 3; ++r) residuals[3 * i + r] = buffer[stride * i + r];
+    rows[i] = CostOf(i).rows();
+  }
+  return Innovations(observations_->correlated, rows, residuals, excluded_);
+}
+
 std::vector<double> Bundle::LossWeights(const std::vector<double>& chi_square) const {
   std::vector<double> w(chi_square.size(), 1.0);
   if (!loss_) return w;
@@ -101,13 +113,16 @@ BundleSolveReport Bundle::SolveWithChain() {
   const std::size_t n = num_observations(), targets = adjusted_targets_.size();
   std::vector<char> use(n);
   for (std::size_t i = 0; i < n; ++i) use[i] = excluded_[i] ? 0 : 1;
-  std::vector<double> chi_square = InnovationChiSquares(), buffer;
+  // The rows at the current values, and their innovations: each trial's
+  // evaluation is the next step's when it is taken.
+  std::vector<double> buffer, trial_buffer;
+  EvaluateChainRows(use, buffer);
+  std::vector<double> chi_square = InnovationChiSquaresOf(buffer);
   double cost = ChainCost(chi_square);
   const double initial_cost = cost;
   bool converged = false;
   int iteration = 0;
   for (; iteration < options_.max_iterations && std::isfinite(cost) && !converged; ++iteration) {
-    EvaluateChainRows(use, buffer);
     internal::ChainBorder border = internal::EliminateChainToBorder(
         k, ChainRowsOf(buffer, use, LossWeights(chi_square)), observations_->correlated, block_priors_, offsets_,
         true);
@@ -123,7 +138,8 @@ BundleSolveReport Bundle::SolveWithChain() {
     for (double scale = 1; scale > 1e-3 && !taken; scale *= 0.5) {
       free_ = free_before + scale * step.head(k);
       for (std::size_t j = 0; j < 3 * targets; ++j) offsets_[j] = offsets_before[j] + scale * step[k + j];
-      std::vector<double> trial = InnovationChiSquares();
+      EvaluateChainRows(use, trial_buffer);
+      std::vector<double> trial = InnovationChiSquaresOf(trial_buffer);
       const double trial_cost = ChainCost(trial);
       if (std::isfinite(trial_cost) && trial_cost <= cost) {
         taken = true;
@@ -131,6 +147,7 @@ BundleSolveReport Bundle::SolveWithChain() {
                     (scale * step).norm() <= options_.parameter_tolerance * (free_before.norm() + options_.parameter_tolerance);
         cost = trial_cost;
         chi_square.swap(trial);
+        buffer.swap(trial_buffer);
       }
     }
     if (!taken) {  // no step lowers the cost: this is the minimum as far as it can be found

@@ -72,39 +72,46 @@ bool GaussMarkovStepCost::Evaluate(double const* const* parameters, double* resi
 std::vector<double> Innovations(const CorrelatedErrors& chain, const std::vector<int>& rows,
                                 const std::vector<double>& residuals, const std::vector<char>& excluded,
                                 std::vector<double>* decorrelated) {
+  // Fixed upper bounds on the sizes: no allocation per observation.
+  constexpr int kMax = geo::kNumNoisy;
+  using States = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+  using Effect = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMax>;
+  using Gain = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, 3>;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int c = chain.size();
   std::vector<double> chi_square(rows.size(), 0.0);
   if (decorrelated != nullptr) decorrelated->assign(3 * rows.size(), 0.0);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(c);    // the states' estimate given the observations before
-  Eigen::MatrixXd p = Eigen::MatrixXd::Identity(c, c);  // and its covariance
+  StateVector x = StateVector::Zero(c);      // the states' estimate given the observations before
+  States p = States::Identity(c, c);         // and its covariance
   for (std::size_t k = 0; k < chain.num_knots(); ++k) {
     if (k > 0) {  // u_k = a u_{k-1} + sqrt(1 - a^2) w, per quantity
-      Eigen::VectorXd a(c);
+      StateVector a(c);
       for (int q = 0; q < c; ++q) a[q] = chain.Decay(k, q);
       x = a.cwiseProduct(x);
       p = a.asDiagonal() * p * a.asDiagonal();
-      p.diagonal() += (Eigen::VectorXd::Ones(c) - a.cwiseAbs2());
+      for (int q = 0; q < c; ++q) p(q, q) += 1 - a[q] * a[q];
     }
     for (std::size_t s = chain.knot_start[k]; s < chain.knot_start[k + 1]; ++s) {
       const std::size_t i = chain.by_knot[s];
       const int m = rows[i];
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> full(
-          chain.EffectOf(i), 3, c);
-      const Eigen::MatrixXd effect = full.topRows(m);
-      const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(residuals.data() + 3 * i, m) - effect * x;
-      const Eigen::MatrixXd pe = p * effect.transpose();  // c x m
-      Eigen::MatrixXd s_cov = effect * pe;
+      const Effect effect = Eigen::Map<const RowMajor>(chain.EffectOf(i), 3, c).topRows(m);
+      const RowVector y = Eigen::Map<const Eigen::VectorXd>(residuals.data() + 3 * i, m) - effect * x;
+      const Gain pe = p * effect.transpose();  // c x m
+      Rows s_cov = effect * pe;
       s_cov.diagonal().array() += 1.0;
-      const Eigen::LLT<Eigen::MatrixXd> llt(s_cov);
+      const Eigen::LLT<Rows> llt(s_cov);
       chi_square[i] = y.dot(llt.solve(y));
       if (decorrelated != nullptr) {
         Eigen::Map<Eigen::VectorXd>(decorrelated->data() + 3 * i, m) = llt.matrixL().solve(y);
       }
       if (excluded[i]) continue;
-      const Eigen::MatrixXd gain = llt.solve(pe.transpose()).transpose();  // c x m
+      const Gain gain = llt.solve(pe.transpose()).transpose();  // c x m
       x += gain * y;
       p -= gain * pe.transpose();
-      p = 0.5 * (p + p.transpose());
+      p = (0.5 * (p + p.transpose())).eval();
     }
   }
   return chi_square;

@@ -38,15 +38,16 @@ geo::SensorVector NoisePropagatedAt(const geo::SensorVector& values) {
 }
 
 std::vector<Eigen::Matrix3d> ObservationCovariances(const CalibrationProblem& problem, const SightingNoise& noise,
-                                                    const geo::SensorVector& at, int threads) {
+                                                    const geo::SensorVector& at, int threads, bool white_part) {
   std::vector<geo::EnuFrame> frames;
   for (const Target& p : problem.targets) frames.emplace_back(p.position);
   std::vector<Eigen::Matrix3d> covariances(problem.observations.size());
   internal::ForEachChunk(covariances.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       const Observation& o = problem.observations[i];
+      const SightingNoise row = white_part ? NoiseOfRow(problem, i, noise).WhitePart() : NoiseOfRow(problem, i, noise);
       covariances[i] = VisitKind(o.kind, [&]<class Kind>(Kind) {
-        return Kind::Covariance(problem, i, frames[o.target], at, noise);
+        return Kind::Covariance(problem, i, frames[o.target], at, row);
       });
     }
   });

@@ -136,9 +136,11 @@ void MakeEffects(const CalibrationProblem& problem, const SightingNoise& noise, 
         return Kind::MeasurementJacobian(problem, i, frames[o.target], at);
       });
       const geo::MeasurementsJacobian we = w.sqrt_information[i] * e;
+      // sigma(t) u(t): the row's own sigma where it gives one.
+      const SightingNoise row = NoiseOfRow(problem, i, noise);
       double* out = c.effect.data() + 3 * static_cast<std::size_t>(size) * i;
       for (int r = 0; r < 3; ++r) {
-        for (int q = 0; q < size; ++q) out[r * size + q] = we(r, c.quantities[q]) * noise.sigma[c.quantities[q]];
+        for (int q = 0; q < size; ++q) out[r * size + q] = we(r, c.quantities[q]) * row.sigma[c.quantities[q]];
       }
     }
   });
@@ -161,7 +163,7 @@ std::shared_ptr<const PreparedObservations> PrepareObservations(const Calibratio
                                                                 const geo::SensorVector& at, int threads) {
   if (!noise.IsCorrelated()) return Prepare(problem, ObservationCovariances(problem, noise, at, threads), threads);
   std::shared_ptr<PreparedObservations> w =
-      Prepare(problem, ObservationCovariances(problem, noise.WhitePart(), at, threads), threads);
+      Prepare(problem, ObservationCovariances(problem, noise, at, threads, /*white_part=*/true), threads);
   if (!w->failure.empty()) {
     w->failure += "; the noise correlated in time is not part of what can be whitened";
     return w;

@@ -9,6 +9,7 @@
 
 #include "eocal/calib/residuals/observation_kind.h"
 #include "eocal/geo/sighting.h"
+#include "eocal/geo/sighting_noise.h"
 #include "eocal/geo/wgs84.h"
 
 namespace eocal::calib {
@@ -63,6 +64,11 @@ struct CalibrationProblem {
   /// observation (its measurement: ImagePoint); empty otherwise, so that a
   /// flight of sightings carries nothing for it.
   std::vector<ImagePoint> images;
+  /// Beside observations, one per observation, when any row gives its own
+  /// POS sigmas (the measurements' sigma_* columns, docs/formats.md): each
+  /// noisy quantity's 1-sigma for that row in internal units, NaN where the
+  /// noise file's applies; empty otherwise.
+  std::vector<geo::NoiseVector> row_sigma;
   /// Every sighting carries the platform's velocity and attitude rates (the
   /// measurements file has their columns): what time_offset_s needs.
   bool has_motion = false;
@@ -71,6 +77,10 @@ struct CalibrationProblem {
 /// The problem of the observations `set` (indices into problem.observations,
 /// in that order; the first `first` of them when given), with every target
 /// and what travels with each observation.
+/// `noise` with the sigmas row `i` of `problem` gives (row_sigma) in place
+/// of the noise file's.
+geo::SightingNoise NoiseOfRow(const CalibrationProblem& problem, std::size_t i, const geo::SightingNoise& noise);
+
 CalibrationProblem Subset(const CalibrationProblem& problem, const std::vector<std::size_t>& set,
                           std::size_t first = static_cast<std::size_t>(-1));
 

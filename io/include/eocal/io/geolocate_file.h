@@ -61,6 +61,9 @@ struct GeolocateFileSummary {
   /// columns are left empty), and the first such id.
   std::size_t rows_with_unknown_target = 0;
   std::string first_unknown_target;
+  /// The file has per-row sigma columns (MeasurementReader::has_row_sigma),
+  /// which the row uncertainty does not use yet.
+  bool has_row_sigma = false;
 };
 
 /// Streams `measurements_path` through `geolocator` into `output_path`:

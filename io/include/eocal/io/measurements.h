@@ -14,11 +14,13 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "eocal/geo/sighting.h"
+#include "eocal/geo/sighting_noise.h"
 #include "eocal/io/csv_reader.h"
 
 namespace eocal::io {
@@ -31,7 +33,28 @@ struct Measurement {
   std::string route;             ///< empty when the file has no route value
   std::size_t line = 0;          ///< the row's line in the file, from 1
   std::size_t target_id_column = 0;  ///< where target_id starts on that line, from 1 (0: no column)
+  /// The row's own 1-sigma of the noisy quantities (internal units), from
+  /// the optional sigma_* columns (kRowSigmaColumns); NaN where the row
+  /// gives none (the noise file's applies).
+  geo::NoiseVector row_sigma = geo::NoiseVector::Constant(std::numeric_limits<double>::quiet_NaN());
 };
+
+/// The per-row POS sigma columns (docs/formats.md, measurements): each
+/// replaces the noise file's sigma of its quantity for that row. North and
+/// east are metres on the ground, converted to latitude and longitude at
+/// the row's position (WGS-84 radii of curvature); down is the height's.
+struct RowSigmaColumn {
+  std::string_view column;
+  geo::Quantity quantity;
+};
+inline constexpr std::array<RowSigmaColumn, 6> kRowSigmaColumns{{
+    {"sigma_north_m", geo::Quantity::kLat},
+    {"sigma_east_m", geo::Quantity::kLon},
+    {"sigma_down_m", geo::Quantity::kHeight},
+    {"sigma_roll_deg", geo::Quantity::kRoll},
+    {"sigma_pitch_deg", geo::Quantity::kPitch},
+    {"sigma_yaw_deg", geo::Quantity::kYaw},
+}};
 
 /// What a measurements reader insists on.
 struct MeasurementReaderOptions {
@@ -85,18 +108,23 @@ class MeasurementReader {
   bool has_motion() const { return has_motion_; }
   /// The file has a time_s column.
   bool has_time() const { return time_s_.has_value(); }
+  /// The file has some of the per-row sigma columns (kRowSigmaColumns).
+  bool has_row_sigma() const { return has_row_sigma_; }
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
   CsvReader& csv() { return csv_; }
 
  private:
+  void ParseRowSigma(const CsvRow& row, Measurement& m) const;
   CsvReader csv_;
   std::optional<int> target_id_, time_s_, route_;
   // Per quantity (geo::kQuantities order): its column, -1 where the file
   // has none (the motion group, when absent).
   std::array<int, geo::kNumQuantities> column_{};
   bool has_motion_ = false;
+  std::array<int, kRowSigmaColumns.size()> sigma_column_{};  // -1: absent
+  bool has_row_sigma_ = false;
   AngleSpread spread_;
 };
 

@@ -232,6 +232,7 @@ class Bundle {
   // The innovations' chi-square per observation at the current values, and
   // the robust cost of them with every prior.
   std::vector<double> InnovationChiSquares() const;
+  std::vector<double> InnovationChiSquaresOf(const std::vector<double>& rows_buffer) const;
   double ChainCost(const std::vector<double>& chi_square) const;
   std::vector<double> LossWeights(const std::vector<double>& chi_square) const;
   // The observations in the order their costs are stored and given to

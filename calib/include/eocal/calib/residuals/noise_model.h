@@ -50,8 +50,12 @@ geo::SensorVector NoisePropagatedAt(const geo::SensorVector& values);
 /// the bundle adjusts the point (blocks/target_block.h) and the linear
 /// estimate adds it to its sandwich per point (estimators/linear_estimator.h),
 /// instead of each observation carrying it.
+///
+/// Each row's own sigmas (CalibrationProblem::row_sigma) replace the
+/// noise's for that row; with `white_part`, only the part independent in
+/// time is propagated (SightingNoise::WhitePart of each row's noise).
 std::vector<Eigen::Matrix3d> ObservationCovariances(const CalibrationProblem& problem, const SightingNoise& noise,
                                                     const geo::SensorVector& at = geo::SensorVector::Zero(),
-                                                    int threads = 1);
+                                                    int threads = 1, bool white_part = false);
 
 }  // namespace eocal::calib
