@@ -3,7 +3,7 @@
 # figure beside its target, and whether it is met. Not part of ctest: a
 # timing on a shared machine is a measurement, not a pass or fail, so this
 # prints and exits 0 (or 1 if a benchmark itself fails to run). It takes
-# about 3 minutes on two cores; the machine's speed at the time is printed
+# about 6 minutes on two cores; the machine's speed at the time is printed
 # first (BM_ModelToEcef: 7.1 M/s on a good day of the machine the figures in
 # README.md come from).
 #
@@ -102,6 +102,17 @@ row "calibrate --tie-targets 10^6: peak memory" "$(largest "$work/tie.txt" 10000
 bash "$here/calibrate_process.sh" "$build" "$(folder tt)" --tie-targets-in-time-order >"$work/tie_time.txt" 2>>"$log"
 row "  the same 10^6 in time order, targets interleaved (median)" "$(median "$work/tie_time.txt" 1000000 3)" s max 15
 row "  in time order: peak memory" "$(largest "$work/tie_time.txt" 1000000 6 | awk '{ print $1 / 1024 }')" GiB max 4
+
+bash "$here/correlated_process.sh" "$build" "$(folder cor)" >"$work/correlated.txt" 2>>"$log"
+# The median of the rows of `noise` at `n` sightings in correlated.txt (column 4: wall, 7: peak MiB).
+correlated() { awk -v n="$2" -v q="$3" -v c="$4" '$1 == n && $2 == q && $3 == "median" { print $c }' "$1"; }
+info "calibrate 10^4, POS correlated in time: white solve (median)" "$(correlated "$work/correlated.txt" 10000 white 4)" s
+info "calibrate 10^4, POS correlated in time (median)" "$(correlated "$work/correlated.txt" 10000 correlated 4)" s
+row "calibrate 10^5, POS correlated in time (median)" "$(correlated "$work/correlated.txt" 100000 correlated 4)" s max 3
+row "  10^5: over the white solve of the same file" \
+  "$(awk '$1 == 100000 && $2 == "ratio" { print $4 }' "$work/correlated.txt")" x max 3
+row "calibrate 10^6, POS correlated in time (median)" "$(correlated "$work/correlated.txt" 1000000 correlated 4)" s max 30
+row "  10^6: peak memory" "$(correlated "$work/correlated.txt" 1000000 correlated 7 | awk '{ print $1 / 1024 }')" GiB max 2
 
 bash "$here/simulation.sh" "$build" >"$work/simulation.txt" 2>>"$log"
 row "montecarlo paper_flight --trials 1000 (median)" \
