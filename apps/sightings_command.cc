@@ -21,6 +21,7 @@ struct SightingsCommandOptions {
   double max_gap_s = 0.1;
   bool skip_gaps = false;
   bool sort = false;
+  std::string accuracy_path;
 };
 
 int RunSightings(const SightingsCommandOptions& options) {
@@ -32,6 +33,7 @@ int RunSightings(const SightingsCommandOptions& options) {
   o.max_gap_s = options.max_gap_s;
   o.skip_gaps = options.skip_gaps;
   o.sort_by_time = options.sort;
+  o.accuracy_path = options.accuracy_path;
   io::SightingsSummary s;
   {
     ProgressLine progress("sightings " + options.events_path);
@@ -42,6 +44,10 @@ int RunSightings(const SightingsCommandOptions& options) {
   }
   std::cout << "joined " << s.written << " of " << s.events << " events with " << s.records << " trajectory records ("
             << (s.format == io::TrajectoryFormat::kSbet ? "SBET" : "CSV") << ") -> " << options.output_path << "\n";
+  if (!options.accuracy_path.empty()) {
+    std::cout << "each row's POS sigmas (sigma_north_m ... sigma_yaw_deg) from " << options.accuracy_path
+              << ", interpolated to its time\n";
+  }
   if (s.first_line_back_in_time != 0) {
     // Not a warning: every command reads a measurements file in any order.
     std::cout << "the events are not in time order (" << options.events_path << ":" << s.first_line_back_in_time
@@ -85,6 +91,10 @@ Command AddSightingsCommand(CLI::App& app) {
                   "an event between two records further apart than this is in a gap (default 0.1 s)");
   sub->add_flag("--skip-gaps", options->skip_gaps,
                 "leave events in gaps out (counted and listed on standard error) instead of refusing them");
+  sub->add_option("--accuracy", options->accuracy_path,
+                  "the trajectory's accuracy over time: Applanix's smoothed RMS file (smrmsg: 80-byte records) or a\n"
+                  "CSV with time_s and sigma_* columns; interpolated to each event into the per-row sigma columns\n"
+                  "sigma_north_m ... sigma_yaw_deg, which calibrate uses in place of the noise file's POS sigmas");
   sub->add_flag("--sort", options->sort,
                 "write the rows in time order (ties in the events file's order) instead of the events file's\n"
                 "(the other commands read either)");

@@ -19,6 +19,7 @@ add_library(eocal_io
   src/located_targets_file.cc
   src/text.cc
   src/trajectory_file.cc
+  src/accuracy_file.cc
   src/trajectory_writer.cc
   src/truth_file.cc
   src/yaml_reader.cc)

@@ -1,5 +1,8 @@
 #include "eocal/io/sightings_file.h"
 
+#include "eocal/io/accuracy_file.h"
+#include "eocal/io/measurements.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -147,6 +150,15 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
                                 const std::string& output_path, const SightingsOptions& options) {
   RefuseOutputOverInput(output_path, {trajectory_path, events_path});
   const Events events = ReadEvents(events_path);
+  const std::vector<AccuracyRecord> accuracy =
+      options.accuracy_path.empty() ? std::vector<AccuracyRecord>{} : ReadAccuracyFile(options.accuracy_path);
+  for (const RowSigmaColumn& c : kRowSigmaColumns) {
+    const std::string header = "," + events.header_text + ",";
+    if (!accuracy.empty() && header.find("," + std::string(c.column) + ",") != std::string::npos) {
+      throw InputError(events_path + ": already has a '" + std::string(c.column) + "' column; --accuracy appends "
+                       "it from " + options.accuracy_path + ", so it must not be an events column");
+    }
+  }
   TrajectoryReader reader(trajectory_path, options.format);
   SightingsSummary summary;
   summary.events = events.size();
@@ -166,16 +178,25 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
   // in their order at the end.
   const bool in_order = summary.first_line_back_in_time == 0 || options.sort_by_time;
   std::vector<std::array<double, 12>> columns(in_order ? 0 : events.size());
+  std::vector<std::array<double, 6>> sigmas(in_order || accuracy.empty() ? 0 : events.size());
   std::vector<bool> skipped(events.size(), false);
   AtomicOutputFile out(output_path);
   std::string text = events.header_text;
   for (const char* column : kSightingsColumns) text.append(",").append(column);
+  if (!accuracy.empty()) {
+    for (const RowSigmaColumn& c : kRowSigmaColumns) text.append(",").append(c.column);
+  }
   text.push_back('\n');
-  auto write_row = [&](std::size_t i, const std::array<double, 12>& values) {
+  std::array<double, 6> sigma{};
+  auto write_row = [&](std::size_t i, const std::array<double, 12>& values, const std::array<double, 6>* row_sigma) {
     text.append(events.text, i == 0 ? 0 : events.ends[i - 1], events.ends[i] - (i == 0 ? 0 : events.ends[i - 1]));
     for (const double v : values) {
       text.push_back(',');
       AppendDouble(v, text);
+    }
+    for (std::size_t k = 0; row_sigma != nullptr && k < row_sigma->size(); ++k) {
+      text.push_back(',');
+      if (std::isfinite((*row_sigma)[k])) AppendDouble((*row_sigma)[k], text);  // empty: the noise file's
     }
     text.push_back('\n');
     ++summary.written;
@@ -212,10 +233,16 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
                          " (" + FormatDouble(window.b().pose.time_s) + " s), longer than --max-gap-s " +
                          FormatDouble(options.max_gap_s) + " s; --skip-gaps leaves such events out");
       }
+      if (!accuracy.empty() && !AccuracyAt(accuracy, t, sigma)) {
+        throw InputError(event() + " is outside " + options.accuracy_path + "'s span (" +
+                         FormatDouble(accuracy.front().time_s) + " to " + FormatDouble(accuracy.back().time_s) +
+                         " s)");
+      }
       if (in_order) {
-        write_row(i, ColumnsOf(window.At(t)));
+        write_row(i, ColumnsOf(window.At(t)), accuracy.empty() ? nullptr : &sigma);
       } else {
         columns[i] = ColumnsOf(window.At(t));
+        if (!accuracy.empty()) sigmas[i] = sigma;
       }
     }
     // Read to the end: a record that goes back in time, a NaN or a
@@ -229,7 +256,7 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
     if (skipped[i]) {
       summary.skipped_lines.push_back(events.lines[i]);
     } else if (!in_order) {
-      write_row(i, columns[i]);
+      write_row(i, columns[i], accuracy.empty() ? nullptr : &sigmas[i]);
     }
   }
   out.Write(text);

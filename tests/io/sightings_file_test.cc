@@ -18,6 +18,7 @@
 
 #include "eocal/geo/units.h"
 #include "eocal/io/csv_reader.h"
+#include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
 #include "testing/input_error.h"
 #include "testing/temp_dir.h"
@@ -304,6 +305,35 @@ TEST(WriteSightings, RefusesEventsThatAlreadyHaveAnAppendedColumnAndOutputOverAn
   EXPECT_THAT(InputErrorOf([&] { WriteSightings(trajectory, good, trajectory); }),
               HasSubstr("would overwrite the input"));
   EXPECT_EQ(ReadFile(trajectory), TrajectoryCsv(RecordTimes()));
+}
+
+TEST(WriteSightings, WithAnAccuracyFileEachRowGetsItsSigmasAtItsTimeAndCalibrateReadsThem) {
+  TempDir dir;
+  const std::string trajectory = dir.Write("t.csv", TrajectoryCsv(RecordTimes()));
+  const std::string events = dir.Write("e.csv", EventsCsv({2.5, 7.25}));
+  // Heading RMS from 0.6 to 1.8 arc-minutes over the flight; a GNSS outage
+  // doubles the position's half way.
+  const std::string accuracy = dir.Write("a.csv", "time_s,sigma_north_m,sigma_east_m,sigma_down_m,sigma_yaw_deg\n"
+                                                  "0,0.02,0.02,0.04,0.01\n5,0.04,0.04,0.08,0.02\n10,0.04,0.04,0.08,0.03\n");
+  SightingsOptions options;
+  options.accuracy_path = accuracy;
+  WriteSightings(trajectory, events, dir / "m.csv", options);
+  MeasurementReader reader(dir / "m.csv");
+  ASSERT_TRUE(reader.has_row_sigma());
+  Measurement m;
+  ASSERT_TRUE(reader.Next(m));
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kHeight)], 0.06, 1e-15);     // 2.5 s: half way to 5 s
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kYaw)], 0.015 * kRadPerDeg, 1e-15);
+  EXPECT_TRUE(std::isnan(m.row_sigma[geo::IndexOf(geo::Quantity::kRoll)]));  // the CSV has no roll: empty
+  // North in metres is latitude's sigma in radians over the meridian's radius.
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kLat)] * 6.37e6, 0.03, 0.03 * 2e-3);
+  ASSERT_TRUE(reader.Next(m));
+  EXPECT_NEAR(m.row_sigma[geo::IndexOf(geo::Quantity::kYaw)], 0.0245 * kRadPerDeg, 1e-15);
+  // An event the accuracy does not cover is bad input.
+  const std::string short_accuracy = dir.Write("s.csv", "time_s,sigma_yaw_deg\n0,0.01\n5,0.02\n");
+  options.accuracy_path = short_accuracy;
+  EXPECT_THAT(InputErrorOf([&] { WriteSightings(trajectory, events, dir / "m2.csv", options); }),
+              HasSubstr(events + ":3: event at 7.25 s is outside " + short_accuracy + "'s span (0 to 5 s)"));
 }
 
 }  // namespace

@@ -32,6 +32,11 @@ struct SightingsOptions {
   /// Write the rows in time order (ties in the events file's order) instead
   /// of the events file's (the other commands read either).
   bool sort_by_time = false;
+  /// Not empty: the trajectory's accuracy over time (an smrmsg or an
+  /// accuracy CSV, io/accuracy_file.h), interpolated to each event into the
+  /// per-row sigma columns (sigma_north_m ... sigma_yaw_deg) appended after
+  /// the trajectory's; an event outside its span is bad input.
+  std::string accuracy_path;
   /// Told, every 65536 events, how many of them have been joined.
   std::function<void(std::size_t joined, std::size_t events)> progress;
 };
