@@ -1,7 +1,11 @@
 // eocal simulate SCENARIO.yaml -o DIR [--seed N] [--raw [--trajectory-format csv|sbet]
 //                [--trajectory-rate-hz R]]
 
+#include <GeographicLib/Ellipsoid.hpp>
+
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,6 +15,9 @@
 
 #include "command.h"
 #include "eocal/calib/simulate/flight_simulation.h"
+#include "eocal/calib/simulate/simulation.h"
+#include "eocal/geo/units.h"
+#include "eocal/io/accuracy_file.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/control_points.h"
@@ -35,6 +42,66 @@ struct SimulateOptions {
   double trajectory_rate_hz = 50;
 };
 
+// The trajectory carries the POS's errors when the scenario's are
+// correlated in time (and not zero).
+bool PosErrorsInTheTrajectory(const geo::SightingNoise& noise) {
+  if (!noise.IsCorrelated()) return false;
+  for (int q = 0; q < 6; ++q) {
+    if (noise.sigma[q] > 0) return true;
+  }
+  return false;
+}
+
+// `records` with the scenario's POS errors: Gauss-Markov where a column has
+// a correlation time, independent per record otherwise, from a stream of
+// their own (the events' draws do not change).
+std::vector<geo::PoseRecord> WithPosErrors(std::vector<geo::PoseRecord> records, const geo::SightingNoise& noise,
+                                           std::uint64_t seed) {
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), 0x7a0du};
+  std::mt19937_64 rng(seq);
+  std::vector<double> times;
+  for (const geo::PoseRecord& r : records) times.push_back(r.time_s);
+  geo::SightingNoise pos = noise;
+  for (int q = 6; q < geo::kNumNoisy; ++q) pos.sigma[q] = 0;
+  const std::vector<geo::NoiseVector> correlated = calib::DrawCorrelatedErrors(times, pos, rng);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    geo::NoiseVector e = correlated[k];
+    for (int q = 0; q < 6; ++q) {
+      if (pos.correlation_time_s[q] <= 0) e[q] = pos.sigma[q] * gauss(rng);
+    }
+    geo::PoseRecord& r = records[k];
+    r.position.lat_rad += e[0];
+    r.position.lon_rad += e[1];
+    r.position.height_m += e[2];
+    r.roll_rad += e[3];
+    r.pitch_rad += e[4];
+    r.yaw_rad = std::fmod(r.yaw_rad + e[5] + 4 * std::numbers::pi, 2 * std::numbers::pi);
+  }
+  return records;
+}
+
+// The accuracy file of such a trajectory: the scenario's POS sigmas at every
+// record, north and east in metres at the record's position.
+std::vector<io::AccuracyRecord> AccuracyOf(const std::vector<geo::PoseRecord>& records,
+                                           const geo::SightingNoise& noise) {
+  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
+  std::vector<io::AccuracyRecord> out;
+  for (const geo::PoseRecord& r : records) {
+    const double lat_deg = r.position.lat_rad * geo::kDegPerRad, h = r.position.height_m;
+    io::AccuracyRecord a;
+    a.time_s = r.time_s;
+    a.sigma = {noise.sigma[0] * (wgs84.MeridionalCurvatureRadius(lat_deg) + h),
+               noise.sigma[1] * (wgs84.TransverseCurvatureRadius(lat_deg) + h) * std::cos(r.position.lat_rad),
+               noise.sigma[2],
+               noise.sigma[3] * geo::kDegPerRad,
+               noise.sigma[4] * geo::kDegPerRad,
+               noise.sigma[5] * geo::kDegPerRad};
+    out.push_back(a);
+  }
+  return out;
+}
+
 // The raw logs of the flight (docs/command_line.md, sightings): the true trajectory
 // and the events, stamped in the POS's time: a latency dt means the POS
 // state at an event's stamp is the one dt before the gimbal and laser read,
@@ -47,8 +114,17 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   const std::string trajectory_name = sbet ? "trajectory.sbet" : "trajectory.csv";
   io::TrajectoryWriter trajectory(options.output_dir + "/" + trajectory_name,
                                   sbet ? io::TrajectoryFormat::kSbet : io::TrajectoryFormat::kCsv);
-  for (const geo::PoseRecord& r : flight.trajectory) trajectory.Append(r);
+  // A scenario whose POS errors are correlated in time: the trajectory
+  // carries them, as a real post-processed one does, and its accuracy file
+  // (trajectory.smrmsg) says how large they are. Otherwise it is the true
+  // state, as every earlier version wrote it.
+  const bool pos_errors = PosErrorsInTheTrajectory(scenario.noise);
+  const std::vector<geo::PoseRecord> records =
+      pos_errors ? WithPosErrors(flight.trajectory, scenario.noise, options.seed.value_or(scenario.seed))
+                 : flight.trajectory;
+  for (const geo::PoseRecord& r : records) trajectory.Append(r);
   trajectory.Commit();
+  if (pos_errors) io::WriteSmrmsg(options.output_dir + "/trajectory.smrmsg", AccuracyOf(records, scenario.noise));
   const double latency_s = geo::At(scenario.truth, geo::Term::kTimeOffset);
   std::vector<io::Event> events;
   events.reserve(noisy.problem.observations.size());
@@ -58,17 +134,20 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   }
   io::WriteEvents(options.output_dir + "/events.csv", events);
   // The noise in these logs, for calibrate --noise: the scenario's gimbal
-  // and laser noise, none on the POS (the trajectory is the true one).
+  // and laser noise, and the POS's only when the trajectory carries it.
   geo::SightingNoise noise = scenario.noise;
   for (const geo::QuantityInfo& q : geo::kQuantities) {
-    if (q.noisy && (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
+    if (!pos_errors && q.noisy &&
+        (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
       noise[q.quantity] = 0;
     }
   }
   io::WriteFileAtomically(options.output_dir + "/raw_noise.yaml",
                           "# The noise of events.csv joined with " + trajectory_name +
-                              " (eocal simulate --raw): the\n# scenario's gimbal and laser noise; the "
-                              "trajectory is the true one, without the POS's.\n" +
+                              " (eocal simulate --raw): the\n# scenario's gimbal and laser noise; " +
+                              (pos_errors ? std::string("the trajectory's POS errors, correlated in time as the\n# "
+                                                        "scenario's (trajectory.smrmsg gives their sigmas).\n")
+                                          : std::string("the trajectory is the true one, without the POS's.\n")) +
                               io::NoiseFileText(noise));
   YAML::Node raw;
   raw["trajectory"] = trajectory_name;
@@ -77,6 +156,13 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   raw["events"] = "events.csv";
   raw["noise"] = "raw_noise.yaml";
   raw["event_time"] = "sighting time_s - time_offset_s (the POS state at an event's stamp is the latency's earlier one)";
+  if (pos_errors) {
+    raw["trajectory_noise"] = "the scenario's POS noise, first-order Gauss-Markov in time where it has correlation "
+                              "times, drawn at the records; trajectory.smrmsg gives its sigmas";
+    raw["accuracy"] = "trajectory.smrmsg";
+    truth["raw_logs"] = raw;
+    return {trajectory_name, "trajectory.smrmsg", "events.csv", "raw_noise.yaml"};
+  }
   raw["trajectory_noise"] = "none: the true state (the events carry the gimbal's and the laser's noise and outliers)";
   truth["raw_logs"] = raw;
   return {trajectory_name, "events.csv", "raw_noise.yaml"};
@@ -187,10 +273,13 @@ int RunSimulate(const SimulateOptions& options) {
   for (const std::string& f : raw_files) std::cout << ", " << dir << "/" << f;
   std::cout << "\n";
   if (options.raw) {
+    const bool accuracy = raw_files.size() == 4;  // the trajectory carries the POS's errors, and its smrmsg
     std::cout << "raw logs: " << flight.trajectory.size() << " trajectory records at "
-              << io::FormatDouble(options.trajectory_rate_hz) << " Hz (the true state, no POS noise) and "
+              << io::FormatDouble(options.trajectory_rate_hz) << " Hz ("
+              << (accuracy ? "with the POS's errors, correlated in time" : "the true state, no POS noise") << ") and "
               << rows.size() << " events; join them with eocal sightings --trajectory " << dir << "/"
-              << raw_files[0] << " --events " << dir << "/events.csv -o M.csv, and calibrate M.csv with --noise "
+              << raw_files[0] << " --events " << dir << "/events.csv"
+              << (accuracy ? " --accuracy " + dir + "/" + raw_files[1] : std::string()) << " -o M.csv, and calibrate M.csv with --noise "
               << dir << "/raw_noise.yaml\n";
   }
   return 0;

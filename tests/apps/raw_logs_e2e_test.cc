@@ -100,3 +100,47 @@ TEST_F(RawLogs, AnSbetTrajectoryJoinsToTheSameSightingsAsTheCsvOne) {
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// A scenario whose POS errors are correlated in time: the raw trajectory
+// carries them and its smrmsg says how large; joined with --accuracy and
+// calibrated with the noise simulate writes, the residual check finds
+// nothing, where the same sightings with a white noise file are found out.
+TEST(RawLogsCorrelated, TheTrajectoryCarriesThePosErrorsItsSmrmsgDescribesAndTheHonestSolveRaisesNoAlarm) {
+  testing::TempDir dir;
+  const auto sim = testing::RunEocal({"simulate", eocal::testing::ExamplePath("correlated_flight.yaml"), "-o",
+                                      dir / "f", "--raw", "--trajectory-format", "sbet"});
+  ASSERT_THAT(sim, testing::Succeeded());
+  EXPECT_THAT(sim.out, HasSubstr("--accuracy " + (dir / "f/trajectory.smrmsg")));
+  EXPECT_THAT(testing::ReadFile(dir / "f/raw_noise.yaml"), HasSubstr("format: eocal-noise/2"));
+  const auto join = testing::RunEocal({"sightings", "--trajectory", dir / "f/trajectory.sbet", "--events",
+                                       dir / "f/events.csv", "--accuracy", dir / "f/trajectory.smrmsg", "-o",
+                                       dir / "f/joined.csv"});
+  ASSERT_THAT(join, testing::Succeeded());
+  EXPECT_THAT(testing::ReadFile(dir / "f/joined.csv"), HasSubstr(",sigma_north_m,sigma_east_m,sigma_down_m,"));
+  const std::vector<std::string> inputs = {"calibrate", "--measurements", dir / "f/joined.csv", "--control-points",
+                                           dir / "f/control_points.csv", "--holdout-routes", "V1,V2"};
+  std::vector<std::string> honest = inputs, white = inputs;
+  for (const std::string& a : {std::string("--noise"), dir / "f/raw_noise.yaml", std::string("-o"), dir / "h.yaml"}) {
+    honest.push_back(a);
+  }
+  for (const std::string& a : {std::string("--noise"), eocal::testing::ExamplePath("noise_modern.yaml"),
+                               std::string("-o"), dir / "w.yaml"}) {
+    white.push_back(a);
+  }
+  const auto h = testing::RunEocal(honest);
+  ASSERT_THAT(h, testing::Succeeded());
+  EXPECT_THAT(h.out, ::testing::Not(HasSubstr("correlated in time")));
+  const auto w = testing::RunEocal(white);
+  ASSERT_THAT(w, testing::Succeeded());
+  EXPECT_THAT(w.out, HasSubstr("correlated in time"));
+  // The honest std is several times the white one's (the plan says 4x for pos_yaw).
+  const double honest_std = YAML::LoadFile(dir / "h.yaml")["std_deg"]["pos_yaw"].as<double>();
+  const double white_std = YAML::LoadFile(dir / "w.yaml")["std_deg"]["pos_yaw"].as<double>();
+  EXPECT_GT(honest_std, 3 * white_std);
+}
+
+}  // namespace
+}  // namespace eocal

@@ -62,7 +62,12 @@ class SmoothAngle {
  private:
   double Evaluate(double t, bool rate) const {
     if (x_.size() < 2) return rate || x_.empty() ? 0.0 : x_[0];
-    const double position = (t - t0_) / h_;
+    // Before the first draw or after the last by more than two spacings (a
+    // trajectory's margin around a path sighted at 10 Hz is many of them):
+    // held, where the end piece's cubic would run away.
+    const double unclamped = (t - t0_) / h_;
+    const double position = std::clamp(unclamped, -2.0, static_cast<double>(x_.size()) + 1);
+    if (rate && position != unclamped) return 0.0;
     const std::size_t k = static_cast<std::size_t>(std::clamp(std::floor(position), 0.0, x_.size() - 2.0));
     const double u = position - k, hm0 = h_ * m_[k], hm1 = h_ * m_[k + 1];
     if (rate) {
