@@ -1,8 +1,6 @@
 // eocal simulate SCENARIO.yaml -o DIR [--seed N] [--raw [--trajectory-format csv|sbet]
 //                [--trajectory-rate-hz R]]
 
-#include <GeographicLib/Ellipsoid.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -85,14 +83,13 @@ std::vector<geo::PoseRecord> WithPosErrors(std::vector<geo::PoseRecord> records,
 // record, north and east in metres at the record's position.
 std::vector<io::AccuracyRecord> AccuracyOf(const std::vector<geo::PoseRecord>& records,
                                            const geo::SightingNoise& noise) {
-  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
   std::vector<io::AccuracyRecord> out;
   for (const geo::PoseRecord& r : records) {
-    const double lat_deg = r.position.lat_rad * geo::kDegPerRad, h = r.position.height_m;
+    const io::MetresPerRadian ground = io::MetresPerRadianAt(r.position.lat_rad, r.position.height_m);
     io::AccuracyRecord a;
     a.time_s = r.time_s;
-    a.sigma = {noise.sigma[0] * (wgs84.MeridionalCurvatureRadius(lat_deg) + h),
-               noise.sigma[1] * (wgs84.TransverseCurvatureRadius(lat_deg) + h) * std::cos(r.position.lat_rad),
+    a.sigma = {noise.sigma[0] * ground.north,
+               noise.sigma[1] * ground.east,
                noise.sigma[2],
                noise.sigma[3] * geo::kDegPerRad,
                noise.sigma[4] * geo::kDegPerRad,

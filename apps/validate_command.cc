@@ -30,7 +30,8 @@ int RunValidate(const ValidateOptions& options) {
   const io::CalibrationFile calibration = io::ReadCalibrationFile(options.calibration_path);
   const CalibrationInputs in =
       ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                            {.motion_required_by = geo::WhyMotionIsNeeded({}, calibration.values)});
+                            {.motion_required_by = geo::WhyMotionIsNeeded({}, calibration.values),
+                             .time_required_by = {}});
   std::vector<std::size_t> all(in.problem.observations.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const calib::ValidationStatistics before =

@@ -130,11 +130,17 @@ void MeasurementReader::Parse(const CsvRow& row, Measurement& m, AngleSpread& sp
   spread.Add(deg);
 }
 
+MetresPerRadian MetresPerRadianAt(double lat_rad, double height_m) {
+  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
+  const double lat_deg = lat_rad * geo::kDegPerRad;
+  return {wgs84.MeridionalCurvatureRadius(lat_deg) + height_m,
+          (wgs84.TransverseCurvatureRadius(lat_deg) + height_m) * std::cos(lat_rad)};
+}
+
 void MeasurementReader::ParseRowSigma(const CsvRow& row, Measurement& m) const {
   m.row_sigma.setConstant(std::numeric_limits<double>::quiet_NaN());
   const geo::Sighting& s = m.sighting;
-  const GeographicLib::Ellipsoid& wgs84 = GeographicLib::Ellipsoid::WGS84();
-  const double lat_deg = s.lat_rad * geo::kDegPerRad;
+  const MetresPerRadian ground = MetresPerRadianAt(s.lat_rad, s.height_m);
   for (std::size_t c = 0; c < kRowSigmaColumns.size(); ++c) {
     if (sigma_column_[c] < 0) continue;
     const std::optional<double> value = row.OptionalNumber(sigma_column_[c]);
@@ -142,10 +148,8 @@ void MeasurementReader::ParseRowSigma(const CsvRow& row, Measurement& m) const {
     if (*value < 0) row.Fail(sigma_column_[c], "a standard deviation must be >= 0");
     const geo::Quantity q = kRowSigmaColumns[c].quantity;
     double sigma = *value * kQuantities[geo::IndexOf(q)].internal_per_file_unit;
-    if (q == geo::Quantity::kLat) sigma = *value / (wgs84.MeridionalCurvatureRadius(lat_deg) + s.height_m);
-    if (q == geo::Quantity::kLon) {
-      sigma = *value / ((wgs84.TransverseCurvatureRadius(lat_deg) + s.height_m) * std::cos(s.lat_rad));
-    }
+    if (q == geo::Quantity::kLat) sigma = *value / ground.north;
+    if (q == geo::Quantity::kLon) sigma = *value / ground.east;
     m.row_sigma[geo::IndexOf(q)] = sigma;
   }
 }

@@ -120,13 +120,13 @@ ChainBorder EliminateChainToBorder(int k, const std::vector<ChainedRows>& observ
       if (knot == 0) {
         a(q, q) += 1;
       } else {
-        const double d = chain.Decay(knot, q), s2 = 1.0 / std::max(1 - d * d, 1e-300);
+        const double d = chain.Decay(knot, q), s2 = chain.StepInformation(knot, q);
         a(q, q) += s2;
         coupling[q] = -d * s2;
       }
       if (knot + 1 < knots) {
         const double d = chain.Decay(knot + 1, q);
-        a(q, q) += d * d / std::max(1 - d * d, 1e-300);
+        a(q, q) += d * d * chain.StepInformation(knot + 1, q);
       }
     }
     for (std::size_t s = chain.knot_start[knot]; s < chain.knot_start[knot + 1]; ++s) {

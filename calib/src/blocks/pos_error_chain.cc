@@ -49,7 +49,7 @@ GaussMarkovStepCost::GaussMarkovStepCost(const CorrelatedErrors& chain, std::siz
   for (int q = 0; q < c; ++q) {
     const double a = chain.Decay(knot, q);
     decay_.push_back(a);
-    scale_.push_back(1.0 / std::sqrt(std::max(1 - a * a, 1e-300)));
+    scale_.push_back(std::sqrt(chain.StepInformation(knot, q)));
   }
   set_num_residuals(c);
   mutable_parameter_block_sizes()->assign({c, c});
@@ -137,7 +137,7 @@ void AddChainPriors(const CorrelatedErrors& chain, int first_state, Triplets& t)
   for (std::size_t k = 1; k < chain.num_knots(); ++k) {
     const int before = first_state + c * static_cast<int>(k - 1), now = before + c;
     for (int q = 0; q < c; ++q) {
-      const double a = chain.Decay(k, q), s2 = 1.0 / std::max(1 - a * a, 1e-300);
+      const double a = chain.Decay(k, q), s2 = chain.StepInformation(k, q);
       t.emplace_back(now + q, now + q, s2);
       t.emplace_back(before + q, before + q, a * a * s2);
       t.emplace_back(now + q, before + q, -a * s2);

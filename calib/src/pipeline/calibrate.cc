@@ -350,18 +350,18 @@ void Warn(const CalibrationProblem& problem, const ValidationSets& validation, c
 
 // The residual check for errors correlated in time, and its warning: what
 // it found, what it does to the std, and what to give.
-void CheckCorrelationInTime(const SolveInputs& solve, const CalibrateOptions& options,
-                            const NonlinearSummary& nonlinear, CalibrationResult& result) {
-  if (nonlinear.decorrelated.size() != solve.problem().observations.size()) return;
+// On the sightings the solve kept (its outliers still indexed in the solve
+// set); nothing when it has no residuals.
+std::optional<CorrelationInTime> TestCorrelationInTime(const SolveInputs& solve, const NonlinearSummary& nonlinear) {
+  if (nonlinear.decorrelated.size() != solve.problem().observations.size()) return std::nullopt;
   std::vector<bool> kept = nonlinear.used;
-  if (!nonlinear.outliers.empty()) {  // their indices are the input's by now
-    std::vector<bool> outlier(*std::max_element(result.solve_set.begin(), result.solve_set.end()) + 1, false);
-    for (const Outlier& o : nonlinear.outliers) outlier[o.observation] = true;
-    for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = kept[i] && !outlier[result.solve_set[i]];
-  }
-  const CorrelationInTime check = calib::CheckCorrelationInTime(solve.problem(), nonlinear.decorrelated, kept);
-  result.correlation_in_time = check;
-  if (!check.significant) return;
+  for (const Outlier& o : nonlinear.outliers) kept[o.observation] = false;
+  return CheckCorrelationInTime(solve.problem(), nonlinear.decorrelated, kept);
+}
+
+void WarnCorrelationInTime(const CalibrateOptions& options, CalibrationResult& result) {
+  if (!result.correlation_in_time || !result.correlation_in_time->significant) return;
+  const CorrelationInTime& check = *result.correlation_in_time;
   const bool correlated = options.noise.IsCorrelated();
   result.warnings.push_back(
       Format("the residuals of sightings consecutive in time are correlated in time (lag-1 correlation %.2f over ",
@@ -419,11 +419,12 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
 
   NonlinearSummary nonlinear =
       EstimateNonlinear(solve.observations, options.sensor, solve.seed.values, NonlinearOptionsOf(options));
+  result.correlation_in_time = TestCorrelationInTime(solve, nonlinear);
   for (Outlier& o : nonlinear.outliers) o.observation = result.solve_set[o.observation];
   AcceptTheNonlinearEstimate(problem, validation, solve, options, linear_sound, nonlinear, result);
   result.observability = WhatIsDetermined(result, nonlinear, options.observability);
   Warn(problem, validation, options, linear_sound, nonlinear, result);
-  CheckCorrelationInTime(solve, options, nonlinear, result);
+  WarnCorrelationInTime(options, result);
   result.nonlinear_summary = std::move(nonlinear);
   // The check needs whitened residuals: none when the nonlinear solve failed.
   if (options.check_model && result.nonlinear_failure.empty()) {

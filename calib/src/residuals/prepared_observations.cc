@@ -152,6 +152,11 @@ double CorrelatedErrors::Decay(std::size_t k, int q) const {
   return std::exp(-(knot_time_s[k] - knot_time_s[k - 1]) / tau_s[q]);
 }
 
+double CorrelatedErrors::StepInformation(std::size_t k, int q) const {
+  const double a = Decay(k, q);
+  return 1.0 / std::max(1 - a * a, 1e-300);  // knots closer than kSameKnotS are one
+}
+
 std::shared_ptr<const PreparedObservations> PrepareObservations(const CalibrationProblem& problem,
                                                                 const std::vector<Eigen::Matrix3d>& covariances,
                                                                 int threads) {

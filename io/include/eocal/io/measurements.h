@@ -43,6 +43,14 @@ struct Measurement {
 /// replaces the noise file's sigma of its quantity for that row. North and
 /// east are metres on the ground, converted to latitude and longitude at
 /// the row's position (WGS-84 radii of curvature); down is the height's.
+/// Metres on the ground per radian of latitude (north) and of longitude
+/// (east) at `lat_rad` and `height_m`: WGS-84's radii of curvature. What
+/// turns a north or east sigma into latitude's or longitude's, and back.
+struct MetresPerRadian {
+  double north = 0, east = 0;
+};
+MetresPerRadian MetresPerRadianAt(double lat_rad, double height_m);
+
 struct RowSigmaColumn {
   std::string_view column;
   geo::Quantity quantity;

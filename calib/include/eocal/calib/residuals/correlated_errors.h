@@ -44,6 +44,9 @@ struct CorrelatedErrors {
   const double* EffectOf(std::size_t i) const { return effect.data() + 3 * quantities.size() * i; }
   /// a_q = exp(-(t_k - t_{k-1}) / tau_q) between knot k-1 and k (k >= 1).
   double Decay(std::size_t k, int q) const;
+  /// 1 / (1 - a_q^2): the information of the step's prior, (u_k - a u_{k-1})
+  /// over its standard deviation sqrt(1 - a^2), squared (k >= 1).
+  double StepInformation(std::size_t k, int q) const;
 };
 
 /// Times closer than this (s) are one knot: a sighting logged twice in the
