@@ -17,6 +17,7 @@
 #include "command.h"
 #include "progress_line.h"
 #include "eocal/calib/pipeline/calibrate.h"
+#include "eocal/calib/pipeline/noise_estimation.h"
 #include "eocal/calib/pipeline/term_selection.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
@@ -39,6 +40,7 @@ struct CalibrateCommandOptions : SolveOptions {
   std::string measurements_path, control_points_path, output_path, geojson_path, targets_path;
   bool ignore_unknown_targets = false;
   bool tie_targets = false;
+  bool estimate_noise = false;
 };
 
 
@@ -501,6 +503,72 @@ std::string AutoEstimateTable(const calib::AutoEstimate& a) {
   return text;
 }
 
+// The noise estimate: each group's factors with their std, what the flight
+// did not determine, and the noise given (the file's `noise` is the one
+// solved with: the estimate).
+// The noise estimate as a noise file's keys (so that the calibration file
+// serves as --noise: docs/formats.md), with the estimate's account beside
+// them: each group's factors with their std, what the flight did not
+// determine, and the noise given.
+YAML::Node NoiseEstimatedYaml(const calib::NoiseEstimation& e, const geo::SightingNoise& given) {
+  YAML::Node node = YAML::Load(io::NoiseFileText(e.noise));
+  YAML::Node account;
+  account["method"] = std::string("restricted maximum likelihood (Kalman filter over the sightings in time)");
+  account["sightings"] = e.components.observations;
+  account["rounds"] = e.rounds;
+  account["converged"] = e.converged;
+  if (!e.failure.empty()) account["failure"] = e.failure;
+  account["tie_targets_restricted"] = e.components.ties_restricted;
+  account["minus_two_log_likelihood_given"] = io::FormatDouble(e.components.minus_two_log_likelihood_given);
+  for (const calib::NoiseComponent& g : e.components.groups) {
+    if (!g.present) continue;
+    YAML::Node group;
+    group["determined"] = g.determined;
+    group["variance_factor"] = io::FormatDouble(g.sigma_factor * g.sigma_factor);
+    group["variance_factor_std"] = io::FormatDouble(2 * g.sigma_factor * g.sigma_factor_std);
+    group["sigma_factor"] = io::FormatDouble(g.sigma_factor);
+    group["sigma_factor_std"] = io::FormatDouble(g.sigma_factor_std);
+    if (g.correlated) {
+      group["correlation_time_determined"] = g.tau_determined;
+      group["correlation_time_factor"] = io::FormatDouble(g.tau_factor);
+      group["correlation_time_factor_std"] = io::FormatDouble(g.tau_factor_std);
+    }
+    account["groups"][calib::NoiseGroupKey(g.group)] = group;
+  }
+  account["noise_given"] = YAML::Load(io::NoiseYamlMap(given));
+  node["estimate"] = account;
+  return node;
+}
+
+std::string NoiseEstimatedTable(const calib::NoiseEstimation& e) {
+  std::string text = "--estimate-noise (restricted maximum likelihood over " +
+                     std::to_string(e.components.observations) + " sightings, " + std::to_string(e.rounds) +
+                     (e.converged ? " rounds, converged" : " rounds, NOT converged") +
+                     "): each group's factor on the noise file's\n";
+  char line[200];
+  for (const calib::NoiseComponent& g : e.components.groups) {
+    if (!g.present) continue;
+    if (g.determined) {
+      std::snprintf(line, sizeof line, "  %-14s sigma x %6.3f +/- %.3f", calib::NoiseGroupKey(g.group), g.sigma_factor,
+                    g.sigma_factor_std);
+    } else {
+      std::snprintf(line, sizeof line, "  %-14s sigma held (the flight does not determine it)",
+                    calib::NoiseGroupKey(g.group));
+    }
+    text += line;
+    if (g.correlated) {
+      if (g.tau_determined) {
+        std::snprintf(line, sizeof line, "; correlation time x %5.2f +/- %.2f", g.tau_factor, g.tau_factor_std);
+      } else {
+        std::snprintf(line, sizeof line, "; correlation time held");
+      }
+      text += line;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
 int RunCalibrate(const CalibrateCommandOptions& options) {
   if (options.control_points_path.empty() && !options.tie_targets) {
     throw InputError("--control-points is required (or --tie-targets, for a flight of tie targets alone)");
@@ -527,6 +595,8 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
                                : std::string()});
   std::optional<calib::AutoEstimate> automatic;
   std::optional<calib::CalibrationResult> solved;
+  std::optional<calib::NoiseEstimation> estimated;
+  const geo::SightingNoise given_noise = calibrate.noise;
   {
     // A big bundle takes seconds: each Levenberg-Marquardt iteration on a
     // terminal's progress line (the file keeps the options without it).
@@ -542,6 +612,21 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
       automatic = calib::EstimateAutomatically(in.problem, shown);
       calibrate = automatic->options;
       calibrate.nonlinear.on_iteration = nullptr;
+      // The terms chosen with the noise given, then the noise estimated
+      // with them (a term left out would be taken for noise).
+      if (options.estimate_noise) {
+        calib::CalibrateOptions chosen = calibrate;
+        chosen.nonlinear.on_iteration = shown.nonlinear.on_iteration;
+        calib::CalibrationWithEstimatedNoise with = calib::CalibrateEstimatingNoise(in.problem, chosen);
+        automatic->result = std::move(with.result);
+        estimated = std::move(with.estimate);
+        calibrate.noise = with.options.noise;
+      }
+    } else if (options.estimate_noise) {
+      calib::CalibrationWithEstimatedNoise with = calib::CalibrateEstimatingNoise(in.problem, shown);
+      solved = std::move(with.result);
+      estimated = std::move(with.estimate);
+      calibrate.noise = with.options.noise;
     } else {
       solved = calib::Calibrate(in.problem, shown);
     }
@@ -550,10 +635,12 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   const io::CalibrationFile file = CalibrationFileOf(in, r);
   YAML::Node extra = ExtraKeys(in, r, options, calibrate, digests);
   if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
+  if (estimated) extra["noise_estimated"] = NoiseEstimatedYaml(*estimated, given_noise);
   io::WriteCalibrationFile(options.output_path, file, extra);
   if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
   if (!options.targets_path.empty()) io::WriteTargets(options.targets_path, TargetRows(in, r));
   if (automatic) std::cout << AutoEstimateTable(*automatic) << "\n";
+  if (estimated) std::cout << NoiseEstimatedTable(*estimated) << "\n";
   PrintSummary(in, r, file, options);
   if (!options.geojson_path.empty()) {
     std::cout << "map of the control points and targets written to " << options.geojson_path
@@ -597,6 +684,12 @@ Command AddCalibrateCommand(CLI::App& app) {
                 "position is solved for with the calibration (it needs 2 or more sightings from lines of "
                 "sight 20 deg apart; one that has not is left out with a warning)")
       ->excludes(ignore);
+  sub->add_flag("--estimate-noise", options->estimate_noise,
+                "estimate the noise from the flight: a factor on the noise file's sigmas of the POS's "
+                "position, its attitude, the gimbal and the laser, and on the POS's correlation times "
+                "where the flight determines them (restricted maximum likelihood, each with its std); "
+                "the final solve and every std use it, and the file records it under noise_estimated "
+                "(docs/formats.md)");
   sub->add_option("--targets-out", options->targets_path,
                   "also write the tie targets solved for as CSV (id, lat_deg, lon_deg, height_m, std_east_m, "
                   "std_north_m, std_up_m, sightings, outliers; atomically)");

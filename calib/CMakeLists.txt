@@ -48,10 +48,12 @@ add_library(eocal_calib
   src/checks/observability.cc
   src/checks/validation.cc
   src/estimators/linear_estimator.cc
+  src/estimators/noise_components.cc
   src/estimators/nonlinear_estimator.cc
   src/pipeline/calibrate.cc
   src/pipeline/convergence.cc
   src/pipeline/flight_order.cc
+  src/pipeline/noise_estimation.cc
   src/pipeline/solve.cc
   src/pipeline/term_selection.cc
   src/pipeline/tie_targets.cc

@@ -95,6 +95,9 @@ echo "-- with examples/correlated_noise.yaml (the same sigmas and each column's 
   -o "$out/correlated_calibration.yaml" | grep -E '^  (pos_|gimbal_)|variance factor' | head -6
 echo "(truth: the five angles as above; eocal plan examples/correlated_flight.yaml shows the"
 echo " std as if white beside the honest one before flying)"
+echo "-- --estimate-noise: each group's sigma factor from the flight itself (1 when the file is right)"
+"$eocal" calibrate "${correlated[@]}" --noise "$root/examples/correlated_noise.yaml" --estimate-noise \
+  -o "$out/correlated_estimated.yaml" | sed -n '/^--estimate-noise/,/^$/p'
 
 echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"

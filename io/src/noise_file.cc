@@ -33,18 +33,56 @@ void ReadCorrelationTimes(const YamlFile& file, const YAML::Node& node, const st
 
 }  // namespace
 
-geo::SightingNoise ReadNoiseFile(const std::string& path) {
-  const YamlFile file(path);
-  const int version = file.RequireFormatVersion(kNoiseKind, 2);
-  geo::SightingNoise noise = ReadNoiseMap(file, file.Require(file.root(), "noise"), "noise");
-  if (const YAML::Node tau = file.root()[std::string(kCorrelationKey)]) {
+namespace {
+
+// The noise of a file's root, or of a calibration file's noise_estimated
+// block (`where` its prefix in messages), of format `version`.
+geo::SightingNoise ReadNoiseBlock(const YamlFile& file, const YAML::Node& block, int version,
+                                  const std::string& where) {
+  geo::SightingNoise noise = ReadNoiseMap(file, file.Require(block, "noise"), where + "noise");
+  if (const YAML::Node tau = block[std::string(kCorrelationKey)]) {
     if (version < 2) {
-      file.Fail(tau, "key 'correlation_time_s' needs 'format: " + std::string(kCorrelatedNoiseFormat) + "'");
+      file.Fail(tau, "key '" + where + "correlation_time_s' needs 'format: " + std::string(kCorrelatedNoiseFormat) +
+                         "'");
     }
-    if (noise.IsCorrelated()) file.Fail(tau, "key 'correlation_time_s' given twice (here and inside 'noise')");
-    ReadCorrelationTimes(file, tau, std::string(kCorrelationKey), noise);
+    if (noise.IsCorrelated()) {
+      file.Fail(tau, "key '" + where + "correlation_time_s' given twice (here and inside 'noise')");
+    }
+    ReadCorrelationTimes(file, tau, where + std::string(kCorrelationKey), noise);
   }
   return noise;
+}
+
+// A calibration file's noise_estimated block (calibrate --estimate-noise):
+// a noise file's keys, with the estimate's account beside them.
+geo::SightingNoise ReadEstimatedNoise(const YamlFile& file) {
+  const YAML::Node block = file.root()["noise_estimated"];
+  if (!block) {
+    file.Fail(file.root(), "a calibration file serves as --noise only with the 'noise_estimated' block that "
+                           "calibrate --estimate-noise writes");
+  }
+  file.RequireMap(block, "key 'noise_estimated'");
+  const std::string format = file.String(file.Require(block, "format"), "key 'noise_estimated.format'");
+  int version = 0;
+  if (format == kNoiseFormat) version = 1;
+  if (format == kCorrelatedNoiseFormat) version = 2;
+  if (version == 0) {
+    file.Fail(block["format"], "key 'noise_estimated.format': '" + format + "' is not " + std::string(kNoiseFormat) +
+                                   " or " + std::string(kCorrelatedNoiseFormat));
+  }
+  return ReadNoiseBlock(file, block, version, "noise_estimated.");
+}
+
+}  // namespace
+
+geo::SightingNoise ReadNoiseFile(const std::string& path) {
+  const YamlFile file(path);
+  const YAML::Node format = file.root()["format"];
+  if (format && format.IsScalar() && format.as<std::string>().rfind("eocal-calibration/", 0) == 0) {
+    return ReadEstimatedNoise(file);
+  }
+  const int version = file.RequireFormatVersion(kNoiseKind, 2);
+  return ReadNoiseBlock(file, file.root(), version, "");
 }
 
 geo::SightingNoise ReadNoiseMap(const YamlFile& file, const YAML::Node& noise,

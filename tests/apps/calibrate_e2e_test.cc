@@ -347,3 +347,62 @@ TEST(CalibrateEndToEnd, AFileInAnyOrderCalibratesAsTheSortedOneAndNamesItsOwnOut
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// --estimate-noise on the example's 10 Hz flight simulated with the
+// gimbal's sigma twice the noise file's: the file records the factor, within
+// a few of its std of 2 (the Monte Carlo test, tests/calib/
+// noise_components_test.cc, shows the std is the spread), solves with the
+// estimated noise and says so; without the flag nothing is estimated.
+TEST(CalibrateEstimateNoise, TheGimbalsTwiceTooSmallSigmaIsFoundRecordedAndSolvedWith) {
+  TempDir dir;
+  std::string scenario = ReadFile(eocal::testing::ExamplePath("correlated_flight.yaml"));
+  const std::string given = "gimbal_azimuth_deg: 0.003, gimbal_pitch_deg: 0.003";
+  ASSERT_NE(scenario.find(given), std::string::npos);
+  scenario.replace(scenario.find(given), given.size(), "gimbal_azimuth_deg: 0.006, gimbal_pitch_deg: 0.006");
+  std::ofstream(dir / "flight.yaml") << scenario;
+  ASSERT_THAT(RunEocal({"simulate", dir / "flight.yaml", "-o", dir / "f"}), testing::Succeeded());
+  const std::vector<std::string> inputs = {"calibrate", "--measurements", dir / "f/measurements.csv",
+                                           "--control-points", dir / "f/control_points.csv", "--holdout-routes",
+                                           "V1,V2", "--noise", eocal::testing::ExamplePath("correlated_noise.yaml")};
+  std::vector<std::string> estimate = inputs, plain = inputs;
+  for (const std::string& a : {std::string("--estimate-noise"), std::string("-o"), dir / "e.yaml"}) estimate.push_back(a);
+  for (const std::string& a : {std::string("-o"), dir / "p.yaml"}) plain.push_back(a);
+  const auto e = RunEocal(estimate);
+  ASSERT_THAT(e, testing::Succeeded());
+  EXPECT_THAT(e.out, HasSubstr("--estimate-noise (restricted maximum likelihood"));
+  EXPECT_THAT(e.out, HasSubstr("the noise was estimated from the flight"));
+  const YAML::Node file = YAML::LoadFile(dir / "e.yaml");
+  const YAML::Node gimbal = file["noise_estimated"]["estimate"]["groups"]["gimbal"];
+  ASSERT_TRUE(gimbal) << ReadFile(dir / "e.yaml");
+  EXPECT_TRUE(gimbal["determined"].as<bool>());
+  const double factor = gimbal["sigma_factor"].as<double>(), std = gimbal["sigma_factor_std"].as<double>();
+  EXPECT_GT(std, 0);
+  EXPECT_LT(std, 0.1);
+  EXPECT_NEAR(factor, 2.0, 4 * std);
+  // The noise solved with is the estimate; the file's own is kept beside it.
+  EXPECT_NEAR(file["noise"]["gimbal_azimuth_deg"].as<double>(), 0.003 * factor, 1e-9);
+  EXPECT_DOUBLE_EQ(file["noise_estimated"]["estimate"]["noise_given"]["gimbal_azimuth_deg"].as<double>(), 0.003);
+  EXPECT_NEAR(file["noise_estimated"]["noise"]["gimbal_azimuth_deg"].as<double>(), 0.003 * factor, 1e-9);
+  // The file serves as --noise: solved with it, the estimate holds (the
+  // next estimate's factors are all 1 within their std).
+  std::vector<std::string> again = inputs;
+  again[again.size() - 1] = dir / "e.yaml";
+  for (const std::string& a : {std::string("--estimate-noise"), std::string("-o"), dir / "e2.yaml"}) again.push_back(a);
+  ASSERT_THAT(RunEocal(again), testing::Succeeded());
+  const YAML::Node second = YAML::LoadFile(dir / "e2.yaml")["noise_estimated"]["estimate"]["groups"]["gimbal"];
+  EXPECT_NEAR(second["sigma_factor"].as<double>(), 1.0, 3 * second["sigma_factor_std"].as<double>());
+  const auto p = RunEocal(plain);
+  ASSERT_THAT(p, testing::Succeeded());
+  EXPECT_FALSE(YAML::LoadFile(dir / "p.yaml")["noise_estimated"]);
+  // Under the estimate the residuals are the size the noise says (the
+  // variance factor 1 within 5 of its std, sqrt(2 / ~6,000)); under the
+  // file's they are far larger.
+  EXPECT_NEAR(file["variance_factor"].as<double>(), 1.0, 0.1);
+  EXPECT_GT(YAML::LoadFile(dir / "p.yaml")["variance_factor"].as<double>(), 1.5);
+}
+
+}  // namespace
+}  // namespace eocal

@@ -1,4 +1,4 @@
-set(calib_tests bundle correlated_errors correlated_flight extended_terms model_check term_selection linear_estimator observation_cost observation_kinds sensor_config noise_model calibrate robust validation
+set(calib_tests bundle correlated_errors correlated_flight noise_components extended_terms model_check term_selection linear_estimator observation_cost observation_kinds sensor_config noise_model calibrate robust validation
   flight_simulation monte_carlo breakdown modern_flight survey_uncertainty term_prior tie_targets circular_error target_uncertainty compare
   flight_order track_residual)
 foreach(t ${calib_tests})

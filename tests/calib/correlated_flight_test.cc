@@ -26,23 +26,14 @@
 #include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/calib/simulate/simulation.h"
 #include "eocal/io/scenario_file.h"
+#include "calib/correlated_scenario.h"
 #include "testing/examples.h"
 
 namespace eocal::calib {
 namespace {
 
-const std::string kExamples = eocal::testing::ExamplePath("");
 
-geo::Scenario CorrelatedFlight(double every_s, double tau_s) {
-  geo::Scenario s = io::ReadScenarioFile(kExamples + "correlated_flight.yaml");
-  for (geo::Segment& segment : s.segments) segment.spacing.every_s = every_s;
-  for (const geo::QuantityInfo& q : geo::kQuantities) {
-    if (q.noisy && (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
-      s.noise.correlation_time_s[geo::IndexOf(q.quantity)] = tau_s;
-    }
-  }
-  return s;
-}
+using testing::CorrelatedFlight;
 
 MonteCarloSummary Study(const geo::Scenario& s, int trials) {
   MonteCarloOptions options;

@@ -79,5 +79,26 @@ TEST(NoiseFile, BadCorrelationTimesNameTheirLineColumnAndValue) {
   EXPECT_THAT(InputErrorOf([&] { ReadNoiseFile(v3); }), HasSubstr("a newer format than this eocal reads"));
 }
 
+// calibrate --estimate-noise writes its estimate as a noise file's keys
+// inside the calibration file, which then serves as --noise.
+TEST(NoiseFile, ACalibrationFilesEstimatedNoiseIsReadAsANoiseFile) {
+  TempDir dir;
+  const std::string estimated =
+      "format: eocal-calibration/2\nmethod: nonlinear\nnoise_estimated:\n  format: eocal-noise/2\n  " +
+      std::string("noise: { lat_deg: 2.7e-7, lon_deg: 3.8e-7, height_m: 0.05, roll_deg: 0.005, pitch_deg: 0.005,\n"
+                  "         yaw_deg: 0.008, gimbal_azimuth_deg: 0.006, gimbal_pitch_deg: 0.006, range_m: 0.5 }\n") +
+      "  correlation_time_s: { yaw_deg: 100 }\n  estimate: { rounds: 2 }\n";
+  const geo::SightingNoise n = ReadNoiseFile(dir.Write("c.yaml", estimated));
+  EXPECT_DOUBLE_EQ(n[geo::Quantity::kGimbalAzimuth], 0.006 * geo::kRadPerDeg);
+  EXPECT_EQ(n.correlation_time_s[geo::IndexOf(geo::Quantity::kYaw)], 100);
+  // Without the block a calibration file is no noise file: said with where.
+  const std::string plain = dir.Write("p.yaml", "format: eocal-calibration/2\nmethod: nonlinear\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadNoiseFile(plain); }),
+              HasSubstr(plain + ":1:1: a calibration file serves as --noise only with the 'noise_estimated'"));
+  const std::string wrong = dir.Write("w.yaml", "format: eocal-calibration/2\nnoise_estimated:\n  format: eocal-noise/7\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadNoiseFile(wrong); }),
+              HasSubstr(wrong + ":3:11: key 'noise_estimated.format': 'eocal-noise/7' is not"));
+}
+
 }  // namespace
 }  // namespace eocal::io

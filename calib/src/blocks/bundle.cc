@@ -335,6 +335,45 @@ void Bundle::Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::
   for (std::size_t i = 0; i < n; ++i) (*decorrelated)[i] = Eigen::Map<const Eigen::Vector3d>(residuals.data() + 3 * i);
 }
 
+std::vector<Bundle::Linearisation> Bundle::Linearise(const std::vector<bool>& use) const {
+  const int k = sensor_.layout.size();
+  std::vector<std::size_t> wanted;
+  for (std::size_t i = 0; i < use.size(); ++i) {
+    if (use[i]) wanted.push_back(i);
+  }
+  std::vector<Linearisation> out(wanted.size());
+  internal::ForEachChunk(wanted.size(), options_.num_threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+    std::vector<double> sensor(3 * k);
+    for (std::size_t w = begin; w < end; ++w) {
+      const std::size_t i = wanted[w];
+      const double* parameters[2];
+      ParametersOf(i, parameters);
+      const ObservationCost& cost = CostOf(i);
+      const int m = cost.rows();
+      double r[3] = {0, 0, 0}, target[9] = {0};
+      double* jacobians[] = {sensor.data(), parameters[1] != nullptr ? target : nullptr};
+      cost.EvaluateAlways(parameters, r, jacobians);
+      // r = W e and J_w = W J, W lower triangular (its rows x rows): e and J
+      // by one triangular solve each.
+      const Eigen::MatrixXd root = observations_->sqrt_information[i].topLeftCorner(m, m);
+      const auto lower = root.triangularView<Eigen::Lower>();
+      Linearisation& l = out[w];
+      l.rows = m;
+      l.error.head(m) = lower.solve(Eigen::Map<const Eigen::VectorXd>(r, m));
+      l.sensor_jacobian = Eigen::MatrixXd::Zero(3, k);
+      l.sensor_jacobian.topRows(m) =
+          lower.solve(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+              sensor.data(), m, k));
+      if (parameters[1] != nullptr) {
+        l.block = adjusted_index_[observations_->target[i]];
+        l.target_jacobian.topRows(m) =
+            lower.solve(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(target, m, 3));
+      }
+    }
+  });
+  return out;
+}
+
 void Bundle::NormalEquations(const std::vector<bool>& use, Eigen::MatrixXd& information,
                              Eigen::VectorXd& gradient) const {
   ReducedSystem reduced = std::move(Pass({{&use, false, true}}).front());

@@ -430,6 +430,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   if (options.check_model && result.nonlinear_failure.empty()) {
     CheckTheModel(solve.observations, solve.seed.values, options, result);
   }
+  result.solve_inputs = solve;
   return result;
 }
 

@@ -29,7 +29,9 @@ inline constexpr std::string_view kNoiseKind = "eocal-noise";
 inline constexpr std::string_view kNoiseFormat = "eocal-noise/1";
 inline constexpr std::string_view kCorrelatedNoiseFormat = "eocal-noise/2";
 
-/// Reads a noise file (format 1 or 2). Throws InputError naming the line
+/// Reads a noise file (format 1 or 2), or the `noise_estimated` block of a
+/// calibration file (calibrate --estimate-noise: a noise file's keys, with
+/// the estimate's account beside them). Throws InputError naming the line
 /// and column of a missing key, a bad value, an unknown key or a wrong
 /// format.
 geo::SightingNoise ReadNoiseFile(const std::string& path);

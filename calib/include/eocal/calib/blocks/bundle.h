@@ -169,6 +169,21 @@ class Bundle {
   void Evaluate(std::vector<double>& whitened_squared, std::vector<Eigen::Vector3d>& error_m,
                 std::vector<Eigen::Vector3d>* decorrelated = nullptr) const;
 
+  /// One observation's error and its derivatives at the current values in
+  /// its kind's units, not whitened (W^-1 of the whitened rows): what a
+  /// variance component estimate (estimators/noise_components.h) weighs
+  /// afresh under each trial noise.
+  struct Linearisation {
+    int rows = 3;
+    Eigen::Vector3d error = Eigen::Vector3d::Zero();  ///< rows past the kind's zero
+    Eigen::MatrixXd sensor_jacobian;                  ///< 3 x K (rows past the kind's zero)
+    Eigen::Matrix3d target_jacobian = Eigen::Matrix3d::Zero();  ///< zero when the target is fixed
+    int block = -1;  ///< the adjusted target's block (adjusted_targets() order), or -1
+  };
+  /// The linearisation of each observation marked in `use`, in observation
+  /// order.
+  std::vector<Linearisation> Linearise(const std::vector<bool>& use) const;
+
   /// The information over the free terms from the observations marked in
   /// `use`: sum_i w_i J_i^T J_i of the whitened Jacobians at the current
   /// values, with w_i = rho'(|r_i|^2) of the loss when `with_loss` (the

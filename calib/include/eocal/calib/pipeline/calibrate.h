@@ -103,6 +103,10 @@ struct CalibrationResult {
   /// when the nonlinear estimate was computed.
   std::optional<CorrelationInTime> correlation_in_time;
   std::vector<std::string> warnings;
+  /// What the bundle solved: the seed and the solve set's prepared
+  /// observations (its problem() may be the problem given to Calibrate,
+  /// which must then outlive the reading).
+  SolveInputs solve_inputs;
   /// Not empty when the nonlinear estimate was asked for and failed while the
   /// linear one is sound: the result then carries the linear estimate (a
   /// warning says why), and the program writes it but exits 1.
