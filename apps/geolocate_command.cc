@@ -63,8 +63,9 @@ int RunGeolocate(const GeolocateOptions& options) {
     const geo::SightingNoise noise =
         options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
     target_uncertainty.emplace(calibration.values, noise, estimated, covariance);
-    uncertainty = [&](const geo::Sighting& s) {
-      const calib::TargetUncertainty::Located located = target_uncertainty->LocateWithUncertainty(s, geolocator);
+    uncertainty = [&](const geo::Sighting& s, const geo::NoiseVector& row_sigma) {
+      const calib::TargetUncertainty::Located located =
+          target_uncertainty->LocateWithUncertainty(s, geolocator, row_sigma);
       const calib::TargetErrorFigures f = calib::ErrorFiguresOf(located.covariance.total());
       return io::LocatedWithUncertainty{
           located.target_in_ecef_m, located.target,
@@ -95,9 +96,8 @@ int RunGeolocate(const GeolocateOptions& options) {
     }
   }
   if (options.uncertainty && summary.has_row_sigma) {
-    std::cout << "warning: " << options.measurements_path
-              << " has per-row sigma columns (sigma_*), which --uncertainty does not use yet: each row's "
-                 "uncertainty takes the noise file's sigmas\n";
+    std::cout << "each row's own sigma columns (sigma_*) replace the noise file's in its uncertainty; the target's "
+                 "1-sigma columns are target_sigma_east_m, target_sigma_north_m, target_sigma_up_m beside them\n";
   }
   if (options.uncertainty) {
     std::cout << "each target's 1-sigma east, north, up, CE90 and LE90 (m): the input noise ("

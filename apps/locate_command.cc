@@ -69,6 +69,10 @@ int RunLocate(const LocateOptions& options) {
   }
   std::vector<geo::Sighting> sightings;
   std::vector<int> target_of;
+  // What the sightings share beyond the noise file's sigmas: each
+  // column's correlation time (with every row's time) and the rows' own sigmas.
+  calib::SightingCorrelation correlation;
+  correlation.correlation_time_s = noise.correlation_time_s;
   std::vector<std::string> ids;
   std::unordered_map<std::string, int> index_of;
   std::size_t without_id = 0;
@@ -80,8 +84,16 @@ int RunLocate(const LocateOptions& options) {
     }
     const auto [it, inserted] = index_of.emplace(m.target_id, static_cast<int>(ids.size()));
     if (inserted) ids.push_back(m.target_id);
+    if (noise.IsCorrelated() && !m.time_s) {
+      throw InputError(options.measurements_path + ":" + std::to_string(m.line) + ": " + options.noise_path +
+                       " gives errors a correlation time (correlation_time_s), which needs each sighting's time, "
+                       "but this row has no time_s" +
+                       (reader.has_time() ? "" : " (the file has no time_s column)"));
+    }
     sightings.push_back(m.sighting);
     target_of.push_back(it->second);
+    if (noise.IsCorrelated()) correlation.time_s.push_back(*m.time_s);
+    if (has_row_sigma) correlation.row_sigma.push_back(m.row_sigma);
   }
   reader.CheckAnglesLookLikeDegrees();
   if (ids.empty()) throw InputError(options.measurements_path + ": no sighting has a target_id: nothing to locate");
@@ -91,7 +103,8 @@ int RunLocate(const LocateOptions& options) {
                                              file_covariance.covariance);
   const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::vector<calib::LocatedTarget> located = calib::LocateTargets(
-      sightings, target_of, static_cast<int>(ids.size()), geo::Geolocator(calibration.values), uncertainty, threads);
+      sightings, target_of, static_cast<int>(ids.size()), geo::Geolocator(calibration.values), uncertainty, threads,
+      correlation);
 
   const bool with_errors = !control_frames.empty();
   std::vector<io::LocatedTargetRow> rows(ids.size());
@@ -141,19 +154,12 @@ int RunLocate(const LocateOptions& options) {
     std::cout << "the calibration has no covariance: each target's uncertainty is its sightings' noise alone\n";
   }
   if (with_errors) std::cout << with_control_point << " targets name a control point (error columns)\n";
-  if (has_row_sigma) {
-    std::cout << "warning: " << options.measurements_path
-              << " has per-row sigma columns (sigma_*), which locate does not use yet: each target's std takes "
-                 "the noise file's sigmas\n";
-  }
   if (noise.IsCorrelated()) {
-    // Not yet the chain of POS error states the calibration uses: say so
-    // rather than print a std that looks as good as an honest one.
-    std::cout << "warning: " << options.noise_path
-              << " gives correlation times, which locate does not use yet: each target's std takes its sightings "
-                 "as independent and is optimistic by up to the square root of the sightings per correlation "
-                 "time; treat CE90 and LE90 as lower bounds\n";
+    std::cout << "the errors " << options.noise_path
+              << " correlates in time are not averaged down as independent ones: each target's position and std "
+                 "are the generalised least-squares ones over its sightings in time\n";
   }
+  if (has_row_sigma) std::cout << "each row's own sigma columns (sigma_*) replace the noise file's for that row\n";
   for (std::size_t k = 0; k < inconsistent.size() && k < 20; ++k) {
     std::cout << "warning: target " << inconsistent[k]
               << ": its sightings do not agree with one point (a moving target, or one id given to two features?)\n";

@@ -252,7 +252,7 @@ class BatchWriter {
       const geo::Sighting& sighting = parser.measurement.sighting;
       LocatedWithUncertainty located;
       if (uncertainty_) {
-        located = uncertainty_(sighting);
+        located = uncertainty_(sighting, parser.measurement.row_sigma);
       } else {
         located.target_in_ecef_m = geolocator_.LocateInEcef(sighting);
         located.target = geo::GeodeticFromEcef(located.target_in_ecef_m);
@@ -335,7 +335,12 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
     RequireMotionColumns(reader, why);
   }
   std::vector<const char*> appended(std::begin(kTargetColumns), std::end(kTargetColumns));
-  if (uncertainty) appended.insert(appended.end(), std::begin(kUncertaintyColumns), std::end(kUncertaintyColumns));
+  if (uncertainty && reader.has_row_sigma()) {
+    appended.insert(appended.end(), std::begin(kUncertaintyColumnsBesideRowSigmas),
+                    std::end(kUncertaintyColumnsBesideRowSigmas));
+  } else if (uncertainty) {
+    appended.insert(appended.end(), std::begin(kUncertaintyColumns), std::end(kUncertaintyColumns));
+  }
   if (!control_points.empty()) {
     appended.insert(appended.end(), std::begin(kErrorColumns), std::end(kErrorColumns));
   }

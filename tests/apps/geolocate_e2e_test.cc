@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -192,6 +193,36 @@ TEST(GeolocateEndToEnd, UncertaintyColumnsFollowTheTargetAndNinetyPercentOfTarge
   ASSERT_EQ(rows, 160);
   EXPECT_NEAR(within_ce90 / 160.0, 0.90, 3.5 * std::sqrt(0.09 / 160));
   EXPECT_NEAR(within_le90 / 160.0, 0.90, 3.5 * std::sqrt(0.09 / 160));
+}
+
+TEST(GeolocateEndToEnd, EachRowsOwnSigmaColumnsReplaceTheNoisesInItsUncertainty) {
+  // The example rows with a POS position 20 m (1-sigma, each axis) in the
+  // sigma columns: every row's CE90 is at least the line's radius of it
+  // (1.6448 x 20 m) and its LE90 of the up sigma at least 1.6448 x 20 m;
+  // without the columns, the Table 1 noise's, far smaller.
+  TempDir dir;
+  io::CsvReader in(kMeasurements);
+  std::ofstream out(dir / "m.csv");
+  out << in.header_text() << ",sigma_north_m,sigma_east_m,sigma_down_m,sigma_roll_deg,sigma_pitch_deg,sigma_yaw_deg\n";
+  while (in.Next()) out << in.row_text() << ",20,20,20,0.02,0.02,0.05\n";
+  out.close();
+  for (const auto& [measurements, result] : {std::pair{dir / "m.csv", "with.csv"}, std::pair{kMeasurements, "plain.csv"}}) {
+    const auto r = RunEocal({"geolocate", "--measurements", measurements, "--calibration", kTruth, "--uncertainty",
+                             "-o", dir / result});
+    ASSERT_THAT(r, testing::Succeeded());
+    if (measurements != kMeasurements) EXPECT_THAT(r.out, HasSubstr("each row's own sigma columns (sigma_*) replace"));
+  }
+  io::CsvReader with(dir / "with.csv"), plain(dir / "plain.csv");
+  const int ce = with.RequireColumn("ce90_m"), le = with.RequireColumn("le90_m");
+  EXPECT_GE(with.RequireColumn("target_sigma_east_m"), 0);  // the input's sigma_east_m is the POS's
+  int rows = 0;
+  while (with.Next() && plain.Next()) {
+    ++rows;
+    EXPECT_GE(with.Number(ce), 1.6448 * 20);
+    EXPECT_GE(with.Number(le), 1.6448 * 20);
+    EXPECT_GT(with.Number(ce), 1.5 * plain.Number(plain.RequireColumn("ce90_m")));
+  }
+  EXPECT_EQ(rows, 160);
 }
 
 TEST(GeolocateEndToEnd, ACalibrationsCovarianceAddsToEveryTargetsUncertainty) {

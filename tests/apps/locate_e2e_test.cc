@@ -100,3 +100,60 @@ TEST(LocateEndToEnd, ATargetWhoseSightingsDriftApartIsNamedInAWarning) {
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// The example's 10 Hz flight with the POS correlated in time: located with
+// the noise file that says so, each control point's CE90 is the generalised
+// least-squares one, several times what a file calling the same errors
+// independent claims (its ~1,000 sightings share their POS error); the
+// Monte Carlo test (tests/calib/correlated_flight_test.cc) shows it holds
+// 90 % of the targets. Without time_s such a noise file is bad input.
+TEST(LocateEndToEnd, WithThePosCorrelatedInTimeTheCe90IsTheGeneralisedLeastSquaresOne) {
+  TempDir dir;
+  ASSERT_THAT(RunEocal({"simulate", eocal::testing::ExamplePath("correlated_flight.yaml"), "-o", dir / "f"}),
+              testing::Succeeded());
+  const std::string correlated = eocal::testing::ExamplePath("correlated_noise.yaml");
+  // Without a calibration the CE90 is the sightings' noise alone: what the
+  // correlation changes (a calibration's covariance, common to every
+  // sighting, is added the same either way).
+  auto locate = [&](const std::string& noise, const std::string& out) {
+    return RunEocal({"locate", "--measurements", dir / "f/measurements.csv", "--noise", noise, "-o", out});
+  };
+  const auto honest = locate(correlated, dir / "h.csv");
+  ASSERT_THAT(honest, testing::Succeeded());
+  EXPECT_THAT(honest.out, HasSubstr("generalised least-squares ones over its sightings in time"));
+  ASSERT_THAT(locate(eocal::testing::ExamplePath("noise_modern.yaml"), dir / "w.csv"), testing::Succeeded());
+  auto ce90 = [](const std::string& path) {
+    io::CsvReader csv(path);
+    const int column = csv.RequireColumn("ce90_m");
+    std::vector<double> values;
+    while (csv.Next()) values.push_back(std::stod(std::string(csv.field(column))));
+    return values;
+  };
+  const std::vector<double> h = ce90(dir / "h.csv"), w = ce90(dir / "w.csv");
+  ASSERT_EQ(h.size(), 2u);
+  ASSERT_EQ(w.size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) EXPECT_GT(h[t], 3 * w[t]) << t;
+
+  // The same rows without their time_s column.
+  io::CsvReader csv(dir / "f/measurements.csv");
+  const int time = csv.RequireColumn("time_s");
+  std::ofstream untimed(dir / "untimed.csv");
+  std::string header = csv.header_text();
+  untimed << header.replace(header.find("time_s,"), 7, "") << "\n";
+  while (csv.Next()) {
+    std::string row(csv.row_text());
+    const std::size_t start = row.find(std::string(csv.field(time)));
+    untimed << row.erase(start, csv.field(time).size() + 1) << "\n";
+  }
+  untimed.close();
+  const auto bad = RunEocal({"locate", "--measurements", dir / "untimed.csv", "--noise", correlated, "-o", dir / "u.csv"});
+  EXPECT_THAT(bad, testing::ExitedWith(2));
+  EXPECT_THAT(bad.err, HasSubstr(dir / "untimed.csv:2: " + correlated + " gives errors a correlation time"));
+  EXPECT_THAT(bad.err, HasSubstr("(the file has no time_s column)"));
+}
+
+}  // namespace
+}  // namespace eocal

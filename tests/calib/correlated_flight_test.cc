@@ -25,6 +25,8 @@
 #include "eocal/calib/simulate/flight_simulation.h"
 #include "eocal/calib/simulate/monte_carlo.h"
 #include "eocal/calib/simulate/simulation.h"
+#include "eocal/calib/targets/locate.h"
+#include "eocal/geo/geolocator.h"
 #include "eocal/io/scenario_file.h"
 #include "calib/correlated_scenario.h"
 #include "testing/examples.h"
@@ -254,6 +256,74 @@ TEST(EstimateAuto, WithTheRightCorrelatedFileAddsNoTermThatIsNotInTheFlight) {
   geo::SightingNoise white = truth.noise;
   white.correlation_time_s.setZero();
   EXPECT_GE(AutoAddsATerm(truth, white, 10), 8);
+}
+
+}  // namespace
+}  // namespace eocal::calib
+
+namespace eocal::calib {
+namespace {
+
+// locate with the POS correlated in time: each control point of the example
+// flight located from all its sightings (the calibration exact, so that the
+// error is the sightings' alone), over fresh flights. With the correlation
+// times the generalised least-squares CE90 and LE90 hold 90 % of the
+// targets; taking the sightings as independent, far fewer.
+struct LocateCoverage {
+  double ce90 = 0, le90 = 0;
+};
+
+LocateCoverage LocateCoverageOver(const geo::Scenario& truth, bool with_correlation, int flights) {
+  const SimulatedFlight flight = FlyScenario(truth, truth.seed);
+  const geo::Geolocator geolocator(truth.truth);
+  const TargetUncertainty uncertainty(truth.truth, truth.noise);
+  int inside_ce = 0, inside_le = 0, located_targets = 0;
+  for (int f = 0; f < flights; ++f) {
+    std::mt19937_64 rng(3000 + f);
+    const CalibrationProblem p = AddMeasurementNoise(flight, truth, rng).problem;
+    std::vector<geo::Sighting> sightings;
+    std::vector<int> target_of;
+    SightingCorrelation correlation;
+    if (with_correlation) correlation.correlation_time_s = truth.noise.correlation_time_s;
+    for (const Observation& o : p.observations) {
+      sightings.push_back(o.sighting);
+      target_of.push_back(o.target);
+      correlation.time_s.push_back(o.time_s);
+    }
+    const std::vector<LocatedTarget> located = LocateTargets(sightings, target_of, static_cast<int>(p.targets.size()),
+                                                             geolocator, uncertainty, 1, correlation);
+    for (std::size_t t = 0; t < p.targets.size(); ++t) {
+      if (located[t].sightings == 0) continue;
+      const Eigen::Vector3d error =
+          geo::EnuFrame(p.targets[t].position).EnuFromEcef(geo::EcefFromGeodetic(located[t].position));
+      const TargetErrorFigures figures = ErrorFiguresOf(located[t].covariance());
+      inside_ce += error.head<2>().norm() <= figures.ce90_m;
+      inside_le += std::abs(error.z()) <= figures.le90_m;
+      ++located_targets;
+    }
+  }
+  std::printf("%d targets located (%s): within CE90 %.3f, LE90 %.3f\n", located_targets,
+              with_correlation ? "with the correlation times" : "as if independent",
+              static_cast<double>(inside_ce) / located_targets, static_cast<double>(inside_le) / located_targets);
+  return {static_cast<double>(inside_ce) / located_targets, static_cast<double>(inside_le) / located_targets};
+}
+
+// At 10 Hz and at 0.1 Hz, 300 flights each, two targets a flight: the fraction's standard error is
+// sqrt(0.09 / 600) = 0.012, so the 0.87-0.93 is +/- 2.5 of it.
+TEST(Locate, WithThePosCorrelatedInTimeCe90AndLe90HoldNinetyPercentOfTheTargets) {
+  for (const double every_s : {0.1, 10.0}) {
+    for (const double tau_s : {300.0, 30.0}) {
+      const LocateCoverage honest = LocateCoverageOver(CorrelatedFlight(every_s, tau_s), true, 300);
+      EXPECT_GE(honest.ce90, 0.87) << "every " << every_s << " s, tau " << tau_s;
+      EXPECT_LE(honest.ce90, 0.93) << "every " << every_s << " s, tau " << tau_s;
+      EXPECT_GE(honest.le90, 0.87) << "every " << every_s << " s, tau " << tau_s;
+      EXPECT_LE(honest.le90, 0.93) << "every " << every_s << " s, tau " << tau_s;
+    }
+  }
+  // As if independent, the std averages the POS's error down over ~1000
+  // sightings that share it.
+  const LocateCoverage white = LocateCoverageOver(CorrelatedFlight(0.1, 300), false, 50);
+  EXPECT_LT(white.ce90, 0.6);
 }
 
 }  // namespace

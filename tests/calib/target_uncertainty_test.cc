@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -283,6 +284,38 @@ TEST(LocateTargets, TheCalibrationsShareDoesNotShrinkWithTheNumberOfSightings) {
   EXPECT_NEAR(b.noise_covariance.trace() / a.noise_covariance.trace(), 10.0 / 200, 0.5 * 10.0 / 200);
   EXPECT_GT(b.calibration_covariance.trace(), 0.5 * a.calibration_covariance.trace());
   EXPECT_GT(b.calibration_covariance.trace(), 10 * b.noise_covariance.trace());  // 200 sightings: the calibration sets it
+}
+
+// The generalised least-squares path (the filter over the sightings in
+// time) with nothing correlated is the weighted mean: the same position,
+// covariances, calibration part and chi-square to rounding; each row's own
+// sigmas, all twice the noise's, give four times the noise covariance and a
+// quarter of the chi-square.
+TEST(LocateTargets, TheFilterWithNothingCorrelatedIsTheWeightedMeanAndRowSigmasReplaceTheNoises) {
+  const Calibration& c = ShortFlightCalibration();
+  const geo::SightingNoise noise = testing::ModernNoise();
+  const TargetUncertainty uncertainty(c.truth, noise, c.layout, c.covariance);
+  std::mt19937_64 rng(31);
+  std::vector<geo::Sighting> sightings = SightingsOf(testing::PaperSimulationPoint().position, c.truth, 40, rng);
+  for (geo::Sighting& s : sightings) AddNoise(noise, rng, s);
+  const geo::Geolocator geolocator(c.truth);
+  const std::vector<int> one(40, 0);
+  const LocatedTarget mean = LocateTargets(sightings, one, 1, geolocator, uncertainty)[0];
+  SightingCorrelation same;
+  same.row_sigma.assign(40, geo::NoiseVector::Constant(std::numeric_limits<double>::quiet_NaN()));
+  const LocatedTarget filtered = LocateTargets(sightings, one, 1, geolocator, uncertainty, 1, same)[0];
+  const geo::EnuFrame frame(mean.position);
+  EXPECT_LT(frame.EnuFromEcef(geo::EcefFromGeodetic(filtered.position)).norm(), 1e-6);
+  EXPECT_LT((filtered.noise_covariance - mean.noise_covariance).norm(), 1e-9 * mean.noise_covariance.norm());
+  EXPECT_LT((filtered.calibration_covariance - mean.calibration_covariance).norm(),
+            1e-9 * mean.calibration_covariance.norm());
+  EXPECT_NEAR(filtered.chi2, mean.chi2, 1e-7 * mean.chi2);
+  EXPECT_EQ(filtered.dof, mean.dof);
+  SightingCorrelation doubled;
+  doubled.row_sigma.assign(40, 2 * noise.sigma);
+  const LocatedTarget worse = LocateTargets(sightings, one, 1, geolocator, uncertainty, 1, doubled)[0];
+  EXPECT_NEAR(worse.noise_covariance.trace() / mean.noise_covariance.trace(), 4.0, 1e-6);
+  EXPECT_NEAR(worse.chi2 / mean.chi2, 0.25, 1e-6);
 }
 
 TEST(LocateTargets, AMovingTargetFailsTheConsistencyTestAndAStationaryOneRarelyDoes) {

@@ -107,7 +107,7 @@ TEST(GeolocateFile, ManyBatchesComeOutInInputOrderEachRowWithItsOwnColumnsAndCou
   const std::string in = dir.Write("m.csv", ManyRows(kRows));
   const std::vector<ControlPoint> points = {{"P", {44.95 * std::numbers::pi / 180, 124.58 * std::numbers::pi / 180, 0}, {}, 0}};
   const geo::Geolocator geolocator;
-  const RowUncertainty echo = [&](const geo::Sighting& s) {
+  const RowUncertainty echo = [&](const geo::Sighting& s, const geo::NoiseVector&) {
     const Eigen::Vector3d target = geolocator.LocateInEcef(s);
     return LocatedWithUncertainty{target, geo::GeodeticFromEcef(target), {s.range_m, 1, 2, 3, 4}};
   };
@@ -149,7 +149,7 @@ TEST(GeolocateFile, ABadRowInALaterBatchOrAFailingUncertaintyLeavesNoOutput) {
   EXPECT_EQ(ReadFile(out), "yesterday's targets\n");
   // An error inside the work of either thread comes out as itself.
   const std::string good = dir.Write("good.csv", ManyRows(20000));
-  const RowUncertainty failing = [](const geo::Sighting& s) -> LocatedWithUncertainty {
+  const RowUncertainty failing = [](const geo::Sighting& s, const geo::NoiseVector&) -> LocatedWithUncertainty {
     if (s.range_m == 3000 + 12345) throw std::runtime_error("no covariance for row 12345");
     return {};
   };

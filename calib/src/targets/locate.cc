@@ -2,11 +2,13 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <thread>
 
 #include "eocal/calib/checks/chi_square.h"
 #include "eocal/geo/geolocator.h"
+#include "residuals/innovation_filter.h"
 
 namespace eocal::calib {
 namespace {
@@ -67,19 +69,95 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   return t;
 }
 
+// The same by generalised least squares over the target's sightings in
+// time order (SightingCorrelation): each sighting's point p_i = x + H_i u(t_i)
+// + n_i, H_i the columns of its noise Jacobian of the correlated quantities
+// (their states unit Gauss-Markov), n_i the rest. The filter's sums over the
+// columns [p | I | J] give x = (I^T V^-1 I)^-1 I^T V^-1 p, its covariance
+// (I^T V^-1 I)^-1, chi2 = p^T V^-1 p - x^T (I^T V^-1 I) x and the weights
+// A = (I^T V^-1 I)^-1 I^T V^-1 J of the calibration's terms.
+LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std::vector<std::size_t> indices,
+                               const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
+                               const SightingCorrelation& correlation) {
+  LocatedTarget t;
+  t.sightings = indices.size();
+  const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(sightings[indices.front()])));
+  const bool with_calibration = uncertainty.has_calibration_covariance();
+  const bool timed = (correlation.correlation_time_s.array() > 0).any();
+  if (timed) {
+    std::stable_sort(indices.begin(), indices.end(),
+                     [&](std::size_t a, std::size_t b) { return correlation.time_s[a] < correlation.time_s[b]; });
+  }
+  std::vector<int> correlated;
+  for (int q = 0; q < geo::kNumNoisy; ++q) {
+    if (correlation.correlation_time_s[q] > 0) correlated.push_back(q);
+  }
+  const int c = static_cast<int>(correlated.size());
+  Eigen::VectorXd tau_s(c);
+  for (int k = 0; k < c; ++k) tau_s[k] = correlation.correlation_time_s[correlated[k]];
+  int terms = 0;
+  const internal::InnovationSums filtered = internal::FilterInnovations(
+      indices.size(), c, 4 + static_cast<int>(uncertainty.covariance().rows()),
+      tau_s, [&](std::size_t r, internal::FilterRowView& view) {
+        const std::size_t i = indices[r];
+        const geo::Sighting& s = sightings[i];
+        geo::NoiseVector sigma = uncertainty.noise_sigma();
+        if (!correlation.row_sigma.empty()) {
+          for (int q = 0; q < geo::kNumNoisy; ++q) {
+            if (std::isfinite(correlation.row_sigma[i][q])) sigma[q] = correlation.row_sigma[i][q];
+          }
+        }
+        const TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s, frame, sigma);
+        terms = static_cast<int>(j.terms.cols());
+        view.m = 3;
+        view.time_s = timed ? correlation.time_s[i] : 0.0;
+        view.new_knot = r == 0 || view.time_s != (timed ? correlation.time_s[indices[r - 1]] : 0.0);
+        view.covariance = internal::SmallMatrix::Zero(3, 3);
+        view.effect.resize(3, c);
+        for (int q = 0, k = 0; q < geo::kNumNoisy; ++q) {
+          if (k < c && correlated[k] == q) {
+            view.effect.col(k++) = j.noise_scaled.col(q);
+          } else {
+            view.covariance.noalias() += j.noise_scaled.col(q) * j.noise_scaled.col(q).transpose();
+          }
+        }
+        view.data.resize(3, 4 + j.terms.cols());
+        view.data.col(0) = frame.EnuFromEcef(geolocator.LocateInEcef(s));
+        view.data.middleCols<3>(1).setIdentity();
+        view.data.rightCols(j.terms.cols()) = j.terms;
+      });
+  const Eigen::MatrixXd q = filtered.sums.selfadjointView<Eigen::Lower>();
+  const Eigen::LLT<Eigen::Matrix3d> llt(q.block<3, 3>(1, 1));
+  const Eigen::Vector3d x = llt.solve(q.block<3, 1>(1, 0));
+  t.chi2 = q(0, 0) - x.dot(q.block<3, 3>(1, 1) * x);
+  t.dof = 3 * (static_cast<int>(indices.size()) - 1);
+  t.p_value = t.dof > 0 ? ChiSquareSurvival(t.chi2, t.dof) : 1.0;
+  t.position = geo::GeodeticFromEcef(frame.EcefFromEnu(x));
+  const geo::EnuFrame at(t.position);
+  const Eigen::Matrix3d r = at.ecef_from_enu().transpose() * frame.ecef_from_enu();
+  t.noise_covariance = r * llt.solve(Eigen::Matrix3d::Identity()) * r.transpose();
+  if (with_calibration && terms > 0) {
+    const TargetUncertainty::TermsJacobian a = llt.solve(q.block(1, 4, 3, terms));
+    t.calibration_covariance = r * uncertainty.CalibrationCovarianceOf(a) * r.transpose();
+  }
+  return t;
+}
+
 }  // namespace
 
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
                                          const std::vector<int>& target_of, int targets,
                                          const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                                         int threads) {
+                                         int threads, const SightingCorrelation& correlation) {
   std::vector<std::vector<std::size_t>> of(targets);
   for (std::size_t i = 0; i < sightings.size(); ++i) of[target_of[i]].push_back(i);
   std::vector<LocatedTarget> located(targets);
   std::atomic<int> next{0};
   auto work = [&] {
     for (int t; (t = next++) < targets;) {
-      if (!of[t].empty()) located[t] = Locate(sightings, of[t], geolocator, uncertainty);
+      if (of[t].empty()) continue;
+      located[t] = correlation.empty() ? Locate(sightings, of[t], geolocator, uncertainty)
+                                       : LocateCorrelated(sightings, of[t], geolocator, uncertainty, correlation);
     }
   };
   std::vector<std::thread> pool;

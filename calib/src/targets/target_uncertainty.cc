@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <memory>
 #include <cmath>
+#include <limits>
 
 namespace eocal::calib {
 
@@ -119,8 +120,26 @@ TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighti
   return InEnu(measurements, terms, noise_sigma_, frame);
 }
 
+TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
+                                                               const geo::NoiseVector& sigma) const {
+  geo::MeasurementsJacobian measurements;
+  TermsJacobian terms;
+  chain_->JacobiansInEcef(s, internal::GeometryPieces(s), measurements, terms);
+  return InEnu(measurements, terms, sigma, frame);
+}
+
 TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::Sighting& s,
                                                                     const geo::Geolocator& geolocator) const {
+  return LocateWithUncertainty(s, geolocator, geo::NoiseVector::Constant(std::numeric_limits<double>::quiet_NaN()));
+}
+
+TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::Sighting& s,
+                                                                    const geo::Geolocator& geolocator,
+                                                                    const geo::NoiseVector& row_sigma) const {
+  geo::NoiseVector sigma = noise_sigma_;
+  for (int q = 0; q < geo::kNumNoisy; ++q) {
+    if (std::isfinite(row_sigma[q])) sigma[q] = row_sigma[q];
+  }
   const internal::GeometryPieces pieces(s);
   Located located;
   located.target_in_ecef_m = geolocator.LocateInEcef(pieces.Values(s));
@@ -128,7 +147,7 @@ TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::S
   geo::MeasurementsJacobian measurements;
   TermsJacobian terms;
   chain_->JacobiansInEcef(s, pieces, measurements, terms);
-  located.covariance = PartsOf(InEnu(measurements, terms, noise_sigma_, frame));
+  located.covariance = PartsOf(InEnu(measurements, terms, sigma, frame));
   return located;
 }
 

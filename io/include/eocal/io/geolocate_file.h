@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "eocal/geo/geolocator.h"
+#include "eocal/geo/sighting_noise.h"
 #include "eocal/io/control_points.h"
 
 namespace eocal::io {
@@ -34,6 +35,11 @@ inline constexpr const char* kErrorColumns[] = {"error_east_m", "error_north_m",
 /// east-north-up frame), CE90 and LE90 (m).
 inline constexpr const char* kUncertaintyColumns[] = {"sigma_east_m", "sigma_north_m", "sigma_up_m", "ce90_m",
                                                       "le90_m"};
+/// The same names when the input has per-row sigma columns (sigma_north_m,
+/// sigma_east_m, ...: the POS's own sigmas, in), which the target's
+/// sigma_east_m and sigma_north_m would collide with.
+inline constexpr const char* kUncertaintyColumnsBesideRowSigmas[] = {"target_sigma_east_m", "target_sigma_north_m",
+                                                                     "target_sigma_up_m", "ce90_m", "le90_m"};
 
 /// A row geo-located with its uncertainty: the target (ECEF and geodetic)
 /// and its kUncertaintyColumns.
@@ -47,7 +53,9 @@ struct LocatedWithUncertainty {
 /// the GeolocateFile's geolocator gives: the target columns do not depend
 /// on --uncertainty. Called from two threads at once: it must be
 /// thread-safe.
-using RowUncertainty = std::function<LocatedWithUncertainty(const geo::Sighting& s)>;
+/// Its second argument is the row's own sigmas (Measurement::row_sigma:
+/// internal units, NaN where the row gives none).
+using RowUncertainty = std::function<LocatedWithUncertainty(const geo::Sighting& s, const geo::NoiseVector& row_sigma)>;
 
 /// Told, now and then, how far a file has been read: bytes done of the
 /// file's size (for a progress line; never on an error path).

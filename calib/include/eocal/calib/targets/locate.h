@@ -35,12 +35,36 @@ struct LocatedTarget {
   double p_value = 1;
 };
 
+/// What a target's sightings share beyond the noise file's sigmas: the
+/// correlation times of its columns (SightingNoise::correlation_time_s,
+/// with each sighting's time) and each row's own sigmas.
+struct SightingCorrelation {
+  /// Each column's correlation time (s); all zero: independent sightings.
+  geo::NoiseVector correlation_time_s = geo::NoiseVector::Zero();
+  /// Per sighting, its time (s): needed when a correlation time is given.
+  std::vector<double> time_s;
+  /// Per sighting, its own sigmas (internal units, NaN where the noise
+  /// file's apply), or empty.
+  std::vector<geo::NoiseVector> row_sigma;
+  bool empty() const { return !(correlation_time_s.array() > 0).any() && row_sigma.empty(); }
+};
+
 /// Locates each target: `target_of[i]` (0 .. targets - 1) is sighting i's.
 /// The sightings of a target are summed in their order, over `threads`
 /// threads by target (the result does not depend on the count).
+///
+/// With `correlation` not empty, each target's position is the generalised
+/// least-squares one over its sightings in time order: the parts of their
+/// errors correlated in time (unit Gauss-Markov states, a Kalman filter
+/// over the sightings: residuals/innovation_filter.h) are not averaged down
+/// as independent ones are, its noise covariance is (A^T V^-1 A)^-1 with V
+/// every sighting's error covariance and the cross ones, chi2 the
+/// decorrelated residuals', and the calibration's part A C A^T with A the
+/// generalised least-squares weights; each row's own sigmas replace the
+/// noise's. Without it, today's weighted mean, bit for bit.
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
                                          const std::vector<int>& target_of, int targets,
                                          const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                                         int threads = 1);
+                                         int threads = 1, const SightingCorrelation& correlation = {});
 
 }  // namespace eocal::calib

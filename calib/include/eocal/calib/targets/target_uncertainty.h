@@ -58,6 +58,10 @@ class TargetUncertainty {
     Parts covariance;
   };
   Located LocateWithUncertainty(const geo::Sighting& s, const geo::Geolocator& geolocator) const;
+  /// The same with the row's own sigmas `row_sigma` (internal units, NaN
+  /// where the noise's apply) in place of the noise's.
+  Located LocateWithUncertainty(const geo::Sighting& s, const geo::Geolocator& geolocator,
+                                const geo::NoiseVector& row_sigma) const;
 
   /// A 3 x K matrix of at most kNumTerms columns (no heap allocation).
   using TermsJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, geo::kNumTerms>;
@@ -73,6 +77,11 @@ class TargetUncertainty {
     TermsJacobian terms;
   };
   Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
+  /// The same with the sigmas `sigma` (internal units, kQuantities order)
+  /// scaling noise_scaled in place of the noise's: a row's own sigmas.
+  Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::NoiseVector& sigma) const;
+  /// The noise's sigmas (internal units, kQuantities order).
+  const geo::NoiseVector& noise_sigma() const { return noise_sigma_; }
 
   /// The 3 x K Jacobian (m per internal unit) of the target's east-north-up
   /// position in `frame` with respect to the estimated terms (JacobiansInEnu's
