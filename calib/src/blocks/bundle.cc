@@ -70,7 +70,6 @@ Bundle::Bundle(std::shared_ptr<const PreparedObservations> observations, const S
   excluded_.assign(failure_.empty() ? observations_->size() : 0, 0);
   MakeTargetBlocks();
   MakeCosts();
-  if (failure_.empty() && has_chain()) MakeChainCosts();
   if (!prior_.empty()) prior_cost_ = std::make_unique<ceres::NormalPrior>(prior_.sqrt_information, prior_.mean);
 }
 
@@ -205,6 +204,9 @@ void Bundle::BuildCeresProblem() {
 
 // The observations with their knots' states, and the chain's priors.
 void Bundle::AddChainToCeresProblem() {
+  // Made here, not with the bundle: only a Ceres solve of the chain needs
+  // them (the bundle's own, in time order, and every pass do without).
+  MakeChainCosts();
   const CorrelatedErrors& chain = observations_->correlated;
   const int c = chain.size();
   for (std::size_t k = 0; k < chain.num_knots(); ++k) ceres_problem_->AddParameterBlock(states_.data() + c * k, c);
@@ -419,7 +421,7 @@ std::vector<ReducedSystem> Bundle::ChainPass(const std::vector<PassRequest>& req
     for (std::size_t i = 0; i < n; ++i) use[i] = (*q.use)[i] ? 1 : 0;
     reduced.push_back(ReduceWithChain(k, ChainRowsOf(buffer, use, q.with_loss ? weights : unit),
                                       observations_->correlated, block_priors_, offsets_, q.want_gradient,
-                                      q.want_targets));
+                                      q.want_targets, ChainElimination::kAutomatic, options_.num_threads));
   }
   return reduced;
 }

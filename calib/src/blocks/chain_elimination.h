@@ -18,12 +18,15 @@ struct ChainBorder {
   std::vector<char> used;
 };
 
+/// With `threads` > 1 the observations of the next knots are gathered
+/// while these are eliminated; the result is the same on any count.
 ChainBorder EliminateChainToBorder(int free_terms, const std::vector<ChainedRows>& observations,
                                    const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
-                                   const std::vector<double>& offsets, bool with_gradient);
+                                   const std::vector<double>& offsets, bool with_gradient, int threads = 1);
 
 ReducedSystem ReduceWithChainBanded(int free_terms, const std::vector<ChainedRows>& observations,
                                     const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
-                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets);
+                                    const std::vector<double>& offsets, bool with_gradient, bool want_targets,
+                                    int threads = 1);
 
 }  // namespace eocal::calib::internal

@@ -125,7 +125,7 @@ BundleSolveReport Bundle::SolveWithChain() {
   for (; iteration < options_.max_iterations && std::isfinite(cost) && !converged; ++iteration) {
     internal::ChainBorder border = internal::EliminateChainToBorder(
         k, ChainRowsOf(buffer, use, LossWeights(chi_square)), observations_->correlated, block_priors_, offsets_,
-        true);
+        true, options_.num_threads);
     if (prior_cost_) {
       border.h.topLeftCorner(k, k) += prior_.information;
       border.g.head(k) += prior_.information * (free_ - prior_.mean);

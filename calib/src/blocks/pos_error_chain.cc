@@ -99,8 +99,9 @@ std::vector<double> Innovations(const CorrelatedErrors& chain, const std::vector
       const int m = rows[i];
       const Effect effect = Eigen::Map<const RowMajor>(chain.EffectOf(i), 3, c).topRows(m);
       const RowVector y = Eigen::Map<const Eigen::VectorXd>(residuals.data() + 3 * i, m) - effect * x;
-      const Gain pe = p * effect.transpose();  // c x m
-      Rows s_cov = effect * pe;
+      // Products of a few rows and columns: coefficient-wise (lazyProduct).
+      const Gain pe = p.lazyProduct(effect.transpose());  // c x m
+      Rows s_cov = effect.lazyProduct(pe);
       s_cov.diagonal().array() += 1.0;
       const Eigen::LLT<Rows> llt(s_cov);
       chi_square[i] = y.dot(llt.solve(y));
@@ -110,8 +111,10 @@ std::vector<double> Innovations(const CorrelatedErrors& chain, const std::vector
       if (excluded[i]) continue;
       const Gain gain = llt.solve(pe.transpose()).transpose();  // c x m
       x += gain * y;
-      p -= gain * pe.transpose();
-      p = (0.5 * (p + p.transpose())).eval();
+      p.noalias() -= gain.lazyProduct(pe.transpose());
+      for (int a = 0; a < c; ++a) {  // kept symmetric: both halves rounded alike
+        for (int b = 0; b < a; ++b) p(a, b) = p(b, a) = 0.5 * (p(a, b) + p(b, a));
+      }
     }
   }
   return chi_square;
@@ -226,11 +229,12 @@ ReducedSystem ReduceWithChainSparse(int k, const std::vector<ChainedRows>& obser
 
 ReducedSystem ReduceWithChain(int k, const std::vector<ChainedRows>& observations, const CorrelatedErrors& chain,
                               const std::vector<BlockPrior>& priors, const std::vector<double>& offsets,
-                              bool with_gradient, bool want_targets, ChainElimination how) {
+                              bool with_gradient, bool want_targets, ChainElimination how, int threads) {
   const bool banded = how == ChainElimination::kBanded ||
                       (how == ChainElimination::kAutomatic &&
                        k + 3 * static_cast<int>(priors.size()) <= kLargestBorderForBandedChain);
-  return banded ? internal::ReduceWithChainBanded(k, observations, chain, priors, offsets, with_gradient, want_targets)
+  return banded ? internal::ReduceWithChainBanded(k, observations, chain, priors, offsets, with_gradient, want_targets,
+                                                  threads)
                 : ReduceWithChainSparse(k, observations, chain, priors, offsets, with_gradient, want_targets);
 }
 

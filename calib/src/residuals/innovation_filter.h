@@ -87,9 +87,11 @@ InnovationSums FilterInnovations(std::size_t rows, int states, int columns, cons
     if (c > 0) {
       const auto hm = row.effect.topRows(m);
       auto phm = ph.leftCols(m);
-      innovation.noalias() -= hm * state_mean;
-      phm.noalias() = state_covariance * hm.transpose();
-      covariance.noalias() += hm * phm;
+      // Products of a few rows and columns: coefficient-wise (lazyProduct),
+      // where Eigen's blocked product would spend its time in set-up.
+      innovation.noalias() -= hm.lazyProduct(state_mean);
+      phm.noalias() = state_covariance.lazyProduct(hm.transpose());
+      covariance.noalias() += hm.lazyProduct(phm);
     }
     const Eigen::LLT<SmallMatrix> llt(covariance);
     if (llt.info() != Eigen::Success) {
@@ -100,8 +102,8 @@ InnovationSums FilterInnovations(std::size_t rows, int states, int columns, cons
       const SmallMatrix inverse = llt.solve(SmallMatrix::Identity(m, m));
       auto gm = gain.leftCols(m);
       gm.noalias() = ph.leftCols(m) * inverse;  // P H^T S^-1
-      state_mean.noalias() += gm * innovation;
-      state_covariance.noalias() -= gm * ph.leftCols(m).transpose();
+      state_mean.noalias() += gm.lazyProduct(innovation);
+      state_covariance.noalias() -= gm.lazyProduct(ph.leftCols(m).transpose());
     }
     llt.matrixL().solveInPlace(innovation);
     out.sums.selfadjointView<Eigen::Lower>().rankUpdate(innovation.transpose());

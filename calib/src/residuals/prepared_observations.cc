@@ -118,6 +118,7 @@ void MakeKnots(const CalibrationProblem& problem, CorrelatedErrors& c) {
     c.knot_of[i] = static_cast<int>(c.knot_time_s.size()) - 1;
   }
   c.knot_start.push_back(n);
+  c.TabulateDecays();
 }
 
 // M_i = W_i E_i,c diag(sigma_c) for every observation.
@@ -148,8 +149,16 @@ void MakeEffects(const CalibrationProblem& problem, const SightingNoise& noise, 
 
 }  // namespace
 
-double CorrelatedErrors::Decay(std::size_t k, int q) const {
+double CorrelatedErrors::ComputeDecay(std::size_t k, int q) const {
   return std::exp(-(knot_time_s[k] - knot_time_s[k - 1]) / tau_s[q]);
+}
+
+void CorrelatedErrors::TabulateDecays() {
+  const int c = size();
+  decay.assign(num_knots() * static_cast<std::size_t>(c), 0.0);
+  for (std::size_t k = 1; k < num_knots(); ++k) {
+    for (int q = 0; q < c; ++q) decay[k * c + q] = ComputeDecay(k, q);
+  }
 }
 
 double CorrelatedErrors::StepInformation(std::size_t k, int q) const {

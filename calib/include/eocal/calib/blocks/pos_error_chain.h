@@ -94,7 +94,9 @@ struct ChainedRows {
 /// How: with few target blocks (at most kLargestBorderForBandedChain
 /// terms and target coordinates together) the states are eliminated by a
 /// block-tridiagonal Cholesky factorisation in time order, the terms and
-/// the targets a dense border (time and memory linear in the knots); with
+/// the targets a dense border (time and memory linear in the knots; with
+/// `threads` > 1 the next knots' observations are gathered while these are
+/// eliminated, the result the same on any count); with
 /// more (a flight of many tie targets) by a sparse LDLT of the states and
 /// the targets together (Eigen's, with a fill-reducing ordering).
 enum class ChainElimination { kAutomatic, kBanded, kSparse };
@@ -103,6 +105,6 @@ inline constexpr int kLargestBorderForBandedChain = 64;
 ReducedSystem ReduceWithChain(int free_terms, const std::vector<ChainedRows>& observations,
                               const CorrelatedErrors& chain, const std::vector<BlockPrior>& priors,
                               const std::vector<double>& offsets, bool with_gradient, bool want_targets,
-                              ChainElimination how = ChainElimination::kAutomatic);
+                              ChainElimination how = ChainElimination::kAutomatic, int threads = 1);
 
 }  // namespace eocal::calib

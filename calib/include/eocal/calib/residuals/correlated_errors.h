@@ -42,8 +42,16 @@ struct CorrelatedErrors {
   bool empty() const { return quantities.empty(); }
   std::size_t num_knots() const { return knot_time_s.size(); }
   const double* EffectOf(std::size_t i) const { return effect.data() + 3 * quantities.size() * i; }
-  /// a_q = exp(-(t_k - t_{k-1}) / tau_q) between knot k-1 and k (k >= 1).
-  double Decay(std::size_t k, int q) const;
+  /// a_q = exp(-(t_k - t_{k-1}) / tau_q) between knot k-1 and k (k >= 1):
+  /// from `decay` when tabulated (every pass over the chain reads each one
+  /// several times), computed otherwise.
+  double Decay(std::size_t k, int q) const {
+    return decay.empty() ? ComputeDecay(k, q) : decay[k * quantities.size() + static_cast<std::size_t>(q)];
+  }
+  double ComputeDecay(std::size_t k, int q) const;
+  /// Each knot's decays, c per knot (knot 0's 0), once the knots are made.
+  std::vector<double> decay;
+  void TabulateDecays();
   /// 1 / (1 - a_q^2): the information of the step's prior, (u_k - a u_{k-1})
   /// over its standard deviation sqrt(1 - a^2), squared (k >= 1).
   double StepInformation(std::size_t k, int q) const;
