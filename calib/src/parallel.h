@@ -38,6 +38,23 @@ void ForEachChunk(std::size_t n, int threads, const F& f) {
   for (std::thread& thread : pool) thread.join();
 }
 
+/// f(i) for every i of [0, n), each item on its own, on up to `threads`
+/// threads: for a few items each a pass over the whole flight (a
+/// likelihood at one point), where chunks of kChunkSize would be one. f
+/// writes item i's result alone and must not throw.
+template <typename F>
+void ForEachItem(std::size_t n, int threads, const F& f) {
+  const int workers = static_cast<int>(std::min<std::size_t>(std::max(threads, 1), n));
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+}
+
 /// For every chunk of [0, n) on up to `threads` threads: p = compute(begin,
 /// end, chunk), then merge(p) in chunk order, one at a time. A partial
 /// result lives only until it is merged, so memory holds about one per

@@ -304,9 +304,7 @@ LocalQuadratic Differentiate(const NoiseComponentModel& model, const NoiseCompon
     }
   }
   std::vector<double> f(points.size());
-  internal::ForEachChunk(points.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
-    for (std::size_t i = begin; i < end; ++i) f[i] = model.MinusTwoLogLikelihood(points[i]);
-  });
+  internal::ForEachItem(points.size(), threads, [&](std::size_t i) { f[i] = model.MinusTwoLogLikelihood(points[i]); });
   LocalQuadratic q;
   q.value = f[0];
   q.gradient.resize(n);
@@ -360,6 +358,9 @@ Maximum Maximise(const NoiseComponentModel& model, const std::array<bool, kP>& a
     for (int a = 0; a < n; ++a) inverse[a] = inverse[a] < flat ? 0.0 : 1 / inverse[a];
     Eigen::VectorXd step =
         -(eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose()) * q.gradient;
+    // What Newton's step would still gain, g^T H^-1 g / 2 in -2 log L:
+    // below 1e-3 the factors are within ~0.03 of their std of the maximum.
+    if (iteration > 0 && -0.5 * q.gradient.dot(step) < 1e-3) break;
     // At most a factor e in a variance per step: far from the minimum the
     // quadratic is only a direction.
     const double longest = step.cwiseAbs().maxCoeff();
