@@ -45,6 +45,20 @@ calib::CalibrationEstimate EstimateOf(const std::string& path) {
 
 double InUnit(geo::Term t, double internal) { return internal / geo::InfoOf(t).internal_per_file_unit; }
 
+// The terms `x` estimates that `y` does not, with x's values.
+std::string OnlyIn(const calib::CalibrationEstimate& x, const calib::CalibrationEstimate& y) {
+  std::string text;
+  for (const geo::Term t : x.layout.terms()) {
+    if (y.layout.Contains(t)) continue;
+    const geo::TermInfo& info = geo::InfoOf(t);
+    char value[64];
+    std::snprintf(value, sizeof value, " %.*f %s", info.decimals, InUnit(t, geo::At(x.values, t)),
+                  std::string(info.unit).c_str());
+    text += (text.empty() ? "" : ", ") + std::string(info.key) + value;
+  }
+  return text;
+}
+
 int RunCompare(const CompareOptions& options) {
   if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.a_path, options.b_path});
   if (!(options.at_range_m > 0)) throw InputError("--at-range-m must be > 0 metres");
@@ -85,6 +99,17 @@ int RunCompare(const CompareOptions& options) {
   std::printf("  target shift at %.0f m slant range, gimbal pitch %.0f deg, level: up to %.3f m (heading %.0f deg, "
               "gimbal azimuth %.0f deg)\n",
               compare.range_m, compare.gimbal_pitch_deg, c.target_shift_m, c.at_heading_deg, c.at_gimbal_azimuth_deg);
+  // What one estimates and the other holds: not in the chi-square (no
+  // covariance on one side), but in the target shift (every term applied).
+  const std::string only_a = OnlyIn(a, b), only_b = OnlyIn(b, a);
+  if (!only_a.empty() || !only_b.empty()) {
+    std::printf("  estimated in one only, so not in the chi-square (the target shift applies them, the other "
+                "calibration's held values beside them):%s%s%s%s\n",
+                only_a.empty() ? "" : " A: ", only_a.c_str(), only_b.empty() ? "" : (only_a.empty() ? " B: " : "; B: "),
+                only_b.c_str());
+    json["only_in_a"] = only_a;
+    json["only_in_b"] = only_b;
+  }
   if (!options.json_path.empty()) {
     json["chi2"] = c.chi2;
     json["dof"] = c.dof;

@@ -25,6 +25,7 @@ namespace {
 struct ReportOptions : SolveOptions {
   std::string measurements_path, control_points_path, calibration_path, output_path;
   bool tie_targets = false;
+  bool ignore_unknown_targets = false;
 };
 
 int RunReport(const ReportOptions& options) {
@@ -41,7 +42,8 @@ int RunReport(const ReportOptions& options) {
   std::string motion = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values);
   if (motion.empty()) motion = geo::WhyMotionIsNeeded({}, file.values);
   const CalibrationInputs inputs = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                                                         {.tie_targets = options.tie_targets,
+                                                         {.ignore_unknown_targets = options.ignore_unknown_targets,
+                                                          .tie_targets = options.tie_targets,
                                                           .motion_required_by = motion,
                                                           .time_required_by = calibrate.noise.IsCorrelated()
                                                                                   ? options.noise_path +
@@ -70,6 +72,11 @@ int RunReport(const ReportOptions& options) {
                     {"noise", options.noise_path.empty() ? "the paper's Table 1 (default)" : options.noise_path}};
   io::WriteFileAtomically(options.output_path, CalibrationReportHtml(report));
   std::cout << "report written to " << options.output_path << " (one HTML file; opens offline)\n";
+  if (inputs.rows_with_unknown_target > 0) {
+    std::cout << "note: " << inputs.rows_with_unknown_target << " sightings name a target with no control point in "
+              << options.control_points_path << " and are not used (--ignore-unknown-targets): "
+              << inputs.unknown_targets << "\n";
+  }
   return 0;
 }
 
@@ -84,8 +91,12 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--measurements", options->measurements_path, "measurements CSV (with target_id)")->required();
   sub->add_option("--control-points", options->control_points_path,
                   "control-points CSV (required unless --tie-targets)");
-  sub->add_flag("--tie-targets", options->tie_targets,
+  CLI::Option* ties = sub->add_flag("--tie-targets", options->tie_targets,
                 "a target_id that names no control point is a tie target, solved for (as calibrate --tie-targets)");
+  sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
+                "skip sightings whose target_id names no control point (counted in a note) instead of refusing "
+                "the file")
+      ->excludes(ties);
   sub->add_option("--calibration", options->calibration_path,
                   "show this calibration file's estimate (else the one solved from the data)");
   sub->add_option("-o,--output", options->output_path, "the HTML page to write")->required();

@@ -19,6 +19,7 @@ struct ValidateOptions {
   std::string control_points_path;
   std::string calibration_path;
   std::string json_path;  // empty: no JSON
+  bool ignore_unknown_targets = false;
 };
 
 int RunValidate(const ValidateOptions& options) {
@@ -30,7 +31,8 @@ int RunValidate(const ValidateOptions& options) {
   const io::CalibrationFile calibration = io::ReadCalibrationFile(options.calibration_path);
   const CalibrationInputs in =
       ReadCalibrationInputs(options.measurements_path, options.control_points_path,
-                            {.motion_required_by = geo::WhyMotionIsNeeded({}, calibration.values),
+                            {.ignore_unknown_targets = options.ignore_unknown_targets,
+                             .motion_required_by = geo::WhyMotionIsNeeded({}, calibration.values),
                              .time_required_by = {}});
   std::vector<std::size_t> all(in.problem.observations.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -45,6 +47,11 @@ int RunValidate(const ValidateOptions& options) {
   if (in.rows_without_target > 0) {
     std::cout << "note: " << in.rows_without_target
               << " sightings have no target_id and are not used\n";
+  }
+  if (in.rows_with_unknown_target > 0) {
+    std::cout << "note: " << in.rows_with_unknown_target << " sightings name a target with no control point in "
+              << options.control_points_path << " and are not used (--ignore-unknown-targets): "
+              << in.unknown_targets << "\n";
   }
   if (!options.json_path.empty()) {
     const nlohmann::json json = {{"before", StatisticsJson(before)}, {"after", StatisticsJson(after)}};
@@ -67,6 +74,9 @@ Command AddValidateCommand(CLI::App& app) {
   sub->add_option("--control-points", options->control_points_path, "control-points CSV")
       ->required();
   sub->add_option("--calibration", options->calibration_path, "calibration YAML")->required();
+  sub->add_flag("--ignore-unknown-targets", options->ignore_unknown_targets,
+                "skip sightings whose target_id names no control point (counted in a note) instead of "
+                "refusing the file");
   sub->add_option("--json", options->json_path,
                   "also write the figures as JSON: before and after, each with rms_m, mean_m, "
                   "sigma and mean {lon_deg, lat_deg, alt_m} and n");

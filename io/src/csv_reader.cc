@@ -1,6 +1,8 @@
 #include "eocal/io/csv_reader.h"
 
 #include <cerrno>
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 
@@ -74,6 +76,33 @@ int CsvReader::RequireColumn(std::string_view name) const {
   if (const auto i = FindColumn(name)) return *i;
   throw InputError(path_ + ":" + std::to_string(header_line_number_) + ":1: missing column '" +
                    std::string(name) + "' in the header row");
+}
+
+std::vector<int> CsvReader::RequireColumns(const std::vector<std::string_view>& names) const {
+  std::vector<int> index;
+  std::string missing, hint;
+  int absent = 0;
+  for (const std::string_view name : names) {
+    if (const auto i = FindColumn(name)) {
+      index.push_back(*i);
+      continue;
+    }
+    index.push_back(-1);
+    missing += (absent++ > 0 ? ", '" : "'") + std::string(name) + "'";
+    for (const std::string& column : columns_) {
+      const bool same = column.size() == name.size() &&
+                        std::equal(column.begin(), column.end(), name.begin(), [](char a, char b) {
+                          return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+                        });
+      if (same && hint.empty()) hint = " (column names are lower case: the header has '" + column + "')";
+    }
+  }
+  if (absent == 0) return index;
+  if (columns_.size() == 1 && columns_[0].find(';') != std::string::npos) {
+    hint = " (the header row is one column holding ';': eocal reads comma-separated columns)";
+  }
+  throw InputError(path_ + ":" + std::to_string(header_line_number_) + ":1: missing column" +
+                   (absent > 1 ? "s " : " ") + missing + " in the header row" + hint);
 }
 
 bool CsvReader::ReadLine() {

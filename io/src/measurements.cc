@@ -44,9 +44,15 @@ std::string MotionColumnList() {
 }
 
 MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options) : csv_(std::move(path)) {
-  for (int k = 0; k < geo::kFirstMotion; ++k) column_[k] = csv_.RequireColumn(kQuantities[k].column);
+  // Every missing column named at once (target_id first, as the file's).
+  std::vector<std::string_view> required;
+  if (options.require_target_id) required.push_back("target_id");
+  for (int k = 0; k < geo::kFirstMotion; ++k) required.push_back(kQuantities[k].column);
+  const std::vector<int> found = csv_.RequireColumns(required);
+  const int first = options.require_target_id ? 1 : 0;
+  for (int k = 0; k < geo::kFirstMotion; ++k) column_[k] = found[first + k];
   if (options.require_target_id) {
-    target_id_ = csv_.RequireColumn("target_id");
+    target_id_ = found[0];
   } else {
     target_id_ = csv_.FindColumn("target_id");
   }
@@ -210,7 +216,14 @@ void WriteMeasurements(const std::string& path, const std::vector<Measurement>& 
     AppendCsvField(m.route, row);
     for (int k = 0; k < quantities; ++k) {
       row.push_back(',');
-      AppendDouble(m.sighting[kQuantities[k].quantity] * kQuantities[k].file_per_internal_unit, row);
+      double value = m.sighting[kQuantities[k].quantity] * kQuantities[k].file_per_internal_unit;
+      // A heading or an azimuth past a whole turn (a simulated one's noise
+      // on 360) is written as the same direction within the turn, which the
+      // reader accepts: the file never holds what eocal refuses.
+      const bool periodic = kQuantities[k].quantity == geo::Quantity::kYaw ||
+                            kQuantities[k].quantity == geo::Quantity::kGimbalAzimuth;
+      if (periodic && std::abs(value) > 360) value = std::fmod(value, 360.0);
+      AppendDouble(value, row);
     }
     row.push_back('\n');
     out.Write(row);

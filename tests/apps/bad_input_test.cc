@@ -111,7 +111,8 @@ INSTANTIATE_TEST_SUITE_P(
         Measurements("NotText", std::string("P1,44.95,124.58,3155,1,2,90,45,30,5\0" "000\n", 38),
                      ":3:36: not a text file (a NUL byte)"),
         Case{"MissingColumn", "lat_deg,lon_deg\n1,2\n", "", "",
-             "m.csv:1:1: missing column 'height_m' in the header row"},
+             "m.csv:1:1: missing columns 'height_m', 'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_azimuth_deg', "
+             "'gimbal_pitch_deg', 'range_m' in the header row"},
         Case{"EmptyFile", "", "", "", "m.csv:1: empty file"},
         ControlPoints("DuplicateControlPointId",
                       "id,lat_deg,lon_deg,height_m\nP1,44.9,124.5,155\nP1,44.9,124.5,156\n",

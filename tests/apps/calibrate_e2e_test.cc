@@ -220,6 +220,35 @@ TEST(CalibrateEndToEnd, UnknownTargetsCanBeIgnoredAndAreCountedAndSilentPointsWa
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("control point P5 has no sightings")));
 }
 
+// The advice the refusal gives works in validate and report too: the flag
+// skips the unknown target's sightings and a note counts them.
+TEST(CalibrateEndToEnd, ValidateAndReportTakeTheIgnoreUnknownTargetsTheirRefusalAdvises) {
+  TempDir dir;
+  std::string text = ReadFile(kMeasurements);
+  const std::size_t first_row = text.find('\n') + 1;
+  text.replace(first_row, 2, "P9");
+  const std::string m = dir.Write("m.csv", text);
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points", kControlPoints, "-o",
+                        dir / "cal.yaml"}),
+              testing::Succeeded());
+  const std::vector<std::vector<std::string>> commands = {
+      {"validate", "--measurements", m, "--control-points", kControlPoints, "--calibration", dir / "cal.yaml"},
+      {"report", "--measurements", m, "--control-points", kControlPoints, "--calibration", dir / "cal.yaml", "-o",
+       dir / "r.html"}};
+  for (std::vector<std::string> command : commands) {
+    const auto refused = RunEocal(command);
+    EXPECT_THAT(refused, testing::RefusedAsBadInput("P9 (1 row, first line 2); add them to the control points, or "
+                                                    "pass --ignore-unknown-targets"))
+        << command[0];
+    command.push_back("--ignore-unknown-targets");
+    const auto r = RunEocal(command);
+    ASSERT_THAT(r, testing::Succeeded()) << command[0];
+    EXPECT_THAT(r.out, HasSubstr("note: 1 sightings name a target with no control point in " + kControlPoints +
+                                 " and are not used (--ignore-unknown-targets): P9 (1 row, first line 2)"))
+        << command[0];
+  }
+}
+
 TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateIsWritten) {
   // Noise on the range alone: each sighting's error covariance has rank 1,
   // so no residual can be whitened and the nonlinear solve cannot run; the

@@ -47,6 +47,25 @@ TEST_F(CompareFiles, ACalibrationAgainstItselfDiffersByNothingAndTheJsonSaysSo) 
   EXPECT_GT(j["std"]["pos_yaw"].get<double>(), 0.0);
 }
 
+// A term one calibration estimates and the other holds is named with its
+// value, not dropped silently: it is outside the chi-square (one side has
+// no covariance of it) but in the target shift.
+TEST_F(CompareFiles, ATermOnlyOneEstimatesIsNamedBesideTheCommonOnes) {
+  std::vector<std::string> args = {"calibrate", "--measurements", kFlight + "/measurements.csv", "--control-points",
+                                   kFlight + "/control_points.csv", "-o", dir_ / "six.yaml", "--estimate",
+                                   "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m"};
+  ASSERT_THAT(RunEocal(args), testing::Succeeded());
+  const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "six.yaml", "--json", dir_ / "c.json"});
+  ASSERT_THAT(r, testing::Succeeded());
+  EXPECT_THAT(r.out, HasSubstr("over the 5 terms both estimate"));
+  EXPECT_THAT(r.out, HasSubstr("estimated in one only, so not in the chi-square"));
+  EXPECT_THAT(r.out, HasSubstr(" B: range_bias_m "));
+  std::ifstream in(dir_ / "c.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["only_in_a"], "");
+  EXPECT_THAT(j["only_in_b"].get<std::string>(), HasSubstr("range_bias_m"));
+}
+
 TEST_F(CompareFiles, FilesThatShareNoEstimatedKeyOrHaveNoStdAreBadInput) {
   const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml"});
   EXPECT_THAT(r, testing::RefusedAsBadInput("they share no estimated key"));

@@ -97,11 +97,32 @@ TEST(Measurements, WriteThenReadGivesTheSameRows) {
   EXPECT_EQ(back[1].sighting.range_m, m.sighting.range_m);
 }
 
+TEST(Measurements, AHeadingPastAWholeTurnIsWrittenAsTheSameDirectionTheReaderAccepts) {
+  TempDir dir;
+  Measurement m;
+  m.sighting = {0.78, 2.17, 3155.5, 0.01, -0.02, 360.016 * geo::kRadPerDeg, -361.5 * geo::kRadPerDeg, 0.8, 5432.1};
+  WriteMeasurements(dir / "m.csv", {m});
+  const std::vector<Measurement> back = ReadMeasurements(dir / "m.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_NEAR(back[0].sighting.yaw_rad * geo::kDegPerRad, 0.016, 1e-9);
+  EXPECT_NEAR(back[0].sighting.gimbal_azimuth_rad * geo::kDegPerRad, -1.5, 1e-9);
+}
+
 TEST(Measurements, MissingColumnIsNamed) {
   TempDir dir;
   const std::string p = dir.Write("m.csv", "lat_deg,lon_deg\n");
   EXPECT_EQ(InputErrorOf([&] { ReadMeasurements(p); }),
-            p + ":1:1: missing column 'height_m' in the header row");
+            p + ":1:1: missing columns 'height_m', 'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_azimuth_deg', "
+                "'gimbal_pitch_deg', 'range_m' in the header row");
+  // Another convention is said so: ';' separators, upper-case names.
+  const std::string semicolons = dir.Write("s.csv", "lat_deg;lon_deg;height_m\n1;2;3\n");
+  EXPECT_THAT(InputErrorOf([&] { ReadMeasurements(semicolons); }),
+              HasSubstr("(the header row is one column holding ';': eocal reads comma-separated columns)"));
+  const std::string upper = dir.Write(
+      "u.csv", "LAT_DEG,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n");
+  EXPECT_EQ(InputErrorOf([&] { ReadMeasurements(upper); }),
+            upper + ":1:1: missing column 'lat_deg' in the header row (column names are lower case: the header has "
+                    "'LAT_DEG')");
 }
 
 TEST(Measurements, TargetIdColumnIsRequiredOnlyWhenAskedFor) {

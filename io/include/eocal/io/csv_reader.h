@@ -40,6 +40,10 @@ class CsvReader {
   std::optional<int> FindColumn(std::string_view name) const;
   /// Index of column `name`; throws InputError naming the header line if absent.
   int RequireColumn(std::string_view name) const;
+  /// The index of each of `names`; throws one InputError naming every one
+  /// absent, with a hint when the header looks like another convention (a
+  /// ';' separator, the names in another case).
+  std::vector<int> RequireColumns(const std::vector<std::string_view>& names) const;
 
   /// Moves to the next data row, skipping comments and blank lines. Returns
   /// false at the end of the file. Throws InputError for a row whose field
