@@ -101,13 +101,9 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
       tau_s, [&](std::size_t r, internal::FilterRowView& view) {
         const std::size_t i = indices[r];
         const geo::Sighting& s = sightings[i];
-        geo::NoiseVector sigma = uncertainty.noise_sigma();
-        if (!correlation.row_sigma.empty()) {
-          for (int q = 0; q < geo::kNumNoisy; ++q) {
-            if (std::isfinite(correlation.row_sigma[i][q])) sigma[q] = correlation.row_sigma[i][q];
-          }
-        }
-        const TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s, frame, sigma);
+        const TargetUncertainty::Jacobians j =
+            correlation.row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
+                                          : uncertainty.JacobiansInEnu(s, frame, correlation.row_sigma[i]);
         terms = static_cast<int>(j.terms.cols());
         view.m = 3;
         view.time_s = timed ? correlation.time_s[i] : 0.0;

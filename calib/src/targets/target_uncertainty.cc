@@ -120,12 +120,20 @@ TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighti
   return InEnu(measurements, terms, noise_sigma_, frame);
 }
 
+geo::NoiseVector TargetUncertainty::SigmaOfRow(const geo::NoiseVector& row_sigma) const {
+  geo::NoiseVector sigma = noise_sigma_;
+  for (int q = 0; q < geo::kNumNoisy; ++q) {
+    if (std::isfinite(row_sigma[q])) sigma[q] = row_sigma[q];
+  }
+  return sigma;
+}
+
 TargetUncertainty::Jacobians TargetUncertainty::JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame,
-                                                               const geo::NoiseVector& sigma) const {
+                                                               const geo::NoiseVector& row_sigma) const {
   geo::MeasurementsJacobian measurements;
   TermsJacobian terms;
   chain_->JacobiansInEcef(s, internal::GeometryPieces(s), measurements, terms);
-  return InEnu(measurements, terms, sigma, frame);
+  return InEnu(measurements, terms, SigmaOfRow(row_sigma), frame);
 }
 
 TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::Sighting& s,
@@ -136,10 +144,6 @@ TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::S
 TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::Sighting& s,
                                                                     const geo::Geolocator& geolocator,
                                                                     const geo::NoiseVector& row_sigma) const {
-  geo::NoiseVector sigma = noise_sigma_;
-  for (int q = 0; q < geo::kNumNoisy; ++q) {
-    if (std::isfinite(row_sigma[q])) sigma[q] = row_sigma[q];
-  }
   const internal::GeometryPieces pieces(s);
   Located located;
   located.target_in_ecef_m = geolocator.LocateInEcef(pieces.Values(s));
@@ -147,7 +151,7 @@ TargetUncertainty::Located TargetUncertainty::LocateWithUncertainty(const geo::S
   geo::MeasurementsJacobian measurements;
   TermsJacobian terms;
   chain_->JacobiansInEcef(s, pieces, measurements, terms);
-  located.covariance = PartsOf(InEnu(measurements, terms, sigma, frame));
+  located.covariance = PartsOf(InEnu(measurements, terms, SigmaOfRow(row_sigma), frame));
   return located;
 }
 

@@ -77,11 +77,9 @@ class TargetUncertainty {
     TermsJacobian terms;
   };
   Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame) const;
-  /// The same with the sigmas `sigma` (internal units, kQuantities order)
-  /// scaling noise_scaled in place of the noise's: a row's own sigmas.
-  Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::NoiseVector& sigma) const;
-  /// The noise's sigmas (internal units, kQuantities order).
-  const geo::NoiseVector& noise_sigma() const { return noise_sigma_; }
+  /// The same with a row's own sigmas `row_sigma` (internal units,
+  /// kQuantities order, NaN where the noise's apply) scaling noise_scaled.
+  Jacobians JacobiansInEnu(const geo::Sighting& s, const geo::EnuFrame& frame, const geo::NoiseVector& row_sigma) const;
 
   /// The 3 x K Jacobian (m per internal unit) of the target's east-north-up
   /// position in `frame` with respect to the estimated terms (JacobiansInEnu's
@@ -101,6 +99,8 @@ class TargetUncertainty {
 
  private:
   Parts PartsOf(const Jacobians& j) const;
+  // The noise's sigmas with a row's own (finite ones) in their place.
+  geo::NoiseVector SigmaOfRow(const geo::NoiseVector& row_sigma) const;
 
   geo::SensorVector values_;
   geo::NoiseVector noise_sigma_;  // internal units, kQuantities order
