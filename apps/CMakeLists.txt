@@ -8,6 +8,7 @@ add_executable(eocal
   locate_command.cc
   sightings_command.cc
   model_check_output.cc
+  noise_source.cc
   montecarlo_command.cc
   plan_command.cc
   progress_line.cc
@@ -20,7 +21,8 @@ add_executable(eocal
   solve_options.cc
   statistics_output.cc
   term_list.cc
-  validate_command.cc)
+  validate_command.cc
+  verdict_output.cc)
 target_link_libraries(eocal PRIVATE
   eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json eocal_warnings)
 if(EOCAL_JEMALLOC)

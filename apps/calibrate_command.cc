@@ -32,6 +32,7 @@
 #include "eocal/io/number.h"
 #include "eocal/version.h"
 #include "statistics_output.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -41,6 +42,7 @@ struct CalibrateCommandOptions : SolveOptions {
   bool ignore_unknown_targets = false;
   bool tie_targets = false;
   bool estimate_noise = false;
+  bool write_failed = false;
 };
 
 
@@ -216,7 +218,6 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
   }
   std::cout << "warnings: " << file.warnings.size() << "\n";
   for (const std::string& w : file.warnings) std::cout << "  - " << w << "\n";
-  std::cout << "\ncalibration written to " << options.output_path << "\n";
 }
 
 // The control points and every sighting's target before and after
@@ -597,7 +598,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   std::optional<calib::CalibrationResult> solved;
   std::optional<calib::NoiseEstimation> estimated;
   const geo::SightingNoise given_noise = calibrate.noise;
-  {
+  try {
     // A big bundle takes seconds: each Levenberg-Marquardt iteration on a
     // terminal's progress line (the file keeps the options without it).
     ProgressLine progress("calibrate " + options.measurements_path);
@@ -630,29 +631,57 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     } else {
       solved = calib::Calibrate(in.problem, shown);
     }
+  } catch (const calib::CalibrationError& e) {
+    // No estimate at all: what in the inputs explains it comes first.
+    const calib::Verdict verdict = calib::FailedCalibration(in.problem, calibrate.sensor.values, e.what(),
+                                                            {.num_threads = calibrate.nonlinear.num_threads});
+    std::cout << VerdictText(verdict, {options.measurements_path, options.control_points_path, CommandLine()});
+    std::cout.flush();
+    throw;
   }
   const calib::CalibrationResult& r = automatic ? automatic->result : *solved;
-  const io::CalibrationFile file = CalibrationFileOf(in, r);
-  YAML::Node extra = ExtraKeys(in, r, options, calibrate, digests);
+  const calib::Verdict verdict =
+      calib::JudgeCalibration(in.problem, r, calibrate, automatic.has_value(),
+                              {.num_threads = calibrate.nonlinear.num_threads});
+  const AdviceContext advice{options.measurements_path, options.control_points_path, CommandLine()};
+  io::CalibrationFile file = CalibrationFileOf(in, r);
+  file.status = calib::StatusName(verdict.status);
+  YAML::Node extra;
+  extra["verdict"] = VerdictYaml(verdict, advice);
+  for (const auto& kv : ExtraKeys(in, r, options, calibrate, digests)) extra[kv.first] = kv.second;
   if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
   if (estimated) extra["noise_estimated"] = NoiseEstimatedYaml(*estimated, given_noise);
-  io::WriteCalibrationFile(options.output_path, file, extra);
-  if (!options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
-  if (!options.targets_path.empty()) io::WriteTargets(options.targets_path, TargetRows(in, r));
+  // A failed calibration or a model failure is written only when asked:
+  // a file on disk is a file someone applies.
+  const bool usable = verdict.status < calib::CalibrationStatus::kModelFailure;
+  const bool write = usable || options.write_failed;
+  if (write) io::WriteCalibrationFile(options.output_path, file, extra);
+  if (write && !options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
+  if (write && !options.targets_path.empty()) io::WriteTargets(options.targets_path, TargetRows(in, r));
+  std::cout << VerdictText(verdict, advice) << "\n";
   if (automatic) std::cout << AutoEstimateTable(*automatic) << "\n";
   if (estimated) std::cout << NoiseEstimatedTable(*estimated) << "\n";
   PrintSummary(in, r, file, options);
-  if (!options.geojson_path.empty()) {
-    std::cout << "map of the control points and targets written to " << options.geojson_path
-              << " (GeoJSON)\n";
+  if (!write) {
+    std::cout << "\ncalibration NOT written (status " << file.status << "); --write-failed writes it, and geolocate, "
+              << "locate, validate and compare refuse it unless told --accept-status\n";
+  } else {
+    std::cout << "\ncalibration written to " << options.output_path
+              << (usable ? "" : " (status " + file.status + ": geolocate, locate, validate and compare refuse it "
+                                "unless told --accept-status)")
+              << "\n";
+    if (!options.geojson_path.empty()) {
+      std::cout << "map of the control points and targets written to " << options.geojson_path << " (GeoJSON)\n";
+    }
+    if (!options.targets_path.empty()) {
+      std::cout << r.tie_targets.size() << " tie targets written to " << options.targets_path << "\n";
+    }
   }
-  if (!options.targets_path.empty()) {
-    std::cout << r.tie_targets.size() << " tie targets written to " << options.targets_path << "\n";
-  }
-  if (!r.nonlinear_failure.empty()) {
+  if (!usable) {
     std::cout.flush();
-    std::cerr << "eocal: cannot calibrate: the nonlinear estimate failed: " << r.nonlinear_failure
-              << "; the linear estimate was written to " << options.output_path << "\n";
+    std::cerr << "eocal: " << (verdict.status == calib::CalibrationStatus::kFailed ? "calibration failed: "
+                                                                                    : "model failure: ")
+              << verdict.cause() << "\n";
     return 1;
   }
   return 0;
@@ -690,6 +719,10 @@ Command AddCalibrateCommand(CLI::App& app) {
                 "where the flight determines them (restricted maximum likelihood, each with its std); "
                 "the final solve and every std use it, and the file records it under noise_estimated "
                 "(docs/formats.md)");
+  sub->add_flag("--write-failed", options->write_failed,
+                "write the calibration file even when its status is 'model failure' or 'failed' (exit 1 all "
+                "the same); geolocate, locate, validate and compare refuse such a file unless told "
+                "--accept-status");
   sub->add_option("--targets-out", options->targets_path,
                   "also write the tie targets solved for as CSV (id, lat_deg, lon_deg, height_m, std_east_m, "
                   "std_north_m, std_up_m, sightings, outliers; atomically)");

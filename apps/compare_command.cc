@@ -19,6 +19,7 @@
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -26,12 +27,14 @@ namespace {
 struct CompareOptions {
   std::string a_path, b_path, json_path;
   double at_range_m = 5000;
+  StatusGate gate;
 };
 
 // A calibration file's estimate with its covariance (from std and
 // correlation); a file without std cannot be compared.
-calib::CalibrationEstimate EstimateOf(const std::string& path) {
+calib::CalibrationEstimate EstimateOf(const std::string& path, const StatusGate& gate) {
   const io::CalibrationFile file = io::ReadCalibrationFile(path);
+  RefuseFailedCalibration(path, file, gate);
   if (!file.std || file.estimated.empty()) {
     throw InputError(path + ": has no std of its estimate (a format 1 file without one): nothing to compare with");
   }
@@ -62,7 +65,8 @@ std::string OnlyIn(const calib::CalibrationEstimate& x, const calib::Calibration
 int RunCompare(const CompareOptions& options) {
   if (!options.json_path.empty()) io::RefuseOutputOverInput(options.json_path, {options.a_path, options.b_path});
   if (!(options.at_range_m > 0)) throw InputError("--at-range-m must be > 0 metres");
-  const calib::CalibrationEstimate a = EstimateOf(options.a_path), b = EstimateOf(options.b_path);
+  const calib::CalibrationEstimate a = EstimateOf(options.a_path, options.gate),
+                                   b = EstimateOf(options.b_path, options.gate);
   calib::CompareOptions compare;
   compare.range_m = options.at_range_m;
   calib::Comparison c;
@@ -145,6 +149,7 @@ Command AddCompareCommand(CLI::App& app) {
   sub->add_option("--at-range-m", options->at_range_m,
                   "slant range of the reference sighting for the target shift (default 5000 m; gimbal pitch "
                   "45 deg, level, every heading and gimbal azimuth)");
+  AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunCompare(*options); }};
 }
 

@@ -17,6 +17,8 @@
 #include "eocal/io/control_points.h"
 #include "eocal/io/geolocate_file.h"
 #include "eocal/io/noise_file.h"
+#include "noise_source.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -30,12 +32,14 @@ struct GeolocateOptions {
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
   bool uncertainty = false;         // append sigma_*_m, ce90_m, le90_m
   std::string noise_path;           // empty: the paper's Table 1
+  StatusGate gate;
 };
 
 int RunGeolocate(const GeolocateOptions& options) {
   io::CalibrationFile calibration;  // all zero: before correction
   if (!options.calibration_path.empty()) {
     calibration = io::ReadCalibrationFile(options.calibration_path);
+    RefuseFailedCalibration(options.calibration_path, calibration, options.gate);
   }
   if (!options.lever_arm_m.empty()) {
     for (int k = 0; k < 3; ++k) geo::At(calibration.values, geo::kLeverArmTerms[k]) = options.lever_arm_m[k];
@@ -59,10 +63,10 @@ int RunGeolocate(const GeolocateOptions& options) {
   const Eigen::MatrixXd& covariance = file_covariance.covariance;
   std::optional<calib::TargetUncertainty> target_uncertainty;
   io::RowUncertainty uncertainty;
+  const NoiseSource noise = options.uncertainty ? ChooseNoise(options.noise_path, options.calibration_path)
+                                                : NoiseSource{};
   if (options.uncertainty) {
-    const geo::SightingNoise noise =
-        options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
-    target_uncertainty.emplace(calibration.values, noise, estimated, covariance);
+    target_uncertainty.emplace(calibration.values, noise.noise, estimated, covariance);
     uncertainty = [&](const geo::Sighting& s, const geo::NoiseVector& row_sigma) {
       const calib::TargetUncertainty::Located located =
           target_uncertainty->LocateWithUncertainty(s, geolocator, row_sigma);
@@ -101,7 +105,7 @@ int RunGeolocate(const GeolocateOptions& options) {
   }
   if (options.uncertainty) {
     std::cout << "each target's 1-sigma east, north, up, CE90 and LE90 (m): the input noise ("
-              << (options.noise_path.empty() ? std::string("the paper's Table 1") : options.noise_path) << ")"
+              << noise.description << ")"
               << (target_uncertainty->has_calibration_covariance()
                       ? " and the calibration's covariance (" + estimated.Keys() + ")"
                       : std::string(" alone (no calibration covariance)"))
@@ -148,7 +152,9 @@ Command AddGeolocateCommand(CLI::App& app) {
                 "input noise propagated through the model, plus the calibration's covariance when the file has "
                 "one (CE90 exact for an elliptical error)");
   sub->add_option("--noise", options->noise_path,
-                  "noise YAML (format eocal-noise/1) for --uncertainty (default: the paper's Table 1)");
+                  "noise YAML (format eocal-noise/1 or 2) for --uncertainty (default: the noise the calibration was "
+                  "solved with, which its file records; without one, the paper's Table 1)");
+  AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunGeolocate(*options); }};
 }
 

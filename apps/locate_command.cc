@@ -30,6 +30,8 @@
 #include "eocal/io/noise_file.h"
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
+#include "noise_source.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -37,6 +39,7 @@ namespace {
 struct LocateOptions {
   std::string measurements_path, calibration_path, output_path, noise_path, control_points_path, geojson_path;
   int threads = 0;
+  StatusGate gate;
 };
 
 // A target whose sightings disagree with one point at this p is named.
@@ -51,9 +54,12 @@ int RunLocate(const LocateOptions& options) {
     if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
   }
   io::CalibrationFile calibration;  // all zero: before correction
-  if (!options.calibration_path.empty()) calibration = io::ReadCalibrationFile(options.calibration_path);
-  const geo::SightingNoise noise =
-      options.noise_path.empty() ? geo::SightingNoise() : io::ReadNoiseFile(options.noise_path);
+  if (!options.calibration_path.empty()) {
+    calibration = io::ReadCalibrationFile(options.calibration_path);
+    RefuseFailedCalibration(options.calibration_path, calibration, options.gate);
+  }
+  const NoiseSource source = ChooseNoise(options.noise_path, options.calibration_path);
+  const geo::SightingNoise& noise = source.noise;
   std::unordered_map<std::string, geo::EnuFrame> control_frames;
   if (!options.control_points_path.empty()) {
     for (const io::ControlPoint& p : io::ReadControlPoints(options.control_points_path)) {
@@ -85,7 +91,7 @@ int RunLocate(const LocateOptions& options) {
     const auto [it, inserted] = index_of.emplace(m.target_id, static_cast<int>(ids.size()));
     if (inserted) ids.push_back(m.target_id);
     if (noise.IsCorrelated() && !m.time_s) {
-      throw InputError(options.measurements_path + ":" + std::to_string(m.line) + ": " + options.noise_path +
+      throw InputError(options.measurements_path + ":" + std::to_string(m.line) + ": " + source.path +
                        " gives errors a correlation time (correlation_time_s), which needs each sighting's time, "
                        "but this row has no time_s" +
                        (reader.has_time() ? "" : " (the file has no time_s column)"));
@@ -153,9 +159,10 @@ int RunLocate(const LocateOptions& options) {
   } else {
     std::cout << "the calibration has no covariance: each target's uncertainty is its sightings' noise alone\n";
   }
+  std::cout << "the sightings' noise: " << source.description << "\n";
   if (with_errors) std::cout << with_control_point << " targets name a control point (error columns)\n";
   if (noise.IsCorrelated()) {
-    std::cout << "the errors " << options.noise_path
+    std::cout << "the errors " << source.path
               << " correlates in time are not averaged down as independent ones: each target's position and std "
                  "are the generalised least-squares ones over its sightings in time\n";
   }
@@ -186,11 +193,14 @@ Command AddLocateCommand(CLI::App& app) {
   sub->add_option("--calibration", options->calibration_path,
                   "calibration YAML (every term applied; its std and correlation give the calibration's share)");
   sub->add_option("-o,--output", options->output_path, "targets CSV to write (atomically)")->required();
-  sub->add_option("--noise", options->noise_path, "noise YAML (default: the paper's Table 1)");
+  sub->add_option("--noise", options->noise_path,
+                  "noise YAML (default: the noise the calibration was solved with, which its file records; "
+                  "without one, the paper's Table 1)");
   sub->add_option("--control-points", options->control_points_path,
                   "control-points CSV: error_east_m, error_north_m, error_up_m for the ids that name one");
   sub->add_option("--geojson", options->geojson_path, "also write the located targets as GeoJSON, with ce90_m");
   sub->add_option("--threads", options->threads, "threads (default: one per core); the file is the same on any");
+  AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunLocate(*options); }};
 }
 

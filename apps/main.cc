@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "progress_line.h"
+#include "verdict_output.h"
 #include "eocal/calib/pipeline/calibrate.h"
 #include "eocal/calib/ceres_logging.h"
 #include "eocal/geo/input_error.h"
@@ -24,6 +25,7 @@ constexpr int kExitBadInput = 2;
 
 int main(int argc, char** argv) {
   eocal::calib::InitSolverLogging(argv[0]);
+  eocal::apps::SetCommandLine(argc, argv);
 
   CLI::App app(
       "eocal calibrates the installation errors of an airborne electro-optical platform\n"

@@ -18,6 +18,7 @@
 #include "eocal/io/noise_file.h"
 #include "report/calibration_report.h"
 #include "solve_options.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -37,7 +38,10 @@ int RunReport(const ReportOptions& options) {
   for (const std::string& path : InputPathsOf(options)) input_paths.push_back(path);
   io::RefuseOutputOverInput(options.output_path, input_paths);
   io::CalibrationFile file;
-  if (!options.calibration_path.empty()) file = io::ReadCalibrationFile(options.calibration_path);
+  if (!options.calibration_path.empty()) {
+    file = io::ReadCalibrationFile(options.calibration_path);
+    RefuseFailedCalibration(options.calibration_path, file, options.gate);
+  }
   const calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
   std::string motion = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values);
   if (motion.empty()) motion = geo::WhyMotionIsNeeded({}, file.values);

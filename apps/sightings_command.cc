@@ -57,7 +57,8 @@ int RunSightings(const SightingsCommandOptions& options) {
   }
   if (!s.skipped_lines.empty()) {
     std::cerr << "warning: " << s.skipped_lines.size() << " events fall in trajectory gaps longer than "
-              << io::FormatDouble(options.max_gap_s) << " s and were left out (--skip-gaps); lines of "
+              << io::FormatDouble(options.max_gap_s)
+              << " s, before its first record or after its last, and were left out (--skip-gaps); lines of "
               << options.events_path << ":";
     constexpr std::size_t kListed = 20;
     for (std::size_t k = 0; k < s.skipped_lines.size() && k < kListed; ++k) std::cerr << " " << s.skipped_lines[k];
@@ -90,7 +91,8 @@ Command AddSightingsCommand(CLI::App& app) {
   sub->add_option("--max-gap-s", options->max_gap_s,
                   "an event between two records further apart than this is in a gap (default 0.1 s)");
   sub->add_flag("--skip-gaps", options->skip_gaps,
-                "leave events in gaps out (counted and listed on standard error) instead of refusing them");
+                "leave events in gaps, before the first record and after the last out (counted and listed on "
+                "standard error) instead of refusing them");
   sub->add_option("--accuracy", options->accuracy_path,
                   "the trajectory's accuracy over time: Applanix's smoothed RMS file (smrmsg: 80-byte records) or a\n"
                   "CSV with time_s and sigma_* columns; interpolated to each event into the per-row sigma columns\n"

@@ -60,6 +60,7 @@ void AddSolveOptions(CLI::App* sub, SolveOptions& options) {
                   "threads for the passes over the sightings (default: one per core); the results "
                   "are the same, to the last bit, on any count")
       ->check(CLI::NonNegativeNumber);
+  AddAcceptStatusOption(sub, options.gate);
 }
 
 bool EstimateAuto(const SolveOptions& options) {
@@ -78,6 +79,8 @@ calib::CalibrateOptions CalibrateOptionsFrom(const SolveOptions& options) {
   if (!options.estimate.empty() && !EstimateAuto(options)) {
     calibrate.sensor.free = calib::ParameterLayout(ParseTermList(options.estimate, "--estimate"));
   }
+  RefuseFailedCalibrationFile(options.model_path, options.gate);
+  RefuseFailedCalibrationFile(options.prior_path, options.gate);
   if (!options.model_path.empty()) calibrate.sensor.values = io::ReadModelValues(options.model_path);
   if (!options.prior_path.empty()) {
     const io::PriorFile file = io::ReadPriorOrCalibration(options.prior_path);

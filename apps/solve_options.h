@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eocal/calib/pipeline/calibrate.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 
@@ -20,10 +21,11 @@ struct SolveOptions {
   std::string prior_path;              // a Gaussian prior on estimated terms; empty: none
   std::vector<double> lever_arm_m;     // x, y, z: overrides the model's lever arm
   int threads = 0;                     // 0: one per core
+  StatusGate gate;                     // --accept-status: for a calibration given as --model or --prior
 };
 
 /// Registers --method, --loss, --loss-scale, --holdout-routes, --noise,
-/// --estimate, --model, --lever-arm-m and --threads.
+/// --estimate, --model, --lever-arm-m, --threads and --accept-status.
 void AddSolveOptions(CLI::App* sub, SolveOptions& options);
 
 /// `--estimate auto`: the terms are chosen by the model check.

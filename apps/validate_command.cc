@@ -10,6 +10,7 @@
 #include "eocal/io/atomic_file.h"
 #include "eocal/io/calibration_file.h"
 #include "statistics_output.h"
+#include "verdict_output.h"
 
 namespace eocal::apps {
 namespace {
@@ -20,6 +21,7 @@ struct ValidateOptions {
   std::string calibration_path;
   std::string json_path;  // empty: no JSON
   bool ignore_unknown_targets = false;
+  StatusGate gate;
 };
 
 int RunValidate(const ValidateOptions& options) {
@@ -29,6 +31,7 @@ int RunValidate(const ValidateOptions& options) {
                                                   options.calibration_path});
   }
   const io::CalibrationFile calibration = io::ReadCalibrationFile(options.calibration_path);
+  RefuseFailedCalibration(options.calibration_path, calibration, options.gate);
   const CalibrationInputs in =
       ReadCalibrationInputs(options.measurements_path, options.control_points_path,
                             {.ignore_unknown_targets = options.ignore_unknown_targets,
@@ -80,6 +83,7 @@ Command AddValidateCommand(CLI::App& app) {
   sub->add_option("--json", options->json_path,
                   "also write the figures as JSON: before and after, each with rms_m, mean_m, "
                   "sigma and mean {lon_deg, lat_deg, alt_m} and n");
+  AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunValidate(*options); }};
 }
 

@@ -57,6 +57,7 @@ add_library(eocal_calib
   src/pipeline/solve.cc
   src/pipeline/term_selection.cc
   src/pipeline/tie_targets.cc
+  src/pipeline/verdict.cc
   src/residuals/noise_model.cc
   src/residuals/observation_cost.cc
   src/residuals/observation_kinds.cc

@@ -49,8 +49,8 @@ modern=(--measurements "$out/modern_flight/measurements.csv"
         --noise "$root/examples/noise_modern.yaml" --holdout-routes V1,V2)
 
 echo
-echo "== the paper's five angles only: the model check names what is missing =="
-"$eocal" calibrate "${modern[@]}" -o "$out/modern_five_angles.yaml" | sed -n '/^model check/,$p'
+echo "== the paper's five angles only: a model failure (exit 1, no file); the verdict names the next command =="
+"$eocal" calibrate "${modern[@]}" -o "$out/modern_five_angles.yaml" 2>/dev/null | sed -n '1,/^$/p;/^model check/,/^warnings/p' || true
 
 echo
 echo "== --estimate auto: the terms the data call for and determine, added one at a time =="
@@ -102,7 +102,7 @@ echo "-- --estimate-noise: each group's sigma factor from the flight itself (1 w
 echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
 echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"
-echo "         $out/modern_flight/, $out/modern_five_angles.yaml, $out/modern_calibration.yaml,"
+echo "         $out/modern_flight/, $out/modern_calibration.yaml,"
 echo "         $out/modern_report.html; $out/modern_raw/, $out/modern_raw_calibration.yaml;"
 echo "         $out/tie_targets/, $out/tie_calibration.yaml,"
 echo "         $out/tie_targets/targets.csv, $out/tie_report.html;"

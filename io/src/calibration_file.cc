@@ -49,6 +49,17 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
   if (c.method != "linear" && c.method != "nonlinear") {
     file.Fail(method, "key 'method' value '" + c.method + "': expected 'linear' or 'nonlinear'");
   }
+  if (const YAML::Node status = root["status"]) {
+    c.status = file.String(status, "key 'status'");
+    if (std::find(std::begin(kCalibrationStatuses), std::end(kCalibrationStatuses), c.status) ==
+        std::end(kCalibrationStatuses)) {
+      file.Fail(status, "key 'status' value '" + c.status +
+                            "': expected 'calibrated', 'calibrated with warnings', 'model failure' or 'failed'");
+    }
+    if (const YAML::Node verdict = root["verdict"]; verdict && verdict.IsMap()) {
+      if (const YAML::Node cause = verdict["cause"]; cause && cause.IsScalar()) c.status_cause = cause.Scalar();
+    }
+  }
   file.PaperAnglesDeg(file.Require(root, "parameters_deg"), "parameters_deg", c.values);
   std::vector<geo::Term> terms_read;
   if (const YAML::Node terms = root["terms"]) terms_read = file.TermValues(terms, "terms", false, c.values);
@@ -133,6 +144,7 @@ std::string CalibrationYaml(const CalibrationFile& c, const YAML::Node& extra) {
   out << YAML::Key << "format" << YAML::Value
       << std::string(kCalibrationKind) + "/" + std::to_string(kCalibrationVersion);
   out << YAML::Key << "method" << YAML::Value << c.method;
+  if (!c.status.empty()) out << YAML::Key << "status" << YAML::Value << c.status;
   EmitAngles(out, "parameters_deg", c.values);
   if (c.std) EmitAngles(out, "std_deg", *c.std);
   out << YAML::Key << "terms" << YAML::Value << YAML::BeginMap;

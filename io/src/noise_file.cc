@@ -125,6 +125,13 @@ std::string CorrelationTimesMap(const geo::SightingNoise& noise) {
 
 }  // namespace
 
+std::optional<geo::SightingNoise> ReadCalibrationNoise(const std::string& path) {
+  const YamlFile file(path);
+  const YAML::Node noise = file.root()["noise"];
+  if (!noise || !noise.IsMap()) return std::nullopt;
+  return ReadNoiseMap(file, noise, "noise");
+}
+
 std::string NoiseYamlMap(const geo::SightingNoise& noise) {
   std::string text = "{";
   for (int i = 0; i < geo::kNumNoisy; ++i) {

@@ -213,9 +213,19 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
       const double t = events.times_s[i];
       // Named only when refused: this loop runs once per event.
       auto event = [&] { return events_path + ":" + std::to_string(events.lines[i]) + ": event at " + FormatDouble(t) + " s"; };
+      // Before the first record or after the last is a gap without end:
+      // skipped with --skip-gaps like one between records.
+      if (t < window.first_time_s() && options.skip_gaps) {
+        skipped[i] = true;
+        continue;
+      }
       if (t < window.first_time_s()) {
         throw InputError(event() + " is before the trajectory's first record (" + reader.Where(window.a().position) +
                          ", " + FormatDouble(window.first_time_s()) + " s)");
+      }
+      if (!window.Reach(t) && options.skip_gaps) {
+        skipped[i] = true;
+        continue;
       }
       if (!window.Reach(t)) {
         throw InputError(event() + " is after the trajectory's last record (" + reader.Where(window.b().position) +

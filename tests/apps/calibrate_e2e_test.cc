@@ -249,7 +249,7 @@ TEST(CalibrateEndToEnd, ValidateAndReportTakeTheIgnoreUnknownTargetsTheirRefusal
   }
 }
 
-TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateIsWritten) {
+TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndWritesTheSoundLinearEstimateOnlyOnRequest) {
   // Noise on the range alone: each sighting's error covariance has rank 1,
   // so no residual can be whitened and the nonlinear solve cannot run; the
   // paper's unweighted linear estimate can.
@@ -262,13 +262,26 @@ TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndTheSoundLinearEstimateI
   const std::string m = dir.Write("m.csv", ReadFile(kMeasurements));
   const std::string g = dir.Write("g.csv", "id,lat_deg,lon_deg,height_m\nP1,44.9517639,124.5797389,155\n"
                                            "P3,44.9523944,124.5809611,155\n");
-  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", g, "--noise", noise,
-                           "-o", dir / "cal.yaml"});
+  const std::vector<std::string> args = {"calibrate", "--measurements", m, "--control-points", g, "--noise", noise,
+                                         "-o", dir / "cal.yaml"};
+  const auto r = RunEocal(args);
   EXPECT_THAT(r, testing::ExitedWith(1));
-  EXPECT_THAT(r.err, HasSubstr("the nonlinear estimate failed: the noise model leaves the error covariance"));
-  EXPECT_THAT(r.err, HasSubstr("the linear estimate was written to"));
+  EXPECT_EQ(r.out.rfind("verdict: failed\n  cause: the nonlinear estimate failed: the noise model leaves", 0), 0u)
+      << r.out.substr(0, 300);
+  EXPECT_THAT(r.err, HasSubstr("eocal: calibration failed: the nonlinear estimate failed"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "cal.yaml"));
+  // What to do is in the inputs: no command would fix them.
+  EXPECT_THAT(r.out, HasSubstr("  next: fix what the failure names and calibrate again"));
+  EXPECT_EQ(testing::AdviceCommandIn(r.out), "");
+
+  // Written on request: the linear estimate, its status and why.
+  std::vector<std::string> write = args;
+  write.push_back("--write-failed");
+  ASSERT_THAT(RunEocal(write), testing::ExitedWith(1));
   const io::CalibrationFile cal = io::ReadCalibrationFile(dir / "cal.yaml");
   EXPECT_EQ(cal.method, "linear");
+  EXPECT_EQ(cal.status, "failed");
+  EXPECT_THAT(cal.status_cause, HasSubstr("the nonlinear estimate failed"));
   EXPECT_TRUE(cal.values.allFinite());
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("the nonlinear estimate failed")));
   EXPECT_EQ(ReadFile(dir / "cal.yaml").find("nan"), std::string::npos);

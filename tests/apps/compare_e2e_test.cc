@@ -24,8 +24,10 @@ class CompareFiles : public ::testing::Test {
     for (const auto& [name, extra] : {std::pair{"five.yaml", ""}, std::pair{"bias.yaml", "range_bias_m"}}) {
       std::vector<std::string> args = {"calibrate", "--measurements", kFlight + "/measurements.csv",
                                        "--control-points", kFlight + "/control_points.csv", "-o", dir_ / name};
-      if (*extra) args.insert(args.end(), {"--estimate", extra});
-      ASSERT_THAT(RunEocal(args), testing::Succeeded()) << name;
+      if (*extra) args.insert(args.end(), {"--estimate", extra, "--write-failed"});
+      // The range bias alone on a flight of mounting errors is a model
+      // failure: written on request, compared on request.
+      ASSERT_THAT(RunEocal(args), testing::ExitedWith(*extra ? 1 : 0)) << name;
     }
   }
   TempDir dir_;
@@ -67,7 +69,10 @@ TEST_F(CompareFiles, ATermOnlyOneEstimatesIsNamedBesideTheCommonOnes) {
 }
 
 TEST_F(CompareFiles, FilesThatShareNoEstimatedKeyOrHaveNoStdAreBadInput) {
-  const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml"});
+  const auto refused = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml"});
+  EXPECT_THAT(refused, testing::ExitedWith(1));
+  EXPECT_THAT(refused.err, HasSubstr("bias.yaml: the calibration's status is 'model failure'"));
+  const auto r = RunEocal({"compare", dir_ / "five.yaml", dir_ / "bias.yaml", "--accept-status", "failed"});
   EXPECT_THAT(r, testing::RefusedAsBadInput("they share no estimated key"));
   const auto no_std = RunEocal({"compare", kFlight + "/calibration_truth.yaml", dir_ / "five.yaml"});
   EXPECT_THAT(no_std, testing::RefusedAsBadInput("has no std of its estimate"));

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -171,9 +173,12 @@ class ModernFlight : public ::testing::Test {
 };
 
 TEST_F(ModernFlight, TheFiveAngleFileNamesTheMissingTermsAndCallsTheRejectionAModelFailure) {
-  const auto r = RunEocal(Calibrate("five.yaml"));
-  ASSERT_THAT(r, testing::Succeeded());
+  auto args = Calibrate("five.yaml");
+  args.push_back("--write-failed");
+  const auto r = RunEocal(args);
+  EXPECT_THAT(r, testing::ExitedWith(1));
   const YAML::Node file = YAML::LoadFile(dir_ / "five.yaml");
+  EXPECT_EQ(file["status"].as<std::string>(), "model failure");
   // The robust solve sets most sightings aside: the check reruns on all.
   const YAML::Node check = file["model_check_all_sightings"];
   ASSERT_TRUE(check) << "no model failure recorded";
@@ -186,6 +191,93 @@ TEST_F(ModernFlight, TheFiveAngleFileNamesTheMissingTermsAndCallsTheRejectionAMo
   }
   EXPECT_THAT(r.out, HasSubstr("a model failure, not outliers"));
   EXPECT_THAT(r.out, HasSubstr("the model is missing a term (every sighting, plain loss): range_bias_m"));
+}
+
+// Case 3 of the verdicts: the five angles on a flight with a latency, a
+// range bias and a lever arm. The verdict is the first line, the file is
+// not written, the one next step is --estimate auto, and that command,
+// run as printed, calibrates.
+TEST_F(ModernFlight, AModelFailureComesFirstIsExitOneWritesNothingAndItsAdviceWorks) {
+  const auto r = RunEocal(Calibrate("five.yaml"));
+  EXPECT_THAT(r, testing::ExitedWith(1));
+  EXPECT_EQ(r.out.rfind("verdict: model failure\n", 0), 0u) << r.out.substr(0, 300);
+  EXPECT_THAT(r.err, HasSubstr("eocal: model failure: "));
+  EXPECT_THAT(r.out, HasSubstr("calibration NOT written (status model failure)"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "five.yaml"));
+  const std::string advice = testing::AdviceCommandIn(r.out);
+  ASSERT_THAT(advice, HasSubstr("--estimate auto")) << r.out.substr(0, 600);
+  const auto rerun = testing::RunAdvice(advice);
+  ASSERT_THAT(rerun, testing::Succeeded());
+  EXPECT_EQ(rerun.out.rfind("verdict: calibrated", 0), 0u) << rerun.out.substr(0, 300);
+  const YAML::Node file = YAML::LoadFile(dir_ / "five.yaml");
+  EXPECT_THAT(file["status"].as<std::string>(), ::testing::StartsWith("calibrated"));
+  EXPECT_EQ(file["options"]["estimate"].as<std::string>(), "auto");
+}
+
+// A model failure written on request is refused by every command that
+// would use it, unless told to accept it.
+TEST_F(ModernFlight, AFileWrittenDespiteAModelFailureIsRefusedUnlessAccepted) {
+  auto args = Calibrate("five.yaml");
+  args.push_back("--write-failed");
+  ASSERT_THAT(RunEocal(args), testing::ExitedWith(1));
+  const std::string m = dir_ / "flight/measurements.csv", g = dir_ / "flight/control_points.csv";
+  const std::string cal = dir_ / "five.yaml";
+  const std::vector<std::vector<std::string>> users = {
+      {"geolocate", "--measurements", m, "--calibration", cal, "-o", dir_ / "t.csv"},
+      {"locate", "--measurements", m, "--calibration", cal, "-o", dir_ / "l.csv"},
+      {"validate", "--measurements", m, "--control-points", g, "--calibration", cal},
+      {"compare", cal, cal},
+      {"calibrate", "--measurements", m, "--control-points", g, "--model", cal, "-o", dir_ / "m.yaml"},
+  };
+  for (std::vector<std::string> user : users) {
+    const auto refused = RunEocal(user);
+    EXPECT_THAT(refused, testing::ExitedWith(1)) << user[0];
+    EXPECT_THAT(refused.err, HasSubstr(cal + ": the calibration's status is 'model failure'")) << user[0];
+    EXPECT_THAT(refused.err, HasSubstr("--accept-status model-failure")) << user[0];
+    if (user[0] == "calibrate") continue;  // its own verdict decides its exit
+    user.insert(user.end(), {"--accept-status", "model-failure"});
+    EXPECT_THAT(RunEocal(user), testing::Succeeded()) << user[0];
+  }
+}
+
+// Case 4 of the verdicts: geolocate --uncertainty and locate without
+// --noise used the paper's Table 1 although the calibration file records
+// the noise it was solved with (median CE90 23.3 m instead of 0.99 m).
+// Now the file's noise is the default: the same figures as --noise with
+// that file, and far below Table 1's.
+TEST_F(ModernFlight, GeolocateAndLocateTakeTheNoiseTheCalibrationWasSolvedWith) {
+  auto args = Calibrate("auto.yaml");
+  args.insert(args.end(), {"--estimate", "auto"});
+  ASSERT_THAT(RunEocal(args), testing::Succeeded());
+  const std::string m = dir_ / "flight/measurements.csv", cal = dir_ / "auto.yaml";
+  const std::string modern = eocal::testing::ExamplePath("noise_modern.yaml");
+  const std::string table1 = eocal::testing::ExamplePath("noise_table1.yaml");
+  auto median_ce90 = [&](const std::vector<std::string>& extra, const std::string& out) {
+    std::vector<std::string> g = {"geolocate", "--measurements", m, "--calibration", cal, "--uncertainty", "-o", out};
+    g.insert(g.end(), extra.begin(), extra.end());
+    const auto r = RunEocal(g);
+    EXPECT_THAT(r, testing::Succeeded());
+    io::CsvReader csv(out);
+    const int column = csv.RequireColumn("ce90_m");
+    std::vector<double> ce90;
+    while (csv.Next()) ce90.push_back(std::stod(std::string(csv.field(column))));
+    std::nth_element(ce90.begin(), ce90.begin() + ce90.size() / 2, ce90.end());
+    return std::pair{ce90[ce90.size() / 2], r.out};
+  };
+  const auto [by_default, out] = median_ce90({}, dir_ / "t0.csv");
+  const auto [given, unused] = median_ce90({"--noise", modern}, dir_ / "t1.csv");
+  const auto [paper, unused2] = median_ce90({"--noise", table1}, dir_ / "t2.csv");
+  EXPECT_THAT(out, HasSubstr("the input noise (the noise " + cal + " was solved with)"));
+  EXPECT_EQ(ReadFile(dir_ / "t0.csv"), ReadFile(dir_ / "t1.csv"));
+  EXPECT_LT(by_default, paper / 5) << by_default << " m against Table 1's " << paper << " m";
+  (void)given;
+
+  const auto l0 = RunEocal({"locate", "--measurements", m, "--calibration", cal, "-o", dir_ / "l0.csv"});
+  ASSERT_THAT(l0, testing::Succeeded());
+  EXPECT_THAT(l0.out, HasSubstr("the sightings' noise: the noise " + cal + " was solved with"));
+  ASSERT_THAT(RunEocal({"locate", "--measurements", m, "--calibration", cal, "--noise", modern, "-o", dir_ / "l1.csv"}),
+              testing::Succeeded());
+  EXPECT_EQ(ReadFile(dir_ / "l0.csv"), ReadFile(dir_ / "l1.csv"));
 }
 
 TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePath) {

@@ -89,11 +89,32 @@ TEST(SightingsEndToEnd, AnEventInAGapIsExitTwoInOneLineOrWithSkipGapsAWarning) {
       RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv", "--skip-gaps"});
   EXPECT_THAT(skip, testing::Succeeded());
   EXPECT_THAT(skip.out, HasSubstr("joined 1 of 2 events"));
-  EXPECT_THAT(skip.err, HasSubstr("warning: 1 events fall in trajectory gaps longer than 0.1 s and were left out "
+  EXPECT_THAT(skip.err, HasSubstr("warning: 1 events fall in trajectory gaps longer than 0.1 s, before its first record or after its last, and were left out "
                                   "(--skip-gaps); lines of " + events + ": 3"));
   const auto format = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "x.csv",
                                 "--trajectory-format", "xyz"});
   EXPECT_THAT(format, testing::RefusedAsBadInput("--trajectory-format 'xyz': must be csv, sbet or detect"));
+}
+
+// Case 6 of the verdicts: --skip-gaps said it skipped gaps, and refused an
+// event after the trajectory's end all the same (the edge of a log, where
+// an offset clock or a late stop puts the last events).
+TEST(SightingsEndToEnd, SkipGapsAlsoLeavesOutEventsBeforeTheFirstRecordAndAfterTheLast) {
+  TempDir dir;
+  const std::string trajectory = dir.Write("t.csv", Trajectory());  // 0 to 20 s
+  const std::string events = dir.Write(
+      "e.csv", "time_s,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n-1,90,40,5000\n3,90,40,5000\n25,90,40,5000\n");
+  const auto bad = RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv"});
+  EXPECT_THAT(bad, testing::RefusedAsBadInput(events + ":2: event at -1 s is before the trajectory's first record"));
+  const auto skip =
+      RunEocal({"sightings", "--trajectory", trajectory, "--events", events, "-o", dir / "m.csv", "--skip-gaps"});
+  ASSERT_THAT(skip, testing::Succeeded());
+  EXPECT_THAT(skip.out, HasSubstr("joined 1 of 3 events"));
+  EXPECT_THAT(skip.err, HasSubstr("lines of " + events + ": 2 4\n"));
+  io::CsvReader m(dir / "m.csv");
+  ASSERT_TRUE(m.Next());
+  EXPECT_EQ(m.field(0), "3");
+  EXPECT_FALSE(m.Next());
 }
 
 }  // namespace

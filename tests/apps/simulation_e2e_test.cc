@@ -179,8 +179,8 @@ TEST(ModernFlightEndToEnd, SimulatedWithMotionColumnsAndCalibratedAutomaticallyT
     args.insert(args.end(), {"-o", out});
     return RunEocal(args);
   };
-  const auto five = calibrate({}, dir / "five.yaml");
-  ASSERT_THAT(five, testing::Succeeded());
+  const auto five = calibrate({"--write-failed"}, dir / "five.yaml");
+  ASSERT_THAT(five, testing::ExitedWith(1));
   EXPECT_THAT(five.out, HasSubstr("is a model failure, not outliers"));
   EXPECT_THAT(five.out, HasSubstr("the model is missing a term (every sighting, plain loss): range_bias_m"));
   EXPECT_TRUE(YAML::LoadFile(dir / "five.yaml")["model_check_all_sightings"]["terms"]["time_offset_s"]["flagged"].as<bool>());

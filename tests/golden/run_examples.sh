@@ -39,9 +39,9 @@ step calibrate_paper calibrate "${paper[@]}" --holdout-routes L4,L5 -o out/paper
 step calibrate_paper_linear calibrate "${paper[@]}" --method linear --loss none -o out/paper_linear.yaml
 step calibrate_paper_cauchy calibrate "${paper[@]}" --method nonlinear --loss cauchy --noise ex/noise_table1.yaml -o out/paper_cauchy.yaml
 step calibrate_example calibrate --measurements ex/flight/measurements.csv --control-points ex/flight/control_points.csv -o out/example.yaml
-step calibrate_modern_five calibrate "${modern[@]}" -o out/modern_five.yaml
+step calibrate_modern_five calibrate "${modern[@]}" --write-failed -o out/modern_five.yaml
 step calibrate_modern_auto calibrate "${modern[@]}" --estimate auto -o out/modern_auto.yaml
-step calibrate_modern_terms calibrate "${modern[@]}" --estimate pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m,lever_arm_x_m,lever_arm_z_m,time_offset_s --prior out/modern_five.yaml -o out/modern_terms.yaml
+step calibrate_modern_terms calibrate "${modern[@]}" --estimate pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m,lever_arm_x_m,lever_arm_z_m,time_offset_s --prior out/modern_five.yaml --accept-status model-failure -o out/modern_terms.yaml
 step calibrate_modern_model calibrate "${modern[@]}" --model out/modern_auto.yaml -o out/modern_model.yaml
 step calibrate_ties calibrate "${ties[@]}" --targets-out out/tie_targets.csv -o out/ties.yaml --geojson out/ties_map.geojson
 step sightings_raw sightings --trajectory raw/trajectory.sbet --events raw/events.csv -o out/joined.csv
@@ -55,7 +55,7 @@ step geolocate_modern_uncertainty geolocate --measurements modern/measurements.c
 step geolocate_example_format1 geolocate --measurements ex/flight/measurements.csv --calibration ex/flight/calibration_truth.yaml -o out/targets_example.csv
 step locate_ties locate --measurements ties/measurements.csv --calibration out/ties.yaml --noise ex/noise_modern.yaml --control-points ties/control_points.csv -o out/located_ties.csv --geojson out/located_ties.geojson
 step locate_modern locate --measurements modern/measurements.csv --calibration out/modern_auto.yaml --noise ex/noise_modern.yaml --control-points modern/control_points.csv -o out/located_modern.csv
-step compare_modern compare out/modern_five.yaml out/modern_auto.yaml --json out/compare_modern.json
+step compare_modern compare out/modern_five.yaml out/modern_auto.yaml --accept-status model-failure --json out/compare_modern.json
 step compare_paper compare out/paper.yaml out/paper_cauchy.yaml --json out/compare_paper.json
 step plan_paper plan ex/paper_flight.yaml --json out/plan_paper.json
 step plan_modern plan ex/modern_flight.yaml --estimate pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m,lever_arm_x_m,lever_arm_z_m,time_offset_s --json out/plan_modern.json

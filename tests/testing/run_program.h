@@ -55,4 +55,23 @@ inline ProgramResult RunEocal(const std::vector<std::string>& args) {
   return RunProgram(EOCAL_BINARY, args);
 }
 
+/// Runs `command`, a line of advice eocal printed ("eocal calibrate ...",
+/// perhaps after "awk ... &&"), in bash with the eocal built with these
+/// tests first on PATH, from the directory `cwd`.
+inline ProgramResult RunAdvice(const std::string& command, const std::string& cwd = ".") {
+  const std::string bin = std::string(EOCAL_BINARY).substr(0, std::string(EOCAL_BINARY).rfind('/'));
+  return RunProgram("/bin/bash", {"-c", "cd '" + cwd + "' && PATH='" + bin + "':\"$PATH\" && " + command});
+}
+
+/// The command after "next: ...:" in eocal's verdict lines ("" if none).
+inline std::string AdviceCommandIn(const std::string& out) {
+  const std::size_t next = out.find("\n  next: ");
+  if (next == std::string::npos) return "";
+  const std::size_t command = out.find(":\n    ", next);
+  const std::size_t line_end = out.find('\n', next + 1);
+  if (command == std::string::npos || command > line_end) return "";
+  const std::size_t start = command + 6;
+  return out.substr(start, out.find('\n', start) - start);
+}
+
 }  // namespace eocal::testing

@@ -3,6 +3,7 @@
 //
 //   format: eocal-calibration/2
 //   method: nonlinear            # or linear
+//   status: calibrated           # the verdict (eocal 0.15 on; absent before)
 //   parameters_deg: { pos_yaw, pos_pitch, pos_roll, gimbal_azimuth, gimbal_pitch }   # always
 //   std_deg: { same keys }       # 1-sigma; 0 for an angle held fixed
 //   terms: { key: value, ... }   # every other term of the model used, in its unit
@@ -37,6 +38,10 @@ inline constexpr std::string_view kCalibrationKind = "eocal-calibration";
 /// The newest format this eocal reads, and the one it writes.
 inline constexpr int kCalibrationVersion = 2;
 
+/// The statuses a calibration file's `status` may hold, best first.
+inline constexpr std::string_view kCalibrationStatuses[] = {"calibrated", "calibrated with warnings", "model failure",
+                                                            "failed"};
+
 /// A sighting that a robust solve set aside.
 struct CalibrationOutlier {
   std::size_t line = 0;   ///< line in the measurements file, from 1
@@ -48,6 +53,11 @@ struct CalibrationOutlier {
 struct CalibrationFile {
   int format = kCalibrationVersion;  ///< the version read (written: always the newest)
   std::string method = "nonlinear";  ///< "linear" or "nonlinear"
+  /// The verdict: "calibrated", "calibrated with warnings", "model failure"
+  /// or "failed" (kCalibrationStatuses); empty in a file from before verdicts.
+  std::string status;
+  /// Why (the file's verdict.cause), when the file says.
+  std::string status_cause;
   /// Every term of the model (internal units), estimated or held.
   geo::SensorVector values = geo::SensorVector::Zero();
   /// The estimated terms, in the order of `correlation`.

@@ -15,6 +15,7 @@
 // and >= 0 (absent or 0: independent); format 1 has none.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,12 @@ inline constexpr std::string_view kCorrelatedNoiseFormat = "eocal-noise/2";
 /// and column of a missing key, a bad value, an unknown key or a wrong
 /// format.
 geo::SightingNoise ReadNoiseFile(const std::string& path);
+
+/// The noise the calibration file at `path` was solved with: its `noise`
+/// echo (the estimate, after --estimate-noise), correlation times and all;
+/// nothing for a file without one (format 1, or written before eocal
+/// recorded it). Throws InputError for a bad echo, naming line and column.
+std::optional<geo::SightingNoise> ReadCalibrationNoise(const std::string& path);
 
 /// The nine sigmas of the map `node` in `file` (keys and rules as above),
 /// with the correlation times of a `correlation_time_s` map inside it (as

@@ -27,7 +27,8 @@ struct SightingsOptions {
   TrajectoryFormat format = TrajectoryFormat::kDetect;
   /// An event between two records further apart than this is in a gap.
   double max_gap_s = 0.1;
-  /// Leave events in gaps out (counted and listed) instead of refusing them.
+  /// Leave events in gaps out (counted and listed) instead of refusing them,
+  /// and those before the first record or after the last.
   bool skip_gaps = false;
   /// Write the rows in time order (ties in the events file's order) instead
   /// of the events file's (the other commands read either).
