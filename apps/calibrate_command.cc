@@ -603,21 +603,30 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     // terminal's progress line (the file keeps the options without it).
     ProgressLine progress("calibrate " + options.measurements_path);
     calib::CalibrateOptions shown = calibrate;
-    shown.nonlinear.on_iteration = [&](int iteration, double cost) {
+    // Each stage named as it begins (auto's step, a rejection round, the
+    // covariance, the model check), each iteration within it.
+    auto stage = std::make_shared<std::string>("solve");
+    shown.nonlinear.on_stage = [&progress, stage](const std::string& s) {
+      *stage = s;
+      progress.Status(s);
+    };
+    shown.nonlinear.on_iteration = [&progress, &in, stage](int iteration, double cost) {
       char text[96];
-      std::snprintf(text, sizeof text, "%zu sightings, Levenberg-Marquardt iteration %d (cost %.4g)",
-                    in.problem.observations.size(), iteration, cost);
-      progress.Status(text);
+      std::snprintf(text, sizeof text, ", iteration %d (cost %.4g), %zu sightings", iteration, cost,
+                    in.problem.observations.size());
+      progress.Status(*stage + text);
     };
     if (EstimateAuto(options)) {
       automatic = calib::EstimateAutomatically(in.problem, shown);
       calibrate = automatic->options;
       calibrate.nonlinear.on_iteration = nullptr;
+      calibrate.nonlinear.on_stage = nullptr;
       // The terms chosen with the noise given, then the noise estimated
       // with them (a term left out would be taken for noise).
       if (options.estimate_noise) {
         calib::CalibrateOptions chosen = calibrate;
         chosen.nonlinear.on_iteration = shown.nonlinear.on_iteration;
+        chosen.nonlinear.on_stage = shown.nonlinear.on_stage;
         calib::CalibrationWithEstimatedNoise with = calib::CalibrateEstimatingNoise(in.problem, chosen);
         automatic->result = std::move(with.result);
         estimated = std::move(with.estimate);

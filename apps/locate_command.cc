@@ -6,6 +6,7 @@
 // uncertainty (the sightings' noise averaged, the calibration's added once)
 // and whether its sightings agree with one point.
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -44,6 +45,10 @@ struct LocateOptions {
 
 // A target whose sightings disagree with one point at this p is named.
 constexpr double kInconsistentP = 0.001;
+// The control points' mean chi-square per axis beyond which the calibration
+// does not fit the flight: errors twice their predicted size (as validate's
+// CalibrationFitOptions::max_ratio).
+constexpr double kMisfitRatio = 4;
 
 int RunLocate(const LocateOptions& options) {
   std::vector<std::string> inputs = {options.measurements_path};
@@ -117,7 +122,8 @@ int RunLocate(const LocateOptions& options) {
   std::optional<io::GeoJsonWriter> map;
   if (!options.geojson_path.empty()) map.emplace(options.geojson_path);
   std::vector<std::string> inconsistent;
-  std::size_t with_control_point = 0, calibration_bound = 0;
+  std::size_t with_control_point = 0, calibration_bound = 0, tested = 0;
+  double control_chi_square = 0;  // of the control points' located errors, against their covariance
   for (std::size_t t = 0; t < ids.size(); ++t) {
     const calib::LocatedTarget& target = located[t];
     const calib::TargetErrorFigures f = calib::ErrorFiguresOf(target.covariance());
@@ -129,7 +135,12 @@ int RunLocate(const LocateOptions& options) {
     if (const auto frame = control_frames.find(ids[t]); with_errors && frame != control_frames.end()) {
       row.error_enu_m = frame->second.EnuFromEcef(geo::EcefFromGeodetic(target.position));
       ++with_control_point;
+      const Eigen::LDLT<Eigen::Matrix3d> c(target.covariance());
+      if (c.info() == Eigen::Success && c.vectorD().minCoeff() > 0) {
+        control_chi_square += row.error_enu_m->dot(c.solve(*row.error_enu_m));
+      }
     }
+    tested += target.dof > 0;
     if (target.dof > 0 && target.p_value < kInconsistentP) {
       inconsistent.push_back(ids[t] + " (" + std::to_string(target.sightings) + " sightings, chi-square " +
                              io::FormatDouble(std::round(target.chi2 * 10) / 10) + " for " + std::to_string(target.dof) +
@@ -167,6 +178,28 @@ int RunLocate(const LocateOptions& options) {
                  "are the generalised least-squares ones over its sightings in time\n";
   }
   if (has_row_sigma) std::cout << "each row's own sigma columns (sigma_*) replace the noise file's for that row\n";
+  // The calibration against this flight, before any target is blamed: the
+  // control points located beyond what their covariance allows, or most
+  // targets' sightings disagreeing (what another aircraft's calibration, or
+  // a remounted sensor, does to every target at once).
+  const double control_ratio = with_control_point > 0 ? control_chi_square / (3.0 * with_control_point) : 0;
+  const bool misfit_at_points = with_control_point > 0 && control_ratio > kMisfitRatio;
+  const bool misfit_by_targets = tested >= 2 && 2 * inconsistent.size() > tested;
+  if (misfit_at_points || misfit_by_targets) {
+    std::cout << "warning: this calibration does not fit this flight: "
+              << (misfit_at_points ? "the control points are located " + io::FormatDouble(std::round(std::sqrt(control_ratio) * 10) / 10) +
+                                         "x farther from their survey than their uncertainty allows (" +
+                                         std::to_string(with_control_point) + " points)"
+                                   : std::to_string(inconsistent.size()) + " of " + std::to_string(tested) +
+                                         " targets' sightings disagree with one point")
+              << " (another aircraft's calibration, the sensor remounted since, or the wrong flight); "
+              << (options.control_points_path.empty()
+                      ? std::string("check it against control points with eocal validate")
+                      : "see: " + ShellCommand({"validate", "--measurements", options.measurements_path,
+                                                "--control-points", options.control_points_path, "--calibration",
+                                                options.calibration_path}))
+              << "\n";
+  }
   for (std::size_t k = 0; k < inconsistent.size() && k < 20; ++k) {
     std::cout << "warning: target " << inconsistent[k]
               << ": its sightings do not agree with one point (a moving target, or one id given to two features?)\n";
@@ -176,6 +209,12 @@ int RunLocate(const LocateOptions& options) {
               << "in the file)\n";
   }
   if (map) std::cout << "map of the located targets written to " << options.geojson_path << " (GeoJSON)\n";
+  if (misfit_at_points) {
+    std::cout.flush();
+    std::cerr << "eocal: " << options.calibration_path << " does not fit " << options.measurements_path
+              << ": the control points are located beyond their uncertainty (the file is written, with their errors)\n";
+    return 1;
+  }
   return 0;
 }
 

@@ -17,6 +17,13 @@ std::chrono::duration<double> Delay() {
   return std::chrono::duration<double>(text != nullptr ? std::atof(text) : 1.0);
 }
 
+// How often the line is redrawn at most: 0.2 s, or EOCAL_PROGRESS_INTERVAL_S
+// (the tests draw every update, to see each stage of a fast run).
+std::chrono::duration<double> Interval() {
+  const char* text = std::getenv("EOCAL_PROGRESS_INTERVAL_S");
+  return std::chrono::duration<double>(text != nullptr ? std::atof(text) : 0.2);
+}
+
 }  // namespace
 
 void SetQuiet(bool q) { quiet = q; }
@@ -35,8 +42,8 @@ ProgressLine::~ProgressLine() {
 bool ProgressLine::Due() {
   if (!enabled_) return false;
   const auto now = std::chrono::steady_clock::now();
-  static const std::chrono::duration<double> delay = Delay();
-  if (now - start_ < delay || (drawn_ && now - last_ < std::chrono::milliseconds(200))) return false;
+  static const std::chrono::duration<double> delay = Delay(), interval = Interval();
+  if (now - start_ < delay || (drawn_ && now - last_ < interval)) return false;
   last_ = now;
   return true;
 }

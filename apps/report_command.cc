@@ -1,6 +1,7 @@
 // eocal report --measurements M.csv --control-points G.csv
 //              [--calibration C.yaml | the calibrate options] [--holdout-routes L4,L5] -o report.html
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "eocal/io/noise_file.h"
 #include "report/calibration_report.h"
 #include "solve_options.h"
+#include "eocal/calib/pipeline/verdict.h"
 #include "verdict_output.h"
 
 namespace eocal::apps {
@@ -59,6 +61,26 @@ int RunReport(const ReportOptions& options) {
   const calib::CalibrationResult result = automatic ? automatic->result : calib::Calibrate(inputs.problem, calibrate);
 
   CalibrationReportInput report;
+  // The verdict: the file's when a file is shown, else the solve's.
+  if (!options.calibration_path.empty()) {
+    report.status = file.status.empty() ? "not recorded (a file from before verdicts)" : file.status;
+    report.cause = file.status_cause;
+  } else {
+    const calib::Verdict verdict = calib::JudgeCalibration(inputs.problem, result, automatic ? automatic->options : calibrate,
+                                                           automatic.has_value(),
+                                                           {.num_threads = calibrate.nonlinear.num_threads});
+    report.status = calib::StatusName(verdict.status);
+    report.cause = verdict.cause();
+    report.next = verdict.advice().action;
+    // A rerun of this report with the options changed: report takes every
+    // option calibrate's advice changes.
+    const calib::Advice& next = verdict.advice();
+    const bool calibrate_only = std::any_of(next.options.begin(), next.options.end(),
+                                            [](const auto& o) { return o.first == "--estimate-noise"; });
+    if (!calibrate_only) {
+      report.command = AdviceCommand(next, {options.measurements_path, options.control_points_path, CommandLine()});
+    }
+  }
   report.inputs = &inputs;
   report.result = &result;
   report.calibration = options.calibration_path.empty() ? nullptr : &file;

@@ -41,6 +41,7 @@ add_library(eocal_calib
   src/blocks/scaled_inverse.cc
   src/blocks/sensor_block.cc
   src/ceres_logging.cc
+  src/checks/calibration_fit.cc
   src/checks/chi_square.cc
   src/checks/compare.cc
   src/checks/correlation_in_time.cc

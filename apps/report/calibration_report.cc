@@ -441,12 +441,12 @@ std::string Ce90Chart(const calib::CalibrationProblem& p, const std::vector<std:
 std::vector<std::string> StatisticsRow(const std::string& label, const calib::ValidationStatistics& s) {
   return {label,
           std::to_string(s.n),
-          Fixed(s.sigma.lon_deg, 7),
-          Fixed(s.mean.lon_deg, 7),
-          Fixed(s.sigma.lat_deg, 7),
-          Fixed(s.mean.lat_deg, 7),
-          Fixed(s.sigma.alt_m, 2),
-          Fixed(s.mean.alt_m, 2),
+          Fixed(s.sigma_enu_m.x(), 2),
+          Fixed(s.mean_enu_m.x(), 2),
+          Fixed(s.sigma_enu_m.y(), 2),
+          Fixed(s.mean_enu_m.y(), 2),
+          Fixed(s.sigma_enu_m.z(), 2),
+          Fixed(s.mean_enu_m.z(), 2),
           Fixed(s.rms_m, 2),
           Fixed(s.mean_m, 2)};
 }
@@ -498,7 +498,8 @@ void ModelCheckSection(HtmlPage& page, const calib::CalibrationResult& r) {
 // The bundle's points: the adjusted control points, the tie targets solved
 // for and the ones left out; and each term's prior and how much of it the
 // flight kept.
-void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, const calib::CalibrationResult& r) {
+void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, const calib::CalibrationResult& r,
+                            bool has_user_prior) {
   const calib::NonlinearSummary& s = *r.nonlinear_summary;
   std::vector<std::vector<std::string>> adjusted = {
       {"control point", "shift east (m)", "shift north (m)", "shift up (m)", "survey sigma (m)"}};
@@ -548,7 +549,9 @@ void PointsAndPriorsSection(HtmlPage& page, const calib::CalibrationProblem& p, 
       page.Table(left);
     }
   }
-  if (s.prior_share.size() == s.layout.size() && s.covariance.rows() == s.layout.size()) {
+  // Only when a prior was given: the default prior alone is 200 sizes wide
+  // and its table says nothing but "the flight measured everything".
+  if (has_user_prior && s.prior_share.size() == s.layout.size() && s.covariance.rows() == s.layout.size()) {
     page.Heading("Priors: what the flight measured");
     page.Paragraph("Each term's prior (a --prior file's, or the solve's weak default), its posterior, and the "
                    "share of its information that came from the prior: near 0, the flight measured the term; "
@@ -591,6 +594,65 @@ void AutoPathSection(HtmlPage& page, const calib::AutoEstimate& a) {
 
 }  // namespace
 
+// The uncertainty the calibration states for a target: its sightings'
+// noise and the calibration's covariance (the file's when it is shown).
+calib::TargetUncertainty StatedUncertainty(const CalibrationReportInput& in, const geo::SensorVector& after) {
+  if (in.calibration == nullptr) {
+    const calib::EstimateReport& chosen = in.result->chosen();
+    return calib::TargetUncertainty(after, in.calibrate_options.noise, chosen.layout, chosen.covariance);
+  }
+  const calib::TermCovariance file =
+      calib::InLayoutOrder(in.calibration->estimated, in.calibration->Covariance().value_or(Eigen::MatrixXd()));
+  return calib::TargetUncertainty(after, in.calibrate_options.noise, file.layout, file.covariance);
+}
+
+// The RMS 3-D error the noise and the calibration's covariance predict for
+// the sightings `set`: the floor no calibration goes below.
+double NoiseFloorRms(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
+                     const calib::TargetUncertainty& uncertainty) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const std::size_t i : set) {
+    const calib::Observation& o = p.observations[i];
+    if (o.kind != calib::ObservationKind::kRangedSighting) continue;
+    sum += uncertainty.CovarianceInEnu(o.sighting, geo::EnuFrame(p.targets[o.target].position)).total().trace();
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0;
+}
+
+// What a reader asks first: did it work? The verdict with its cause and
+// next step, then the errors before and after against the floor the noise
+// sets, on the solve set and on the held-out routes.
+void DidItWorkSection(HtmlPage& page, const CalibrationReportInput& in, const calib::CalibrationProblem& p,
+                      const std::vector<std::size_t>& solve, const std::vector<std::size_t>& holdout,
+                      const geo::SensorVector& after) {
+  const std::string css = in.status.rfind("calibrated", 0) == 0 ? (in.status == "calibrated" ? "ok" : "caution") : "bad";
+  std::string html = "<div class=\"verdict " + css + "\"><strong>Verdict: " + Escape(in.status.empty() ? "not recorded" : in.status) +
+                     "</strong>";
+  if (!in.cause.empty()) html += "<br>" + Escape(in.cause);
+  if (!in.next.empty()) html += "<br>Next: " + Escape(in.next);
+  if (!in.command.empty()) html += "<br><code>" + Escape(in.command) + "</code>";
+  page.Raw(html + "</div>\n");
+  const calib::TargetUncertainty uncertainty = StatedUncertainty(in, after);
+  std::vector<std::vector<std::string>> rows = {{"sightings", "n", "3-D RMS before (m)", "3-D RMS after (m)",
+                                                 "horizontal RMS after (m)", "predicted RMS (m): noise and calibration"}};
+  for (const auto& [label, set] : {std::pair{"solve set", &solve}, std::pair{"held-out routes", &holdout}}) {
+    if (set->empty()) continue;
+    const calib::ValidationStatistics b = calib::Validate(p, *set, geo::SensorVector::Zero());
+    const calib::ValidationStatistics a = calib::Validate(p, *set, after);
+    rows.push_back({label, std::to_string(a.n), Fixed(b.rms_m, 2), Fixed(a.rms_m, 2), Fixed(a.horizontal_rms_m, 2),
+                    Fixed(NoiseFloorRms(p, *set, uncertainty), 2)});
+  }
+  page.Heading("Did it work?");
+  page.Table(rows);
+  page.Paragraph(holdout.empty()
+                     ? "No route was held out: the errors after are the fit, not a validation (calibrate "
+                       "--holdout-routes leaves routes out to test on)."
+                     : "The held-out routes' RMS after correction near the predicted RMS: the calibration holds on "
+                       "sightings it did not see. Far above it: it does not.");
+}
+
 std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   const calib::CalibrationResult& r = *in.result;
   // The problem with each tie target at its solved position (placed, when
@@ -620,6 +682,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                  ". " +
                  (from_file ? "Corrected with <code>" + Escape(in.calibration_path) + "</code>."
                             : std::string("Corrected with the ") + r.chosen_method() + " estimate."));
+  DidItWorkSection(page, in, p, control_solve, control_holdout, after);
   std::vector<std::string> warnings = from_file ? in.calibration->warnings : r.warnings;
   page.Warnings(warnings);
 
@@ -666,7 +729,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
 
   if (in.automatic) AutoPathSection(page, *in.automatic);
   if (r.model_check) ModelCheckSection(page, r);
-  if (r.nonlinear_summary && r.nonlinear) PointsAndPriorsSection(page, p, r);
+  if (r.nonlinear_summary && r.nonlinear) {
+    PointsAndPriorsSection(page, p, r, !in.calibrate_options.sensor.prior.empty());
+  }
 
   page.Heading("Convergence");
   page.Chart(ConvergenceChart(calib::EstimatesAlongTheFlight(p, r.solve_set, in.calibrate_options),
@@ -728,20 +793,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   }
 
   if (!control_holdout.empty()) {
-    // The uncertainty the calibration states for each held-out target: the
-    // sightings' noise and the calibration's covariance.
-    const calib::EstimateReport* stated = from_file ? nullptr : &r.chosen();
-    calib::ParameterLayout layout;
-    Eigen::MatrixXd covariance;
-    if (stated != nullptr) {
-      layout = stated->layout;
-      covariance = stated->covariance;
-    } else {
-      const calib::TermCovariance file = calib::InLayoutOrder(in.calibration->estimated, in.calibration->Covariance().value_or(Eigen::MatrixXd()));
-      layout = file.layout;
-      covariance = file.covariance;
-    }
-    const calib::TargetUncertainty uncertainty(after, in.calibrate_options.noise, layout, covariance);
+    const calib::TargetUncertainty uncertainty = StatedUncertainty(in, after);
     page.Chart(Ce90Chart(p, control_holdout, errors, uncertainty, after),
                "CE90 and LE90 of the held-out targets after correction against slant range (km): each target's error "
                "(grey), the CE90 and LE90 the calibration predicts for it (its sightings' noise and the "
@@ -749,9 +801,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                "blue: the stated uncertainty is optimistic.");
   }
 
-  page.Heading("Statistics (the paper's tables 2 and 6)");
-  std::vector<std::vector<std::string>> stats = {{"set", "n", "lon sigma (deg)", "lon mean (deg)", "lat sigma (deg)",
-                                                  "lat mean (deg)", "alt sigma (m)", "alt mean (m)", "3-D RMS (m)",
+  page.Heading("Statistics (the paper's tables 2 and 6, in metres)");
+  std::vector<std::vector<std::string>> stats = {{"set", "n", "east sigma (m)", "east mean (m)", "north sigma (m)",
+                                                  "north mean (m)", "up sigma (m)", "up mean (m)", "3-D RMS (m)",
                                                   "3-D |mean| (m)"}};
   std::vector<std::size_t> all_holdout = r.holdout_set;
   stats.push_back(StatisticsRow("solve, before", r.fit_before));

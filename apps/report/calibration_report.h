@@ -24,6 +24,9 @@ struct CalibrationReportInput {
   /// name -> value rows for the "options" table.
   std::vector<std::pair<std::string, std::string>> options;
   calib::CalibrateOptions calibrate_options;
+  /// The verdict (of the solve, or the file's status and cause); its next
+  /// step as the command line renders it ("" when none).
+  std::string status, cause, next, command;
 };
 
 /// The whole report as one self-contained HTML page.

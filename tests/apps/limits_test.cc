@@ -205,6 +205,7 @@ std::pair<std::string, int> RunOnATerminal(const std::vector<std::string>& args)
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
     setenv("EOCAL_PROGRESS_DELAY_S", "0", 1);
+    setenv("EOCAL_PROGRESS_INTERVAL_S", "0", 1);  // every update drawn, however fast
     std::vector<char*> argv{const_cast<char*>(EOCAL_BINARY)};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -251,8 +252,26 @@ TEST(Progress, CalibrateShowsEachLevenbergMarquardtIterationOnATerminal) {
        eocal::testing::ExamplePath("flight/control_points.csv"), "-o", dir / "c.yaml"});
   if (status == kNoTerminal) GTEST_SKIP() << "no pseudo-terminal here: " << shown;
   EXPECT_EQ(status, 0) << shown;
-  EXPECT_THAT(shown, HasSubstr("160 sightings, Levenberg-Marquardt iteration "));
+  // Each stage named as it begins, each iteration within it (issue 25: a
+  // line that restarted "iteration 0" dozens of times named nothing).
+  EXPECT_THAT(shown, HasSubstr("solve, iteration "));
+  EXPECT_THAT(shown, HasSubstr(", 160 sightings"));
+  EXPECT_THAT(shown, HasSubstr("covariance"));
+  EXPECT_THAT(shown, HasSubstr("model check"));
   EXPECT_TRUE(shown.ends_with("\r\033[K"));
+}
+
+TEST(Progress, CalibrateEstimateAutoNamesEachStepAndTheTermItTries) {
+  TempDir dir;
+  ASSERT_THAT(testing::RunEocal({"simulate", eocal::testing::ExamplePath("modern_flight.yaml"), "-o", dir / "f"}),
+              testing::Succeeded());
+  const auto [shown, status] = RunOnATerminal(
+      {"calibrate", "--measurements", dir / "f/measurements.csv", "--control-points", dir / "f/control_points.csv",
+       "--noise", eocal::testing::ExamplePath("noise_modern.yaml"), "--estimate", "auto", "-o", dir / "c.yaml"});
+  if (status == kNoTerminal) GTEST_SKIP() << "no pseudo-terminal here: " << shown;
+  EXPECT_EQ(status, 0) << shown;
+  EXPECT_THAT(shown, HasSubstr("auto step 1 (+ time_offset_s): solve, iteration "));
+  EXPECT_THAT(shown, HasSubstr("outlier rejection round 1"));
 }
 
 }  // namespace

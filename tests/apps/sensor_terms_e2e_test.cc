@@ -22,6 +22,7 @@ namespace eocal {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
@@ -236,7 +237,16 @@ TEST_F(ModernFlight, AFileWrittenDespiteAModelFailureIsRefusedUnlessAccepted) {
     EXPECT_THAT(refused.err, HasSubstr("--accept-status model-failure")) << user[0];
     if (user[0] == "calibrate") continue;  // its own verdict decides its exit
     user.insert(user.end(), {"--accept-status", "model-failure"});
-    EXPECT_THAT(RunEocal(user), testing::Succeeded()) << user[0];
+    const auto accepted = RunEocal(user);
+    EXPECT_THAT(accepted.err, Not(HasSubstr("the calibration's status is"))) << user[0];
+    if (user[0] == "validate") {
+      // Accepted, and tested: the five angles leave errors 3x what they
+      // predict on a flight with a latency, a range bias and a lever arm.
+      EXPECT_THAT(accepted, testing::ExitedWith(1));
+      EXPECT_THAT(accepted.out, ::testing::StartsWith("verdict: this calibration does not fit this flight"));
+      continue;
+    }
+    EXPECT_THAT(accepted, testing::Succeeded()) << user[0];
   }
 }
 

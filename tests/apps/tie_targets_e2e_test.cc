@@ -24,6 +24,7 @@ namespace eocal {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
@@ -119,8 +120,19 @@ TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShar
   EXPECT_THAT(html, HasSubstr("12 of 13 tie targets solved for"));
   EXPECT_THAT(html, HasSubstr("The bundle's points"));
   for (const char* id : {"<td>T01</td>", "<td>T12</td>", "<td>T13</td>", "<td>A</td>"}) EXPECT_THAT(html, HasSubstr(id));
-  EXPECT_THAT(html, HasSubstr("Priors: what the flight measured"));
+  // The priors' table only when a prior is given (issue 25: the default
+  // prior alone says only that the flight measured everything).
+  EXPECT_THAT(html, Not(HasSubstr("Priors: what the flight measured")));
   EXPECT_THAT(html, HasSubstr("CE90 and LE90 of the held-out targets after correction"));  // V1 over A
+  EXPECT_THAT(html, HasSubstr("<strong>Verdict: "));
+  EXPECT_LT(html.find("<strong>Verdict: "), html.find("Did it work?"));
+  EXPECT_LT(html.find("Did it work?"), html.find("Estimates (1-sigma)"));
+  const std::string prior = dir_.Write("prior.yaml", "format: eocal-prior/1\nmean: { pos_pitch: -0.2 }\nstd: { pos_pitch: 0.01 }\n");
+  ASSERT_THAT(RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
+                        dir_ / "flight/control_points.csv", "--noise", kExamples + "noise_modern.yaml",
+                        "--holdout-routes", "V1", "--tie-targets", "--prior", prior, "-o", dir_ / "report_prior.html"}),
+              testing::Succeeded());
+  EXPECT_THAT(ReadFile(dir_ / "report_prior.html"), HasSubstr("Priors: what the flight measured"));
   // Without the flag the tie targets' ids are bad input, as for calibrate.
   const auto bad = RunEocal({"report", "--measurements", dir_ / "flight/measurements.csv", "--control-points",
                              dir_ / "flight/control_points.csv", "-o", dir_ / "r2.html"});

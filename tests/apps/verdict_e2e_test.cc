@@ -24,6 +24,7 @@ namespace eocal {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 using testing::RunEocal;
 using testing::TempDir;
@@ -158,6 +159,111 @@ TEST_F(WrongInputs, LogsOnTwoClocksAreNamedWithTheOffsetBetweenThem) {
                         In("flight/events.csv"), "-o", In("joined.csv")}),
               testing::Succeeded());
   ASSERT_THAT(RunEocal(Calibrate(In("joined.csv"), In("flight/control_points.csv"))), testing::Succeeded());
+}
+
+// Case 5: a calibration from another aircraft (the same flight plan, other
+// mounting errors). Before: validate RMS 27.6 -> 46.9 m and exit 0;
+// locate CE90 0.15 m with errors of 48 m, blaming a moving target.
+TEST_F(WrongInputs, AnotherAircraftsCalibrationDoesNotFitThisFlightAndValidateAndLocateSaySo) {
+  std::string scenario = testing::ReadFile(eocal::testing::ExamplePath("modern_flight.yaml"));
+  const std::string truth = "truth_deg: { pos_yaw: 0.206, pos_pitch: -0.198, pos_roll: -0.098, gimbal_azimuth: 0.061, "
+                            "gimbal_pitch: 0.097 }";
+  ASSERT_NE(scenario.find(truth), std::string::npos);
+  scenario.replace(scenario.find(truth), truth.size(),
+                   "truth_deg: { pos_yaw: -0.15, pos_pitch: 0.12, pos_roll: 0.21, gimbal_azimuth: -0.08, "
+                   "gimbal_pitch: -0.13 }");
+  std::ofstream(In("other.yaml")) << scenario;
+  ASSERT_THAT(RunEocal({"simulate", In("other.yaml"), "-o", In("other"), "--seed", "77"}), testing::Succeeded());
+  auto args = Calibrate(In("flight/measurements.csv"), In("flight/control_points.csv"));
+  args.insert(args.end(), {"--holdout-routes", "V1,V2"});
+  ASSERT_THAT(RunEocal(args), testing::Succeeded());
+
+  // This aircraft's held-out routes: it fits; its solve routes: a warning
+  // that they are a fit, with the --routes that validates.
+  const std::vector<std::string> own = {"validate", "--measurements", In("flight/measurements.csv"), "--control-points",
+                                        In("flight/control_points.csv"), "--calibration", In("cal.yaml")};
+  const auto all = RunEocal(own);
+  ASSERT_THAT(all, testing::Succeeded());
+  EXPECT_THAT(all.out, StartsWith("verdict: the calibration fits this flight"));
+  EXPECT_THAT(all.out, HasSubstr("warning: these sightings include the routes the calibration was solved from "
+                                 "(E1,N1,O1,O2,S1,W1)"));
+  EXPECT_THAT(all.out, HasSubstr("validate on the routes it held out: --routes V1,V2"));
+  std::vector<std::string> held = own;
+  held.insert(held.end(), {"--routes", "V1,V2", "--json", In("v.json")});
+  const auto v = RunEocal(held);
+  ASSERT_THAT(v, testing::Succeeded());
+  // On routes it did not see, the errors are what the calibration predicts:
+  // the mean chi-square per axis over n sightings is 1 +/- sqrt(2 / 3n)
+  // (0.07 here) times its variance factor; 0.25 is 3.5 of those.
+  const YAML::Node json = YAML::LoadFile(In("v.json"));
+  EXPECT_NEAR(json["fit"]["ratio"].as<double>(), 1.0, 0.25);
+  EXPECT_GT(json["fit"]["n"].as<int>(), 100);
+  EXPECT_THAT(v.out, StartsWith("verdict: the calibration fits this flight"));
+  EXPECT_THAT(v.out, Not(HasSubstr("warning: these sightings include")));
+  EXPECT_THAT(v.out, HasSubstr("routes V1 V2"));
+  std::vector<std::string> unknown = own;
+  unknown.insert(unknown.end(), {"--routes", "V9"});
+  EXPECT_THAT(RunEocal(unknown), testing::RefusedAsBadInput("--routes V9: no sighting of"));
+
+  // The other aircraft's flight: exit 1, and the verdict first.
+  const auto other = RunEocal({"validate", "--measurements", In("other/measurements.csv"), "--control-points",
+                               In("other/control_points.csv"), "--calibration", In("cal.yaml")});
+  EXPECT_THAT(other, testing::ExitedWith(1));
+  EXPECT_THAT(other.out, StartsWith("verdict: this calibration does not fit this flight: it makes the errors larger "
+                                    "than no correction"));
+  const auto located = RunEocal({"locate", "--measurements", In("other/measurements.csv"), "--control-points",
+                                 In("other/control_points.csv"), "--calibration", In("cal.yaml"), "-o", In("l.csv")});
+  EXPECT_THAT(located, testing::ExitedWith(1));
+  EXPECT_THAT(located.out, HasSubstr("warning: this calibration does not fit this flight: the control points are "
+                                     "located"));
+  // Its advice, run as printed, is the validation that says so.
+  const std::string see = located.out.substr(located.out.find("see: ") + 5);
+  const auto advice = testing::RunAdvice(see.substr(0, see.find('\n')));
+  EXPECT_THAT(advice, testing::ExitedWith(1));
+  EXPECT_THAT(advice.out, StartsWith("verdict: this calibration does not fit this flight"));
+  // The same calibration on its own flight locates without a word of it.
+  const auto own_located = RunEocal({"locate", "--measurements", In("flight/measurements.csv"), "--control-points",
+                                     In("flight/control_points.csv"), "--calibration", In("cal.yaml"), "-o",
+                                     In("l0.csv")});
+  ASSERT_THAT(own_located, testing::Succeeded());
+  EXPECT_THAT(own_located.out, Not(HasSubstr("does not fit")));
+}
+
+// Case 7: --estimate auto on a flight at one speed and without orbits.
+// Before: time_offset_s 0.0541 +/- 0.0019 s (truth 0.045: 4.8 sigma), the
+// lever arm it absorbed at correlation 0.988 only in the YAML. Now the
+// alias is named, in the warnings and the verdict, with what to fly; the
+// modern flight (two speeds, orbits) has no such alias.
+TEST_F(WrongInputs, AOneSpeedFlightsLatencyIsNamedAsHoldingOnlyWithoutALeverArmWithTheSecondSpeedToFly) {
+  std::string scenario = testing::ReadFile(eocal::testing::ExamplePath("modern_flight.yaml"));
+  for (const std::string speed : {"speed_mps: 40,", "speed_mps: 80,"}) {
+    for (std::size_t at; (at = scenario.find(speed)) != std::string::npos;) scenario.replace(at, speed.size(), "speed_mps: 60,");
+  }
+  for (const std::string orbit : {"  - { route: O1,", "  - { route: O2,"}) {
+    const std::size_t at = scenario.find(orbit);
+    ASSERT_NE(at, std::string::npos);
+    scenario.erase(at, scenario.find('\n', scenario.find('\n', at) + 1) + 1 - at);  // the segment's two lines
+  }
+  std::ofstream(In("one_speed.yaml")) << scenario;
+  ASSERT_THAT(RunEocal({"simulate", In("one_speed.yaml"), "-o", In("one")}), testing::Succeeded());
+  auto args = Calibrate(In("one/measurements.csv"), In("one/control_points.csv"));
+  args.insert(args.end(), {"--holdout-routes", "V1,V2"});
+  const auto r = RunEocal(args);
+  ASSERT_THAT(r, testing::Succeeded());
+  const YAML::Node file = YAML::LoadFile(In("cal.yaml"));
+  bool named = false;
+  for (const YAML::Node& w : file["warnings"]) {
+    named = named || w.as<std::string>().find("time_offset_s holds only if lever_arm_x_m is zero") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << r.out.substr(0, 800);
+  EXPECT_THAT(r.out, StartsWith("verdict: calibrated with warnings\n  cause: time_offset_s holds only if lever_arm_x_m "
+                                "is zero"));
+  EXPECT_THAT(r.out, HasSubstr("fly the lines at two speeds"));
+
+  auto modern = Calibrate(In("flight/measurements.csv"), In("flight/control_points.csv"));
+  modern.insert(modern.end(), {"--holdout-routes", "V1,V2"});
+  ASSERT_THAT(RunEocal(modern), testing::Succeeded());
+  EXPECT_EQ(testing::ReadFile(In("cal.yaml")).find("time_offset_s holds only if"), std::string::npos);
 }
 
 }  // namespace

@@ -80,6 +80,33 @@ TEST(CompareCalibrations, TheTargetShiftOfOneAngleIsTheRangeTimesTheAngle) {
   EXPECT_NEAR(c.terms[1].std, std::sqrt(2e-8), 1e-15);
 }
 
+// pos_yaw and gimbal_azimuth are correlated -0.999 on a level flight: each
+// alone is known to 0.4 deg, their sum to 0.012 deg. A drift of 0.06 deg in
+// both (0.12 in the sum, 7 sigma of it) is plain in the full covariance and
+// invisible in the diagonal (0.1 sigma each). Found by the mutation audit of
+// issue 25: the 500 pairs test the mean chi-square, which a test without
+// the correlations keeps.
+TEST(CompareCalibrations, ADriftAlongTheWellDeterminedSumOfACorrelatedPairIsFound) {
+  const ParameterLayout layout({geo::Term::kPosYaw, geo::Term::kGimbalAzimuth});
+  const double sigma = 0.4 * geo::kRadPerDeg, rho = -0.9995;
+  Eigen::Matrix2d covariance;
+  covariance << sigma * sigma, rho * sigma * sigma, rho * sigma * sigma, sigma * sigma;
+  CalibrationEstimate a{geo::SensorVector::Zero(), layout, covariance};
+  CalibrationEstimate b = a;
+  geo::At(b.values, geo::Term::kPosYaw) = 0.06 * geo::kRadPerDeg;
+  geo::At(b.values, geo::Term::kGimbalAzimuth) = 0.06 * geo::kRadPerDeg;
+  const Comparison c = CompareCalibrations(a, b);
+  // The sum's variance 2 sigma^2 (1 + rho) per calibration, doubled for the
+  // difference of two: chi-square (0.12 deg)^2 / (4 sigma^2 (1 + rho)).
+  const double sum_variance = 4 * sigma * sigma * (1 + rho);
+  EXPECT_NEAR(c.chi2, std::pow(0.12 * geo::kRadPerDeg, 2) / sum_variance, 1e-6 * c.chi2);
+  EXPECT_TRUE(c.significant);
+  // The same drift across the pair (yaw up, azimuth down) is what the flight
+  // cannot see: nowhere near significant.
+  geo::At(b.values, geo::Term::kGimbalAzimuth) = -0.06 * geo::kRadPerDeg;
+  EXPECT_FALSE(CompareCalibrations(a, b).significant);
+}
+
 TEST(CompareCalibrations, CalibrationsThatShareNoTermCannotBeCompared) {
   CalibrationEstimate a, b;
   a.layout = ParameterLayout({geo::Term::kRangeBias});

@@ -74,6 +74,41 @@ TEST_F(ModelCheckTest, OnTwoHundredCleanFlightsItFalselyNamesATermAtMostTwoPerce
   EXPECT_NEAR(score_sum / scores, 1.0, 0.15);
 }
 
+// The p-values and the family-wise threshold themselves, where a clean
+// flight's false alarms are frequent enough to count: at a family-wise 0.2
+// over the nine terms tested (Bonferroni: each at 0.2 / 9), at most 20 %
+// of clean flights name a term (18 % were the tests independent); each
+// term at 0.2 would name one in 1 - 0.8^9 = 87 %. Each tested term's p is
+// uniform: the mean of the 900 is 0.5 +/- 0.01 (0.71 with a chi-square of 2
+// degrees of freedom in place of 1). Found by the mutation audit of issue
+// 25: the rate at 0.001 cannot tell either slip.
+TEST_F(ModelCheckTest, AtAFamilyWiseTwentyPercentCleanFlightsNameATermAtThatRateAndEachPIsUniform) {
+  constexpr int kFlights = 100;
+  CalibrateOptions options = Options();
+  options.model_check.family_p = 0.2;
+  int false_alarms = 0, tested = 0;
+  double p_sum = 0;
+  for (int f = 0; f < kFlights; ++f) {
+    const CalibrationResult r =
+        Calibrate(testing::MakeProblem(cp_, poses_, testing::PaperTable1Errors(), noise_, 5000 + f), options);
+    ASSERT_TRUE(r.model_check.has_value());
+    EXPECT_NEAR(r.model_check->threshold_p * r.model_check->tested, 0.2, 1e-12);
+    if (!r.model_check->Flagged().empty()) ++false_alarms;
+    for (const TermCheck& t : r.model_check->terms) {
+      if (t.status != TermCheck::Status::kTested) continue;
+      p_sum += t.p_value;
+      ++tested;
+    }
+  }
+  // 0.2 plus 3 binomial sigmas (sqrt(0.2 0.8 / 100) = 0.04).
+  EXPECT_LE(false_alarms, 32);
+  EXPECT_GE(false_alarms, 4) << "a family-wise 0.2 that never fires is not 0.2";
+  ASSERT_EQ(tested, kFlights * 9);
+  // The terms of one flight share its noise, so their p's are correlated:
+  // 0.05 is 5 sigma of independent ones, far below the 0.21 of the slip.
+  EXPECT_NEAR(p_sum / tested, 0.5, 0.05);
+}
+
 TEST_F(ModelCheckTest, ANoiseModelWrongByAConstantFactorNamesNoTerm) {
   // The data three times as noisy as the noise model says: the raw g^2 / V
   // would be 9 chi-square(1), above the Bonferroni point (T > 15.1) for 19 %

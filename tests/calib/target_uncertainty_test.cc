@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include "calib/synthetic.h"
 #include "eocal/calib/pipeline/calibrate.h"
@@ -347,6 +348,64 @@ TEST(LocateTargets, AMovingTargetFailsTheConsistencyTestAndAStationaryOneRarelyD
   const std::vector<LocatedTarget> one = LocateTargets(all, target_of, 301, geolocator, uncertainty, 1);
   EXPECT_EQ(one[17].chi2, located[17].chi2);
   EXPECT_EQ(one[17].position.lat_rad, located[17].position.lat_rad);
+}
+
+// The figures geolocate and locate print come from ErrorFiguresOf: its CE90
+// is the elliptical one, not the circular 2.146 sqrt(trace / 2), which on an
+// ellipse of axes 10 m and 2 m (a long-range oblique sighting) is 7 % short.
+// Against the 90th percentile of 400,000 draws (its sampling error 0.1 %).
+// Found by the mutation audit of issue 25: the tests' ellipses were too
+// round to tell.
+TEST(TargetUncertainty, TheCe90OfAnElongatedEllipseIsItsNinetiethPercentileNotTheCircularFormulas) {
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  const double c = std::cos(0.6), s = std::sin(0.6);
+  Eigen::Matrix2d rotation;
+  rotation << c, -s, s, c;
+  covariance.topLeftCorner<2, 2>() = rotation * Eigen::Vector2d(100, 4).asDiagonal() * rotation.transpose();
+  covariance(2, 2) = 9;
+  const TargetErrorFigures f = ErrorFiguresOf(covariance);
+  const Eigen::Matrix2d l = covariance.topLeftCorner<2, 2>().llt().matrixL();
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  std::vector<double> radius(400000);
+  for (double& r : radius) r = (l * Eigen::Vector2d(n01(rng), n01(rng))).norm();
+  std::nth_element(radius.begin(), radius.begin() + radius.size() * 9 / 10, radius.end());
+  const double percentile = radius[radius.size() * 9 / 10];
+  EXPECT_NEAR(f.ce90_m, percentile, 0.005 * percentile);
+  EXPECT_GT(std::abs(2.146 * std::sqrt(104 / 2.0) - percentile), 0.05 * percentile) << "too round to tell";
+  EXPECT_NEAR(f.le90_m, 1.6449 * 3, 1e-3);
+}
+
+// Two sightings a target: the consistency chi-square has 3 (n - 1) = 3
+// degrees of freedom, not 3 n - 1 = 5; over 1000 stationary targets its
+// mean per degree of freedom is 1 +/- 0.026 (0.6 with 5) and the p-values
+// are uniform, mean 0.5 +/- 0.009. Found by the mutation audit of issue 25:
+// at 20 sightings a target the two differ by less than the test's band.
+TEST(LocateTargets, WithTwoSightingsATargetTheConsistencyTestHasThreeDegreesOfFreedom) {
+  const Calibration& c = ShortFlightCalibration();
+  const geo::SightingNoise noise = testing::ModernNoise();
+  const TargetUncertainty uncertainty(c.truth, noise);
+  const geo::Geolocator geolocator(c.truth);
+  std::mt19937_64 rng(29);
+  const geo::Geodetic target = testing::PaperSimulationPoint().position;
+  constexpr int kTargets = 1000;
+  std::vector<geo::Sighting> all;
+  std::vector<int> target_of;
+  for (int t = 0; t < kTargets; ++t) {
+    for (const geo::Sighting& s : SightingsOf(target, c.truth, 2, rng)) {  // noisy
+      all.push_back(s);
+      target_of.push_back(t);
+    }
+  }
+  const std::vector<LocatedTarget> located = LocateTargets(all, target_of, kTargets, geolocator, uncertainty, 2);
+  double chi2_per_dof = 0, p = 0;
+  for (const LocatedTarget& t : located) {
+    ASSERT_EQ(t.dof, 3);
+    chi2_per_dof += t.chi2 / t.dof / kTargets;
+    p += t.p_value / kTargets;
+  }
+  EXPECT_NEAR(chi2_per_dof, 1.0, 4 * std::sqrt(2.0 / (3 * kTargets)));
+  EXPECT_NEAR(p, 0.5, 4 * std::sqrt(1.0 / 12 / kTargets));
 }
 
 }  // namespace

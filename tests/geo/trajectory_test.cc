@@ -179,6 +179,48 @@ TEST(InterpolatePose, TheFirstAndLastIntervalsUseOneSidedTangents) {
   EXPECT_LT(e.velocity_mps, 0.05);
 }
 
+// Slerp between records is exact for a rotation at a constant body rate,
+// however far apart the records; interpolating the three Euler angles is
+// not (their rates are not constant when the body rotates about a tilted
+// axis), and at a heading through north it must also unwrap the yaw. Here:
+// records 1 s apart, a body rate of (12, 4, 9) deg/s from 25 deg of roll,
+// the heading crossing 0/360 deg. The mutation audit of issue 25 found that
+// the other tests cannot tell slerp from component-wise Euler interpolation.
+TEST(InterpolatePose, AtAConstantBodyRateTheAttitudeIsExactBetweenRecordsASecondApart) {
+  const Eigen::Vector3d rate = Eigen::Vector3d(12, 4, 9) * kRadPerDeg;  // body axes
+  const Eigen::Matrix3d start = RotZYX(350 * kRadPerDeg, 3 * kRadPerDeg, 25 * kRadPerDeg);
+  auto attitude = [&](double t) -> Eigen::Matrix3d {
+    return start * Eigen::AngleAxisd(rate.norm() * t, rate.normalized()).toRotationMatrix();
+  };
+  std::vector<PoseRecord> records;
+  for (int k = 0; k <= 6; ++k) {
+    PoseRecord r;
+    r.time_s = k;
+    r.position = GeodeticFromEcef(Frame().EcefFromEnu(Eigen::Vector3d(70.0 * k, 0, 0)));
+    const Eigen::Vector3d euler = EulerAnglesOf(attitude(k));
+    r.roll_rad = euler[0], r.pitch_rad = euler[1], r.yaw_rad = euler[2];
+    records.push_back(r);
+  }
+  double slerp_error = 0, euler_error = 0;
+  for (double t = 0.05; t < 6; t += 0.1) {
+    const InterpolatedPose p = At(records, t);
+    const Eigen::Matrix3d truth = attitude(t);
+    slerp_error = std::max(slerp_error, Eigen::AngleAxisd(truth.transpose() * RotZYX(p.yaw_rad, p.pitch_rad,
+                                                                                       p.roll_rad)).angle());
+    // What interpolating the angles would give (yaw unwrapped), for scale.
+    const std::size_t k = static_cast<std::size_t>(t);
+    const double s = t - k;
+    Eigen::Vector3d a = EulerAnglesOf(attitude(k)), b = EulerAnglesOf(attitude(k + 1));
+    b[2] = a[2] + std::remainder(b[2] - a[2], 2 * std::numbers::pi);
+    const Eigen::Vector3d lerp = (1 - s) * a + s * b;
+    euler_error = std::max(euler_error, Eigen::AngleAxisd(truth.transpose() * RotZYX(lerp[2], lerp[1], lerp[0])).angle());
+  }
+  // Rounding of the rotations: 1e-12 rad; the Euler interpolation is off by
+  // about h^2 / 8 times the Euler angles' second derivative, 1e-3 deg here.
+  EXPECT_LT(slerp_error * kDegPerRad, 1e-7);
+  EXPECT_GT(euler_error * kDegPerRad, 1e-3) << "the geometry does not tell the two apart";
+}
+
 TEST(EulerAnglesOf, InvertsRotZYXWithYawInZeroToTwoPi) {
   for (const Eigen::Vector3d& a : {Eigen::Vector3d(0.1, -0.2, 3.0), Eigen::Vector3d(-0.5, 0.3, -0.01),
                                    Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 1.4, 6.2)}) {

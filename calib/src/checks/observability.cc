@@ -33,6 +33,28 @@ Combination Evaluate(const ParameterLayout& layout, const Eigen::VectorXd& c, ge
   return out;
 }
 
+// Whether the combination `c` is determined: its 1-sigma within the size
+// a weak direction is judged by (weak_direction_sizes of its lead term's
+// characteristic size: 0.05 deg for an angle). A flight of five sightings
+// "determines" pos_yaw + gimbal_azimuth to +/- 2 deg, which is no claim to
+// make.
+bool IsDetermined(const Combination& c, const ObservabilityOptions& options) {
+  return c.std <= options.weak_direction_sizes * geo::InfoOf(c.lead).typical;
+}
+
+// "; well determined: ...", or what is not, for the combinations `cs`.
+std::string DeterminedList(const std::vector<Combination>& cs, const ObservabilityOptions& options) {
+  std::string well, not_well;
+  for (const Combination& c : cs) {
+    std::string& list = IsDetermined(c, options) ? well : not_well;
+    list += (list.empty() ? " " : "; ") + c.DescribeWithValue();
+  }
+  std::string text;
+  if (!well.empty()) text += "; well determined:" + well;
+  if (!not_well.empty()) text += "; not determined either (1-sigma beyond its lead term's size):" + not_well;
+  return text;
+}
+
 // The weak direction of eigenvector k (below the weakest information),
 // with the combinations orthogonal to it that are determined, and its
 // warning; the pairs it names join `named_pairs`.
@@ -84,10 +106,7 @@ WeakDirection WeakDirectionOf(const Observability& o, int k, double floor, const
   for (std::size_t m = 0; m < w.involved.size(); ++m) {
     warning += (m == 0 ? " " : m + 1 == w.involved.size() ? " and " : ", ") + Key(w.involved[m]);
   }
-  warning += " (1-sigma along their weak direction " + along + "); well determined:";
-  for (std::size_t m = 0; m < w.determined.size(); ++m) {
-    warning += (m == 0 ? " " : "; ") + w.determined[m].DescribeWithValue();
-  }
+  warning += " (1-sigma along their weak direction " + along + ")" + DeterminedList(w.determined, options);
   return w;
 }
 
@@ -116,7 +135,12 @@ void CorrelatedPairs(const ObservabilityOptions& options, const geo::SensorVecto
       std::snprintf(correlation, sizeof correlation, "%.3f", r);
       o.warnings.push_back(Key(layout.term(a)) + " and " + Key(layout.term(b)) + " are correlated " + correlation +
                            "; their " + (r > 0 ? "difference " : "sum ") + pair.determined.DescribeWithValue() +
-                           " is well determined");
+                           (IsDetermined(pair.determined, options)
+                                ? " is well determined"
+                                : " is not determined either (its 1-sigma beyond " +
+                                      FormatTermValue(pair.determined.lead,
+                                                      options.weak_direction_sizes * geo::InfoOf(pair.determined.lead).typical) +
+                                      ")"));
     }
   }
 }

@@ -34,7 +34,7 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
   struct Sums {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
     Eigen::Vector3d enu_sum = Eigen::Vector3d::Zero();
-    double enu_sum_sq = 0;
+    Eigen::Vector3d enu_sum_sq = Eigen::Vector3d::Zero();
   };
   std::vector<Sums> partial(internal::NumChunks(observations.size()));
   internal::ForEachChunk(observations.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t c) {
@@ -51,12 +51,12 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
       s.sum_sq += d.cwiseAbs2();
       const Eigen::Vector3d enu = frames[o.target].EnuFromEcef(target_in_ecef);
       s.enu_sum += enu;
-      s.enu_sum_sq += enu.squaredNorm();
+      s.enu_sum_sq += enu.cwiseAbs2();
     }
   });
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
   Eigen::Vector3d enu_sum = Eigen::Vector3d::Zero();
-  double enu_sum_sq = 0;
+  Eigen::Vector3d enu_sum_sq = Eigen::Vector3d::Zero();
   for (const Sums& s : partial) {  // in chunk order: the same for any thread count
     sum += s.sum, sum_sq += s.sum_sq, enu_sum += s.enu_sum, enu_sum_sq += s.enu_sum_sq;
   }
@@ -65,8 +65,11 @@ ValidationStatistics Validate(const CalibrationProblem& problem,
   const Eigen::Vector3d sigma = (sum_sq / n - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
   stats.mean = {mean[0], mean[1], mean[2]};
   stats.sigma = {sigma[0], sigma[1], sigma[2]};
-  stats.rms_m = std::sqrt(enu_sum_sq / n);
+  stats.rms_m = std::sqrt(enu_sum_sq.sum() / n);
   stats.mean_m = (enu_sum / n).norm();
+  stats.mean_enu_m = enu_sum / n;
+  stats.sigma_enu_m = (enu_sum_sq / n - stats.mean_enu_m.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  stats.horizontal_rms_m = std::sqrt(enu_sum_sq.head<2>().sum() / n);
   return stats;
 }
 

@@ -104,6 +104,7 @@ void RejectOutliers(Bundle& bundle, const NonlinearOptions& options, NonlinearSu
     const std::string report_before = summary.solver_report;
     const bool converged_before = summary.converged;
     bundle.SetExcluded(excluded);
+    if (options.on_stage) options.on_stage("outlier rejection round " + std::to_string(round + 1));
     SolveOnce(bundle, options, summary);
     ++summary.rejection_rounds;
     if (!summary.usable) {  // keep the last usable round: its state, evaluated again
@@ -164,6 +165,7 @@ void Informations(const Bundle& bundle, const std::vector<bool>& kept, const Non
                   NonlinearSummary& summary) {
   const ParameterLayout& free = bundle.layout();
   const bool covariance_wanted = summary.usable && options.compute_covariance;
+  if (options.on_stage) options.on_stage(covariance_wanted ? "covariance" : "information");
   std::vector<TargetInformation> targets;
   std::vector<Bundle::InformationRequest> requests = {{&kept, false, false}};
   if (covariance_wanted) {
@@ -214,6 +216,7 @@ NonlinearSummary EstimateNonlinear(const std::shared_ptr<const PreparedObservati
     return summary;
   }
   bundle.SetValues(seed);
+  if (options.on_stage) options.on_stage("solve");
   SolveOnce(bundle, options, summary);
   Classify(bundle, options.outlier_chi_square, summary);
   if (options.loss != Loss::kNone && summary.usable) RejectOutliers(bundle, options, summary);

@@ -428,6 +428,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrateOp
   result.nonlinear_summary = std::move(nonlinear);
   // The check needs whitened residuals: none when the nonlinear solve failed.
   if (options.check_model && result.nonlinear_failure.empty()) {
+    if (options.nonlinear.on_stage) options.nonlinear.on_stage("model check");
     CheckTheModel(solve.observations, solve.seed.values, options, result);
   }
   result.solve_inputs = solve;

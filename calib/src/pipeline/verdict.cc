@@ -286,6 +286,17 @@ void JudgeTheWarnings(const CalibrationResult& result, const CalibrateOptions& o
                           : "give each POS column's correlation_time_s in the noise file (format eocal-noise/2, "
                             "docs/formats.md) and calibrate again with --noise";
   }
+  for (const TermAlias& x : result.aliases) {
+    Finding& f = findings.emplace_back();
+    f.cause = std::string(geo::KeyOf(x.estimated)) + " holds only if " + std::string(geo::KeyOf(x.left_out)) +
+              Format(" is zero: the flight cannot tell them apart (partial correlation %.3f): ", x.partial_correlation) +
+              std::string(geo::KeyOf(x.left_out)) + " at " + FormatTermValue(x.left_out, geo::InfoOf(x.left_out).typical) +
+              Format(", unseen by the model check, would move it by %.1f sigma", x.shift_sigmas);
+    std::string hints;
+    for (const std::string& h : HintsForTerms({x.estimated, x.left_out})) hints += (hints.empty() ? "" : "; ") + h;
+    f.advice.kind = Advice::Kind::kAction;
+    f.advice.action = hints;
+  }
   if (!result.observability.weak_directions.empty()) {
     Finding& f = findings.emplace_back();
     f.cause = "the flight does not separate every term: " + result.observability.warnings.front();

@@ -122,6 +122,9 @@ void Accumulate(const ValidationStatistics& x, double w, ValidationStatistics& s
   sum.mean.lon_deg += w * x.mean.lon_deg;
   sum.mean.lat_deg += w * x.mean.lat_deg;
   sum.mean.alt_m += w * x.mean.alt_m;
+  sum.sigma_enu_m += w * x.sigma_enu_m;
+  sum.mean_enu_m += w * x.mean_enu_m;
+  sum.horizontal_rms_m += w * x.horizontal_rms_m;
 }
 
 // Every trial of `study`, on the options' threads; the first exception of

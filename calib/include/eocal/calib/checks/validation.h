@@ -2,6 +2,7 @@
 // targets fall from the control points, before and after correction.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
@@ -25,6 +26,12 @@ struct ValidationStatistics {
   double mean_m = 0;
   AxisStatistics sigma;  ///< population standard deviations
   AxisStatistics mean;
+  /// The same in metres along east, north and up at each control point:
+  /// what a user reads (the degrees above are the paper's tables' units).
+  Eigen::Vector3d sigma_enu_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_enu_m = Eigen::Vector3d::Zero();
+  /// RMS of the horizontal error (east and north, metres).
+  double horizontal_rms_m = 0;
 };
 
 /// The statistics over the ranged sightings among `observations` (indices

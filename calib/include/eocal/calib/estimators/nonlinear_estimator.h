@@ -56,6 +56,10 @@ struct NonlinearOptions {
   bool compute_covariance = true;
   /// BundleOptions::on_iteration, for each solve (none by default).
   std::function<void(int iteration, double cost)> on_iteration;
+  /// Each stage as it begins, for a progress line: "solve", "outlier
+  /// rejection round 2", "covariance" (Calibrate adds "model check", and
+  /// --estimate auto its step); none by default.
+  std::function<void(const std::string& stage)> on_stage;
 };
 
 /// A sighting the robust solve set aside.

@@ -74,6 +74,18 @@ struct EstimateReport {
   geo::SensorVector Std() const { return StdOf(layout, covariance); }
 };
 
+/// An estimated term the flight cannot tell from one left out of the model:
+/// its estimate holds only if the other is zero.
+struct TermAlias {
+  geo::Term estimated = geo::Term::kPosYaw;
+  geo::Term left_out = geo::Term::kPosYaw;
+  double partial_correlation = 0;  ///< of the two, given the terms estimated before `estimated`
+  /// How far `left_out` at its characteristic size (geo::TermInfo::typical)
+  /// would move `estimated`, in standard deviations of it: unseen by the
+  /// model check once `estimated` absorbs it.
+  double shift_sigmas = 0;
+};
+
 struct CalibrationResult {
   /// Indices into problem.observations. The sightings of a tie target left
   /// out are in neither set.
@@ -103,6 +115,9 @@ struct CalibrationResult {
   /// when the nonlinear estimate was computed.
   std::optional<CorrelationInTime> correlation_in_time;
   std::vector<std::string> warnings;
+  /// Set by --estimate auto (term_selection.h): the terms it added that the
+  /// flight cannot tell from a term left out.
+  std::vector<TermAlias> aliases;
   /// What the bundle solved: the seed and the solve set's prepared
   /// observations (its problem() may be the problem given to Calibrate,
   /// which must then outlive the reading).

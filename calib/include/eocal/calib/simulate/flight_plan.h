@@ -37,5 +37,7 @@ PlanSummary PlanFlight(const geo::Scenario& scenario, std::uint64_t seed,
 
 /// The planner's advice for the weak directions of `o`.
 std::vector<std::string> HintsFor(const Observability& o);
+/// The planner's advice for a set of terms the flight does not separate.
+std::vector<std::string> HintsForTerms(const std::vector<geo::Term>& involved);
 
 }  // namespace eocal::calib
