@@ -25,6 +25,30 @@ namespace {
 
 constexpr int kWidth = 760;
 
+// The most points one series of a chart draws. A flight of 10^5 sightings
+// drawn whole made a 113 MB page that a browser could not render; beyond
+// this a chart draws an even subsample (every k-th, in the data's order)
+// and says so, while what it computes (medians, percentiles, boxes' means)
+// uses every sighting.
+constexpr std::size_t kMaxDrawn = 1000;
+
+// The signed residuals' chart has 18 panels: fewer points each.
+constexpr std::size_t kMaxDrawnPerPanel = 500;
+
+// Whether the k-th of n points is drawn: every ceil(n / most)-th.
+bool Drawn(std::size_t k, std::size_t n, std::size_t most = kMaxDrawn) {
+  const std::size_t step = (n + most - 1) / most;
+  return step <= 1 || k % step == 0;
+}
+
+// The caption's note when a series of n points is subsampled ("" if not).
+std::string SubsampleNote(std::size_t n, std::size_t most = kMaxDrawn) {
+  if (n <= most) return "";
+  const std::size_t step = (n + most - 1) / most;
+  return " Every " + std::to_string(step) + "th of the " + std::to_string(n) +
+         " sightings is drawn (a page that draws them all is too large to open); the statistics use all.";
+}
+
 std::string Fixed(double x, int digits) {
   char text[48];
   std::snprintf(text, sizeof text, "%.*f", digits, x);
@@ -112,7 +136,11 @@ std::string BoxPlotChart(const std::vector<std::pair<std::string, std::vector<st
   for (const auto& [label, set] : groups) {
     for (const auto* side : {&e.before, &e.after}) {
       s << "$g" << block++ << " << EOD\n";
-      for (const std::size_t i : set) s << (*side)[i].x() << " " << (*side)[i].y() << " " << (*side)[i].z() << "\n";
+      for (std::size_t k = 0; k < set.size(); ++k) {
+        if (!Drawn(k, set.size())) continue;
+        const std::size_t i = set[k];
+        s << (*side)[i].x() << " " << (*side)[i].y() << " " << (*side)[i].z() << "\n";
+      }
       s << "EOD\n";
     }
   }
@@ -146,15 +174,17 @@ std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
   }
   const int n = static_cast<int>(shown.size());
   for (const int c : shown) {
-    s << "$b" << c << " << EOD\n";
+    std::vector<std::size_t> of;
     for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (p.observations[i].target == c) s << e.before[i].x() << " " << e.before[i].y() << "\n";
+      if (p.observations[i].target == c) of.push_back(i);
     }
-    s << "EOD\n$a" << c << " << EOD\n";
-    for (std::size_t i = 0; i < p.observations.size(); ++i) {
-      if (p.observations[i].target == c) s << e.after[i].x() << " " << e.after[i].y() << "\n";
+    for (const auto& [name, side] : {std::pair{"$b", &e.before}, std::pair{"$a", &e.after}}) {
+      s << name << c << " << EOD\n";
+      for (std::size_t k = 0; k < of.size(); ++k) {
+        if (Drawn(k, of.size())) s << (*side)[of[k]].x() << " " << (*side)[of[k]].y() << "\n";
+      }
+      s << "EOD\n";
     }
-    s << "EOD\n";
   }
   s << "set multiplot layout " << (n > 2 ? 2 : 1) << "," << (n > 1 ? 2 : 1)
     << " title 'geo-located points around each control point (m east, m north)'\n"
@@ -180,6 +210,7 @@ std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<
   std::ostringstream s;
   s << "$r << EOD\n";
   for (std::size_t k = 0; k < solve.size(); ++k) {
+    if (!Drawn(k, solve.size()) && !outlier[k]) continue;  // every outlier is drawn
     const geo::Sighting& x = p.observations[solve[k]].sighting;
     s << x.gimbal_azimuth_rad * geo::kDegPerRad << " " << x.gimbal_pitch_rad * geo::kDegPerRad << " "
       << x.range_m / 1000 << " " << std::sqrt(nl.whitened_squared[k]) << " " << (outlier[k] ? 1 : 0) << "\n";
@@ -237,6 +268,7 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
   for (std::size_t a = 0; a < axes.size(); ++a) {
     s << "$p" << a << " << EOD\n";
     for (std::size_t k = 0; k < n; ++k) {
+      if (!Drawn(k, n, kMaxDrawnPerPanel)) continue;
       s << axes[a].x[k] << " " << components[k][0] << " " << components[k][1] << " " << components[k][2] << "\n";
     }
     // The running median of each component over x, every half window.
@@ -300,7 +332,7 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
     for (int side = 0; side < 2; ++side) {
       s << "$a" << side << " << EOD\n";
       for (std::size_t i = 0; i < p.observations.size(); ++i) {
-        if (held_out[i] != (side == 1)) continue;
+        if (held_out[i] != (side == 1) || !Drawn(i, p.observations.size())) continue;
         const geo::Sighting& x = p.observations[i].sighting;
         const Eigen::Vector2d at = plan(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
         extent = std::max(extent, at.cwiseAbs().maxCoeff());
@@ -411,7 +443,11 @@ std::string Ce90Chart(const calib::CalibrationProblem& p, const std::vector<std:
   const std::size_t per_bin = std::max<std::size_t>(20, rows.size() / 8);
   std::ostringstream s;
   s << "$r << EOD\n";
-  for (const Row& r : rows) s << r.range / 1000 << " " << r.horizontal << " " << r.vertical << " " << r.ce90 << " " << r.le90 << "\n";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (!Drawn(k, rows.size())) continue;
+    const Row& r = rows[k];
+    s << r.range / 1000 << " " << r.horizontal << " " << r.vertical << " " << r.ce90 << " " << r.le90 << "\n";
+  }
   s << "EOD\n$q << EOD\n";
   for (std::size_t begin = 0; begin + per_bin <= rows.size(); begin += per_bin) {
     std::vector<double> h, v;
@@ -750,7 +786,11 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   page.Chart(BoxPlotChart(groups, errors),
              "Box plots of the longitude, latitude and altitude errors (target minus control point, metres "
              "east, north and up), before (grey) and after (blue), for the solve set and each held-out route "
-             "(the paper's figures 8 and 12).");
+             "(the paper's figures 8 and 12)." +
+                 (control_solve.size() > kMaxDrawn ? std::string(" Each box is of an even subsample of its set (at "
+                                                                 "most 1000 sightings): its quartiles to within a "
+                                                                 "few percent.")
+                                                   : std::string()));
   {
     // Every sighting outside the solve set is a held-out route's.
     std::vector<bool> held_out(p.observations.size(), true);
@@ -764,7 +804,8 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                            "corner is the length of the error it is labelled with. The geometry the estimate came "
                            "from: headings, sides and ranges.") +
                    (crowded ? " The points are too close together to name at this scale: the next chart names them."
-                            : ""));
+                            : "") +
+                   SubsampleNote(p.observations.size()));
     if (crowded) {
       page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/true),
                  "The points close up (metres east and north of the first control point), each named, with the "
@@ -773,12 +814,14 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
     }
   }
   page.Chart(ScatterChart(p, errors), "Horizontal scatter of the geo-located points around each control "
-                                      "point, before and after correction (the paper's figure 14).");
+                                      "point, before and after correction (the paper's figure 14)." +
+                                          SubsampleNote(control_solve.size() + control_holdout.size()));
   if (r.nonlinear_summary && r.nonlinear_summary->whitened_squared.size() == r.solve_set.size()) {
     page.Chart(ResidualChart(p, r.solve_set, *r.nonlinear_summary),
                "Whitened residuals of the solve set against gimbal azimuth, gimbal pitch and range, at the "
                "nonlinear solution: a trend left in any of them is systematic error the estimated terms do not "
-               "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof).");
+               "model. The dashed line is the outlier threshold (chi-square 99.9 %, 3 dof)." +
+                   SubsampleNote(r.solve_set.size()) + (r.solve_set.size() > kMaxDrawn ? " Every outlier is drawn." : ""));
   }
 
   if (!control_solve.empty()) {
@@ -789,7 +832,8 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                "median follows: a latency as an along-track error of the same sign on every heading, "
                "proportional to the speed (the logged position is behind the aircraft); a range bias as an error along the line of sight (up and toward the aircraft) "
                "that changes with the gimbal pitch; a lever arm or a mounting angle as one that follows the "
-               "heading. The model check above tests each term.");
+               "heading. The model check above tests each term." +
+                   SubsampleNote(control_solve.size(), kMaxDrawnPerPanel));
   }
 
   if (!control_holdout.empty()) {
@@ -798,7 +842,8 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                "CE90 and LE90 of the held-out targets after correction against slant range (km): each target's error "
                "(grey), the CE90 and LE90 the calibration predicts for it (its sightings' noise and the "
                "calibration's covariance; blue) and the errors' own 90th percentile per range bin (red). Red above "
-               "blue: the stated uncertainty is optimistic.");
+               "blue: the stated uncertainty is optimistic." +
+                   SubsampleNote(control_holdout.size()));
   }
 
   page.Heading("Statistics (the paper's tables 2 and 6, in metres)");

@@ -18,6 +18,7 @@ namespace eocal {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::ReadFile;
 using testing::RunEocal;
 using testing::TempDir;
@@ -285,6 +286,24 @@ TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndWritesTheSoundLinearEst
   EXPECT_TRUE(cal.values.allFinite());
   EXPECT_THAT(cal.warnings, ::testing::Contains(HasSubstr("the nonlinear estimate failed")));
   EXPECT_EQ(ReadFile(dir / "cal.yaml").find("nan"), std::string::npos);
+}
+
+// Case 7 of the verdicts: five sightings. Before: exit 0 and "pos_yaw +
+// gimbal_azimuth = 1.1255 +/- 2.0638 deg is well determined". Now the
+// default prior sets every std, which the verdict calls a failure, and no
+// combination with a 1-sigma of degrees is called determined.
+TEST(CalibrateEndToEnd, FiveSightingsDetermineNothingAndTheVerdictSaysSo) {
+  TempDir dir;
+  std::string five = ReadFile(kMeasurements);
+  std::size_t end = 0;
+  for (int line = 0; line < 6; ++line) end = five.find('\n', end) + 1;
+  const std::string m = dir.Write("m5.csv", five.substr(0, end));
+  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints, "-o", dir / "c.yaml"});
+  EXPECT_THAT(r, testing::ExitedWith(1));
+  EXPECT_THAT(r.out, ::testing::StartsWith("verdict: failed\n  cause: the flight does not measure pos_yaw"));
+  EXPECT_THAT(r.out, Not(HasSubstr("well determined")));
+  EXPECT_THAT(r.out, HasSubstr("not determined either"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
 }
 
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {

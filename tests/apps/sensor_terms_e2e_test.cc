@@ -397,3 +397,34 @@ TEST(Prior, APriorThatIsNoGaussianOrNotAPriorIsBadInput) {
 
 }  // namespace
 }  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// Case 9 of the verdicts: a report of 44k sightings was 113 MB, which a
+// browser could not render. The modern flight flown 25 times as densely
+// (14,750 sightings): every chart draws an even subsample and says so,
+// and the page stays within a few MB (2.1 MB at 590 sightings; the
+// charts' points are capped, so the page no longer grows with the flight).
+TEST(ReportOfALargeFlight, DrawsASubsampleSaysSoAndStaysSmall) {
+  TempDir dir;
+  std::string scenario = ReadFile(eocal::testing::ExamplePath("modern_flight.yaml"));
+  for (const std::string count : {"count: 40", "count: 60", "count: 50"}) {
+    const std::string dense = "count: " + std::to_string(25 * std::stoi(count.substr(7)));
+    for (std::size_t at; (at = scenario.find(count + ",")) != std::string::npos;) scenario.replace(at, count.size(), dense);
+  }
+  const std::string path = dir.Write("dense.yaml", scenario);
+  ASSERT_THAT(RunEocal({"simulate", path, "-o", dir / "f"}), testing::Succeeded());
+  const auto r = RunEocal({"report", "--measurements", dir / "f/measurements.csv", "--control-points",
+                           dir / "f/control_points.csv", "--noise", eocal::testing::ExamplePath("noise_modern.yaml"),
+                           "--holdout-routes", "V1,V2", "--estimate", "auto", "-o", dir / "report.html"});
+  ASSERT_THAT(r, testing::Succeeded());
+  const std::string page = ReadFile(dir / "report.html");
+  EXPECT_LT(page.size(), 4u << 20);
+  EXPECT_THAT(page, HasSubstr("th of the 11000 sightings is drawn"));  // the solve set's signed residuals
+  EXPECT_THAT(page, HasSubstr("Every outlier is drawn."));
+  EXPECT_THAT(page, HasSubstr("Did it work?"));
+}
+
+}  // namespace
+}  // namespace eocal

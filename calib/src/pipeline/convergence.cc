@@ -1,6 +1,7 @@
 #include "eocal/calib/pipeline/convergence.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "eocal/calib/pipeline/flight_order.h"
 
@@ -18,8 +19,11 @@ Convergence EstimatesAlongTheFlight(const CalibrationProblem& problem, const std
   seed_options.num_threads = options.nonlinear.num_threads;
   NonlinearOptions nonlinear_options = options.nonlinear;
   nonlinear_options.compute_covariance = true;  // the chart's 1-sigma band
+  const bool geometric = ordered.size() > kGeometricConvergenceAbove;
   for (int k = 1; k <= points; ++k) {
-    const std::size_t n = ordered.size() * k / points;
+    const std::size_t n = geometric ? static_cast<std::size_t>(static_cast<double>(ordered.size()) *
+                                                               std::pow(0.5, 0.5 * (points - k)))
+                                    : ordered.size() * k / points;
     if (n < std::max<std::size_t>(6, sensor.free.size() + 1)) continue;
     const CalibrationProblem prefix = Subset(problem, ordered, n);
     ObservationSets sets;

@@ -217,6 +217,34 @@ std::vector<Finding> ImplausibleValues(const EstimateReport& chosen, const Verdi
   return findings;
 }
 
+// The estimated terms the flight does not measure: their information is
+// the default prior's (a --prior of the user's setting a std is intended).
+std::vector<Finding> UnmeasuredTerms(const CalibrationResult& result, const CalibrateOptions& options,
+                                     const VerdictOptions& verdict_options) {
+  if (!result.nonlinear_summary || options.method == Method::kLinear) return {};
+  const NonlinearSummary& s = *result.nonlinear_summary;
+  const std::vector<geo::Term> user = options.sensor.prior.On(s.layout).terms;
+  std::string names;
+  for (int i = 0; i < s.prior_share.size() && i < s.layout.size(); ++i) {
+    const geo::Term t = s.layout.term(i);
+    if (s.prior_share[i] <= verdict_options.max_default_prior_share) continue;
+    if (std::find(user.begin(), user.end(), t) != user.end()) continue;
+    names += (names.empty() ? "" : ", ") + std::string(geo::KeyOf(t));
+  }
+  if (names.empty()) return {};
+  Finding f;
+  f.status = Status::kFailed;
+  f.cause = "the flight does not measure " + names + Format(": over %.0f %% of ", 100 * verdict_options.max_default_prior_share) +
+            "their information is the solve's weak default prior, so their values and std are the prior's (" +
+            std::to_string(result.solve_set.size()) + " sightings solved)";
+  f.advice.kind = Advice::Kind::kAction;
+  std::string hints;
+  for (const std::string& h : HintsFor(result.observability)) hints += (hints.empty() ? "" : "; ") + h;
+  f.advice.action = "fly a calibration that determines them (eocal plan on a scenario of it predicts the std before "
+                    "flying)" + (hints.empty() ? std::string() : ": " + hints);
+  return {f};
+}
+
 // The terms the model check names, and the advice: choose them with
 // --estimate auto, unless that was the run.
 Finding MissingTerms(const ModelCheck& trusted, const CalibrationResult& result, bool auto_estimate, Status status) {
@@ -409,6 +437,8 @@ Verdict JudgeCalibration(const CalibrationProblem& problem, const CalibrationRes
   }
   const std::vector<Finding> implausible = ImplausibleValues(result.chosen(), verdict_options);
   findings.insert(findings.end(), implausible.begin(), implausible.end());
+  const std::vector<Finding> unmeasured = UnmeasuredTerms(result, options, verdict_options);
+  findings.insert(findings.end(), unmeasured.begin(), unmeasured.end());
   const double before = std::max(result.fit_before.rms_m, result.holdout_before.rms_m);
   if (before > verdict_options.gross_error_m) {
     Finding& f = findings.emplace_back();

@@ -25,9 +25,14 @@ struct Convergence {
 /// The stages of pipeline/solve.h (the refusals, the seed, the robust solve
 /// and its covariance) on the first n of `solve` (indices into
 /// problem.observations) in flight order (InFlightOrder), at `points` n
-/// spread evenly over them, with `options`' terms, noise and solver; a
+/// spread evenly over them (beyond kGeometricConvergenceAbove sightings,
+/// geometrically: each point 1/sqrt(2) of the next, so that the points cost
+/// about 3.4 solves of the whole set instead of 6.5), with `options`'
+/// terms, noise and solver; a
 /// point whose sightings cannot determine the terms yet (or whose solve
 /// fails) is left out.
+inline constexpr std::size_t kGeometricConvergenceAbove = 10000;
+
 Convergence EstimatesAlongTheFlight(const CalibrationProblem& problem, const std::vector<std::size_t>& solve,
                                     const CalibrateOptions& options, int points = 12);
 

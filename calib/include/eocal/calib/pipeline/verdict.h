@@ -84,6 +84,11 @@ struct VerdictOptions {
   double max_range_scale_ppm = 10000;
   /// A time offset beyond this (s) is no latency but a clock offset.
   double max_time_offset_s = 1;
+  /// An estimated term more than this share of whose information is the
+  /// solve's default prior (NonlinearSummary::prior_share) is not measured
+  /// by the flight: the result fails. A term with a --prior of its own is
+  /// exempt (a lab calibration setting the std is the point of it).
+  double max_default_prior_share = 0.9;
   /// Sightings that miss their control points by more than this (3-D RMS,
   /// metres) before correction point at the wrong place: a mounting error
   /// of a few degrees at tens of km would be needed.
