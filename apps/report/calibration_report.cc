@@ -98,6 +98,23 @@ std::string ConvergenceChart(const calib::Convergence& c, const calib::Parameter
     << "route): nonlinear in blue with its 1-sigma band" << (with_linear ? ", linear in grey" : "") << "'\n"
     << "unset key\nset grid\n";
   for (int i = 0; i < k; ++i) {
+    // The y axis from the last third of the points: the first, from a few
+    // sightings, can be degrees off and would flatten the settled curve.
+    double lo = INFINITY, hi = -INFINITY;
+    const geo::Term t = layout.term(i);
+    for (std::size_t n = c.sightings.size() * 2 / 3; n < c.sightings.size(); ++n) {
+      const double y = InFileUnits(t, geo::At(c.nonlinear[n], t)), sd = InFileUnits(t, c.nonlinear_std[n][i]);
+      lo = std::min(lo, y - sd), hi = std::max(hi, y + sd);
+      if (with_linear) {
+        lo = std::min(lo, InFileUnits(t, geo::At(c.linear[n], t)));
+        hi = std::max(hi, InFileUnits(t, geo::At(c.linear[n], t)));
+      }
+    }
+    if (hi > lo) {
+      s << "set yrange [" << lo - 0.5 * (hi - lo) << ":" << hi + 0.5 * (hi - lo) << "]\n";
+    } else {
+      s << "set autoscale y\n";
+    }
     s << "set title '" << Label(layout.term(i)) << "'\nset xlabel 'sightings'\nplot ";
     if (with_linear) {
       s << "$c using 1:" << 2 + i << " with linespoints pt 7 ps 0.5 lc '#888888' title 'linear', ";
@@ -145,7 +162,8 @@ std::string BoxPlotChart(const std::vector<std::pair<std::string, std::vector<st
     }
   }
   const int boxes = block;
-  s << "set multiplot layout 1,3 title 'errors before (grey) and after (blue) correction, by set (m)'\n"
+  s << "set multiplot layout 2,3 title 'errors before (grey) and after (blue) correction, by set (m); below, after "
+       "alone'\n"
     << "set style data boxplot\nset style fill solid 0.35\nset style boxplot outliers pointtype 7\n"
     << "set pointsize 0.3\nunset key\nset grid y\nset xrange [0.3:" << boxes + 0.7 << "]\nset xtics (";
   for (int b = 0; b < static_cast<int>(groups.size()); ++b) {
@@ -161,8 +179,17 @@ std::string BoxPlotChart(const std::vector<std::pair<std::string, std::vector<st
     }
     s << "\n";
   }
+  // The after boxes alone, on their own scale: beside errors of tens of
+  // metres before, a metre after is a line.
+  for (int axis = 0; axis < 3; ++axis) {
+    s << "set title '" << titles[axis] << ", after' font ',9'\nplot ";
+    for (int b = 1; b < boxes; b += 2) {
+      s << (b > 1 ? ", " : "") << "$g" << b << " using (" << b + 1 << "):" << axis + 1 << " lc '#1f77b4'";
+    }
+    s << "\n";
+  }
   s << "unset multiplot\n";
-  return RenderSvg(s.str(), kWidth, 380);
+  return RenderSvg(s.str(), kWidth, 640);
 }
 
 std::string ScatterChart(const calib::CalibrationProblem& p, const Errors& e) {
@@ -262,6 +289,11 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
     if (motion) axes[next++].x.push_back(r.speed_mps);
     if (timed) axes[next].x.push_back(p.observations[i].time_s);
   }
+  // An axis with one value (one speed, no time) shows nothing: dropped.
+  std::erase_if(axes, [](const ResidualAxis& a) {
+    const auto [lo, hi] = std::minmax_element(a.x.begin(), a.x.end());
+    return a.x.empty() || !(*hi - *lo > 1e-9 * std::max(1.0, std::abs(*hi)));
+  });
   const std::size_t n = components.size();
   const std::size_t half = std::max<std::size_t>(7, n / 30);
   std::ostringstream s;
@@ -775,7 +807,9 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                               in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles()),
              "Each estimate from the first n sightings of the solve set in time order within each route (the "
              "paper's figures 7 and 11), the nonlinear one with its 1-sigma band: a curve that has not settled, "
-             "or settles late, or a band that stays wide, marks a poorly determined term.");
+             "or settles late, or a band that stays wide, marks a poorly determined term. Each panel's vertical "
+             "axis spans the last third of the points (with half as much again each side): earlier points "
+             "beyond it, from a few sightings, are cut at its edge.");
 
   page.Heading("Geo-location errors before and after correction");
   const Errors errors = ComputeErrors(p, after);
@@ -786,7 +820,7 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   page.Chart(BoxPlotChart(groups, errors),
              "Box plots of the longitude, latitude and altitude errors (target minus control point, metres "
              "east, north and up), before (grey) and after (blue), for the solve set and each held-out route "
-             "(the paper's figures 8 and 12)." +
+             "(the paper's figures 8 and 12); below, the after boxes alone on their own scale." +
                  (control_solve.size() > kMaxDrawn ? std::string(" Each box is of an even subsample of its set (at "
                                                                  "most 1000 sightings): its quartiles to within a "
                                                                  "few percent.")
@@ -872,11 +906,11 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
     inputs.push_back({"<code>" + Escape(in.calibration_path) + "</code>", "",
                       "<span class=\"small\">" + io::Sha256OfFile(in.calibration_path) + "</span>"});
   }
-  page.Table(inputs);
+  page.Table(inputs, "wrap");  // long paths and digests wrap within the page
   std::vector<std::vector<std::string>> options = {{"option", "value"}};
   for (const auto& [name, value] : in.options) options.push_back({Escape(name), Escape(value)});
   options.push_back({"eocal version", kVersion});
-  page.Table(options);
+  page.Table(options, "wrap");
   return page.Html();
 }
 

@@ -306,6 +306,23 @@ TEST(CalibrateEndToEnd, FiveSightingsDetermineNothingAndTheVerdictSaysSo) {
   EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
 }
 
+// Case 7 of the verdicts: one heading. Before: no advice on what to fly,
+// although plan on the same geometry says a second heading at right
+// angles. Now the verdict's next step is plan's.
+TEST(CalibrateEndToEnd, OneHeadingIsAdvisedTheSecondHeadingPlanWouldAdvise) {
+  TempDir dir;
+  const std::string m = dir.Write("l1.csv", RowsOfRoute(kMeasurements, "L1"));
+  const auto r = RunEocal({"calibrate", "--measurements", m, "--control-points", kControlPoints, "-o", dir / "c.yaml"});
+  ASSERT_THAT(r, testing::Succeeded());
+  EXPECT_THAT(r.out, ::testing::StartsWith("verdict: calibrated with warnings\n  cause: the flight does not separate"));
+  const std::size_t next = r.out.find("\n  next: ");
+  ASSERT_NE(next, std::string::npos);
+  EXPECT_THAT(r.out.substr(next, r.out.find('\n', next + 1) - next), HasSubstr("fly a second heading at right angles"));
+  const YAML::Node file = YAML::LoadFile(dir / "c.yaml");
+  EXPECT_EQ(file["status"].as<std::string>(), "calibrated with warnings");
+  EXPECT_THAT(file["verdict"]["next"].as<std::string>(), HasSubstr("fly a second heading at right angles"));
+}
+
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
   TempDir dir;
   ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
