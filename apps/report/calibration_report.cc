@@ -265,17 +265,53 @@ std::string ResidualChart(const calib::CalibrationProblem& p, const std::vector<
 struct ResidualAxis {
   std::string label;
   std::vector<double> x;
+  /// A quantity a flight has a few values of (headings, speeds): drawn as
+  /// each bin's mean +/- 2 standard errors, not a running median across
+  /// the gaps between them.
+  double bin_width = 0;  ///< > 0: bins of this width (30 deg of heading, 5 m/s of speed); < 0: six of equal counts
 };
+
+// Per bin of `axis`: x, then each component's mean and 2 standard errors.
+std::string BinnedMeans(const ResidualAxis& axis, const std::vector<std::array<double, 3>>& components) {
+  std::vector<std::size_t> order(axis.x.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return axis.x[i] < axis.x[j]; });
+  std::vector<std::vector<std::size_t>> bins;
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const double x = axis.x[order[r]];
+    // Fixed bins by the value; else six of equal counts, by the rank.
+    const bool next = bins.empty() || (axis.bin_width > 0 ? std::floor(x / axis.bin_width) !=
+                                                                std::floor(axis.x[bins.back().front()] / axis.bin_width)
+                                                          : r * 6 / order.size() != (r - 1) * 6 / order.size());
+    if (next) bins.emplace_back();
+    bins.back().push_back(order[r]);
+  }
+  std::ostringstream s;
+  for (const std::vector<std::size_t>& bin : bins) {
+    if (bin.size() < 3) continue;
+    double x = 0;
+    for (const std::size_t i : bin) x += axis.x[i] / bin.size();
+    s << x;
+    for (int c = 0; c < 3; ++c) {
+      double mean = 0, sq = 0;
+      for (const std::size_t i : bin) mean += components[i][c] / bin.size();
+      for (const std::size_t i : bin) sq += (components[i][c] - mean) * (components[i][c] - mean);
+      s << " " << mean << " " << 2 * std::sqrt(sq / (bin.size() - 1) / bin.size());
+    }
+    s << "\n";
+  }
+  return s.str();
+}
 
 std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::vector<std::size_t>& set,
                                 const Errors& e) {
   std::vector<std::array<double, 3>> components;  // along, cross, up
   std::vector<ResidualAxis> axes = {{"gimbal azimuth (deg)", {}}, {"gimbal pitch (deg)", {}},
-                                    {"range (km)", {}},            {"heading (deg)", {}}};
+                                    {"range (km)", {}},            {"heading (deg)", {}, 30}};
   const bool motion = p.has_motion;
   bool timed = false;
   for (const std::size_t i : set) timed = timed || p.observations[i].time_s != 0;
-  if (motion) axes.push_back({"ground speed (m/s)", {}});
+  if (motion) axes.push_back({"ground speed (m/s)", {}, 5});
   if (timed) axes.push_back({"time (s)", {}});
   for (const std::size_t i : set) {
     const geo::Sighting& s = p.observations[i].sighting;
@@ -284,7 +320,7 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
     axes[0].x.push_back(s.gimbal_azimuth_rad * geo::kDegPerRad);
     axes[1].x.push_back(s.gimbal_pitch_rad * geo::kDegPerRad);
     axes[2].x.push_back(s.range_m / 1000);
-    axes[3].x.push_back(r.track_rad * geo::kDegPerRad);
+    axes[3].x.push_back(std::fmod(r.track_rad * geo::kDegPerRad + 720, 360));
     std::size_t next = 4;
     if (motion) axes[next++].x.push_back(r.speed_mps);
     if (timed) axes[next].x.push_back(p.observations[i].time_s);
@@ -302,6 +338,10 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
     for (std::size_t k = 0; k < n; ++k) {
       if (!Drawn(k, n, kMaxDrawnPerPanel)) continue;
       s << axes[a].x[k] << " " << components[k][0] << " " << components[k][1] << " " << components[k][2] << "\n";
+    }
+    if (axes[a].bin_width != 0) {
+      s << "EOD\n$m" << a << " << EOD\n" << BinnedMeans(axes[a], components) << "EOD\n";
+      continue;
     }
     // The running median of each component over x, every half window.
     std::vector<std::size_t> order(n);
@@ -321,13 +361,20 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
     s << "EOD\n";
   }
   const char* names[3] = {"along-track (m)", "cross-track, right (m)", "up (m)"};
-  s << "set multiplot layout " << axes.size() << ",3 title 'signed residuals after correction, running median in red'\n"
+  s << "set multiplot layout " << axes.size()
+    << ",3 title 'signed residuals after correction: running median in red; per heading and speed, the mean +/- 2 "
+       "standard errors'\n"
     << "unset key\nset grid\nset tics font ',8'\nset xtics rotate by -30\n";
   for (std::size_t a = 0; a < axes.size(); ++a) {
     for (int c = 0; c < 3; ++c) {
       s << "set title '" << (a == 0 ? names[c] : "") << "' font ',9'\nset xlabel '" << axes[a].label
-        << "' font ',8'\nplot $p" << a << " using 1:" << c + 2 << " with points pt 7 ps 0.25 lc '#888888', $m" << a
-        << " using 1:" << c + 2 << " with lines lw 2 lc '#d62728', 0 with lines dt 2 lc 'black'\n";
+        << "' font ',8'\nplot $p" << a << " using 1:" << c + 2 << " with points pt 7 ps 0.25 lc '#888888', $m" << a;
+      if (axes[a].bin_width != 0) {
+        s << " using 1:" << 2 + 2 * c << ":" << 3 + 2 * c << " with yerrorbars pt 7 ps 0.6 lw 2 lc '#d62728'";
+      } else {
+        s << " using 1:" << c + 2 << " with lines lw 2 lc '#d62728'";
+      }
+      s << ", 0 with lines dt 2 lc 'black'\n";
     }
   }
   s << "unset multiplot\n";

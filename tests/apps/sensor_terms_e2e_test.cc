@@ -332,7 +332,8 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
   EXPECT_THAT(page, HasSubstr("<code>range_bias_m (m)</code>"));
   // The diagnostics that show a missing term: signed residuals in the
   // track frame with their running medians, and the estimates' 1-sigma bands.
-  EXPECT_THAT(page, HasSubstr("signed residuals after correction, running median in red"));
+  EXPECT_THAT(page, HasSubstr("signed residuals after correction: running median in red; per heading and speed, "
+                              "the mean +/- 2 standard errors"));
   EXPECT_THAT(page, HasSubstr("ground speed (m/s)"));
   EXPECT_THAT(page, HasSubstr("nonlinear in blue with its 1-sigma band"));
   EXPECT_THAT(page, HasSubstr("plan view: the aircraft at each sighting"));

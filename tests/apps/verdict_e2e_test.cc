@@ -259,6 +259,15 @@ TEST_F(WrongInputs, AOneSpeedFlightsLatencyIsNamedAsHoldingOnlyWithoutALeverArmW
   EXPECT_THAT(r.out, StartsWith("verdict: calibrated with warnings\n  cause: time_offset_s holds only if lever_arm_x_m "
                                 "is zero"));
   EXPECT_THAT(r.out, HasSubstr("fly the lines at two speeds"));
+  // Its report has no row of residuals against a speed it never changed.
+  std::vector<std::string> report = args;
+  report[0] = "report";
+  report[report.size() - 3] = In("one.html");  // -o's value: the page, not the calibration
+  const auto page = RunEocal(report);
+  ASSERT_THAT(page, testing::Succeeded()) << page.err;
+  const std::string html = testing::ReadFile(In("one.html"));
+  EXPECT_THAT(html, HasSubstr("heading (deg)"));
+  EXPECT_THAT(html, Not(HasSubstr("ground speed (m/s)")));
 
   auto modern = Calibrate(In("flight/measurements.csv"), In("flight/control_points.csv"));
   modern.insert(modern.end(), {"--holdout-routes", "V1,V2"});

@@ -58,5 +58,31 @@ TEST(EstimateAutomatically, OnACleanFlightItAddsNothing) {
   EXPECT_EQ(a.result.chosen().layout, ParameterLayout::PaperAngles());
 }
 
+// A term the model check calls for that, once solved, falls in a weak
+// direction is refused, saying with what. Lines flown at a crawl (a twentieth
+// of the speed: 2 and 4 m/s) at today's noise: a half-second latency moves
+// the targets enough to be called for, but its 1-sigma once estimated
+// exceeds its characteristic size (5 ms). Found by the mutation audit of
+// issue 25: no test reached this branch.
+TEST(EstimateAutomatically, ATermThatOnceSolvedIsPoorlyDeterminedIsRefusedWithWhatItIsConfusedWith) {
+  const Target cp = testing::PaperSimulationPoint();
+  const geo::EnuFrame frame(cp.position);
+  std::vector<geo::Sighting> poses = testing::EveryTermPoses(frame, 20, 0);
+  for (geo::Sighting& s : poses) {
+    s.vel_north_mps *= 0.05, s.vel_east_mps *= 0.05, s.roll_rate_rps *= 0.05, s.yaw_rate_rps *= 0.05;
+  }
+  geo::SensorVector truth = testing::PaperTable1Errors();
+  geo::At(truth, Term::kTimeOffset) = 0.5;
+  const CalibrationProblem p = testing::MakeProblem(cp, poses, truth, testing::ModernNoise(), 41);
+  CalibrateOptions options;
+  options.noise = testing::ModernNoise();
+  const AutoEstimate a = EstimateAutomatically(p, options);
+  std::string refused;
+  for (const std::string& r : a.refused) refused += r + "\n";
+  EXPECT_THAT(refused, ::testing::HasSubstr("time_offset_s: called for (score "));
+  EXPECT_THAT(refused, ::testing::HasSubstr("once estimated, poorly separated from"));
+  EXPECT_FALSE(a.result.chosen().layout.Contains(Term::kTimeOffset)) << a.result.chosen().layout.Keys();
+}
+
 }  // namespace
 }  // namespace eocal::calib
