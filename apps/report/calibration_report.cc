@@ -81,9 +81,34 @@ std::string CorrelationChart(const Eigen::MatrixXd& c, const std::vector<geo::Te
 
 // Each free term's estimate as sightings are added; the linear (five-angle)
 // one beside it when it estimates the same terms.
-std::string ConvergenceChart(const calib::Convergence& c, const calib::ParameterLayout& layout, bool with_linear) {
+// Where each route begins in the solve set's flight order (its count of
+// sightings before it), with its name: the convergence chart's marks.
+std::vector<std::pair<std::size_t, std::string>> RouteStarts(const calib::CalibrationProblem& p,
+                                                             const std::vector<std::size_t>& solve) {
+  std::vector<std::pair<std::size_t, std::string>> starts;
+  const std::vector<std::size_t> ordered = calib::InFlightOrder(p, solve);
+  for (std::size_t k = 0; k < ordered.size(); ++k) {
+    const std::string& route = p.observations[ordered[k]].route;
+    if (k == 0 || route != p.observations[ordered[k - 1]].route) starts.emplace_back(k, route);
+  }
+  return starts;
+}
+
+std::string ConvergenceChart(const calib::Convergence& c, const calib::ParameterLayout& layout, bool with_linear,
+                             const std::vector<std::pair<std::size_t, std::string>>& route_starts) {
   const int k = layout.size();
   std::ostringstream s;
+  // Each route's start, a dotted line named at the top (only the first
+  // twelve named: more would run into each other).
+  for (std::size_t r = 1; r < route_starts.size(); ++r) {
+    s << "set arrow " << r << " from " << route_starts[r].first << ", graph 0 to " << route_starts[r].first
+      << ", graph 1 nohead dt 3 lc '#777777'\n";
+  }
+  for (std::size_t r = 0; r < route_starts.size() && r < 12 && route_starts.size() > 1; ++r) {
+    if (route_starts[r].second.empty()) continue;
+    s << "set label " << r + 1 << " '" << route_starts[r].second << "' at " << route_starts[r].first
+      << ", graph 1.04 font ',8' tc '#555555'\n";
+  }
   s << "$c << EOD\n";
   for (std::size_t n = 0; n < c.sightings.size(); ++n) {
     s << c.sightings[n];
@@ -442,6 +467,7 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
   }
   std::vector<Eigen::Vector2d> tie_at;
   for (const calib::TieTarget& t : ties) tie_at.push_back(plan(geo::EcefFromGeodetic(t.position)));
+  const bool any_held_out = std::find(held_out.begin(), held_out.end(), true) != held_out.end();
   if (close_up) {
     for (const Arrow& a : arrows) extent = std::max(extent, 1.25 * a.at.cwiseAbs().maxCoeff());
     for (const Eigen::Vector2d& t : tie_at) extent = std::max(extent, 1.25 * t.cwiseAbs().maxCoeff());
@@ -456,6 +482,14 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
   }
   if (crowded != nullptr) *crowded = too_close;
   const bool labelled = close_up || !too_close;
+  // The tie targets named too, where their names do not run into each other.
+  bool ties_close = false;
+  for (std::size_t i = 0; i < tie_at.size(); ++i) {
+    for (std::size_t j = i + 1; j < tie_at.size(); ++j) {
+      ties_close = ties_close || (tie_at[i] - tie_at[j]).cwiseAbs().maxCoeff() < 0.06 * 2 * extent;
+    }
+  }
+  const bool ties_labelled = !ties_close && tie_at.size() <= 40;
   // The largest arrow a fifth of the map's half-width; the scale bar the
   // largest 1, 2 or 5 times a power of ten metres within the largest error.
   double bar_m = largest_m > 0 ? std::pow(10.0, std::floor(std::log10(largest_m))) : 1.0;
@@ -473,8 +507,9 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
       << " " << a.after.x() * units_per_m << " " << a.after.y() * units_per_m << "\n";
   }
   s << "EOD\n$t << EOD\n";
-  for (const Eigen::Vector2d& t : tie_at) s << t.x() << " " << t.y() << "\n";
-  if (ties.empty()) s << "NaN NaN\n";
+  for (std::size_t k = 0; k < tie_at.size(); ++k) {
+    s << tie_at[k].x() << " " << tie_at[k].y() << " \"" << p.targets[ties[k].target].id << "\"\n";
+  }
   const double bar_x = -0.9 * extent, bar_y = -0.92 * extent;
   s << "EOD\nset size ratio -1\nset grid\nset xlabel 'east (" << unit << ")'\nset ylabel 'north (" << unit << ")'\n"
     << "set xrange [" << -1.05 * extent << ":" << 1.05 * extent << "]\nset yrange [" << -1.05 * extent << ":"
@@ -486,12 +521,17 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
     << "set arrow 1 from " << bar_x << "," << bar_y << " rto " << bar_m * units_per_m << ",0 nohead lw 3 lc 'black'\n"
     << "set label 1 '" << bar_m << " m of error' at " << bar_x << "," << bar_y + 0.06 * extent << " font ',9'\n"
     << "plot ";
+  // No legend entry for what the map does not hold (no tie targets, no
+  // held-out route).
   if (!close_up) {
-    s << "$a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', "
-      << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', ";
+    s << "$a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', ";
+    if (any_held_out) s << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', ";
   }
-  s << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', "
-    << "$v using 1:2:3:4 with vectors head filled lw 2 lc '#999999' title 'error before', "
+  if (!tie_at.empty()) {
+    s << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', ";
+    if (ties_labelled) s << "$t using 1:2:3 with labels offset 0,-1 font ',8' tc '#2ca02c' notitle, ";
+  }
+  s << "$v using 1:2:3:4 with vectors head filled lw 2 lc '#999999' title 'error before', "
     << "$v using 1:2:5:6 with vectors head filled lw 2 lc '#1f77b4' title 'error after', "
     << "$p using 1:2 with points pt 2 ps 2 lw 2 lc 'black' title 'control points'";
   if (labelled) s << ", $p using 1:2:3 with labels offset 1.5,1 font ',9' notitle";
@@ -851,10 +891,12 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
   page.Heading("Convergence");
   page.Chart(ConvergenceChart(calib::EstimatesAlongTheFlight(p, r.solve_set, in.calibrate_options),
                               in.calibrate_options.sensor.free,
-                              in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles()),
+                              in.calibrate_options.sensor.free == calib::ParameterLayout::PaperAngles(),
+                              RouteStarts(p, r.solve_set)),
              "Each estimate from the first n sightings of the solve set in time order within each route (the "
              "paper's figures 7 and 11), the nonlinear one with its 1-sigma band: a curve that has not settled, "
-             "or settles late, or a band that stays wide, marks a poorly determined term. Each panel's vertical "
+             "or settles late, or a band that stays wide, marks a poorly determined term. Dotted lines mark where "
+             "each route begins (named at the top): a jump there is a route that disagrees. Each panel's vertical "
              "axis spans the last third of the points (with half as much again each side): earlier points "
              "beyond it, from a few sightings, are cut at its edge.");
 

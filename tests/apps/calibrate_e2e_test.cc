@@ -248,6 +248,12 @@ TEST(CalibrateEndToEnd, ValidateAndReportTakeTheIgnoreUnknownTargetsTheirRefusal
                                  " and are not used (--ignore-unknown-targets): P9 (1 row, first line 2)"))
         << command[0];
   }
+  // A flight with no held-out route and no tie target: its plan view has no
+  // legend entry for either (issue 25: empty legend entries).
+  const std::string page = ReadFile(dir / "r.html");
+  EXPECT_THAT(page, HasSubstr(">aircraft, solve routes<"));
+  EXPECT_THAT(page, Not(HasSubstr(">aircraft, held-out routes<")));
+  EXPECT_THAT(page, Not(HasSubstr(">tie targets<")));
 }
 
 TEST(CalibrateEndToEnd, AFailedNonlinearSolveIsExitOneAndWritesTheSoundLinearEstimateOnlyOnRequest) {

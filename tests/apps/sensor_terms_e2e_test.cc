@@ -336,6 +336,9 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
                               "the mean +/- 2 standard errors"));
   EXPECT_THAT(page, HasSubstr("ground speed (m/s)"));
   EXPECT_THAT(page, HasSubstr("nonlinear in blue with its 1-sigma band"));
+  // Each route's start marked and named on the convergence chart.
+  EXPECT_THAT(page, HasSubstr("<text>W1</text>"));
+  EXPECT_THAT(page, HasSubstr("Dotted lines mark where each route begins"));
   EXPECT_THAT(page, HasSubstr("plan view: the aircraft at each sighting"));
   EXPECT_THAT(page, HasSubstr(" m of error"));  // the arrows' scale bar
 }

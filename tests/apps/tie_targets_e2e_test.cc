@@ -125,6 +125,8 @@ TEST_F(TieTargetFlight, TheReportListsTheTieTargetsTheOneLeftOutAndThePriorsShar
   EXPECT_THAT(html, Not(HasSubstr("Priors: what the flight measured")));
   EXPECT_THAT(html, HasSubstr("CE90 and LE90 of the held-out targets after correction"));  // V1 over A
   EXPECT_THAT(html, HasSubstr("<strong>Verdict: "));
+  // The plan view names the tie targets (issue 25: it drew unnamed triangles).
+  EXPECT_THAT(html, HasSubstr("<text>T05</text>"));
   EXPECT_LT(html.find("<strong>Verdict: "), html.find("Did it work?"));
   EXPECT_LT(html.find("Did it work?"), html.find("Estimates (1-sigma)"));
   const std::string prior = dir_.Write("prior.yaml", "format: eocal-prior/1\nmean: { pos_pitch: -0.2 }\nstd: { pos_pitch: 0.01 }\n");
