@@ -420,8 +420,9 @@ std::string SignedResidualChart(const calib::CalibrationProblem& p, const std::v
 // told apart. `crowded` (if given) is set when the flight's scale puts two
 // points' labels on top of each other: the map then leaves the labels to
 // the close-up.
-std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>& held_out, const Errors& e,
-                     const std::vector<calib::TieTarget>& ties, bool close_up, bool* crowded = nullptr) {
+std::string MapChart(const calib::CalibrationProblem& p, const std::vector<int>& set_of, const Errors& e,
+                     const std::vector<calib::TieTarget>& ties, bool close_up, bool* crowded = nullptr,
+                     bool held_out_routes = false) {
   int origin = 0;
   while (origin + 1 < static_cast<int>(p.targets.size()) && p.targets[origin].is_tie()) ++origin;
   const geo::EnuFrame frame(p.targets[origin].position);
@@ -433,17 +434,18 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
   std::ostringstream s;
   double extent = close_up ? 20.0 : 1.0;  // the map's half-width (units), for the arrows' scale
   if (!close_up) {
-    for (int side = 0; side < 2; ++side) {
-      s << "$a" << side << " << EOD\n";
-      for (std::size_t i = 0; i < p.observations.size(); ++i) {
-        if (held_out[i] != (side == 1) || !Drawn(i, p.observations.size())) continue;
-        const geo::Sighting& x = p.observations[i].sighting;
-        const Eigen::Vector2d at = plan(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
-        extent = std::max(extent, at.cwiseAbs().maxCoeff());
-        s << at.x() << " " << at.y() << "\n";
-      }
-      s << "EOD\n";
+    // One set of routes a map (`held_out_routes`: the held-out ones), on
+    // the scale of every sighting: the two maps side by side in the page,
+    // one not drawn over the other.
+    s << "$a << EOD\n";
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      if (!Drawn(i, p.observations.size())) continue;
+      const geo::Sighting& x = p.observations[i].sighting;
+      const Eigen::Vector2d at = plan(geo::EcefFromGeodetic({x.lat_rad, x.lon_rad, x.height_m}));
+      extent = std::max(extent, at.cwiseAbs().maxCoeff());
+      if (set_of[i] == (held_out_routes ? 1 : 0)) s << at.x() << " " << at.y() << "\n";
     }
+    s << "EOD\n";
   }
   // Each control point's mean horizontal error, before and after.
   struct Arrow {
@@ -467,7 +469,6 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
   }
   std::vector<Eigen::Vector2d> tie_at;
   for (const calib::TieTarget& t : ties) tie_at.push_back(plan(geo::EcefFromGeodetic(t.position)));
-  const bool any_held_out = std::find(held_out.begin(), held_out.end(), true) != held_out.end();
   if (close_up) {
     for (const Arrow& a : arrows) extent = std::max(extent, 1.25 * a.at.cwiseAbs().maxCoeff());
     for (const Eigen::Vector2d& t : tie_at) extent = std::max(extent, 1.25 * t.cwiseAbs().maxCoeff());
@@ -516,16 +517,18 @@ std::string MapChart(const calib::CalibrationProblem& p, const std::vector<bool>
     << 1.05 * extent << "]\nset key outside bottom center horizontal font ',9'\n"
     << (close_up ? "set title 'the points close up, and each control point''s mean horizontal error (arrows "
                    "exaggerated)'\n"
-                 : "set title 'plan view: the aircraft at each sighting, the points, and each point''s mean "
-                   "horizontal error (arrows exaggerated)'\n")
+                 : held_out_routes ? "set title 'plan view of the held-out routes: the aircraft at each sighting "
+                                     "and each point''s mean error (arrows exaggerated)'\n"
+                                   : "set title 'plan view: the aircraft at each sighting, the points, and each point''s "
+                                     "mean horizontal error (arrows exaggerated)'\n")
     << "set arrow 1 from " << bar_x << "," << bar_y << " rto " << bar_m * units_per_m << ",0 nohead lw 3 lc 'black'\n"
     << "set label 1 '" << bar_m << " m of error' at " << bar_x << "," << bar_y + 0.06 * extent << " font ',9'\n"
     << "plot ";
   // No legend entry for what the map does not hold (no tie targets, no
   // held-out route).
   if (!close_up) {
-    s << "$a0 using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', ";
-    if (any_held_out) s << "$a1 using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', ";
+    s << (held_out_routes ? "$a using 1:2 with points pt 7 ps 0.3 lc '#f16913' title 'aircraft, held-out routes', "
+                          : "$a using 1:2 with points pt 7 ps 0.3 lc '#4292c6' title 'aircraft, solve routes', ");
   }
   if (!tie_at.empty()) {
     s << "$t using 1:2 with points pt 8 ps 1.2 lc '#2ca02c' title 'tie targets', ";
@@ -915,13 +918,16 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                                                                  "few percent.")
                                                    : std::string()));
   {
-    // Every sighting outside the solve set is a held-out route's.
-    std::vector<bool> held_out(p.observations.size(), true);
-    for (const std::size_t i : r.solve_set) held_out[i] = false;
+    // Each sighting's set: 0 solve, 1 held out, -1 neither (a tie target
+    // left out, whose sightings are on no route's map).
+    std::vector<int> held_out(p.observations.size(), -1);
+    for (const std::size_t i : r.solve_set) held_out[i] = 0;
+    for (const std::size_t i : r.holdout_set) held_out[i] = 1;
     bool crowded = false;
     page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/false, &crowded),
                std::string("Plan view (km east and north of the first control point): where the aircraft was at "
-                           "each sighting of the solve routes (blue) and the held-out routes (orange), the control "
+                           "each sighting of the solve routes (blue; the held-out routes in the next chart, on the "
+                           "same scale), the control "
                            "points and the tie targets solved for, and each control point's mean horizontal error "
                            "before (grey) and after (blue) correction, exaggerated by one factor: the bar in the "
                            "corner is the length of the error it is labelled with. The geometry the estimate came "
@@ -929,6 +935,12 @@ std::string CalibrationReportHtml(const CalibrationReportInput& in) {
                    (crowded ? " The points are too close together to name at this scale: the next chart names them."
                             : "") +
                    SubsampleNote(p.observations.size()));
+    if (!r.holdout_set.empty()) {
+      page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/false, nullptr, /*held_out_routes=*/true),
+                 "The held-out routes (orange), on the same scale as the solve routes above, with the same points "
+                 "and errors: beside them, not drawn over them." +
+                     SubsampleNote(p.observations.size()));
+    }
     if (crowded) {
       page.Chart(MapChart(p, held_out, errors, r.tie_targets, /*close_up=*/true),
                  "The points close up (metres east and north of the first control point), each named, with the "

@@ -339,6 +339,8 @@ TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePa
   // Each route's start marked and named on the convergence chart.
   EXPECT_THAT(page, HasSubstr("<text>W1</text>"));
   EXPECT_THAT(page, HasSubstr("Dotted lines mark where each route begins"));
+  // The held-out routes on a map of their own beside the solve routes'.
+  EXPECT_THAT(page, HasSubstr("plan view of the held-out routes"));
   EXPECT_THAT(page, HasSubstr("plan view: the aircraft at each sighting"));
   EXPECT_THAT(page, HasSubstr(" m of error"));  // the arrows' scale bar
 }
