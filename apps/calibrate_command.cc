@@ -127,6 +127,7 @@ YAML::Node ObservabilityYaml(const calib::Observability& o) {
 void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r,
                   const io::CalibrationFile& file, const CalibrateCommandOptions& options) {
   std::cout << "eocal calibrate: " << r.solve_set.size() << " sightings solved";
+  if (in.angle_only > 0) std::cout << " (" << in.angle_only << " of the file's without a range: their line of sight)";
   if (!r.holdout_set.empty()) std::cout << ", " << r.holdout_set.size() << " held out";
   const std::size_t control_points = in.problem.targets.size() - in.tie_targets;
   std::cout << " (" << control_points << (control_points == 1 ? " control point" : " control points");
@@ -192,14 +193,15 @@ void PrintSummary(const CalibrationInputs& in, const calib::CalibrationResult& r
   }
   const calib::EstimateReport& chosen = r.chosen();
   if (chosen.fit_after.n == 0) {
-    std::cout << "\nfit on the solve set: no sighting of a control point, nothing to compare with\n";
+    std::cout << "\nfit on the solve set: no ranged sighting of a control point, nothing to compare with (an "
+                 "angle-only sighting places no target by itself)\n";
   } else {
     std::cout << "\nfit on the solve set" << (in.tie_targets > 0 ? " (the control points' sightings)" : "") << ", "
               << r.chosen_method() << " estimate:\n"
               << StatisticsTable(r.fit_before, chosen.fit_after);
   }
   if (!r.holdout_set.empty() && chosen.holdout_after.n == 0) {
-    std::cout << "\nheld-out routes: no sighting of a control point, nothing to validate against\n";
+    std::cout << "\nheld-out routes: no ranged sighting of a control point, nothing to validate against\n";
   } else if (!r.holdout_set.empty()) {
     std::cout << "\nheld-out routes";
     for (const std::string& route : options.holdout_routes) std::cout << " " << route;

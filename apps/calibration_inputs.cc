@@ -62,7 +62,7 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     index_of.emplace(p.id, static_cast<int>(in.problem.targets.size()));
     in.problem.targets.push_back({p.id, p.position, p.sigma_m.value_or(0.0)});
   }
-  io::MeasurementReader reader(measurements_path, {.require_target_id = true});
+  io::MeasurementReader reader(measurements_path, {.require_target_id = true, .allow_angle_only = true});
   if (!options.motion_required_by.empty()) io::RequireMotionColumns(reader, options.motion_required_by);
   in.problem.has_motion = reader.has_motion();
   io::Measurement m;
@@ -105,6 +105,10 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
     o.line = m.line;
     o.route = m.route;
     o.time_s = m.time_s.value_or(0.0);
+    if (!m.ranged) {
+      o.kind = calib::ObservationKind::kAngleOnly;
+      ++in.angle_only;
+    }
     if (reader.has_row_sigma()) in.problem.row_sigma.push_back(m.row_sigma);
     if (const auto [earlier, inserted] = distinct.insert(rows.size() - 1); !inserted) {
       throw InputError(measurements_path + ":" + std::to_string(m.line) + ": repeats line " +

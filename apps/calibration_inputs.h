@@ -22,6 +22,7 @@ struct CalibrationInputs {
   std::string unknown_targets;               ///< "P7 (12 rows, first line 57), ..."
   std::vector<std::string> points_without_sightings;
   std::size_t tie_targets = 0;  ///< ids that name no control point (with tie_targets)
+  std::size_t angle_only = 0;   ///< sightings without a range (an empty range_m): their line of sight only
 };
 
 struct CalibrationInputOptions {

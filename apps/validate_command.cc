@@ -171,6 +171,10 @@ int RunValidate(const ValidateOptions& options) {
                                : "validate on the routes it held out: --routes " + held)
               << "\n";
   }
+  if (in.angle_only > 0) {
+    std::cout << "note: " << in.angle_only
+              << " sightings have no range (angle-only): they place no target by themselves and are not validated\n";
+  }
   if (in.rows_without_target > 0) {
     std::cout << "note: " << in.rows_without_target
               << " sightings have no target_id and are not used\n";

@@ -43,7 +43,8 @@ std::string MotionColumnList() {
   return list;
 }
 
-MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options) : csv_(std::move(path)) {
+MeasurementReader::MeasurementReader(std::string path, MeasurementReaderOptions options)
+    : csv_(std::move(path)), allow_angle_only_(options.allow_angle_only) {
   // Every missing column named at once (target_id first, as the file's).
   std::vector<std::string_view> required;
   if (options.require_target_id) required.push_back("target_id");
@@ -112,8 +113,20 @@ void MeasurementReader::Parse(const CsvRow& row, Measurement& m, AngleSpread& sp
   double deg[5];
   int angle = 0;
   const int quantities = has_motion_ ? geo::kNumQuantities : geo::kFirstMotion;
+  m.ranged = true;
   for (int k = 0; k < quantities; ++k) {
     const geo::QuantityInfo& q = kQuantities[k];
+    if (q.quantity == geo::Quantity::kRange && TrimBlanks(row.field(column_[k])).empty()) {
+      // No laser range: an angle-only sighting, which calibrate uses and a
+      // command that places the target by its range cannot.
+      if (!allow_angle_only_) {
+        row.Fail(column_[k], "an empty range_m is an angle-only sighting (no laser range): calibrate uses its line "
+                             "of sight, but this command places each target by its range");
+      }
+      m.ranged = false;
+      s[q.quantity] = 0;
+      continue;
+    }
     const double value = row.Number(column_[k]);
     if (!q.accepted.Holds(value)) row.Fail(column_[k], q.accepted.outside);
     if (IsCheckedAngle(q)) deg[angle++] = value;

@@ -290,6 +290,69 @@ TEST_F(ModernFlight, GeolocateAndLocateTakeTheNoiseTheCalibrationWasSolvedWith) 
   EXPECT_EQ(ReadFile(dir_ / "l0.csv"), ReadFile(dir_ / "l1.csv"));
 }
 
+// Sightings without a laser range (contract section 10): an empty range_m
+// is an angle-only sighting, which calibrate uses for its line of sight.
+// The laser off on every other sighting, then on all: both calibrate the
+// angles (the all-angle-only std never smaller), a range term asked of the
+// all-angle-only flight is named as not measured, and geolocate, which
+// places targets by their range, refuses such a row naming its line.
+TEST_F(ModernFlight, AngleOnlySightingsCalibrateTheAnglesAndARangeTermAskedOfThemIsNamed) {
+  const std::string text = ReadFile(dir_ / "flight/measurements.csv");
+  const std::size_t header_end = text.find('\n');
+  const std::string header = text.substr(0, header_end);
+  int range_column = 0;
+  for (std::size_t at = 0; at < header.find("range_m"); ++at) range_column += header[at] == ',';
+  auto without_range = [&](int every) {
+    std::string out = header + "\n";
+    int row = 0;
+    for (std::size_t start = header_end + 1; start < text.size();) {
+      const std::size_t end = text.find('\n', start);
+      std::string line = text.substr(start, end - start);
+      if (row++ % every == 0) {
+        std::size_t field = 0;
+        for (int c = 0; c < range_column; ++c) field = line.find(',', field) + 1;
+        line.erase(field, line.find(',', field) - field);
+      }
+      out += line + "\n";
+      start = end + 1;
+    }
+    return out;
+  };
+  const std::string half = dir_.Write("half.csv", without_range(2)), none = dir_.Write("none.csv", without_range(1));
+  auto calibrate = [&](const std::string& m, const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"calibrate", "--measurements", m, "--control-points",
+                                     dir_ / "flight/control_points.csv", "--noise",
+                                     eocal::testing::ExamplePath("noise_modern.yaml"), "-o", dir_ / out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunEocal(args);
+  };
+  const auto h = calibrate(half, "half.yaml", {"--estimate", "auto"});
+  ASSERT_THAT(h, testing::Succeeded());
+  EXPECT_THAT(h.out, HasSubstr("590 sightings solved (295 of the file's without a range"));
+  const auto n = calibrate(none, "none.yaml", {"--estimate", "auto"});
+  ASSERT_THAT(n, testing::Succeeded());
+  EXPECT_THAT(n.out, HasSubstr("(590 of the file's without a range"));
+  const io::CalibrationFile a = io::ReadCalibrationFile(dir_ / "half.yaml"), b = io::ReadCalibrationFile(dir_ / "none.yaml");
+  for (const geo::Term t : {geo::Term::kPosPitch, geo::Term::kPosRoll, geo::Term::kGimbalPitch}) {
+    EXPECT_GE(geo::At(*b.std, t), 0.98 * geo::At(*a.std, t)) << geo::KeyOf(t);  // 2 % for the two solves' rounding
+    EXPECT_NEAR(geo::At(b.values, t), geo::At(a.values, t), 4 * geo::At(*b.std, t)) << geo::KeyOf(t);
+  }
+  for (const geo::Term t : {geo::Term::kRangeBias, geo::Term::kRangeScale}) {
+    EXPECT_EQ(std::find(b.estimated.begin(), b.estimated.end(), t), b.estimated.end()) << geo::KeyOf(t);
+  }
+  const auto asked = calibrate(none, "bias.yaml", {"--estimate", "pos_yaw,pos_pitch,pos_roll,gimbal_azimuth,gimbal_pitch,range_bias_m"});
+  EXPECT_THAT(asked, testing::ExitedWith(1));
+  EXPECT_THAT(asked.out, ::testing::StartsWith("verdict: failed\n  cause: the flight does not measure range_bias_m"));
+  const auto v = RunEocal({"validate", "--measurements", half, "--control-points", dir_ / "flight/control_points.csv",
+                           "--calibration", dir_ / "half.yaml"});
+  ASSERT_THAT(v, testing::Succeeded());
+  EXPECT_THAT(v.out, HasSubstr("(295 sightings)"));
+  EXPECT_THAT(v.out, HasSubstr("note: 295 sightings have no range (angle-only)"));
+  const auto g = RunEocal({"geolocate", "--measurements", half, "-o", dir_ / "t.csv"});
+  EXPECT_THAT(g, testing::RefusedAsBadInput(half + ":2:"));
+  EXPECT_THAT(g.err, HasSubstr("an empty range_m is an angle-only sighting"));
+}
+
 TEST_F(ModernFlight, AutoAddsTheTermsInTheDataRecoversThemAndTheReportShowsThePath) {
   const auto r = RunEocal([&] {
     auto args = Calibrate("auto.yaml");

@@ -80,6 +80,17 @@ void SeedFromTheLinearEstimate(const CalibrationProblem& problem, const std::vec
   seed.linear = EstimateLinear(problem, covariances, linear, config.values);
   seed.linear_computed = true;
   const bool finite = seed.linear.angles_rad.allFinite();
+  // The paper's estimate is of ranged sightings: a flight without a range
+  // (angle-only) gives it nothing, and the solve starts from the held
+  // values (the installation angles are small: the bundle converges from 0).
+  const bool any_ranged = std::any_of(problem.observations.begin(), problem.observations.end(), [](const Observation& o) {
+    return o.kind == ObservationKind::kRangedSighting;
+  });
+  if (!any_ranged) {
+    seed.linear_sound = false;
+    seed.values = config.values;
+    return;
+  }
   if (options.refuse && !has_ties && seed.linear.rank == 0) {
     throw CalibrationError("the sightings determine none of the installation angles: " + std::string(kWhatToFly));
   }

@@ -33,6 +33,10 @@ struct Measurement {
   std::string route;             ///< empty when the file has no route value
   std::size_t line = 0;          ///< the row's line in the file, from 1
   std::size_t target_id_column = 0;  ///< where target_id starts on that line, from 1 (0: no column)
+  /// False for an angle-only sighting (an empty range_m, with
+  /// MeasurementReaderOptions::allow_angle_only): its sighting's range_m is
+  /// 0 and means nothing; its line of sight is what it measures.
+  bool ranged = true;
   /// The row's own 1-sigma of the noisy quantities (internal units), from
   /// the optional sigma_* columns (kRowSigmaColumns); NaN where the row
   /// gives none (the noise file's applies).
@@ -68,6 +72,11 @@ inline constexpr std::array<RowSigmaColumn, 6> kRowSigmaColumns{{
 struct MeasurementReaderOptions {
   /// Require a `target_id` column (calibration needs it; geolocation does not).
   bool require_target_id = false;
+  /// An empty range_m is an angle-only sighting (Measurement::ranged
+  /// false) instead of bad input: what calibrate uses (docs/formats.md,
+  /// measurements). A command that places targets by their range refuses
+  /// it, naming the line.
+  bool allow_angle_only = false;
 };
 
 /// The range of the five angle columns (roll, pitch, yaw, gimbal azimuth,
@@ -126,6 +135,7 @@ class MeasurementReader {
  private:
   void ParseRowSigma(const CsvRow& row, Measurement& m) const;
   CsvReader csv_;
+  bool allow_angle_only_ = false;
   std::optional<int> target_id_, time_s_, route_;
   // Per quantity (geo::kQuantities order): its column, -1 where the file
   // has none (the motion group, when absent).
