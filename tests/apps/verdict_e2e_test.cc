@@ -275,5 +275,30 @@ TEST_F(WrongInputs, AOneSpeedFlightsLatencyIsNamedAsHoldingOnlyWithoutALeverArmW
   EXPECT_EQ(testing::ReadFile(In("cal.yaml")).find("time_offset_s holds only if"), std::string::npos);
 }
 
+// A 10 Hz flight whose POS errors wander in time, calibrated with a noise
+// file that calls them independent: the model check (which takes the
+// residuals as independent) then names terms the flight does not have, and
+// its advice would be --estimate auto. The verdict's cause is the
+// correlation and its next step the noise file's correlation times; with
+// that file, neither.
+TEST(CorrelatedErrors, AreTheVerdictsCauseBeforeTheTermsTheModelCheckNamesBecauseOfThem) {
+  TempDir dir;
+  ASSERT_THAT(RunEocal({"simulate", eocal::testing::ExamplePath("correlated_flight.yaml"), "-o", dir / "f"}),
+              testing::Succeeded());
+  auto calibrate = [&](const std::string& noise) {
+    return RunEocal({"calibrate", "--measurements", dir / "f/measurements.csv", "--control-points",
+                     dir / "f/control_points.csv", "--holdout-routes", "V1,V2", "--noise",
+                     eocal::testing::ExamplePath(noise), "-o", dir / "c.yaml"});
+  };
+  const auto white = calibrate("noise_modern.yaml");
+  ASSERT_THAT(white, testing::Succeeded());
+  EXPECT_THAT(white.out, StartsWith("verdict: calibrated with warnings\n  cause: the residuals are correlated in time"));
+  EXPECT_THAT(white.out, HasSubstr("the model is missing a term"));  // named, but not the cause
+  EXPECT_EQ(testing::AdviceCommandIn(white.out), "");                  // not --estimate auto
+  const auto honest = calibrate("correlated_noise.yaml");
+  ASSERT_THAT(honest, testing::Succeeded());
+  EXPECT_THAT(honest.out, Not(HasSubstr("cause: the residuals are correlated in time")));
+}
+
 }  // namespace
 }  // namespace eocal

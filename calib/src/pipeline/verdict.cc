@@ -294,7 +294,12 @@ void JudgeTheModel(const CalibrationResult& result, const CalibrateOptions& opti
     return;
   }
   if (!flagged) return;
-  const bool large = s.variance_factor > verdict_options.model_failure_variance_factor;
+  // Errors correlated in time make the check, which takes the residuals as
+  // independent, name terms that are not in the flight: then the named
+  // terms are a warning after the correlation (JudgeTheWarnings), not the
+  // cause of a model failure.
+  const bool correlated = result.correlation_in_time && result.correlation_in_time->significant;
+  const bool large = s.variance_factor > verdict_options.model_failure_variance_factor && !correlated;
   findings.push_back(MissingTerms(trusted, result, auto_estimate,
                                   large ? Status::kModelFailure : Status::kCalibratedWithWarnings));
 }
@@ -304,15 +309,18 @@ void JudgeTheModel(const CalibrationResult& result, const CalibrateOptions& opti
 void JudgeTheWarnings(const CalibrationResult& result, const CalibrateOptions& options,
                       std::vector<Finding>& findings) {
   if (result.correlation_in_time && result.correlation_in_time->significant) {
-    Finding& f = findings.emplace_back();
+    // First among the warnings: it is also why the model check may name
+    // terms (the check takes the residuals as independent).
+    Finding f;
     f.cause = Format("the residuals are correlated in time (lag-1 correlation %.2f): every std is likely optimistic "
-                     "by about %.1fx",
+                     "by about %.1fx, and the terms the model check names may not be in the flight",
                      result.correlation_in_time->lag1, result.correlation_in_time->optimism);
     f.advice.kind = Advice::Kind::kAction;
     f.advice.action = options.noise.IsCorrelated()
                           ? "lengthen the noise file's correlation_time_s (docs/formats.md, noise) and calibrate again"
                           : "give each POS column's correlation_time_s in the noise file (format eocal-noise/2, "
                             "docs/formats.md) and calibrate again with --noise";
+    findings.insert(findings.begin(), f);
   }
   for (const TermAlias& x : result.aliases) {
     Finding& f = findings.emplace_back();
