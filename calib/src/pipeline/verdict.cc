@@ -294,12 +294,11 @@ void JudgeTheModel(const CalibrationResult& result, const CalibrateOptions& opti
     return;
   }
   if (!flagged) return;
-  // Errors correlated in time make the check, which takes the residuals as
-  // independent, name terms that are not in the flight: then the named
-  // terms are a warning after the correlation (JudgeTheWarnings), not the
-  // cause of a model failure.
-  const bool correlated = result.correlation_in_time && result.correlation_in_time->significant;
-  const bool large = s.variance_factor > verdict_options.model_failure_variance_factor && !correlated;
+  // Not relaxed when the residuals are correlated in time: a term the model
+  // misses correlates them too (a range bias alone on a flight of mounting
+  // errors), so the correlation does not excuse a large variance factor.
+  // Below it, the correlation is named first (JudgeTheWarnings).
+  const bool large = s.variance_factor > verdict_options.model_failure_variance_factor;
   findings.push_back(MissingTerms(trusted, result, auto_estimate,
                                   large ? Status::kModelFailure : Status::kCalibratedWithWarnings));
 }
