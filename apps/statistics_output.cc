@@ -9,19 +9,22 @@ namespace eocal::apps {
 std::string StatisticsTable(const calib::ValidationStatistics& before,
                             const calib::ValidationStatistics& after) {
   std::string text;
-  char line[160];
+  char line[200];
   // Metres at each control point (east, north, up); the paper's degrees
   // are in the files (StatisticsYaml, StatisticsJson).
-  std::snprintf(line, sizeof line, "  %-20s %10s %10s %10s %15s %10s\n", "", "east (m)", "north (m)", "up (m)",
-                "horizontal (m)", "3-D (m)");
+  // Metres first (what a user reads), then the paper's table's longitude
+  // and latitude in degrees (the contract's columns, as the files hold them).
+  std::snprintf(line, sizeof line, "  %-20s %10s %10s %10s %15s %10s %12s %12s\n", "", "east (m)", "north (m)",
+                "up (m)", "horizontal (m)", "3-D (m)", "lon (deg)", "lat (deg)");
   text += line;
   for (const auto& [label, s] : {std::pair{"before", &before}, std::pair{"after", &after}}) {
-    std::snprintf(line, sizeof line, "  %-6s %-13s %10.2f %10.2f %10.2f %15.2f %10.2f\n", label, "sigma / rms",
-                  s->sigma_enu_m.x(), s->sigma_enu_m.y(), s->sigma_enu_m.z(), s->horizontal_rms_m, s->rms_m);
+    std::snprintf(line, sizeof line, "  %-6s %-13s %10.2f %10.2f %10.2f %15.2f %10.2f %12.7f %12.7f\n", label,
+                  "sigma / rms", s->sigma_enu_m.x(), s->sigma_enu_m.y(), s->sigma_enu_m.z(), s->horizontal_rms_m,
+                  s->rms_m, s->sigma.lon_deg, s->sigma.lat_deg);
     text += line;
-    std::snprintf(line, sizeof line, "  %-6s %-13s %10.2f %10.2f %10.2f %15.2f %10.2f\n", "", "mean / |mean|",
-                  s->mean_enu_m.x(), s->mean_enu_m.y(), s->mean_enu_m.z(), s->mean_enu_m.head<2>().norm(),
-                  s->mean_m);
+    std::snprintf(line, sizeof line, "  %-6s %-13s %10.2f %10.2f %10.2f %15.2f %10.2f %12.7f %12.7f\n", "",
+                  "mean / |mean|", s->mean_enu_m.x(), s->mean_enu_m.y(), s->mean_enu_m.z(),
+                  s->mean_enu_m.head<2>().norm(), s->mean_m, s->mean.lon_deg, s->mean.lat_deg);
     text += line;
   }
   std::snprintf(line, sizeof line, "  (%zu sightings)\n", after.n);

@@ -50,15 +50,28 @@ struct SolveRecord {
 SolveRecord SolveRecordOf(const std::string& path) {
   SolveRecord record;
   const YAML::Node root = YAML::LoadFile(path);
-  if (const YAML::Node sha = root["inputs"]["measurements"]["sha256"]; sha && sha.IsScalar()) {
+  // Each level checked before the next: yaml-cpp throws on a key of a
+  // missing node, and a format 1 file, or another writer's, has none of these.
+  auto at = [&root](std::initializer_list<const char*> keys) {
+    YAML::Node node;
+    node.reset(root);  // reset, not =: a yaml-cpp assignment writes into the node it refers to
+    for (const char* key : keys) {
+      if (!node || !node.IsMap()) return YAML::Node();
+      const YAML::Node child = static_cast<const YAML::Node&>(node)[key];
+      if (!child) return YAML::Node();  // absent: an invalid node, which reset would throw on
+      node.reset(child);
+    }
+    return node;
+  };
+  if (const YAML::Node sha = at({"inputs", "measurements", "sha256"}); sha && sha.IsScalar()) {
     record.measurements_sha256 = sha.Scalar();
   }
-  if (const YAML::Node routes = root["options"]["holdout_routes"]; routes && routes.IsSequence()) {
+  if (const YAML::Node routes = at({"options", "holdout_routes"}); routes && routes.IsSequence()) {
     for (const YAML::Node& r : routes) {
       if (r.IsScalar()) record.holdout_routes.insert(r.Scalar());
     }
   }
-  if (const YAML::Node f = root["variance_factor"]; f && f.IsScalar()) {
+  if (const YAML::Node f = at({"variance_factor"}); f && f.IsScalar()) {
     try {
       record.variance_factor = std::stod(f.Scalar());
     } catch (const std::exception&) {

@@ -329,6 +329,20 @@ TEST(CalibrateEndToEnd, OneHeadingIsAdvisedTheSecondHeadingPlanWouldAdvise) {
   EXPECT_THAT(file["verdict"]["next"].as<std::string>(), HasSubstr("fly a second heading at right angles"));
 }
 
+// A format 1 calibration (no inputs, options or variance factor beside the
+// contract's keys) validates as before: it once threw "invalid node" on the
+// keys validate reads to recognise its solve routes. The table keeps the
+// contract's longitude and latitude in degrees beside the metres.
+TEST(CalibrateEndToEnd, ValidateReadsAFormatOneCalibrationAndPrintsTheContractsColumns) {
+  const auto v = RunEocal({"validate", "--measurements", kMeasurements, "--control-points", kControlPoints,
+                           "--calibration", kExamples + "/calibration_truth.yaml"});
+  ASSERT_THAT(v, testing::Succeeded());
+  EXPECT_THAT(v.out, ::testing::StartsWith("verdict: the calibration fits this flight"));
+  EXPECT_THAT(v.out, HasSubstr("lon (deg)"));
+  EXPECT_THAT(v.out, HasSubstr("lat (deg)"));
+  EXPECT_THAT(v.out, HasSubstr("(160 sightings)"));
+}
+
 TEST(CalibrateEndToEnd, TheBundledTable1NoiseFileIsTheDefault) {
   TempDir dir;
   ASSERT_THAT(RunEocal({"calibrate", "--measurements", kMeasurements, "--control-points",
