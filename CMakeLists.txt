@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)       # SHA-256 of the inputs
 find_package(nlohmann_json 3 REQUIRED)
+find_package(GDAL CONFIG REQUIRED)    # terrain rasters (geolocate --dem)
 include(cmake/eocalGeographicLib.cmake)
 if(EOCAL_JEMALLOC)
   find_package(PkgConfig REQUIRED)

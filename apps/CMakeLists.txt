@@ -21,6 +21,7 @@ add_executable(eocal
   solve_options.cc
   statistics_output.cc
   term_list.cc
+  terrain_options.cc
   validate_command.cc
   verdict_output.cc)
 target_link_libraries(eocal PRIVATE

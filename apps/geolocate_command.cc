@@ -10,6 +10,7 @@
 #include "progress_line.h"
 #include "eocal/calib/sensor_config.h"
 #include "eocal/calib/targets/target_uncertainty.h"
+#include "eocal/calib/targets/terrain_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/input_error.h"
 #include "eocal/io/atomic_file.h"
@@ -18,6 +19,7 @@
 #include "eocal/io/geolocate_file.h"
 #include "eocal/io/noise_file.h"
 #include "noise_source.h"
+#include "terrain_options.h"
 #include "verdict_output.h"
 
 namespace eocal::apps {
@@ -32,6 +34,7 @@ struct GeolocateOptions {
   std::vector<double> lever_arm_m;  // empty: the calibration's, else zero
   bool uncertainty = false;         // append sigma_*_m, ce90_m, le90_m
   std::string noise_path;           // empty: the paper's Table 1
+  TerrainOptions terrain;
   StatusGate gate;
 };
 
@@ -76,19 +79,43 @@ int RunGeolocate(const GeolocateOptions& options) {
           {f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m}};
     };
   }
+  const std::unique_ptr<geo::Terrain> terrain = OpenTerrain(options.terrain);
+  io::TerrainGeolocation on_terrain;
+  on_terrain.terrain = terrain.get();
+  if (terrain && options.uncertainty) {
+    on_terrain.uncertainty = [&](const geo::Sighting& s, const geo::NoiseVector& row_sigma,
+                                 geo::TerrainReader& reader) -> std::optional<io::LocatedWithUncertainty> {
+      const std::optional<calib::TargetUncertainty::Located> located =
+          calib::LocateOnTerrainWithUncertainty(*target_uncertainty, s, geolocator, *terrain, reader, row_sigma);
+      if (!located) return std::nullopt;
+      const calib::TargetErrorFigures f = calib::ErrorFiguresOf(located->covariance.total());
+      return io::LocatedWithUncertainty{
+          located->target_in_ecef_m, located->target,
+          {f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z(), f.ce90_m, f.le90_m}};
+    };
+  }
   io::GeolocateFileSummary summary;
   {
     ProgressLine progress("geolocate " + options.measurements_path);
     summary = io::GeolocateFile(options.measurements_path, options.output_path, geolocator, control_points,
                                 options.geojson_path, uncertainty, [&](std::size_t done, std::size_t total) {
                                   progress.Update(done / 1e6, total / 1e6, "MB");
-                                });
+                                }, on_terrain);
   }
   std::cout << "geolocated " << summary.rows << " sightings "
             << (options.calibration_path.empty()
                     ? std::string("before correction (no calibration)")
                     : "with the " + calibration.method + " calibration " + options.calibration_path)
             << " -> " << options.output_path << "\n";
+  if (terrain) {
+    std::cout << summary.rows_on_terrain << " sightings without a range placed where their line of sight meets "
+              << TerrainDescription(options.terrain) << "\n";
+    if (summary.rows_without_crossing > 0) {
+      std::cout << "warning: " << summary.rows_without_crossing
+                << " sightings without a range have a line of sight that meets no terrain (first: line "
+                << summary.first_line_without_crossing << "); their target columns are empty\n";
+    }
+  }
   if (!control_points.empty()) {
     std::cout << summary.rows_with_control_point
               << " sightings have error columns (target minus control point, metres ENU)\n";
@@ -125,7 +152,9 @@ Command AddGeolocateCommand(CLI::App& app) {
       "geolocate",
       "Geo-locate the target of every sighting, with or without a calibration.\n"
       "Writes every input column, in input order, then target_lat_deg, target_lon_deg,\n"
-      "target_height_m (WGS-84 degrees and ellipsoidal metres); rows in input order.");
+      "target_height_m (WGS-84 degrees and ellipsoidal metres); rows in input order.\n"
+      "A row with an empty range_m (no laser range) needs --dem or --ground-height-m: its\n"
+      "target is where its line of sight meets the terrain, empty where it meets none.");
   sub->add_option("--measurements", options->measurements_path,
                   "measurements CSV (docs/formats.md: lat_deg, lon_deg, height_m, roll_deg, "
                   "pitch_deg, yaw_deg, gimbal_azimuth_deg, gimbal_pitch_deg, range_m)")
@@ -154,6 +183,7 @@ Command AddGeolocateCommand(CLI::App& app) {
   sub->add_option("--noise", options->noise_path,
                   "noise YAML (format eocal-noise/1 or 2) for --uncertainty (default: the noise the calibration was "
                   "solved with, which its file records; without one, the paper's Table 1)");
+  AddTerrainOptions(sub, options->terrain);
   AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunGeolocate(*options); }};
 }

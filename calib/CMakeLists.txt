@@ -73,6 +73,7 @@ add_library(eocal_calib
   src/targets/circular_error.cc
   src/targets/locate.cc
   src/targets/target_uncertainty.cc
+  src/targets/terrain_uncertainty.cc
   src/targets/track_residual.cc)
 add_library(eocal::calib ALIAS eocal_calib)
 set_target_properties(eocal_calib PROPERTIES EXPORT_NAME calib)

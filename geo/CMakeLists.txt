@@ -2,6 +2,7 @@
 add_library(eocal_geo
   src/geolocator.cc
   src/sensor_model.cc
+  src/terrain_intersection.cc
   src/trajectory.cc
   src/wgs84.cc)
 add_library(eocal::geo ALIAS eocal_geo)

@@ -7,6 +7,8 @@ add_library(eocal_io
   src/geojson_writer.cc
   src/csv_reader.cc
   src/csv_row.cc
+  src/dem_file.cc
+  src/dem_writer.cc
   src/events_file.cc
   src/geolocate_file.cc
   src/measurements.cc
@@ -30,4 +32,4 @@ target_include_directories(eocal_io PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eocal_io
   PUBLIC eocal::geo yaml-cpp Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:eocal_warnings>)
+  PRIVATE OpenSSL::Crypto GDAL::GDAL $<BUILD_INTERFACE:eocal_warnings>)

@@ -17,6 +17,9 @@ packages=(
   nlohmann-json3-dev    # JSON outputs
   libssl-dev            # SHA-256 of the inputs (OpenSSL libcrypto)
   libjemalloc-dev       # the eocal program's allocator (huge pages; EOCAL_JEMALLOC)
+  libgdal-dev           # terrain rasters (geolocate --dem): GDAL reads and transforms them
+  libavformat-dev       # MPEG-2 transport streams' KLV metadata (eocal klv), FFmpeg's demuxer
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev      # benchmarks in tests/bench/
   gnuplot-nox           # the reports' charts (SVG)

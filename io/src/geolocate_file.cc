@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -147,6 +148,7 @@ class BatchWriter {
     std::size_t with_control_point = 0;
     std::size_t with_unknown_target = 0;
     std::string first_unknown_target;
+    std::size_t on_terrain = 0, without_crossing = 0, first_line_without_crossing = 0;
     AngleSpread angles;             // of the chunk's rows, for the radians check
     std::exception_ptr error;       // the chunk's first bad row: the rows after it are not done
   };
@@ -158,17 +160,21 @@ class BatchWriter {
     std::vector<geo::Geodetic> targets;
     std::vector<double> errors_m, ce90_m;
     std::vector<std::string> target_ids, routes;
+    std::vector<char> located;  // 0: no target (no terrain crossing), no point
   };
   // What one thread parses with: its own row and measurement.
   struct Parser {
     CsvRow row;
     Measurement measurement;
+    std::unique_ptr<geo::TerrainReader> terrain;  // this thread's, when there is terrain
   };
 
   BatchWriter(const MeasurementReader& reader, const geo::Geolocator& geolocator,
               const std::vector<ControlPoint>& control_points, const RowUncertainty& uncertainty,
-              AtomicOutputFile& out, GeoJsonWriter* geojson, GeolocateFileSummary& summary)
+              const TerrainGeolocation& terrain, AtomicOutputFile& out, GeoJsonWriter* geojson,
+              GeolocateFileSummary& summary)
       : reader_(reader),
+        terrain_(terrain),
         geolocator_(geolocator),
         uncertainty_(uncertainty),
         with_errors_(!control_points.empty()),
@@ -178,7 +184,9 @@ class BatchWriter {
     for (const ControlPoint& p : control_points) frames_.emplace(p.id, geo::EnuFrame(p.position));
   }
 
-  Parser NewParser() const { return {reader_.NewRow(), {}}; }
+  Parser NewParser() const {
+    return {reader_.NewRow(), {}, terrain_.terrain != nullptr ? terrain_.terrain->NewReader() : nullptr};
+  }
 
   // Readies `written` for `batch`: before any thread computes it.
   void Begin(const RowBatch& batch, Written& written) const {
@@ -191,6 +199,7 @@ class BatchWriter {
       written.ce90_m.resize(n);
       written.target_ids.resize(n);
       written.routes.resize(n);
+      written.located.resize(n);
     }
   }
 
@@ -202,6 +211,7 @@ class BatchWriter {
       Rows& rows = written.chunks[c];
       rows.text.clear();
       rows.with_control_point = rows.with_unknown_target = 0;
+      rows.on_terrain = rows.without_crossing = rows.first_line_without_crossing = 0;
       rows.angles = {};
       rows.error = nullptr;
       try {
@@ -223,11 +233,17 @@ class BatchWriter {
         summary_.first_unknown_target = rows.first_unknown_target;
       }
       summary_.rows_with_unknown_target += rows.with_unknown_target;
+      summary_.rows_on_terrain += rows.on_terrain;
+      if (rows.without_crossing > 0 && summary_.rows_without_crossing == 0) {
+        summary_.first_line_without_crossing = rows.first_line_without_crossing;
+      }
+      summary_.rows_without_crossing += rows.without_crossing;
       angles.Merge(rows.angles);
     }
     if (batch.read_error) std::rethrow_exception(batch.read_error);
     if (geojson_ != nullptr) {
       for (std::size_t i = 0; i < batch.size(); ++i) {
+        if (!written.located[i]) continue;
         nlohmann::json properties = {{"row", batch.lines[i]}};
         if (!written.target_ids[i].empty()) properties["target_id"] = written.target_ids[i];
         if (!written.routes[i].empty()) properties["route"] = written.routes[i];
@@ -251,7 +267,16 @@ class BatchWriter {
       reader_.Parse(parser.row, parser.measurement, rows.angles);
       const geo::Sighting& sighting = parser.measurement.sighting;
       LocatedWithUncertainty located;
-      if (uncertainty_) {
+      if (!parser.measurement.ranged) {
+        const std::optional<LocatedWithUncertainty> on_terrain = LocateOnTerrain(parser);
+        if (!on_terrain) {
+          WriteRowWithoutTarget(row_text, batch.lines[i], rows);
+          if (geojson_ != nullptr) written.located[i] = 0;
+          continue;
+        }
+        located = *on_terrain;
+        ++rows.on_terrain;
+      } else if (uncertainty_) {
         located = uncertainty_(sighting, parser.measurement.row_sigma);
       } else {
         located.target_in_ecef_m = geolocator_.LocateInEcef(sighting);
@@ -278,8 +303,33 @@ class BatchWriter {
         written.ce90_m[i] = ce90_m;
         written.target_ids[i] = parser.measurement.target_id;
         written.routes[i] = parser.measurement.route;
+        written.located[i] = 1;
       }
     }
+  }
+
+  // An angle-only row's target on the terrain, with its uncertainty
+  // columns under --uncertainty; nothing when its line meets no terrain.
+  std::optional<LocatedWithUncertainty> LocateOnTerrain(Parser& parser) const {
+    const geo::Sighting& s = parser.measurement.sighting;
+    if (terrain_.uncertainty) return terrain_.uncertainty(s, parser.measurement.row_sigma, *parser.terrain);
+    const std::optional<geo::TerrainCrossing> crossing =
+        geolocator_.LocateOnTerrain(s, *terrain_.terrain, *parser.terrain);
+    if (!crossing) return std::nullopt;
+    LocatedWithUncertainty located;
+    located.target_in_ecef_m = crossing->point_in_ecef_m;
+    located.target = geo::GeodeticFromEcef(located.target_in_ecef_m);
+    return located;
+  }
+
+  // A row without a target: its input columns and empty appended ones.
+  void WriteRowWithoutTarget(std::string_view row_text, std::size_t line, Rows& rows) const {
+    rows.text.append(row_text);
+    rows.text.append(",,,");
+    if (uncertainty_) rows.text.append(",,,,,");
+    if (with_errors_) rows.text.append(",,,");
+    rows.text.push_back('\n');
+    if (rows.without_crossing++ == 0) rows.first_line_without_crossing = line;
   }
 
   // Appends the error columns; returns the 3-D error (m), or -1 if unknown.
@@ -300,6 +350,7 @@ class BatchWriter {
   }
 
   const MeasurementReader& reader_;
+  const TerrainGeolocation& terrain_;
   const geo::Geolocator& geolocator_;
   const RowUncertainty& uncertainty_;
   const bool with_errors_;
@@ -327,10 +378,13 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::vector<ControlPoint>& control_points,
                                    const std::string& geojson_path,
                                    const RowUncertainty& uncertainty,
-                                   const FileProgress& progress) {
+                                   const FileProgress& progress,
+                                   const TerrainGeolocation& terrain) {
   RefuseOutputOverInput(output_path, {measurements_path});
   if (!geojson_path.empty()) RefuseOutputOverInput(geojson_path, {measurements_path});
-  MeasurementReader reader(measurements_path);
+  MeasurementReaderOptions reader_options;
+  reader_options.allow_angle_only = terrain.terrain != nullptr;
+  MeasurementReader reader(measurements_path, reader_options);
   if (const std::string why = geo::WhyMotionIsNeeded({}, geolocator.terms(), "the calibration's"); !why.empty()) {
     RequireMotionColumns(reader, why);
   }
@@ -361,8 +415,8 @@ GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
 
   std::optional<GeoJsonWriter> geojson;
   if (!geojson_path.empty()) geojson.emplace(geojson_path);
-  BatchWriter writer(reader, geolocator, control_points, uncertainty, out, geojson ? &*geojson : nullptr,
-                     summary);
+  BatchWriter writer(reader, geolocator, control_points, uncertainty, terrain, out,
+                     geojson ? &*geojson : nullptr, summary);
   BatchWriter::Parser parser = writer.NewParser(), helper_parser = writer.NewParser();
   RowBatch batches[2];
   BatchWriter::Written written[2];

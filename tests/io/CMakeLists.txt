@@ -17,3 +17,5 @@ eocal_add_test(NAME io/trajectory_file_test SOURCES trajectory_file_test.cc LIBS
 foreach(t number csv_reader csv_row measurements control_points calibration_file atomic_file geolocate_file scenario_file prior_file noise_file accuracy_file sightings_file trajectory_file)
   target_include_directories(io_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endforeach()
+eocal_add_test(NAME io/dem_file_test SOURCES dem_file_test.cc LIBS ${io_test_libs})
+target_include_directories(io_dem_file_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

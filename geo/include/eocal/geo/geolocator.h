@@ -5,7 +5,10 @@
 #include <Eigen/Core>
 
 #include "eocal/geo/model.h"
+#include <optional>
+
 #include "eocal/geo/sighting.h"
+#include "eocal/geo/terrain_intersection.h"
 #include "eocal/geo/wgs84.h"
 
 namespace eocal::geo {
@@ -32,6 +35,14 @@ class Geolocator {
 
   /// The target of `s` in WGS-84 geodetic coordinates.
   Geodetic Locate(const Sighting& s) const;
+
+  /// The target of `s` without its range (an angle-only sighting, or one
+  /// whose range is not trusted): where the corrected line of sight from
+  /// the gimbal's centre first meets `terrain`, read through `reader` (the
+  /// calling thread's). The range terms do not apply. Nothing when the line
+  /// meets no terrain.
+  std::optional<TerrainCrossing> LocateOnTerrain(const Sighting& s, const Terrain& terrain,
+                                                 TerrainReader& reader) const;
 
   const SensorVector& terms() const { return terms_; }
 

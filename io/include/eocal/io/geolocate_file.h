@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/sighting_noise.h"
+#include "eocal/geo/terrain.h"
 #include "eocal/io/control_points.h"
 
 namespace eocal::io {
@@ -57,6 +59,19 @@ struct LocatedWithUncertainty {
 /// internal units, NaN where the row gives none).
 using RowUncertainty = std::function<LocatedWithUncertainty(const geo::Sighting& s, const geo::NoiseVector& row_sigma)>;
 
+/// Terrain for the rows without a range (angle-only: an empty range_m),
+/// which without it are refused.
+struct TerrainGeolocation {
+  const geo::Terrain* terrain = nullptr;  ///< null: angle-only rows are bad input
+  /// With --uncertainty: an angle-only row's target where its line of
+  /// sight meets the terrain, read through the calling thread's `reader`,
+  /// with its uncertainty columns; nothing when it meets no terrain. Called
+  /// from two threads at once, each with its own reader.
+  std::function<std::optional<LocatedWithUncertainty>(const geo::Sighting& s, const geo::NoiseVector& row_sigma,
+                                                      geo::TerrainReader& reader)>
+      uncertainty;
+};
+
 /// Told, now and then, how far a file has been read: bytes done of the
 /// file's size (for a progress line; never on an error path).
 using FileProgress = std::function<void(std::size_t bytes_done, std::size_t bytes_total)>;
@@ -69,6 +84,12 @@ struct GeolocateFileSummary {
   /// columns are left empty), and the first such id.
   std::size_t rows_with_unknown_target = 0;
   std::string first_unknown_target;
+  /// Angle-only rows geo-located on the terrain, and those whose line of
+  /// sight met none (their target columns are empty) with the first one's
+  /// line.
+  std::size_t rows_on_terrain = 0;
+  std::size_t rows_without_crossing = 0;
+  std::size_t first_line_without_crossing = 0;
   /// The file has per-row sigma columns (MeasurementReader::has_row_sigma),
   /// which the row uncertainty does not use yet.
   bool has_row_sigma = false;
@@ -91,12 +112,18 @@ struct GeolocateFileSummary {
 ///
 /// When `uncertainty` is set, the kUncertaintyColumns follow the target
 /// columns (before the error columns), and the GeoJSON points get ce90_m.
+///
+/// With `terrain`, a row with an empty range_m is placed where its line of
+/// sight first meets the terrain (Geolocator::LocateOnTerrain); a row whose
+/// line meets none keeps its input columns and gets empty appended ones,
+/// and no GeoJSON point. Without it such a row is bad input.
 GeolocateFileSummary GeolocateFile(const std::string& measurements_path,
                                    const std::string& output_path,
                                    const geo::Geolocator& geolocator,
                                    const std::vector<ControlPoint>& control_points = {},
                                    const std::string& geojson_path = "",
                                    const RowUncertainty& uncertainty = {},
-                                   const FileProgress& progress = {});
+                                   const FileProgress& progress = {},
+                                   const TerrainGeolocation& terrain = {});
 
 }  // namespace eocal::io

@@ -1,0 +1,46 @@
+// Where a line of sight first meets the terrain (terrain.h): marched from
+// the gimbal in steps no longer than half a grid cell across the ground,
+// then refined to the crossing.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "eocal/geo/terrain.h"
+
+namespace eocal::geo {
+
+/// Where the line of sight meets the surface.
+struct TerrainCrossing {
+  double distance_m = 0;           ///< from the line's origin
+  Eigen::Vector3d point_in_ecef_m;  ///< origin + distance * direction
+  Eigen::Vector3d direction_in_ecef;  ///< the line's unit direction
+  /// The surface's unit normal at the crossing in the east-north-up frame
+  /// there (from the bilinear surface's slope), for the intersection's
+  /// uncertainty (terrain_uncertainty in calib).
+  Eigen::Vector3d normal_enu = Eigen::Vector3d::UnitZ();
+};
+
+struct TerrainIntersectionOptions {
+  /// The farthest a crossing is looked for along the line (m): a line of
+  /// sight near the horizon meets the ground, if at all, beyond any range
+  /// an EO system geo-locates at.
+  double max_distance_m = 200e3;
+  /// The crossing's accuracy along the line (m).
+  double tolerance_m = 1e-4;
+};
+
+/// The first crossing, from `origin_in_ecef_m` along the unit vector
+/// `direction_in_ecef`, of the surface `reader` reads (of `terrain`);
+/// nothing when the line meets no terrain (it points above it, leaves the
+/// grid or meets only no-data first, or starts below the surface).
+std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainReader& reader,
+                                             const Eigen::Vector3d& origin_in_ecef_m,
+                                             const Eigen::Vector3d& direction_in_ecef,
+                                             const TerrainIntersectionOptions& options = {});
+
+/// The surface's unit normal (east-north-up at the point) at the geodetic
+/// point `at`, from its heights a metre either side east and north.
+Eigen::Vector3d SurfaceNormalEnu(TerrainReader& reader, double lat_deg, double lon_deg);
+
+}  // namespace eocal::geo

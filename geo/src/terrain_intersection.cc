@@ -1,0 +1,204 @@
+#include "eocal/geo/terrain_intersection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "eocal/geo/units.h"
+#include "eocal/geo/wgs84.h"
+
+namespace eocal::geo {
+namespace {
+
+// The line is marched between exact points this far apart (m); between
+// them the height above the ellipsoid and the grid coordinates are
+// interpolated linearly. Both are smooth along a straight line: the
+// height's error is (spacing)^2 / (8 R) = 5 mm at 500 m, the grid's of the
+// same order for any projection, and the crossing is refined on exact
+// points, so the interpolation decides only in which step the crossing
+// lies.
+constexpr double kExactSpacingM = 500;
+// A step advances at most this fraction of a cell across the ground: a
+// line of sight cannot cross a cell's ridge unseen.
+constexpr double kCellFractionPerStep = 0.5;
+// For a line close to the vertical the ground advance is small and steps
+// would be many: it is floored at this fraction of the step (a vertical
+// step of 1 / 0.05 = 20 half cells, while crossing at most half a cell).
+constexpr double kMinGroundFraction = 0.05;
+
+// One point of the line: distance, height above the ellipsoid, grid
+// coordinates, and the surface's height below it.
+struct LinePoint {
+  double t = 0, h = 0;
+  Eigen::Vector2d grid;
+  double surface = 0;
+  double above() const { return h - surface; }  // NaN where the surface is unknown
+};
+
+class Line {
+ public:
+  Line(TerrainReader& reader, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction)
+      : reader_(reader), origin_(origin), direction_(direction) {}
+
+  LinePoint Exact(double t) const {
+    const Geodetic g = GeodeticFromEcef(origin_ + t * direction_);
+    LinePoint p;
+    p.t = t;
+    p.h = g.height_m;
+    p.grid = reader_.GridOf(g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad);
+    p.surface = reader_.HeightAt(p.grid);
+    return p;
+  }
+  // Between two exact points a and b.
+  LinePoint Between(const LinePoint& a, const LinePoint& b, double t) const {
+    const double w = (t - a.t) / (b.t - a.t);
+    LinePoint p;
+    p.t = t;
+    p.h = a.h + w * (b.h - a.h);
+    p.grid = a.grid + w * (b.grid - a.grid);
+    p.surface = reader_.HeightAt(p.grid);
+    return p;
+  }
+  Eigen::Vector3d At(double t) const { return origin_ + t * direction_; }
+
+ private:
+  TerrainReader& reader_;
+  const Eigen::Vector3d& origin_;
+  const Eigen::Vector3d& direction_;
+};
+
+// The crossing between `above` (above the surface) and `below` (on or below
+// it), both exact: regula falsi with the Illinois modification, which
+// converges superlinearly on the smooth, piecewise-bilinear surface.
+double Refine(const Line& line, LinePoint above, LinePoint below, double tolerance_m) {
+  double fa = above.above(), fb = below.above();
+  int side = 0;
+  for (int iteration = 0; iteration < 100 && below.t - above.t > tolerance_m; ++iteration) {
+    double t = (above.t * fb - below.t * fa) / (fb - fa);
+    // Keep inside, and bisect when the secant would hug one end.
+    const double span = below.t - above.t;
+    if (!(t > above.t + 0.01 * span && t < below.t - 0.01 * span)) t = above.t + 0.5 * span;
+    const LinePoint p = line.Exact(t);
+    const double f = p.above();
+    if (!std::isfinite(f)) {  // no-data inside the bracket: halve towards the known side
+      below = p;
+      fb = -0.0;
+      continue;
+    }
+    if (f > 0) {
+      above = p;
+      fa = f;
+      if (side == +1) fb *= 0.5;
+      side = +1;
+    } else {
+      below = p;
+      fb = f;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    }
+    if (std::abs(f) < 1e-9) return p.t;
+  }
+  return 0.5 * (above.t + below.t);
+}
+
+}  // namespace
+
+std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainReader& reader,
+                                             const Eigen::Vector3d& origin_in_ecef_m,
+                                             const Eigen::Vector3d& direction_in_ecef,
+                                             const TerrainIntersectionOptions& options) {
+  const Line line(reader, origin_in_ecef_m, direction_in_ecef);
+  const Geodetic start = GeodeticFromEcef(origin_in_ecef_m);
+  const Eigen::Vector3d up(std::cos(start.lat_rad) * std::cos(start.lon_rad),
+                           std::cos(start.lat_rad) * std::sin(start.lon_rad), std::sin(start.lat_rad));
+  const double rise = direction_in_ecef.dot(up);  // sine of the line's elevation at the origin
+  const double highest = terrain.max_height_m(), lowest = terrain.min_height_m();
+  double t = 0;
+  if (start.height_m > highest) {
+    if (rise >= 0) return std::nullopt;  // rising from above every height
+    // Along a straight line the height above the ellipsoid is at least
+    // h0 + rise * t (the ellipsoid curves away from it): nothing is met
+    // before that reaches the highest surface.
+    t = (start.height_m - highest) / -rise;
+  }
+  if (t > options.max_distance_m) return std::nullopt;
+  const double ground_fraction = std::max(std::sqrt(std::max(0.0, 1 - rise * rise)), kMinGroundFraction);
+  const double step = std::min(kCellFractionPerStep * terrain.cell_size_m() / ground_fraction, kExactSpacingM);
+
+  LinePoint a = line.Exact(t);
+  if (t == 0 && a.above() <= 0) return std::nullopt;  // starts on or below the surface
+  LinePoint previous = a;
+  while (a.t < options.max_distance_m) {
+    const LinePoint b = line.Exact(std::min(a.t + kExactSpacingM, options.max_distance_m));
+    for (double s = a.t + step;; s += step) {
+      const bool last = s >= b.t;
+      const LinePoint p = last ? b : line.Between(a, b, s);
+      const double f = p.above();
+      if (std::isfinite(f) && f <= 0 && std::isfinite(previous.above()) && previous.above() > 0) {
+        // Bracketed on interpolated heights; the refinement needs exact
+        // ones, which may differ by millimetres: widen if they do.
+        LinePoint above = line.Exact(previous.t), below = last ? p : line.Exact(p.t);
+        for (int k = 0; k < 4 && !(above.above() > 0) && above.t > 0; ++k) above = line.Exact(std::max(0.0, above.t - step));
+        for (int k = 0; k < 4 && !(below.above() <= 0); ++k) below = line.Exact(below.t + step);
+        if (above.above() > 0 && below.above() <= 0) {
+          TerrainCrossing crossing;
+          crossing.distance_m = Refine(line, above, below, options.tolerance_m);
+          crossing.point_in_ecef_m = line.At(crossing.distance_m);
+          crossing.direction_in_ecef = direction_in_ecef;
+          const Geodetic g = GeodeticFromEcef(crossing.point_in_ecef_m);
+          crossing.normal_enu = SurfaceNormalEnu(reader, g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad);
+          return crossing;
+        }
+      }
+      previous = p;
+      // Below every surface: it was not met where it is known.
+      if (p.h < lowest) return std::nullopt;
+      if (last) break;
+    }
+    // Climbing above every surface: it is not met any more.
+    if (b.h > highest && b.h > a.h) return std::nullopt;
+    a = b;
+  }
+  return std::nullopt;
+}
+
+Eigen::Vector3d SurfaceNormalEnu(TerrainReader& reader, double lat_deg, double lon_deg) {
+  // WGS-84's radii of curvature at the latitude: metres per radian north
+  // (meridian) and east (prime vertical times cos(lat)).
+  constexpr double a = 6378137.0, f = 1 / 298.257223563, e2 = f * (2 - f);
+  const double lat = lat_deg * kRadPerDeg, sin_lat = std::sin(lat);
+  const double w = std::sqrt(1 - e2 * sin_lat * sin_lat);
+  const double north_m_per_deg = a * (1 - e2) / (w * w * w) * kRadPerDeg;
+  const double east_m_per_deg = a / w * std::cos(lat) * kRadPerDeg;
+  auto height = [&](double east_m, double north_m) {
+    return reader.HeightAt(reader.GridOf(lat_deg + north_m / north_m_per_deg, lon_deg + east_m / east_m_per_deg));
+  };
+  // Central differences a metre either side; one-sided where one side is unknown.
+  auto slope = [&](double he_plus, double he_minus, double h0) {
+    if (std::isfinite(he_plus) && std::isfinite(he_minus)) return 0.5 * (he_plus - he_minus);
+    if (std::isfinite(he_plus) && std::isfinite(h0)) return he_plus - h0;
+    if (std::isfinite(he_minus) && std::isfinite(h0)) return h0 - he_minus;
+    return 0.0;
+  };
+  const double h0 = height(0, 0);
+  const double d_east = slope(height(1, 0), height(-1, 0), h0);
+  const double d_north = slope(height(0, 1), height(0, -1), h0);
+  return Eigen::Vector3d(-d_east, -d_north, 1).normalized();
+}
+
+namespace {
+class FlatTerrainReader final : public TerrainReader {
+ public:
+  explicit FlatTerrainReader(double height_m) : height_m_(height_m) {}
+  Eigen::Vector2d GridOf(double, double) override { return Eigen::Vector2d::Zero(); }
+  double HeightAt(const Eigen::Vector2d&) override { return height_m_; }
+
+ private:
+  double height_m_;
+};
+}  // namespace
+
+std::unique_ptr<TerrainReader> FlatTerrain::NewReader() const {
+  return std::make_unique<FlatTerrainReader>(height_m_);
+}
+
+}  // namespace eocal::geo
