@@ -33,8 +33,10 @@ find_package(OpenSSL REQUIRED)       # SHA-256 of the inputs
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GDAL CONFIG REQUIRED)    # terrain rasters (geolocate --dem)
 include(cmake/eocalGeographicLib.cmake)
+find_package(PkgConfig REQUIRED)
+# FFmpeg's demultiplexer and muxer: the KLV data stream of MPEG-2 transport streams.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 if(EOCAL_JEMALLOC)
-  find_package(PkgConfig REQUIRED)
   pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
 endif()
 include(GNUInstallDirs)

@@ -5,6 +5,7 @@ add_executable(eocal
   calibration_inputs.cc
   compare_command.cc
   geolocate_command.cc
+  klv_command.cc
   locate_command.cc
   sightings_command.cc
   model_check_output.cc

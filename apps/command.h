@@ -31,5 +31,7 @@ Command AddCompareCommand(CLI::App& app);
 Command AddLocateCommand(CLI::App& app);
 /// eocal sightings: a trajectory joined with events (sightings_command.cc).
 Command AddSightingsCommand(CLI::App& app);
+/// eocal klv: the MISB ST 0601 packets of a recording (klv_command.cc).
+Command AddKlvCommand(CLI::App& app);
 
 }  // namespace eocal::apps

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   commands.push_back(eocal::apps::AddLocateCommand(app));
   commands.push_back(eocal::apps::AddCompareCommand(app));
   commands.push_back(eocal::apps::AddSightingsCommand(app));
+  commands.push_back(eocal::apps::AddKlvCommand(app));
 
   try {
     app.parse(argc, argv);

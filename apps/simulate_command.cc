@@ -22,6 +22,9 @@
 #include "eocal/io/events_file.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/noise_file.h"
+#include "eocal/io/klv.h"
+#include "eocal/io/klv_sightings.h"
+#include "eocal/io/klv_writer.h"
 #include "eocal/io/number.h"
 #include "eocal/io/scenario_file.h"
 #include "eocal/io/trajectory_writer.h"
@@ -38,7 +41,64 @@ struct SimulateOptions {
   bool raw = false;
   std::string trajectory_format = "csv";
   double trajectory_rate_hz = 50;
+  /// With raw: also the recording an EO system makes, as MISB ST 0601 KLV.
+  bool klv = false;
 };
+
+// The GPS week the simulated KLV packets are dated in (2026-01-04 to -10):
+// a scenario's times are seconds of one week.
+constexpr int kKlvGpsWeek = 2400;
+
+// The flight as the EO system records it (docs/command_line.md, simulate):
+// one UAS Local Set packet per event, stamped at the event's time (MISP
+// time, GPS week kKlvGpsWeek), with the pose as the POS reports it (the
+// measurement row's), the gimbal's azimuth and elevation, and the laser's
+// range with tag 47's laser bit. Raw KLV and an MPEG-2 TS of the same.
+std::vector<std::string> WriteKlvRecording(const SimulateOptions& options, const geo::Scenario& scenario,
+                                           const calib::NoisyFlight& noisy, YAML::Node& truth) {
+  const double latency_s = geo::At(scenario.truth, geo::Term::kTimeOffset);
+  std::vector<std::pair<double, std::size_t>> order;  // in time: a recording is
+  for (std::size_t i = 0; i < noisy.problem.observations.size(); ++i) {
+    order.emplace_back(noisy.problem.observations[i].time_s - latency_s, i);
+  }
+  std::stable_sort(order.begin(), order.end());
+  std::vector<io::TimedKlvPacket> packets;
+  packets.reserve(order.size());
+  const double first = order.empty() ? 0 : order.front().first;
+  for (const auto& [time, i] : order) {
+    const geo::Sighting& s = noisy.problem.observations[i].sighting;
+    using geo::kDegPerRad;
+    const double heading = std::fmod(std::fmod(s.yaw_rad * kDegPerRad, 360) + 360, 360);
+    const double azimuth = std::fmod(std::fmod(s.gimbal_azimuth_rad * kDegPerRad, 360) + 360, 360);
+    const bool laser = s.range_m > 0;
+    std::vector<io::KlvItem> items = {
+        io::EncodeKlvField(io::KlvField::kTime, io::MispTimeOf(time, kKlvGpsWeek)),
+        io::EncodeKlvField(io::KlvField::kPlatformHeading, heading),
+        io::EncodeKlvField(io::KlvField::kPlatformPitch, s.pitch_rad * kDegPerRad),
+        io::EncodeKlvField(io::KlvField::kPlatformRoll, s.roll_rad * kDegPerRad),
+        io::EncodeKlvField(io::KlvField::kSensorLat, s.lat_rad * kDegPerRad),
+        io::EncodeKlvField(io::KlvField::kSensorLon, s.lon_rad * kDegPerRad),
+        io::EncodeKlvField(io::KlvField::kSensorRelAzimuth, azimuth),
+        io::EncodeKlvField(io::KlvField::kSensorRelElevation, s.gimbal_pitch_rad * kDegPerRad - 90),
+        io::EncodeKlvField(io::KlvField::kSensorRelRoll, 0),
+        io::EncodeKlvField(io::KlvField::kGenericFlag, laser ? 1 : 0),
+        io::EncodeKlvField(io::KlvField::kLsVersion, 17),
+        io::EncodeKlvField(io::KlvField::kSensorEllipsoidHeight, s.height_m),
+    };
+    if (laser) items.push_back(io::EncodeKlvField(io::KlvField::kSlantRange, s.range_m));
+    packets.push_back({time - first, io::EncodeKlvPacket(items)});
+  }
+  io::WriteRawKlv(options.output_dir + "/flight.klv", packets);
+  io::WriteKlvTransportStream(options.output_dir + "/flight.ts", packets);
+  YAML::Node klv;
+  klv["raw"] = "flight.klv";
+  klv["transport_stream"] = "flight.ts";
+  klv["packets"] = packets.size();
+  klv["time"] = "MISP time (ST 0603) of the event's stamp, GPS week " + std::to_string(kKlvGpsWeek);
+  klv["pose"] = "as the POS reports it (the measurement row's); pitch and roll in the full-range tags 90 and 91";
+  truth["klv"] = klv;
+  return {"flight.klv", "flight.ts"};
+}
 
 // The trajectory carries the POS's errors when the scenario's are
 // correlated in time (and not zero).
@@ -246,6 +306,8 @@ int RunSimulate(const SimulateOptions& options) {
   }
   std::vector<std::string> raw_files;
   if (options.raw) raw_files = WriteRawLogs(options, scenario, flight, noisy, extra);
+  std::vector<std::string> klv_files;
+  if (options.klv) klv_files = WriteKlvRecording(options, scenario, noisy, extra);
   extra["eocal_version"] = std::string(kVersion);
   io::WriteTruthFile(dir + "/truth.yaml", scenario.truth, scenario.noise, extra);
 
@@ -279,6 +341,11 @@ int RunSimulate(const SimulateOptions& options) {
               << (accuracy ? " --accuracy " + dir + "/" + raw_files[1] : std::string()) << " -o M.csv, and calibrate M.csv with --noise "
               << dir << "/raw_noise.yaml\n";
   }
+  if (options.klv) {
+    std::cout << "KLV recording (MISB ST 0601): " << dir << "/" << klv_files[0] << " and " << dir << "/"
+              << klv_files[1] << " (MPEG-2 TS); turn it into sightings with eocal sightings --klv " << dir << "/"
+              << klv_files[0] << " --control-points " << dir << "/control_points.csv --noise-out N.yaml -o M.csv\n";
+  }
   return 0;
 }
 
@@ -305,6 +372,10 @@ Command AddSimulateCommand(CLI::App& app) {
                 "their noise (raw_noise.yaml: the gimbal's and the laser's)");
   sub->add_option("--trajectory-format", options->trajectory_format, "with --raw: csv (default) or sbet")
       ->check(CLI::IsMember({"csv", "sbet"}))
+      ->needs(raw);
+  sub->add_flag("--klv", options->klv,
+                "with --raw: also the EO system's own recording of the flight as MISB ST 0601 KLV, one packet per\n"
+                "event: flight.klv (raw) and flight.ts (an MPEG-2 transport stream, libavformat)")
       ->needs(raw);
   sub->add_option("--trajectory-rate-hz", options->trajectory_rate_hz,
                   "with --raw: trajectory records per second (default 50; 20 to 1000, so that the\n"

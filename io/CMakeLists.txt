@@ -4,6 +4,10 @@ add_library(eocal_io
   src/calibration_file.cc
   src/control_points.cc
   src/file_digest.cc
+  src/klv.cc
+  src/klv_file.cc
+  src/klv_sightings.cc
+  src/klv_writer.cc
   src/geojson_writer.cc
   src/csv_reader.cc
   src/csv_row.cc
@@ -32,4 +36,4 @@ target_include_directories(eocal_io PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eocal_io
   PUBLIC eocal::geo yaml-cpp Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto GDAL::GDAL $<BUILD_INTERFACE:eocal_warnings>)
+  PRIVATE OpenSSL::Crypto GDAL::GDAL PkgConfig::LIBAV $<BUILD_INTERFACE:eocal_warnings>)

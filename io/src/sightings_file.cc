@@ -57,7 +57,8 @@ Events ReadEvents(const std::string& path) {
     e.times_s.push_back(csv.Number(time));
     if (std::abs(csv.Number(azimuth)) > 360) csv.Fail(azimuth, "gimbal azimuth beyond +/-360 degrees");
     if (std::abs(csv.Number(pitch)) > 180) csv.Fail(pitch, "gimbal pitch beyond +/-180 degrees");
-    if (!(csv.Number(range) > 0)) csv.Fail(range, "range must be > 0 metres");
+    // Empty: no laser range (an angle-only sighting, docs/formats.md).
+    if (!csv.field(range).empty() && !(csv.Number(range) > 0)) csv.Fail(range, "range must be > 0 metres");
     e.text.append(csv.row_text());
     e.ends.push_back(e.text.size());
     e.lines.push_back(csv.line_number());
