@@ -6,7 +6,6 @@
 
 #include "command.h"
 #include "eocal/geo/input_error.h"
-#include "eocal/io/atomic_file.h"
 #include "eocal/io/klv.h"
 #include "klv_defects.h"
 
@@ -22,15 +21,8 @@ struct KlvCommandOptions {
 int RunKlv(const KlvCommandOptions& options) {
   const std::optional<io::KlvFormat> format = io::KlvFormatFromName(options.format);
   if (!format) throw InputError("--klv-format '" + options.format + "': must be klv, ts or detect");
-  io::RefuseOutputOverInput(options.output_path, {options.input_path});
-  const io::KlvScan scan = io::ReadKlvFile(options.input_path, *format);
-  if (scan.packets.empty()) {
-    throw InputError(options.input_path + ": no UAS Local Set packet (MISB ST 0601 key 06 0E 2B 34 02 0B 01 01 0E 01 "
-                     "03 01 01 00 00 00) in it" +
-                     (scan.defects.empty() ? std::string() : ", " + std::to_string(scan.defects.size()) + " broken"));
-  }
-  io::WriteKlvPackets(scan, options.output_path);
-  std::cout << "decoded " << scan.packets.size() << " UAS Local Set packets (" << scan.good()
+  const io::KlvScan scan = io::WriteKlvPackets(options.input_path, *format, options.output_path);
+  std::cout << "decoded " << scan.framed << " UAS Local Set packets (" << scan.good()
             << " with a good checksum) -> " << options.output_path << "\n";
   ReportKlvDefects(options.input_path, scan, /*listed=*/true);
   return 0;

@@ -100,6 +100,51 @@ double Refine(const Line& line, LinePoint above, LinePoint below, double toleran
   return 0.5 * (above.t + below.t);
 }
 
+// The crossing in the step from `previous` (above) to `p` (on or below),
+// both interpolated between the exact points a and b. Found first on the
+// interpolated line (cheap: no geodetic conversion), whose crossing is
+// within the interpolation's millimetres of the true one; then bracketed
+// by two exact points a few centimetres either side and refined on exact
+// points. Where those do not bracket it (a surface that folds within the
+// centimetres), the step's own ends are refined on exact points, widened
+// if need be. Nothing when no exact bracket is found.
+std::optional<double> RefineBracket(const Line& line, const LinePoint& a, const LinePoint& b, const LinePoint& previous,
+                                    const LinePoint& p, double step, double tolerance_m) {
+  // On the interpolated line: regula falsi (Illinois) between previous and p.
+  double lo = previous.t, hi = p.t, f_lo = previous.above(), f_hi = p.above();
+  int side = 0;
+  // To a centimetre: the exact bracket below is five times wider.
+  const double interpolated_tolerance_m = std::max(tolerance_m, 0.01);
+  for (int k = 0; k < 60 && hi - lo > interpolated_tolerance_m; ++k) {
+    double t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+    const double f = line.Between(a, b, t).above();
+    if (!std::isfinite(f)) break;
+    if (f > 0) {
+      lo = t;
+      f_lo = f;
+      if (side == +1) f_hi *= 0.5;
+      side = +1;
+    } else {
+      hi = t;
+      f_hi = f;
+      if (side == -1) f_lo *= 0.5;
+      side = -1;
+    }
+  }
+  constexpr double kMargin = 0.05;  // m along the line: ten times the interpolation's error
+  const double guess = 0.5 * (lo + hi);
+  LinePoint above = line.Exact(std::max(0.0, guess - kMargin)), below = line.Exact(guess + kMargin);
+  if (!(above.above() > 0 && below.above() <= 0)) {
+    above = line.Exact(previous.t);
+    below = line.Exact(p.t);
+    for (int k = 0; k < 4 && !(above.above() > 0) && above.t > 0; ++k) above = line.Exact(std::max(0.0, above.t - step));
+    for (int k = 0; k < 4 && !(below.above() <= 0); ++k) below = line.Exact(below.t + step);
+    if (!(above.above() > 0 && below.above() <= 0)) return std::nullopt;
+  }
+  return Refine(line, above, below, tolerance_m);
+}
+
 }  // namespace
 
 std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainReader& reader,
@@ -127,25 +172,35 @@ std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainRead
   LinePoint a = line.Exact(t);
   if (t == 0 && a.above() <= 0) return std::nullopt;  // starts on or below the surface
   LinePoint previous = a;
+  const double reach = reader.block_pixels();
   while (a.t < options.max_distance_m) {
     const LinePoint b = line.Exact(std::min(a.t + kExactSpacingM, options.max_distance_m));
-    for (double s = a.t + step;; s += step) {
+    // How fast the line moves across the grid and down, between a and b.
+    const double grid_rate = (b.grid - a.grid).norm() / (b.t - a.t);
+    const double height_rate = (b.h - a.h) / (b.t - a.t);
+    for (;;) {
+      double advance = step;
+      if (reach > 0 && std::isfinite(previous.grid.x())) {
+        // Above every height within `reach` of here: nothing can be met
+        // before the line has moved `reach` across the grid or come down
+        // to that height.
+        const double bound = reader.MaxHeightAround(previous.grid);
+        if (previous.h > bound) {
+          const double across = grid_rate > 0 ? reach / grid_rate : kExactSpacingM;
+          const double down = height_rate < 0 ? (previous.h - bound) / -height_rate : kExactSpacingM;
+          advance = std::max(step, std::min(across, down));
+        }
+      }
+      const double s = previous.t + advance;
       const bool last = s >= b.t;
       const LinePoint p = last ? b : line.Between(a, b, s);
       const double f = p.above();
       if (std::isfinite(f) && f <= 0 && std::isfinite(previous.above()) && previous.above() > 0) {
-        // Bracketed on interpolated heights; the refinement needs exact
-        // ones, which may differ by millimetres: widen if they do.
-        LinePoint above = line.Exact(previous.t), below = last ? p : line.Exact(p.t);
-        for (int k = 0; k < 4 && !(above.above() > 0) && above.t > 0; ++k) above = line.Exact(std::max(0.0, above.t - step));
-        for (int k = 0; k < 4 && !(below.above() <= 0); ++k) below = line.Exact(below.t + step);
-        if (above.above() > 0 && below.above() <= 0) {
+        if (const std::optional<double> t_cross = RefineBracket(line, a, b, previous, p, step, options.tolerance_m)) {
           TerrainCrossing crossing;
-          crossing.distance_m = Refine(line, above, below, options.tolerance_m);
+          crossing.distance_m = *t_cross;
           crossing.point_in_ecef_m = line.At(crossing.distance_m);
           crossing.direction_in_ecef = direction_in_ecef;
-          const Geodetic g = GeodeticFromEcef(crossing.point_in_ecef_m);
-          crossing.normal_enu = SurfaceNormalEnu(reader, g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad);
           return crossing;
         }
       }

@@ -1,6 +1,7 @@
 #include "eocal/io/klv.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 
@@ -227,9 +228,6 @@ bool KlvPacket::LaserRangeOn() const {
   return flag && (static_cast<unsigned>(*flag) & 1U);
 }
 
-std::size_t KlvScan::good() const {
-  return static_cast<std::size_t>(std::count_if(packets.begin(), packets.end(), [](const KlvPacket& p) { return p.checksum_ok; }));
-}
 
 std::uint16_t KlvChecksum(std::span<const std::uint8_t> packet_without_value) {
   std::uint16_t sum = 0;
@@ -297,7 +295,13 @@ void ScanKlv(std::span<const std::uint8_t> bytes, KlvScan& scan, std::uint64_t b
     } else if (!decoded.checksum_ok) {
       scan.defects.push_back({offset, "checksum"});
     }
-    scan.packets.push_back(decoded);
+    ++scan.framed;
+    if (decoded.checksum_ok) ++scan.good_count;
+    if (scan.on_packet) {
+      scan.on_packet(decoded);
+    } else {
+      scan.packets.push_back(decoded);
+    }
     p = start + packet.size();
   }
 }
@@ -309,13 +313,16 @@ std::optional<KlvFormat> KlvFormatFromName(std::string_view name) {
   return std::nullopt;
 }
 
-void WriteKlvPackets(const KlvScan& scan, const std::string& path) {
-  AtomicOutputFile out(path);
+KlvScan WriteKlvPackets(const std::string& input, KlvFormat format, const std::string& output) {
+  RefuseOutputOverInput(output, {input});
+  AtomicOutputFile out(output);
   std::string text = "offset,checksum_ok";
   for (int f = 0; f < kNumKlvFields; ++f) text.append(",").append(InfoOf(static_cast<KlvField>(f)).column);
   text.push_back('\n');
-  for (const KlvPacket& packet : scan.packets) {
-    text.append(std::to_string(packet.offset));
+  KlvScan scan = ReadKlvFile(input, format, [&](const KlvPacket& packet) {
+    char number[24];
+    const auto [end, error] = std::to_chars(number, number + sizeof number, packet.offset);
+    text.append(number, end);
     text.append(packet.checksum_ok ? ",1" : ",0");
     for (const std::optional<double>& v : packet.fields) {
       text.push_back(',');
@@ -326,9 +333,14 @@ void WriteKlvPackets(const KlvScan& scan, const std::string& path) {
       out.Write(text);
       text.clear();
     }
+  });
+  if (scan.framed == 0) {
+    throw InputError(input + ": no UAS Local Set packet (MISB ST 0601 key 06 0E 2B 34 02 0B 01 01 0E 01 03 01 01 00 00 "
+                     "00) in it" + (scan.defects.empty() ? std::string() : ", " + std::to_string(scan.defects.size()) + " broken"));
   }
   out.Write(text);
   out.Commit();
+  return scan;
 }
 
 KlvItem EncodeKlvField(KlvField f, double value) {

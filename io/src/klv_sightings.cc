@@ -224,7 +224,7 @@ KlvSightingsSummary WriteKlvSightings(const std::string& klv_path, const std::st
   summary.scan = ReadKlvFile(klv_path, options.format);
   if (summary.scan.good() == 0) {
     throw InputError(klv_path + ": no UAS Local Set packet with a good checksum (" +
-                     std::to_string(summary.scan.packets.size()) + " framed, " +
+                     std::to_string(summary.scan.framed) + " framed, " +
                      std::to_string(summary.scan.defects.size()) + " defects)");
   }
   bool full_range = false;

@@ -30,3 +30,11 @@ target_link_libraries(make_bench_trajectory PRIVATE eocal::geo eocal::io eocal_w
 # One geolocate row in memory: the libraries' floor beside eocal's whole row.
 add_executable(bench_geolocate_row bench_geolocate_row.cc)
 target_link_libraries(bench_geolocate_row PRIVATE eocal::geo eocal::io benchmark::benchmark_main eocal_warnings)
+
+# Writes N ST 0601 packets as raw KLV and as a TS for timing `eocal klv`.
+add_executable(make_bench_klv make_bench_klv.cc)
+target_link_libraries(make_bench_klv PRIVATE eocal::io eocal_warnings)
+
+# Writes a W x W terrain GeoTIFF and N angle-only sightings of it for timing `geolocate --dem`.
+add_executable(make_bench_dem make_bench_dem.cc)
+target_link_libraries(make_bench_dem PRIVATE eocal::geo eocal::io GDAL::GDAL eocal_warnings)

@@ -1,6 +1,8 @@
 #include "eocal/calib/targets/terrain_uncertainty.h"
 
 #include "eocal/geo/sensor_model.h"
+#include "eocal/geo/terrain_intersection.h"
+#include "eocal/geo/units.h"
 
 namespace eocal::calib {
 
@@ -31,7 +33,9 @@ std::optional<TargetUncertainty::Located> LocateOnTerrainWithUncertainty(const T
   located.target_in_ecef_m = crossing->point_in_ecef_m;
   const geo::EnuFrame frame = geo::EnuFrame::AtEcef(located.target_in_ecef_m, located.target);
   const Eigen::Vector3d direction_enu = frame.ecef_from_enu().transpose() * crossing->direction_in_ecef;
-  const TerrainProjection p = ProjectionOntoTerrain(direction_enu, crossing->normal_enu);
+  const Eigen::Vector3d normal_enu = geo::SurfaceNormalEnu(reader, located.target.lat_rad * geo::kDegPerRad,
+                                                          located.target.lon_rad * geo::kDegPerRad);
+  const TerrainProjection p = ProjectionOntoTerrain(direction_enu, normal_enu);
   const double sigma = terrain.height_sigma_m();
   located.covariance.noise = p.line_onto_plane * located.covariance.noise * p.line_onto_plane.transpose() +
                              sigma * sigma * p.height_effect * p.height_effect.transpose();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 
 namespace eocal::geo {
@@ -24,6 +25,16 @@ class TerrainReader {
   /// bilinear between the four pixel centres around it; NaN outside the
   /// grid or where a pixel is the raster's no-data value.
   virtual double HeightAt(const Eigen::Vector2d& grid) = 0;
+  /// An upper bound of the surface within `block_pixels()` grid units of
+  /// `grid` in every direction (for the march to pass over what it cannot
+  /// meet); -infinity where there is no surface (outside the grid), and
+  /// +infinity (the default) where nothing is known.
+  virtual double MaxHeightAround(const Eigen::Vector2d& grid) {
+    (void)grid;
+    return std::numeric_limits<double>::infinity();
+  }
+  /// The reach of MaxHeightAround (grid units); 0: no bound.
+  virtual double block_pixels() const { return 0; }
 };
 
 /// A surface of ellipsoidal heights. Thread-safe.

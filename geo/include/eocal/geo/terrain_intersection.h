@@ -15,10 +15,6 @@ struct TerrainCrossing {
   double distance_m = 0;           ///< from the line's origin
   Eigen::Vector3d point_in_ecef_m;  ///< origin + distance * direction
   Eigen::Vector3d direction_in_ecef;  ///< the line's unit direction
-  /// The surface's unit normal at the crossing in the east-north-up frame
-  /// there (from the bilinear surface's slope), for the intersection's
-  /// uncertainty (terrain_uncertainty in calib).
-  Eigen::Vector3d normal_enu = Eigen::Vector3d::UnitZ();
 };
 
 struct TerrainIntersectionOptions {
@@ -40,7 +36,9 @@ std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainRead
                                              const TerrainIntersectionOptions& options = {});
 
 /// The surface's unit normal (east-north-up at the point) at the geodetic
-/// point `at`, from its heights a metre either side east and north.
+/// point, from its heights a metre either side east and north: for the
+/// intersection's uncertainty (calib's terrain_uncertainty.h), computed
+/// only where one is asked for.
 Eigen::Vector3d SurfaceNormalEnu(TerrainReader& reader, double lat_deg, double lon_deg);
 
 }  // namespace eocal::geo

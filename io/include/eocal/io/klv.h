@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -92,10 +93,15 @@ struct KlvDefect {
 /// framed only a defect). Bytes between packets that are not a key are
 /// counted.
 struct KlvScan {
-  std::vector<KlvPacket> packets;
+  std::vector<KlvPacket> packets;  ///< unless on_packet is set
   std::vector<KlvDefect> defects;
   std::uint64_t bytes_between_packets = 0;
-  std::size_t good() const;  ///< packets whose checksum matched
+  std::size_t framed = 0;      ///< packets framed (good checksum or not)
+  std::size_t good_count = 0;  ///< of them with a good checksum
+  /// When set, each framed packet is handed to it in order instead of
+  /// being kept in `packets` (a file of any size in fixed memory).
+  std::function<void(const KlvPacket&)> on_packet;
+  std::size_t good() const { return good_count; }
 };
 
 /// Decodes every UAS Local Set packet in `bytes`; offsets are `base_offset`
@@ -115,15 +121,19 @@ std::uint16_t KlvChecksum(std::span<const std::uint8_t> packet_without_value);
 enum class KlvFormat { kRaw, kTransportStream, kDetect };
 std::optional<KlvFormat> KlvFormatFromName(std::string_view name);  // "klv", "ts", "detect"
 
-/// Reads `path` (raw KLV, or an MPEG-2 transport stream whose KLV data
-/// stream libavformat demultiplexes) into `scan`. Throws InputError naming
-/// the file when it cannot be read, or a transport stream has no KLV data
-/// stream.
-KlvScan ReadKlvFile(const std::string& path, KlvFormat format = KlvFormat::kDetect);
+/// Reads `path` (raw KLV, mapped into memory; or an MPEG-2 transport
+/// stream whose KLV data stream libavformat demultiplexes). With
+/// `on_packet`, each packet goes to it (KlvScan::on_packet). Throws
+/// InputError naming the file when it cannot be read, or a transport stream
+/// has no KLV data stream.
+KlvScan ReadKlvFile(const std::string& path, KlvFormat format = KlvFormat::kDetect,
+                    std::function<void(const KlvPacket&)> on_packet = {});
 
-/// Writes `scan`'s packets as `eocal klv`'s CSV (docs/formats.md),
-/// atomically.
-void WriteKlvPackets(const KlvScan& scan, const std::string& path);
+/// `eocal klv`: every packet of `input` as a CSV row (docs/formats.md),
+/// streamed into `output` (atomically; nothing is written when the input
+/// has no packet at all, which is an InputError). Returns the scan's
+/// counts and defects (its `packets` empty).
+KlvScan WriteKlvPackets(const std::string& input, KlvFormat format, const std::string& output);
 
 // --- Encoding (simulate --klv, and the tests' packets) ---
 
