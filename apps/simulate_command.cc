@@ -247,6 +247,7 @@ int RunSimulate(const SimulateOptions& options) {
     const calib::Observation& o = noisy.problem.observations[i];
     io::Measurement m;
     m.sighting = o.sighting;
+    m.ranged = o.kind != calib::ObservationKind::kAngleOnly;
     m.target_id = noisy.problem.targets[o.target].id;
     m.time_s = o.time_s;
     m.route = o.route;

@@ -236,6 +236,8 @@ void WriteMeasurements(const std::string& path, const std::vector<Measurement>& 
       const bool periodic = kQuantities[k].quantity == geo::Quantity::kYaw ||
                             kQuantities[k].quantity == geo::Quantity::kGimbalAzimuth;
       if (periodic && std::abs(value) > 360) value = std::fmod(value, 360.0);
+      // A sighting without a range has an empty range_m.
+      if (kQuantities[k].quantity == geo::Quantity::kRange && !m.ranged) continue;
       AppendDouble(value, row);
     }
     row.push_back('\n');

@@ -1,5 +1,6 @@
 #include "eocal/io/scenario_file.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "eocal/geo/units.h"
@@ -57,6 +58,22 @@ class ScenarioReader {
     file_.RequireSequence(segments, "key 'segments'");
     if (segments.size() == 0) file_.Fail(segments, "key 'segments': the flight needs at least one");
     for (const YAML::Node& seg : segments) s.segments.push_back(ReadSegment(seg, s, defaults));
+    if (const YAML::Node n = root["laser_off_fraction"]) {
+      s.laser_off_fraction = file_.Number(n, "key 'laser_off_fraction'");
+      if (!(s.laser_off_fraction >= 0 && s.laser_off_fraction <= 1)) {
+        file_.Fail(n, "key 'laser_off_fraction': must be in [0, 1]");
+      }
+    }
+    if (const YAML::Node n = root["angle_only_routes"]) {
+      file_.RequireSequence(n, "key 'angle_only_routes'");
+      for (const YAML::Node& r : n) {
+        const std::string route = r.as<std::string>();
+        const bool flown = std::any_of(s.segments.begin(), s.segments.end(),
+                                       [&](const geo::Segment& seg) { return seg.route == route; });
+        if (!flown) file_.Fail(r, "key 'angle_only_routes': '" + route + "' is no segment's route");
+        s.angle_only_routes.push_back(route);
+      }
+    }
     return s;
   }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "testing/examples.h"
 #include "testing/program_matchers.h"
 #include "testing/run_program.h"
+#include "testing/table1_truth.h"
 
 namespace eocal {
 namespace {
@@ -117,16 +119,7 @@ TEST(KlvEndToEnd, JoinedWithTheTrajectoryTheyAreTheEventsJoinedWithIt) {
 // finer than KLV's steps: a calibration with the instrument noise alone
 // claims too little.
 TEST(KlvEndToEnd, ACalibrationFromTheRecordingClaimsTheSpreadItHas) {
-  const geo::SensorVector truth = [] {
-    geo::SensorVector t = geo::SensorVector::Zero();
-    const double deg = geo::kRadPerDeg;
-    geo::At(t, geo::Term::kPosYaw) = 0.3 * deg;
-    geo::At(t, geo::Term::kPosPitch) = -0.05 * deg;
-    geo::At(t, geo::Term::kPosRoll) = 0.2 * deg;
-    geo::At(t, geo::Term::kGimbalAzimuth) = -0.2 * deg;
-    geo::At(t, geo::Term::kGimbalPitch) = 0.1 * deg;
-    return t;
-  }();
+  const geo::SensorVector truth = testing::Table1Truth();
   constexpr int kFlights = 40;
   double sum = 0;
   for (int k = 0; k < kFlights; ++k) {
@@ -195,6 +188,64 @@ TEST(KlvEndToEnd, APacketWithOnlyTheAltitudeAboveSeaLevelNeedsTheGeoidSeparation
   ASSERT_EQ(rows.size(), 1U);
   EXPECT_NEAR(Num(rows[0], "height_m"), 3047, io::KlvStep(KlvField::kSensorTrueAlt));
   EXPECT_EQ(rows[0].at("target_id"), "P");
+}
+
+}  // namespace
+}  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// examples/klv_flight/README.md's demo: the recording to a calibration
+// whose angles hold the truth within 4 sigma.
+TEST(KlvEndToEnd, TheExampleRecordingCalibrates) {
+  TempDir dir;
+  const std::string example = std::string(EOCAL_SOURCE_DIR) + "/examples/klv_flight/";
+  const auto s = RunEocal({"sightings", "--klv", example + "flight.ts", "--control-points",
+                           example + "control_points.csv", "--noise",
+                           std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml", "--noise-out",
+                           dir / "noise.yaml", "-o", dir / "m.csv"});
+  ASSERT_THAT(s, testing::Succeeded());
+  EXPECT_THAT(s.out, HasSubstr("without a laser range"));
+  ASSERT_THAT(RunEocal({"calibrate", "--measurements", dir / "m.csv", "--control-points",
+                        example + "control_points.csv", "--noise", dir / "noise.yaml", "-o", dir / "c.yaml"}),
+              testing::Succeeded());
+  const io::CalibrationFile c = io::ReadCalibrationFile(dir / "c.yaml");
+  const double truth_deg[] = {0.3, -0.05, 0.2, -0.2, 0.1};  // examples/klv_flight/truth.yaml
+  const geo::Term terms[] = {geo::Term::kPosYaw, geo::Term::kPosPitch, geo::Term::kPosRoll, geo::Term::kGimbalAzimuth,
+                             geo::Term::kGimbalPitch};
+  const Eigen::VectorXd std = c.Covariance()->diagonal().cwiseSqrt();
+  for (int k = 0; k < 5; ++k) {
+    const auto at = std::find(c.estimated.begin(), c.estimated.end(), terms[k]) - c.estimated.begin();
+    EXPECT_NEAR(geo::At(c.values, terms[k]), truth_deg[k] * geo::kRadPerDeg, 4 * std[at]) << k;
+  }
+}
+
+}  // namespace
+}  // namespace eocal
+
+namespace eocal {
+namespace {
+
+// The committed recording is what its scenario simulates (the raw packets
+// byte for byte; the TS holds the same packets, muxed by libavformat).
+TEST(KlvEndToEnd, TheExampleRecordingIsWhatItsScenarioSimulates) {
+  TempDir dir;
+  const std::string example = std::string(EOCAL_SOURCE_DIR) + "/examples/klv_flight/";
+  ASSERT_THAT(RunEocal({"simulate", example + "scenario.yaml", "-o", dir.path(), "--raw", "--klv",
+                        "--trajectory-rate-hz", "20"}),
+              testing::Succeeded());
+  EXPECT_EQ(testing::ReadFile(dir / "flight.klv"), testing::ReadFile(example + "flight.klv"));
+  EXPECT_EQ(testing::ReadFile(dir / "control_points.csv"), testing::ReadFile(example + "control_points.csv"));
+  ASSERT_THAT(RunEocal({"klv", example + "flight.ts", "-o", dir / "ts.csv"}), testing::Succeeded());
+  ASSERT_THAT(RunEocal({"klv", dir / "flight.klv", "-o", dir / "raw.csv"}), testing::Succeeded());
+  const Table ts = ReadTable(dir / "ts.csv"), raw = ReadTable(dir / "raw.csv");
+  ASSERT_EQ(ts.size(), raw.size());
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    for (const auto& [column, value] : raw[i]) {
+      if (column != "offset") EXPECT_EQ(ts[i].at(column), value) << column << " packet " << i;
+    }
+  }
 }
 
 }  // namespace

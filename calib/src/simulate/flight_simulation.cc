@@ -316,6 +316,17 @@ NoisyFlight AddMeasurementNoise(const SimulatedFlight& flight, const geo::Scenar
       s.range_m = std::max(1.0, s.range_m - shortfall);
       noisy.outliers.push_back(i);
     }
+    // The laser off: a sighting of the line of sight alone. Drawn only when
+    // asked for, so that every other scenario's draws are unchanged.
+    Observation& o = noisy.problem.observations[i];
+    const bool off_route = std::find(scenario.angle_only_routes.begin(), scenario.angle_only_routes.end(), o.route) !=
+                           scenario.angle_only_routes.end();
+    const bool off_draw = scenario.laser_off_fraction > 0 && uniform(rng) < scenario.laser_off_fraction;
+    if (off_route || off_draw) {
+      o.kind = ObservationKind::kAngleOnly;
+      s.range_m = 0;
+      if (!noisy.outliers.empty() && noisy.outliers.back() == i) noisy.outliers.pop_back();  // no range, no false return
+    }
   }
   // The surveys: the sightings are of the true points, the file holds
   // where the survey put them.

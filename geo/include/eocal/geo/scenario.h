@@ -101,6 +101,11 @@ struct Scenario {
   double turn_s = 120;     ///< time between the end of a segment and the start of the next
   GimbalLimits gimbal_limits;
   OutlierModel outliers;
+  /// Sightings without a laser range (docs/formats.md, scenario): each
+  /// sighting's laser is off with this probability, and on every sighting
+  /// of these routes.
+  double laser_off_fraction = 0;
+  std::vector<std::string> angle_only_routes;
   std::vector<Segment> segments;
 };
 

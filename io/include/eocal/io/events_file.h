@@ -15,7 +15,7 @@ struct Event {
   double time_s = 0;
   double gimbal_azimuth_rad = 0;
   double gimbal_pitch_rad = 0;
-  double range_m = 0;
+  double range_m = 0;  ///< 0: no laser range (written empty)
   std::string target_id;  ///< empty: the column is written empty
   std::string route;
 };
