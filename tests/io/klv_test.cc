@@ -124,6 +124,28 @@ INSTANTIATE_TEST_SUITE_P(
                       ItemVector{KlvField::kTargetElevation, Bytes({0x2A, 0x02, 0xF8, 0x23}), 18389.05},
                       ItemVector{KlvField::kGenericFlag, Bytes({0x2F, 0x01, 0x31}), 49}));
 
+// WestRidgeSystems/jmisb's ST 0601 tests: the full-range attitude (tags 90
+// and 91, PlatformPitchAngleFullTest and PlatformRollAngleFullTest, the
+// standard's examples) and the ellipsoidal height (tag 75,
+// UasDatalinkAltitudeTest's SensorEllipsoidHeight).
+INSTANTIATE_TEST_SUITE_P(
+    Jmisb, KlvItemVectors,
+    ::testing::Values(ItemVector{KlvField::kPlatformPitch, Bytes({90, 0x04, 0xFF, 0x62, 0xE2, 0xF2}), -0.43152510208614414},
+                      ItemVector{KlvField::kPlatformRoll, Bytes({91, 0x04, 0x04, 0xD8, 0x04, 0xDF}), 3.4058139815022304},
+                      ItemVector{KlvField::kPlatformPitch, Bytes({90, 0x04, 0x80, 0x00, 0x00, 0x01}), -90},
+                      ItemVector{KlvField::kPlatformRoll, Bytes({91, 0x04, 0x7F, 0xFF, 0xFF, 0xFF}), 90},
+                      ItemVector{KlvField::kSensorEllipsoidHeight, Bytes({75, 0x02, 0xC2, 0x21}), 14190.7195}));
+
+TEST(KlvDecoding, JmisbsFullRangeAttitudeDecodesToItsValuesAndMarksOutOfRange) {
+  // jmisb decodes FF 62 E2 F2 to -0.43152510208614414 deg and 04 D8 04 DF
+  // to 3.4058139815022304 exactly; eocal's standard-order product agrees to
+  // the last bits or within 1e-14 relative; 80 00 00 00 is out of range.
+  const KlvScan scan = Scan(EncodeKlvPacket({{90, {0xFF, 0x62, 0xE2, 0xF2}}, {91, {0x04, 0xD8, 0x04, 0xDF}}}));
+  EXPECT_NEAR(*scan.packets[0][KlvField::kPlatformPitch], -0.43152510208614414, 1e-14);
+  EXPECT_NEAR(*scan.packets[0][KlvField::kPlatformRoll], 3.4058139815022304, 1e-13);
+  EXPECT_FALSE(Scan(EncodeKlvPacket({{90, {0x80, 0, 0, 0}}})).packets[0][KlvField::kPlatformPitch]);
+}
+
 TEST(KlvDecoding, ShortAttitudeTagsMapTheirRangesAndMarkOutOfRange) {
   // klvdata: 06 02 FD 3D is -0.4315317239905987 deg of pitch, 07 02 08 B8 3.4058656575212893 of roll.
   KlvScan scan = Scan(EncodeKlvPacket({{6, {0xFD, 0x3D}}, {7, {0x08, 0xB8}}, {19, {0x80, 0, 0, 0}}}));
