@@ -7,6 +7,7 @@
 // and whether its sightings agree with one point.
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -32,6 +33,7 @@
 #include "eocal/io/number.h"
 #include "eocal/io/text.h"
 #include "noise_source.h"
+#include "terrain_options.h"
 #include "verdict_output.h"
 
 namespace eocal::apps {
@@ -40,6 +42,7 @@ namespace {
 struct LocateOptions {
   std::string measurements_path, calibration_path, output_path, noise_path, control_points_path, geojson_path;
   int threads = 0;
+  TerrainOptions terrain;
   StatusGate gate;
 };
 
@@ -72,8 +75,23 @@ int RunLocate(const LocateOptions& options) {
     }
   }
 
+  // A terrain places the sightings without a range (terrain_uncertainty.h).
+  const std::unique_ptr<geo::Terrain> terrain = OpenTerrain(options.terrain);
+  if (terrain && noise.IsCorrelated()) {
+    throw InputError(source.path + " gives errors a correlation time: locate does not yet combine sightings placed on "
+                     "terrain with errors correlated in time; give a noise file without correlation_time_s");
+  }
+  const std::unique_ptr<geo::TerrainReader> terrain_reader = terrain ? terrain->NewReader() : nullptr;
+  const calib::TermCovariance file_covariance = calib::InLayoutOrder(calibration.estimated, calibration.Covariance().value_or(Eigen::MatrixXd()));
+  const calib::TargetUncertainty uncertainty(calibration.values, noise, file_covariance.layout,
+                                             file_covariance.covariance);
+  const geo::Geolocator geolocator(calibration.values);
+  std::vector<std::optional<calib::TerrainSighting>> placed;
+  std::size_t without_crossing = 0, first_line_without_crossing = 0;
+
   // Every sighting with a target_id, grouped by it in order of first sight.
-  io::MeasurementReader reader(options.measurements_path, {.require_target_id = true});
+  io::MeasurementReader reader(options.measurements_path,
+                               {.require_target_id = true, .allow_angle_only = terrain != nullptr});
   const bool has_row_sigma = reader.has_row_sigma();
   if (const std::string why = geo::WhyMotionIsNeeded({}, calibration.values, "the calibration's"); !why.empty()) {
     io::RequireMotionColumns(reader, why);
@@ -93,6 +111,15 @@ int RunLocate(const LocateOptions& options) {
       ++without_id;
       continue;
     }
+    std::optional<calib::TerrainSighting> on_terrain;
+    if (!m.ranged) {
+      on_terrain = calib::PlaceOnTerrain(uncertainty, m.sighting, geolocator, *terrain, *terrain_reader);
+      if (!on_terrain) {
+        if (without_crossing++ == 0) first_line_without_crossing = m.line;
+        continue;
+      }
+      m.sighting = on_terrain->at_crossing;
+    }
     const auto [it, inserted] = index_of.emplace(m.target_id, static_cast<int>(ids.size()));
     if (inserted) ids.push_back(m.target_id);
     if (noise.IsCorrelated() && !m.time_s) {
@@ -102,6 +129,7 @@ int RunLocate(const LocateOptions& options) {
                        (reader.has_time() ? "" : " (the file has no time_s column)"));
     }
     sightings.push_back(m.sighting);
+    placed.push_back(on_terrain);
     target_of.push_back(it->second);
     if (noise.IsCorrelated()) correlation.time_s.push_back(*m.time_s);
     if (has_row_sigma) correlation.row_sigma.push_back(m.row_sigma);
@@ -109,13 +137,11 @@ int RunLocate(const LocateOptions& options) {
   reader.CheckAnglesLookLikeDegrees();
   if (ids.empty()) throw InputError(options.measurements_path + ": no sighting has a target_id: nothing to locate");
 
-  const calib::TermCovariance file_covariance = calib::InLayoutOrder(calibration.estimated, calibration.Covariance().value_or(Eigen::MatrixXd()));
-  const calib::TargetUncertainty uncertainty(calibration.values, noise, file_covariance.layout,
-                                             file_covariance.covariance);
+  const bool any_placed = std::any_of(placed.begin(), placed.end(), [](const auto& p) { return p.has_value(); });
   const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::vector<calib::LocatedTarget> located = calib::LocateTargets(
-      sightings, target_of, static_cast<int>(ids.size()), geo::Geolocator(calibration.values), uncertainty, threads,
-      correlation);
+      sightings, target_of, static_cast<int>(ids.size()), geolocator, uncertainty, threads, correlation,
+      any_placed ? placed : std::vector<std::optional<calib::TerrainSighting>>{});
 
   const bool with_errors = !control_frames.empty();
   std::vector<io::LocatedTargetRow> rows(ids.size());
@@ -161,6 +187,18 @@ int RunLocate(const LocateOptions& options) {
                                                  : " with the calibration " + options.calibration_path)
             << " -> " << options.output_path << "\n";
   if (without_id > 0) std::cout << without_id << " sightings have no target_id and were not used\n";
+  if (terrain) {
+    const std::size_t on = static_cast<std::size_t>(std::count_if(placed.begin(), placed.end(), [](const auto& p) { return p.has_value(); }));
+    std::cout << on << " sightings without a range placed where their line of sight meets "
+              << TerrainDescription(options.terrain)
+              << " (each target's uncertainty counts the terrain's height error once: its sightings meet it at one "
+                 "point)\n";
+    if (without_crossing > 0) {
+      std::cout << "warning: " << without_crossing
+                << " sightings without a range meet no terrain and were not used (first: line "
+                << first_line_without_crossing << ")\n";
+    }
+  }
   if (file_covariance.layout.size() > 0) {
     std::cout << "each target's uncertainty is its sightings' noise, averaged over them, plus the calibration's ("
               << file_covariance.layout.Keys()
@@ -239,6 +277,7 @@ Command AddLocateCommand(CLI::App& app) {
                   "control-points CSV: error_east_m, error_north_m, error_up_m for the ids that name one");
   sub->add_option("--geojson", options->geojson_path, "also write the located targets as GeoJSON, with ce90_m");
   sub->add_option("--threads", options->threads, "threads (default: one per core); the file is the same on any");
+  AddTerrainOptions(sub, options->terrain);
   AddAcceptStatusOption(sub, options->gate);
   return {sub, [options] { return RunLocate(*options); }};
 }

@@ -121,5 +121,30 @@ TEST(TerrainEndToEnd, PlacesSightingsWithoutARangeOnADemWithin5mm) {
               testing::RefusedAsBadInput("GDAL cannot read it as a raster"));
 }
 
+TEST(TerrainEndToEnd, LocateCombinesSightingsWithoutARangeWhereTheyMeetTheGround) {
+  TempDir dir;
+  const geo::Geodetic target{45.01 * kRadPerDeg, 10.01 * kRadPerDeg, 250};
+  std::string rows = "target_id," + std::string(kHeader);
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * 60 * kRadPerDeg;
+    const geo::Geodetic platform{(45.01 + 0.03 * std::cos(a)) * kRadPerDeg, (10.01 + 0.04 * std::sin(a)) * kRadPerDeg, 3000};
+    rows += "T," + RowLookingAt(platform, target, "");
+  }
+  const geo::Geodetic sky{45.01 * kRadPerDeg, 10.01 * kRadPerDeg, 5000};
+  rows += "T," + RowLookingAt({45 * kRadPerDeg, 10 * kRadPerDeg, 3000}, sky, "");  // meets no ground
+  const std::string csv = dir.Write("m.csv", rows);
+  EXPECT_THAT(RunEocal({"locate", "--measurements", csv, "-o", dir / "t.csv"}), testing::RefusedAsBadInput("m.csv:2:"));
+  const auto r = RunEocal({"locate", "--measurements", csv, "--ground-height-m", "250", "-o", dir / "t.csv"});
+  ASSERT_THAT(r, testing::Succeeded());
+  EXPECT_THAT(r.out, HasSubstr("6 sightings without a range placed where their line of sight meets flat ground"));
+  EXPECT_THAT(r.out, HasSubstr("1 sightings without a range meet no terrain and were not used (first: line 8)"));
+  io::CsvReader out(dir / "t.csv");
+  ASSERT_TRUE(out.Next());
+  const Eigen::Vector3d placed = geo::EcefFromGeodetic({out.Number(out.RequireColumn("lat_deg")) * kRadPerDeg,
+                                                        out.Number(out.RequireColumn("lon_deg")) * kRadPerDeg,
+                                                        out.Number(out.RequireColumn("height_m"))});
+  EXPECT_LT((placed - geo::EcefFromGeodetic(target)).norm(), 5e-3);  // noise-free sightings
+}
+
 }  // namespace
 }  // namespace eocal

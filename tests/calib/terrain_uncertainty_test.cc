@@ -3,6 +3,7 @@
 // calibration projected onto the terrain, plus its height error. Checked by
 // Monte Carlo against the spread it claims.
 #include "eocal/calib/targets/terrain_uncertainty.h"
+#include "eocal/calib/targets/locate.h"
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -123,6 +124,75 @@ TEST_P(TerrainUncertaintyCoverage, CoversTheErrorOfTargetsOnSlopedTerrain) {
 
 INSTANTIATE_TEST_SUITE_P(NoiseCalibrationAndTerrain, TerrainUncertaintyCoverage,
                          ::testing::Values(TerrainCase{0.01, 0}, TerrainCase{0.01, 0.01}, TerrainCase{1.0, 0.01}));
+
+// locate with terrain: each target seen 6 times without a range from all
+// around and twice with one, the terrain sloped and 1 m off in its height
+// (the same error for every sighting of the target: they meet it at one
+// point), a calibration with a covariance. The fused target's error must
+// be as large as its covariance says: mean Mahalanobis^2 3 (sd of the mean
+// of 1000: 0.077; band 4 sd) and CE90 coverage 0.90 +/- 0.03 (sd 0.0095).
+TEST(TerrainUncertainty, ATargetLocatedFromSightingsOnTheTerrainClaimsItsSpread) {
+  const geo::Geodetic origin{45 * kRadPerDeg, 10 * kRadPerDeg, 300};
+  const geo::SightingNoise noise = testing::ModernNoise();
+  const ParameterLayout angles = ParameterLayout::PaperAngles();
+  geo::SensorVector claimed = geo::SensorVector::Zero();
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(5, 5);
+  for (int k = 0; k < 5; ++k) {
+    geo::At(claimed, angles.term(k)) = (0.1 + 0.05 * k) * kRadPerDeg;
+    covariance(k, k) = std::pow(0.005 * kRadPerDeg, 2);
+  }
+  const TargetUncertainty uncertainty(claimed, noise, angles, covariance);
+  const geo::Geolocator geolocator(claimed);
+  constexpr double kDemSigmaM = 1.0;
+  constexpr int kTrials = 1000;
+  std::mt19937_64 rng(1402);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> normal;
+  double mahalanobis = 0;
+  int inside_ce90 = 0;
+  const geo::EnuFrame frame(origin);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double slope_east = 0.4 * u(rng) - 0.2, slope_north = 0.4 * u(rng) - 0.2, dz = kDemSigmaM * normal(rng);
+    const PlaneTerrain truth_terrain(origin, slope_east, slope_north, dz, 0);
+    const PlaneTerrain claimed_terrain(origin, slope_east, slope_north, 0, kDemSigmaM);
+    const std::unique_ptr<geo::TerrainReader> reader = claimed_terrain.NewReader();
+    const double e = 1000 * u(rng) - 500, n = 1000 * u(rng) - 500;
+    const geo::Geodetic g = geo::GeodeticFromEcef(frame.EcefFromEnu({e, n, 0}));
+    const Eigen::Vector3d target = geo::EcefFromGeodetic({g.lat_rad, g.lon_rad, truth_terrain.HeightAt(g.lat_rad, g.lon_rad)});
+    Eigen::VectorXd draw(5);
+    for (int k = 0; k < 5; ++k) draw[k] = normal(rng);
+    const geo::SensorVector truth =
+        angles.Scatter(angles.Gather(claimed) + covariance.diagonal().cwiseSqrt().cwiseProduct(draw), claimed);
+    std::vector<geo::Sighting> sightings;
+    std::vector<std::optional<TerrainSighting>> placed;
+    for (int k = 0; k < 8; ++k) {
+      const double bearing = 2 * M_PI * (k + u(rng)) / 8, distance = 2500 + 2500 * u(rng);
+      const double pe = e + distance * std::sin(bearing), pn = n + distance * std::cos(bearing);
+      const geo::Sighting pose = testing::PoseAt(frame, pe, pn, slope_east * pe + slope_north * pn + 2000 + 1500 * u(rng),
+                                                 4 * u(rng) - 2, 4 * u(rng) - 2, 360 * u(rng));
+      geo::Sighting s = SightingOf(pose, target, truth);
+      AddNoise(noise, rng, s);
+      if (k < 2) {  // ranged
+        sightings.push_back(s);
+        placed.emplace_back();
+        continue;
+      }
+      const std::optional<TerrainSighting> on = PlaceOnTerrain(uncertainty, s, geolocator, claimed_terrain, *reader);
+      ASSERT_TRUE(on) << "trial " << trial;
+      sightings.push_back(on->at_crossing);
+      placed.push_back(on);
+    }
+    const std::vector<LocatedTarget> located =
+        LocateTargets(sightings, std::vector<int>(sightings.size(), 0), 1, geolocator, uncertainty, 1, {}, placed);
+    const geo::EnuFrame at(located[0].position);
+    const Eigen::Vector3d error = at.EnuFromEcef(target);
+    const Eigen::Matrix3d c = located[0].covariance();
+    mahalanobis += error.dot(c.ldlt().solve(error));
+    if (error.head<2>().norm() <= ErrorFiguresOf(c).ce90_m) ++inside_ce90;
+  }
+  EXPECT_NEAR(mahalanobis / kTrials, 3, 4 * std::sqrt(6.0 / kTrials));
+  EXPECT_NEAR(inside_ce90 / double(kTrials), 0.90, 0.03);
+}
 
 TEST(TerrainUncertainty, TheProjectionRemovesTheLineAndStretchesByTheGrazingAngle) {
   // A line 30 deg below the horizontal onto level ground: an error across

@@ -139,19 +139,84 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
   return t;
 }
 
+// A target some of whose sightings are placed on the terrain (locate.h).
+LocatedTarget LocateWithTerrain(const std::vector<geo::Sighting>& sightings, const std::vector<std::size_t>& indices,
+                                const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
+                                const std::vector<std::optional<TerrainSighting>>& terrain,
+                                const std::vector<geo::NoiseVector>& row_sigma) {
+  LocatedTarget t;
+  t.sightings = indices.size();
+  const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(sightings[indices.front()])));
+  const bool with_calibration = uncertainty.has_calibration_covariance();
+  constexpr double kFloorM2 = 1e-6;
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero(), sandwich = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero(), wg = Eigen::Vector3d::Zero();
+  TargetUncertainty::TermsJacobian wj(3, 0);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Matrix3d> weights;
+  int components = 0;
+  for (const std::size_t i : indices) {
+    const geo::Sighting& s = sightings[i];
+    const Eigen::Vector3d p = frame.EnuFromEcef(geolocator.LocateInEcef(s));
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const geo::NoiseVector own = row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : row_sigma[i];
+    const TargetUncertainty::Jacobians j = terrain[i] ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
+                                                      : uncertainty.JacobiansInEnu(s, frame, own);
+    components += terrain[i] ? 2 : 3;
+    const Eigen::Matrix3d noise = j.noise_scaled * j.noise_scaled.transpose();
+    const Eigen::Matrix3d w =
+        (noise + g * g.transpose() + kFloorM2 * Eigen::Matrix3d::Identity()).llt().solve(Eigen::Matrix3d::Identity());
+    h += w;
+    b += w * p;
+    wg += w * g;
+    sandwich += w * noise * w;
+    if (with_calibration) {
+      if (wj.cols() == 0) wj = TargetUncertainty::TermsJacobian::Zero(3, j.terms.cols());
+      wj += w * j.terms;
+    }
+    points.push_back(p);
+    weights.push_back(w);
+  }
+  const Eigen::LLT<Eigen::Matrix3d> llt(h);
+  const Eigen::Vector3d x = llt.solve(b);
+  for (std::size_t k = 0; k < points.size(); ++k) t.chi2 += (points[k] - x).dot(weights[k] * (points[k] - x));
+  t.dof = components - 3;
+  t.p_value = t.dof > 0 ? ChiSquareSurvival(t.chi2, t.dof) : 1.0;
+  t.position = geo::GeodeticFromEcef(frame.EcefFromEnu(x));
+  const geo::EnuFrame at(t.position);
+  const Eigen::Matrix3d r = at.ecef_from_enu().transpose() * frame.ecef_from_enu();
+  const Eigen::Matrix3d h_inverse = llt.solve(Eigen::Matrix3d::Identity());
+  const Eigen::Vector3d a_g = h_inverse * wg;
+  t.noise_covariance = r * (h_inverse * sandwich * h_inverse + a_g * a_g.transpose()) * r.transpose();
+  if (with_calibration) {
+    const TargetUncertainty::TermsJacobian a = llt.solve(wj);
+    t.calibration_covariance = r * uncertainty.CalibrationCovarianceOf(a) * r.transpose();
+  }
+  return t;
+}
+
 }  // namespace
 
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
                                          const std::vector<int>& target_of, int targets,
                                          const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                                         int threads, const SightingCorrelation& correlation) {
+                                         int threads, const SightingCorrelation& correlation,
+                                         const std::vector<std::optional<TerrainSighting>>& terrain) {
   std::vector<std::vector<std::size_t>> of(targets);
   for (std::size_t i = 0; i < sightings.size(); ++i) of[target_of[i]].push_back(i);
+  std::vector<char> on_terrain(static_cast<std::size_t>(targets), 0);
+  for (std::size_t i = 0; i < terrain.size(); ++i) {
+    if (terrain[i]) on_terrain[static_cast<std::size_t>(target_of[i])] = 1;
+  }
   std::vector<LocatedTarget> located(targets);
   std::atomic<int> next{0};
   auto work = [&] {
     for (int t; (t = next++) < targets;) {
       if (of[t].empty()) continue;
+      if (on_terrain[static_cast<std::size_t>(t)]) {
+        located[t] = LocateWithTerrain(sightings, of[t], geolocator, uncertainty, terrain, correlation.row_sigma);
+        continue;
+      }
       located[t] = correlation.empty() ? Locate(sightings, of[t], geolocator, uncertainty)
                                        : LocateCorrelated(sightings, of[t], geolocator, uncertainty, correlation);
     }

@@ -44,4 +44,39 @@ std::optional<TargetUncertainty::Located> LocateOnTerrainWithUncertainty(const T
   return located;
 }
 
+std::optional<TerrainSighting> PlaceOnTerrain(const TargetUncertainty& uncertainty, const geo::Sighting& s,
+                                              const geo::Geolocator& geolocator, const geo::Terrain& terrain,
+                                              geo::TerrainReader& reader) {
+  const std::optional<geo::TerrainCrossing> crossing = geolocator.LocateOnTerrain(s, terrain, reader);
+  if (!crossing) return std::nullopt;
+  const geo::SensorVector& values = uncertainty.values();
+  TerrainSighting placed;
+  placed.at_crossing = s;
+  placed.at_crossing.range_m = (crossing->distance_m - geo::At(values, geo::Term::kRangeBias)) /
+                               (1 + geo::At(values, geo::Term::kRangeScale));
+  geo::Geodetic point;
+  const geo::EnuFrame at = geo::EnuFrame::AtEcef(crossing->point_in_ecef_m, point);
+  const Eigen::Vector3d normal_enu =
+      geo::SurfaceNormalEnu(reader, point.lat_rad * geo::kDegPerRad, point.lon_rad * geo::kDegPerRad);
+  placed.direction_in_ecef = crossing->direction_in_ecef;
+  placed.normal_in_ecef = at.ecef_from_enu() * normal_enu;
+  placed.normal_up = normal_enu.z();
+  placed.height_sigma_m = terrain.height_sigma_m();
+  return placed;
+}
+
+TargetUncertainty::Jacobians TerrainJacobiansInEnu(const TargetUncertainty& uncertainty, const TerrainSighting& s,
+                                                   const geo::EnuFrame& frame, Eigen::Vector3d& height_effect_m,
+                                                   const geo::NoiseVector& row_sigma) {
+  TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s.at_crossing, frame, row_sigma);
+  const Eigen::Matrix3d enu_from_ecef = frame.ecef_from_enu().transpose();
+  const Eigen::Vector3d d = enu_from_ecef * s.direction_in_ecef, n = enu_from_ecef * s.normal_in_ecef;
+  const double incidence = n.dot(d);
+  const Eigen::Matrix3d projection = Eigen::Matrix3d::Identity() - d * n.transpose() / incidence;
+  j.noise_scaled = projection * j.noise_scaled;
+  j.terms = projection * j.terms;
+  height_effect_m = d * (s.normal_up / incidence) * s.height_sigma_m;
+  return j;
+}
+
 }  // namespace eocal::calib

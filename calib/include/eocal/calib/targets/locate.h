@@ -9,7 +9,10 @@
 #include <cstddef>
 #include <vector>
 
+#include <optional>
+
 #include "eocal/calib/targets/target_uncertainty.h"
+#include "eocal/calib/targets/terrain_uncertainty.h"
 #include "eocal/geo/geolocator.h"
 #include "eocal/geo/sighting.h"
 #include "eocal/geo/wgs84.h"
@@ -62,9 +65,21 @@ struct SightingCorrelation {
 /// decorrelated residuals', and the calibration's part A C A^T with A the
 /// generalised least-squares weights; each row's own sigmas replace the
 /// noise's. Without it, today's weighted mean, bit for bit.
+///
+/// With `terrain` not empty (one per sighting), a sighting placed on the
+/// terrain (its entry set; `sightings[i]` its at_crossing) weighs in with
+/// its projected covariance (terrain_uncertainty.h), every other as
+/// above. Such a target's position is the weighted mean with weights
+/// W_i = (N_i + g_i g_i^T + (1 mm)^2 I)^-1 (the floor: a point on the
+/// terrain has no error along its normal but the terrain's), its noise
+/// covariance the sandwich H^-1 (sum W_i N_i W_i) H^-1, plus the terrain's
+/// height error, common to its sightings (they meet the terrain at one
+/// point): A_g A_g^T, A_g = H^-1 sum W_i g_i; chi2 over 3 dof per ranged
+/// sighting and 2 per placed one, less 3. Not with `correlation` (refused).
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
                                          const std::vector<int>& target_of, int targets,
                                          const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                                         int threads = 1, const SightingCorrelation& correlation = {});
+                                         int threads = 1, const SightingCorrelation& correlation = {},
+                                         const std::vector<std::optional<TerrainSighting>>& terrain = {});
 
 }  // namespace eocal::calib

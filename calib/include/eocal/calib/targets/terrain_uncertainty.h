@@ -44,4 +44,29 @@ std::optional<TargetUncertainty::Located> LocateOnTerrainWithUncertainty(const T
                                                                          geo::TerrainReader& reader,
                                                                          const geo::NoiseVector& row_sigma);
 
+/// A sighting without a range placed on the terrain, for combining with
+/// others (locate): the sighting whose laser would have put its target at
+/// the crossing (its range terms undone), the line's unit direction and the
+/// terrain's unit normal at the crossing (ECEF), and the terrain's height
+/// sigma (m).
+struct TerrainSighting {
+  geo::Sighting at_crossing;
+  Eigen::Vector3d direction_in_ecef;
+  Eigen::Vector3d normal_in_ecef;
+  double normal_up = 1;  ///< the normal's component along the local vertical there
+  double height_sigma_m = 0;
+};
+std::optional<TerrainSighting> PlaceOnTerrain(const TargetUncertainty& uncertainty, const geo::Sighting& s,
+                                              const geo::Geolocator& geolocator, const geo::Terrain& terrain,
+                                              geo::TerrainReader& reader);
+
+/// The Jacobians of the placed target in the east-north-up `frame` (those
+/// of at_crossing, projected onto the terrain: P J), and in
+/// `height_effect_m` g times the height sigma (m): the target's move for a
+/// 1-sigma terrain height error. `row_sigma`: the row's own sigmas (NaN
+/// where the noise's apply).
+TargetUncertainty::Jacobians TerrainJacobiansInEnu(const TargetUncertainty& uncertainty, const TerrainSighting& s,
+                                                   const geo::EnuFrame& frame, Eigen::Vector3d& height_effect_m,
+                                                   const geo::NoiseVector& row_sigma);
+
 }  // namespace eocal::calib
