@@ -222,3 +222,44 @@ TEST(GeolocateFile, TheRadiansCheckSeesTheAnglesOfEveryChunk) {
 
 }  // namespace
 }  // namespace eocal::io
+
+namespace eocal::io {
+namespace {
+
+// Rows without a range on flat ground, over several batches (both threads
+// each with its own terrain reader; the ThreadSanitizer build runs this):
+// every target on the ground, in order, the ones looking up counted.
+TEST(GeolocateFile, RowsWithoutARangeMeetTheTerrainOnBothThreadsInOrder) {
+  testing::TempDir dir;
+  std::string text = "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n";
+  constexpr int kRows = 20000;  // over two batches of 8192
+  for (int k = 0; k < kRows; ++k) {
+    // Every 1000th looks above the horizon (gimbal pitch 120 deg): no ground.
+    const int pitch = k % 1000 == 999 ? 120 : 30 + k % 40;
+    text += "44.95,124.58,3155,0,0,0," + std::to_string(k % 360) + "," + std::to_string(pitch) + ",\n";
+  }
+  const std::string in = dir.Write("m.csv", text);
+  const geo::FlatTerrain ground(155);
+  TerrainGeolocation terrain;
+  terrain.terrain = &ground;
+  const GeolocateFileSummary summary =
+      GeolocateFile(in, dir / "t.csv", geo::Geolocator(), {}, "", {}, {}, terrain);
+  EXPECT_EQ(summary.rows, static_cast<std::size_t>(kRows));
+  EXPECT_EQ(summary.rows_on_terrain, static_cast<std::size_t>(kRows - kRows / 1000));
+  EXPECT_EQ(summary.rows_without_crossing, static_cast<std::size_t>(kRows / 1000));
+  EXPECT_EQ(summary.first_line_without_crossing, 1001u);  // the header is line 1
+  CsvReader out(dir / "t.csv");
+  const int azimuth = out.RequireColumn("gimbal_azimuth_deg"), h = out.RequireColumn("target_height_m");
+  for (int k = 0; k < kRows; ++k) {
+    ASSERT_TRUE(out.Next());
+    ASSERT_EQ(out.Number(azimuth), k % 360) << "row " << k;
+    if (k % 1000 == 999) {
+      EXPECT_EQ(out.field(h), "");
+    } else {
+      EXPECT_NEAR(out.Number(h), 155, 1e-3) << "row " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eocal::io
