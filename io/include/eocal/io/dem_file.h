@@ -22,9 +22,11 @@ struct DemOptions {
 
 /// Opens `path` as a terrain. Heights are bilinear between pixel centres;
 /// a pixel equal to the band's no-data value (or NaN) is no terrain. Reads
-/// the raster once to find its lowest and highest height, then through a
-/// cache of 128 x 128 pixel tiles per reader (at most 64 of them, 8 MB):
-/// the memory is bounded by the tiles a line of sight passes, not by the
+/// the raster once, on opening, for its lowest and highest height and each
+/// 16-pixel block's highest (which lets a line of sight pass over terrain
+/// it cannot meet); then each reader reads pixels in place in GDAL's block
+/// cache (16 blocks locked per reader; the cache bounded at 256 MB unless
+/// GDAL_CACHEMAX is set): the memory is bounded by the blocks, not by the
 /// raster's size. Throws InputError, naming the file, if GDAL cannot read
 /// it as a raster, it has no georeferencing or coordinate reference system,
 /// or its heights are not in metres.
