@@ -228,3 +228,38 @@ TEST(KlvTime, UtcTakesTheLeapSecondsOfItsDate) {
 
 }  // namespace
 }  // namespace eocal::io
+
+#include "eocal/io/klv_writer.h"
+#include "testing/temp_dir.h"
+
+namespace eocal::io {
+namespace {
+
+// A transport stream whose KLV stream is flagged asynchronous (ST 1402:
+// private data with a KLVA registration, what simulate writes)
+// demultiplexes to the packets muxed, in order. (Flagged synchronous by
+// libavformat's own muxer, stream type 0x15, none comes back yet: the
+// note of 2026-12-25 lists it as open.)
+class KlvTransportStreams : public ::testing::TestWithParam<KlvStreamFlag> {};
+
+TEST_P(KlvTransportStreams, GiveBackEveryPacketMuxedInOrder) {
+  testing::TempDir dir;
+  std::vector<TimedKlvPacket> packets;
+  for (int k = 0; k < 50; ++k) {
+    packets.push_back({k / 30.0, EncodeKlvPacket({EncodeKlvField(KlvField::kTime, 1.7e9 + k / 30.0),
+                                                  EncodeKlvField(KlvField::kSensorRelAzimuth, k * 7.0)})});
+  }
+  WriteKlvTransportStream(dir / "s.ts", packets, GetParam());
+  const KlvScan scan = ReadKlvFile(dir / "s.ts", KlvFormat::kDetect);
+  ASSERT_EQ(scan.packets.size(), packets.size());
+  EXPECT_EQ(scan.good(), packets.size());
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_NEAR(*scan.packets[static_cast<std::size_t>(k)][KlvField::kSensorRelAzimuth], k * 7.0,
+                KlvStep(KlvField::kSensorRelAzimuth));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Asynchronous, KlvTransportStreams, ::testing::Values(KlvStreamFlag::kAsynchronous));
+
+}  // namespace
+}  // namespace eocal::io
