@@ -76,9 +76,22 @@ void WriteKlvTransportStream(const std::string& path, const std::vector<TimedKlv
   Check(avformat_write_header(muxer.get(), nullptr), path, "write the stream's header");
   AVPacket* packet = av_packet_alloc();
   const std::unique_ptr<AVPacket, void (*)(AVPacket*)> owned(packet, [](AVPacket* p) { av_packet_free(&p); });
+  // Synchronous metadata travels in metadata access-unit cells (ISO/IEC
+  // 13818-1 2.12.4, ST 1402): a 5-byte cell header before each KLV packet,
+  // which libavformat's muxer expects in the packet and its demuxer strips.
+  const bool cells = flag == KlvStreamFlag::kSynchronous;
+  std::uint8_t sequence = 0;
   for (const TimedKlvPacket& p : packets) {
-    Check(av_new_packet(packet, static_cast<int>(p.bytes.size())), path, "allocate a packet");
-    std::copy(p.bytes.begin(), p.bytes.end(), packet->data);
+    const std::size_t header = cells ? 5 : 0;
+    Check(av_new_packet(packet, static_cast<int>(p.bytes.size() + header)), path, "allocate a packet");
+    if (cells) {
+      packet->data[0] = 0;           // metadata_service_id
+      packet->data[1] = sequence++;  // sequence_number
+      packet->data[2] = 0xDF;        // a whole cell (11), no decoder config (0), random access (1), reserved (1111)
+      packet->data[3] = static_cast<std::uint8_t>(p.bytes.size() >> 8);  // AU_cell_data_length
+      packet->data[4] = static_cast<std::uint8_t>(p.bytes.size() & 0xFF);
+    }
+    std::copy(p.bytes.begin(), p.bytes.end(), packet->data + header);
     packet->stream_index = stream->index;
     packet->pts = packet->dts = av_rescale_q(std::llround(p.time_s * 90000), AVRational{1, 90000}, stream->time_base);
     Check(av_write_frame(muxer.get(), packet), path, "write a KLV packet");

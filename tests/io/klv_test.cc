@@ -235,11 +235,10 @@ TEST(KlvTime, UtcTakesTheLeapSecondsOfItsDate) {
 namespace eocal::io {
 namespace {
 
-// A transport stream whose KLV stream is flagged asynchronous (ST 1402:
-// private data with a KLVA registration, what simulate writes)
-// demultiplexes to the packets muxed, in order. (Flagged synchronous by
-// libavformat's own muxer, stream type 0x15, none comes back yet: the
-// note of 2026-12-25 lists it as open.)
+// A transport stream whose KLV stream is flagged either way (ST 1402:
+// synchronous metadata, stream type 0x15, in metadata access-unit cells;
+// asynchronous, private data with a KLVA registration: what simulate
+// writes) demultiplexes to the packets muxed, in order.
 class KlvTransportStreams : public ::testing::TestWithParam<KlvStreamFlag> {};
 
 TEST_P(KlvTransportStreams, GiveBackEveryPacketMuxedInOrder) {
@@ -259,7 +258,8 @@ TEST_P(KlvTransportStreams, GiveBackEveryPacketMuxedInOrder) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Asynchronous, KlvTransportStreams, ::testing::Values(KlvStreamFlag::kAsynchronous));
+INSTANTIATE_TEST_SUITE_P(BothFlags, KlvTransportStreams,
+                         ::testing::Values(KlvStreamFlag::kSynchronous, KlvStreamFlag::kAsynchronous));
 
 }  // namespace
 }  // namespace eocal::io
