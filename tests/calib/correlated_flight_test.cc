@@ -75,6 +75,23 @@ TEST(CorrelatedFlight, AtATenthOfAHertzTheReportedStdIsTheSpread) {
   ExpectHonest(Study(CorrelatedFlight(10, 30), 300));
 }
 
+// Sightings without a range (the laser off on a fraction of them, or on
+// every pass) with the POS correlated in time: the angle-only rows, two
+// across the line of sight, share the chain's POS states like the ranged
+// ones, and the std stays the spread at the rates users log.
+geo::Scenario WithoutRange(geo::Scenario s, double laser_off_fraction) {
+  s.laser_off_fraction = laser_off_fraction;
+  return s;
+}
+
+TEST(CorrelatedFlight, AtTenHertzWithHalfTheSightingsWithoutARangeTheReportedStdIsTheSpread) {
+  ExpectHonest(Study(WithoutRange(CorrelatedFlight(0.1, 300), 0.5), 300));
+}
+
+TEST(CorrelatedFlight, AtOneHertzWithNoRangeAtAllTheReportedStdIsTheSpread) {
+  ExpectHonest(Study(WithoutRange(CorrelatedFlight(1, 100), 1.0), 300));
+}
+
 // The two ways of solving with the chain, Ceres' sparse one (the states as
 // parameter blocks) and the bundle's own (the states eliminated in time
 // order each step), find the same minimum: the same generalised
