@@ -13,35 +13,63 @@
 namespace eocal::calib {
 namespace {
 
-// One target from its sightings `indices` (in file order). Each sighting's
-// geo-located point p_i, in the east-north-up frame F at the first one's
-// (a Cartesian frame: the weighted mean in it is exact), has the noise
-// covariance S_i and the Jacobian J_i with respect to the calibration's
-// terms. Then with W_i = S_i^-1 and H = sum W_i:
+// One target from its sightings `indices` (in file order), their errors
+// independent. Each sighting's geo-located point p_i, in the east-north-up
+// frame F at the first one's (a Cartesian frame: the weighted mean in it is
+// exact), has the noise covariance S_i and the Jacobian J_i with respect to
+// the calibration's terms. Then with W_i = S_i^-1 and H = sum W_i:
 //   x = H^-1 sum W_i p_i,   noise covariance H^-1,
 //   calibration covariance A C A^T, A = H^-1 sum W_i J_i,
 //   chi2 = sum (p_i - x)^T W_i (p_i - x).
+// A sighting placed on the terrain (`terrain[i]`, locate.h) has the
+// projected, rank-2 S_i (its error along the terrain's normal direction is
+// the terrain's) and the effect g_i of the terrain's height error, common
+// to the target's placed sightings (they meet the terrain at one point):
+// W_i = (S_i + g_i g_i^T + floor)^-1, the noise covariance by the sandwich
+// H^-1 (sum W_i S_i W_i) H^-1 + a a^T with a = H^-1 sum W_i g_i, and 2
+// degrees of freedom per placed sighting.
 LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vector<std::size_t>& indices,
-                     const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty) {
+                     const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
+                     const std::vector<std::optional<TerrainSighting>>& terrain,
+                     const std::vector<geo::NoiseVector>& row_sigma) {
+  // Keeps a placed sighting's weight finite (m^2): its projected
+  // covariance is singular along the line of sight.
+  constexpr double kFloorM2 = 1e-6;
   LocatedTarget t;
   t.sightings = indices.size();
   const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(sightings[indices.front()])));
   const bool with_calibration = uncertainty.has_calibration_covariance();
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero(), sandwich = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero(), wg = Eigen::Vector3d::Zero();
   TargetUncertainty::TermsJacobian wj(3, 0);
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Matrix3d> weights;
   points.reserve(indices.size());
   weights.reserve(indices.size());
+  int components = 0, placed = 0;
   for (const std::size_t i : indices) {
     const geo::Sighting& s = sightings[i];
     const Eigen::Vector3d p = frame.EnuFromEcef(geolocator.LocateInEcef(s));
-    const TargetUncertainty::Jacobians j = uncertainty.JacobiansInEnu(s, frame);
+    const bool on_terrain = !terrain.empty() && terrain[i].has_value();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const geo::NoiseVector own = row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : row_sigma[i];
+    const TargetUncertainty::Jacobians j = on_terrain ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
+                                           : row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
+                                                               : uncertainty.JacobiansInEnu(s, frame, own);
     const Eigen::Matrix3d noise = j.noise_scaled * j.noise_scaled.transpose();
-    const Eigen::Matrix3d w = noise.llt().solve(Eigen::Matrix3d::Identity());
+    Eigen::Matrix3d w;
+    if (on_terrain) {
+      ++placed;
+      components += 2;
+      w = (noise + g * g.transpose() + kFloorM2 * Eigen::Matrix3d::Identity()).llt().solve(Eigen::Matrix3d::Identity());
+      wg += w * g;
+    } else {
+      components += 3;
+      w = noise.llt().solve(Eigen::Matrix3d::Identity());
+    }
     h += w;
     b += w * p;
+    sandwich += on_terrain ? Eigen::Matrix3d(w * noise * w) : w;  // W S W = W where W = S^-1
     if (with_calibration) {
       if (wj.cols() == 0) wj = TargetUncertainty::TermsJacobian::Zero(3, j.terms.cols());
       wj += w * j.terms;
@@ -52,7 +80,7 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   const Eigen::LLT<Eigen::Matrix3d> llt(h);
   const Eigen::Vector3d x = llt.solve(b);
   for (std::size_t k = 0; k < points.size(); ++k) t.chi2 += (points[k] - x).dot(weights[k] * (points[k] - x));
-  t.dof = 3 * (static_cast<int>(indices.size()) - 1);
+  t.dof = components - 3;
   t.p_value = t.dof > 0 ? ChiSquareSurvival(t.chi2, t.dof) : 1.0;
   // The covariances, from frame F into the frame at the solved position
   // (they differ by the target's few metres from its first sighting: a
@@ -60,7 +88,12 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
   t.position = geo::GeodeticFromEcef(frame.EcefFromEnu(x));
   const geo::EnuFrame at(t.position);
   const Eigen::Matrix3d r = at.ecef_from_enu().transpose() * frame.ecef_from_enu();
-  const Eigen::Matrix3d noise = llt.solve(Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d h_inverse = llt.solve(Eigen::Matrix3d::Identity());
+  Eigen::Matrix3d noise = h_inverse;
+  if (placed > 0) {
+    const Eigen::Vector3d a_g = h_inverse * wg;
+    noise = h_inverse * sandwich * h_inverse + a_g * a_g.transpose();
+  }
   t.noise_covariance = r * noise * r.transpose();
   if (with_calibration) {
     const TargetUncertainty::TermsJacobian a = llt.solve(wj);
@@ -139,62 +172,6 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
   return t;
 }
 
-// A target some of whose sightings are placed on the terrain (locate.h).
-LocatedTarget LocateWithTerrain(const std::vector<geo::Sighting>& sightings, const std::vector<std::size_t>& indices,
-                                const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                                const std::vector<std::optional<TerrainSighting>>& terrain,
-                                const std::vector<geo::NoiseVector>& row_sigma) {
-  LocatedTarget t;
-  t.sightings = indices.size();
-  const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(sightings[indices.front()])));
-  const bool with_calibration = uncertainty.has_calibration_covariance();
-  constexpr double kFloorM2 = 1e-6;
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero(), sandwich = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero(), wg = Eigen::Vector3d::Zero();
-  TargetUncertainty::TermsJacobian wj(3, 0);
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Matrix3d> weights;
-  int components = 0;
-  for (const std::size_t i : indices) {
-    const geo::Sighting& s = sightings[i];
-    const Eigen::Vector3d p = frame.EnuFromEcef(geolocator.LocateInEcef(s));
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    const geo::NoiseVector own = row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : row_sigma[i];
-    const TargetUncertainty::Jacobians j = terrain[i] ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
-                                                      : uncertainty.JacobiansInEnu(s, frame, own);
-    components += terrain[i] ? 2 : 3;
-    const Eigen::Matrix3d noise = j.noise_scaled * j.noise_scaled.transpose();
-    const Eigen::Matrix3d w =
-        (noise + g * g.transpose() + kFloorM2 * Eigen::Matrix3d::Identity()).llt().solve(Eigen::Matrix3d::Identity());
-    h += w;
-    b += w * p;
-    wg += w * g;
-    sandwich += w * noise * w;
-    if (with_calibration) {
-      if (wj.cols() == 0) wj = TargetUncertainty::TermsJacobian::Zero(3, j.terms.cols());
-      wj += w * j.terms;
-    }
-    points.push_back(p);
-    weights.push_back(w);
-  }
-  const Eigen::LLT<Eigen::Matrix3d> llt(h);
-  const Eigen::Vector3d x = llt.solve(b);
-  for (std::size_t k = 0; k < points.size(); ++k) t.chi2 += (points[k] - x).dot(weights[k] * (points[k] - x));
-  t.dof = components - 3;
-  t.p_value = t.dof > 0 ? ChiSquareSurvival(t.chi2, t.dof) : 1.0;
-  t.position = geo::GeodeticFromEcef(frame.EcefFromEnu(x));
-  const geo::EnuFrame at(t.position);
-  const Eigen::Matrix3d r = at.ecef_from_enu().transpose() * frame.ecef_from_enu();
-  const Eigen::Matrix3d h_inverse = llt.solve(Eigen::Matrix3d::Identity());
-  const Eigen::Vector3d a_g = h_inverse * wg;
-  t.noise_covariance = r * (h_inverse * sandwich * h_inverse + a_g * a_g.transpose()) * r.transpose();
-  if (with_calibration) {
-    const TargetUncertainty::TermsJacobian a = llt.solve(wj);
-    t.calibration_covariance = r * uncertainty.CalibrationCovarianceOf(a) * r.transpose();
-  }
-  return t;
-}
-
 }  // namespace
 
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
@@ -214,10 +191,10 @@ std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sight
     for (int t; (t = next++) < targets;) {
       if (of[t].empty()) continue;
       if (on_terrain[static_cast<std::size_t>(t)]) {
-        located[t] = LocateWithTerrain(sightings, of[t], geolocator, uncertainty, terrain, correlation.row_sigma);
+        located[t] = Locate(sightings, of[t], geolocator, uncertainty, terrain, correlation.row_sigma);
         continue;
       }
-      located[t] = correlation.empty() ? Locate(sightings, of[t], geolocator, uncertainty)
+      located[t] = correlation.empty() ? Locate(sightings, of[t], geolocator, uncertainty, {}, {})
                                        : LocateCorrelated(sightings, of[t], geolocator, uncertainty, correlation);
     }
   };
