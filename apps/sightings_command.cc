@@ -40,7 +40,10 @@ struct SightingsCommandOptions {
 
 int RunKlvSightings(const SightingsCommandOptions& options) {
   if (!options.events_path.empty()) throw InputError("--klv and --events are two sources of events: give one");
-  if (!options.accuracy_path.empty()) throw InputError("--accuracy applies to --events; not yet to --klv");
+  if (!options.accuracy_path.empty() && options.trajectory_path.empty()) {
+    throw InputError("--accuracy is the trajectory's accuracy: with --klv it needs --trajectory (without one the pose "
+                     "is the packets', whose accuracy KLV does not record)");
+  }
   io::KlvSightingsOptions o;
   const std::optional<io::KlvFormat> klv_format = io::KlvFormatFromName(options.klv_format);
   if (!klv_format) throw InputError("--klv-format '" + options.klv_format + "': must be klv, ts or detect");
@@ -60,6 +63,7 @@ int RunKlvSightings(const SightingsCommandOptions& options) {
   o.trajectory_format = *format;
   o.max_gap_s = options.max_gap_s;
   o.skip_gaps = options.skip_gaps;
+  o.accuracy_path = options.accuracy_path;
   o.targets_path = options.targets_path;
   o.control_points_path = options.control_points_path;
   if (!(options.gate_m > 0)) throw InputError("--gate-m " + io::FormatDouble(options.gate_m) + ": must be > 0 m");

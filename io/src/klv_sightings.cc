@@ -202,7 +202,8 @@ std::array<KlvQuantisation, geo::kNumNoisy> QuantisationOf(const std::vector<Pac
 KlvSightingsSummary WriteKlvSightings(const std::string& klv_path, const std::string& output_path,
                                       const KlvSightingsOptions& options) {
   std::vector<std::string> inputs = {klv_path};
-  for (const std::string* p : {&options.trajectory_path, &options.targets_path, &options.control_points_path}) {
+  for (const std::string* p :
+       {&options.trajectory_path, &options.accuracy_path, &options.targets_path, &options.control_points_path}) {
     if (!p->empty()) inputs.push_back(*p);
   }
   RefuseOutputOverInput(output_path, inputs);
@@ -298,6 +299,7 @@ KlvSightingsSummary WriteKlvSightings(const std::string& klv_path, const std::st
     join.format = options.trajectory_format;
     join.max_gap_s = options.max_gap_s;
     join.skip_gaps = options.skip_gaps;
+    join.accuracy_path = options.accuracy_path;
     try {
       const SightingsSummary joined = WriteSightings(options.trajectory_path, events_path, output_path, join);
       summary.written = joined.written;

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -31,6 +32,9 @@ using testing::TempDir;
 
 const std::string kScenario = std::string(EOCAL_SOURCE_DIR) + "/tests/apps/data/klv_flight.yaml";
 const std::string kFineNoise = std::string(EOCAL_SOURCE_DIR) + "/tests/apps/data/klv_fine_noise.yaml";
+const std::string kCorrelatedFlight = std::string(EOCAL_SOURCE_DIR) + "/examples/correlated_flight.yaml";
+const std::string kCorrelatedNoise = std::string(EOCAL_SOURCE_DIR) + "/examples/correlated_noise.yaml";
+const std::string kModernNoise = std::string(EOCAL_SOURCE_DIR) + "/examples/noise_modern.yaml";
 
 using Table = std::vector<std::map<std::string, std::string>>;
 Table ReadTable(const std::string& path) {
@@ -110,6 +114,79 @@ TEST(KlvEndToEnd, JoinedWithTheTrajectoryTheyAreTheEventsJoinedWithIt) {
     EXPECT_NEAR(Num(klv[i], "vel_east_mps"), Num(events[i], "vel_east_mps"), 1e-3);
     EXPECT_NEAR(Num(klv[i], "range_m"), Num(events[i], "range_m"), io::KlvStep(io::KlvField::kSlantRange) / 2 + 1e-9);
   }
+}
+
+// With the POS's errors correlated in time (examples/correlated_flight.yaml:
+// the trajectory carries them, trajectory.smrmsg says how large): joined
+// with --accuracy, each row has the POS sigmas the events' join gives it.
+TEST(KlvEndToEnd, JoinedWithTheTrajectoryAndItsAccuracyEachRowHasTheEventsJoinsSigmas) {
+  TempDir dir;
+  ASSERT_THAT(RunEocal({"simulate", kCorrelatedFlight, "-o", dir.path(), "--seed", "603", "--raw", "--klv",
+                        "--trajectory-rate-hz", "20"}),
+              testing::Succeeded());
+  ASSERT_THAT(RunEocal({"sightings", "--klv", dir / "flight.klv", "--trajectory", dir / "trajectory.csv", "--accuracy",
+                        dir / "trajectory.smrmsg", "--control-points", dir / "control_points.csv", "-o", dir / "k.csv"}),
+              testing::Succeeded());
+  ASSERT_THAT(RunEocal({"sightings", "--events", dir / "events.csv", "--trajectory", dir / "trajectory.csv",
+                        "--accuracy", dir / "trajectory.smrmsg", "-o", dir / "e.csv"}),
+              testing::Succeeded());
+  const Table klv = ReadTable(dir / "k.csv"), events = ReadTable(dir / "e.csv");
+  ASSERT_EQ(klv.size(), events.size());
+  ASSERT_GT(klv.size(), 1000u);
+  for (std::size_t i = 0; i < klv.size(); ++i) {
+    // The sigmas change over seconds; the two times differ by half a microsecond at most.
+    for (const char* c : {"sigma_north_m", "sigma_east_m", "sigma_down_m", "sigma_roll_deg", "sigma_pitch_deg",
+                          "sigma_yaw_deg"}) {
+      ASSERT_TRUE(klv[i].count(c)) << c;
+      EXPECT_NEAR(Num(klv[i], c), Num(events[i], c), 1e-6 * Num(events[i], c)) << c << " row " << i;
+    }
+  }
+  // Without a trajectory the pose is the packets', whose accuracy KLV does not record.
+  EXPECT_THAT(RunEocal({"sightings", "--klv", dir / "flight.klv", "--accuracy", dir / "trajectory.smrmsg",
+                        "--control-points", dir / "control_points.csv", "-o", dir / "x.csv"}),
+              testing::RefusedAsBadInput("--accuracy is the trajectory's accuracy"));
+}
+
+// 40 flights at 10 Hz with the POS's errors correlated in time (tau 300 s
+// and 100 s), each calibrated from its KLV recording (the pose from the
+// packets) with --noise-out's noise, which keeps the given file's
+// correlation times: mean Mahalanobis^2 of the five angles 5 (band 3 sd of
+// the mean of 40, 1.5). The same flights calibrated with the instrument's
+// sigmas taken as independent claim a std ten times too small.
+TEST(KlvEndToEnd, WithThePosCorrelatedInTimeACalibrationFromTheRecordingClaimsTheSpreadItHas) {
+  const double truth_deg[] = {0.206, -0.198, -0.098, 0.061, 0.097};  // examples/correlated_flight.yaml
+  const geo::Term terms[] = {geo::Term::kPosYaw, geo::Term::kPosPitch, geo::Term::kPosRoll, geo::Term::kGimbalAzimuth,
+                             geo::Term::kGimbalPitch};
+  constexpr int kFlights = 40;
+  double honest = 0, white = 0;
+  for (int k = 0; k < kFlights; ++k) {
+    TempDir dir;
+    ASSERT_THAT(RunEocal({"simulate", kCorrelatedFlight, "-o", dir.path(), "--seed", std::to_string(5000 + k), "--raw",
+                          "--klv", "--trajectory-rate-hz", "20"}),
+                testing::Succeeded());
+    ASSERT_THAT(RunEocal({"sightings", "--klv", dir / "flight.klv", "--control-points", dir / "control_points.csv",
+                          "--noise", kCorrelatedNoise, "--noise-out", dir / "noise.yaml", "-o", dir / "k.csv"}),
+                testing::Succeeded());
+    for (const auto& [noise, sum] : {std::pair<std::string, double*>{dir / "noise.yaml", &honest},
+                                     std::pair<std::string, double*>{kModernNoise, &white}}) {
+      ASSERT_THAT(RunEocal({"calibrate", "--measurements", dir / "k.csv", "--control-points", dir / "control_points.csv",
+                            "--noise", noise, "-o", dir / "c.yaml"}),
+                  testing::Succeeded());
+      const io::CalibrationFile c = io::ReadCalibrationFile(dir / "c.yaml");
+      ASSERT_EQ(c.estimated.size(), 5u);
+      Eigen::VectorXd error(5);
+      for (int k = 0; k < 5; ++k) {
+        const auto at = std::find(c.estimated.begin(), c.estimated.end(), terms[k]) - c.estimated.begin();
+        ASSERT_LT(at, 5);
+        error[at] = geo::At(c.values, terms[k]) - truth_deg[k] * geo::kRadPerDeg;
+      }
+      *sum += error.dot(c.Covariance()->ldlt().solve(error));
+    }
+  }
+  std::printf("mean Mahalanobis^2 over %d flights: %.2f with --noise-out's noise, %.1f with independent sigmas\n",
+              kFlights, honest / kFlights, white / kFlights);
+  EXPECT_NEAR(honest / kFlights, 5, 3 * std::sqrt(10.0 / kFlights));
+  EXPECT_GT(white / kFlights, 5 * 20) << "the independent sigmas' claim is not too small";
 }
 
 // 40 flights, each calibrated from its KLV recording with --noise-out's
@@ -243,7 +320,9 @@ TEST(KlvEndToEnd, TheExampleRecordingIsWhatItsScenarioSimulates) {
   ASSERT_EQ(ts.size(), raw.size());
   for (std::size_t i = 0; i < ts.size(); ++i) {
     for (const auto& [column, value] : raw[i]) {
-      if (column != "offset") EXPECT_EQ(ts[i].at(column), value) << column << " packet " << i;
+      if (column != "offset") {
+        EXPECT_EQ(ts[i].at(column), value) << column << " packet " << i;
+      }
     }
   }
 }

@@ -40,6 +40,9 @@ struct KlvSightingsOptions {
   TrajectoryFormat trajectory_format = TrajectoryFormat::kDetect;
   double max_gap_s = 0.1;
   bool skip_gaps = false;
+  /// Not empty (with trajectory_path): the trajectory's accuracy file,
+  /// each row's POS sigmas interpolated to its time (as for an events file).
+  std::string accuracy_path;
   KlvTimeBase time_base = KlvTimeBase::kMisp;
   std::optional<int> leap_seconds;
   /// Added to tag 15 (above mean sea level) when a packet has no tag 75.
