@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "eocal/geo/units.h"
 #include "eocal/geo/wgs84.h"
@@ -24,6 +25,7 @@ constexpr double kCellFractionPerStep = 0.5;
 // would be many: it is floored at this fraction of the step (a vertical
 // step of 1 / 0.05 = 20 half cells, while crossing at most half a cell).
 constexpr double kMinGroundFraction = 0.05;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // One point of the line: distance, height above the ellipsoid, grid
 // coordinates, and the surface's height below it.
@@ -31,7 +33,9 @@ struct LinePoint {
   double t = 0, h = 0;
   Eigen::Vector2d grid;
   double surface = 0;
-  double above() const { return h - surface; }  // NaN where the surface is unknown
+  // NaN where there is no surface; +infinity where it was not read, the
+  // line being known to be above it.
+  double above() const { return h - surface; }
 };
 
 class Line {
@@ -40,22 +44,32 @@ class Line {
       : reader_(reader), origin_(origin), direction_(direction) {}
 
   LinePoint Exact(double t) const {
+    LinePoint p = ExactAbove(t);
+    p.surface = reader_.HeightAt(p.grid);
+    return p;
+  }
+  double SurfaceAt(const LinePoint& p) const { return reader_.HeightAt(p.grid); }
+  // A point the line is known to be above (a bound of the surface says
+  // so): its surface not read (-infinity), which saves reading the raster
+  // where the line passes high over it.
+  LinePoint ExactAbove(double t) const {
     const Geodetic g = GeodeticFromEcef(origin_ + t * direction_);
     LinePoint p;
     p.t = t;
     p.h = g.height_m;
     p.grid = reader_.GridOf(g.lat_rad * kDegPerRad, g.lon_rad * kDegPerRad);
-    p.surface = reader_.HeightAt(p.grid);
+    p.surface = -kInfinity;
     return p;
   }
-  // Between two exact points a and b.
-  LinePoint Between(const LinePoint& a, const LinePoint& b, double t) const {
+  // Between two exact points a and b; the surface read unless the line
+  // is known to be above it there.
+  LinePoint Between(const LinePoint& a, const LinePoint& b, double t, bool read_surface = true) const {
     const double w = (t - a.t) / (b.t - a.t);
     LinePoint p;
     p.t = t;
     p.h = a.h + w * (b.h - a.h);
     p.grid = a.grid + w * (b.grid - a.grid);
-    p.surface = reader_.HeightAt(p.grid);
+    p.surface = read_surface ? reader_.HeightAt(p.grid) : -kInfinity;
     return p;
   }
   Eigen::Vector3d At(double t) const { return origin_ + t * direction_; }
@@ -145,6 +159,27 @@ std::optional<double> RefineBracket(const Line& line, const LinePoint& a, const 
   return Refine(line, above, below, tolerance_m);
 }
 
+// How far the line may advance from `point` without meeting the surface:
+// the half-cell step, or more where the point is above a bound of the
+// surface around it: nothing can be met before the line has moved the
+// bound's reach across the grid or come down to its height (at the rates
+// of the exact points around it; a margin for their change along the way).
+double ClearAdvance(TerrainReader& reader, const LinePoint& point, double grid_rate, double height_rate,
+                    double step) {
+  constexpr double kMargin = 0.99;
+  double advance = step;
+  if (!std::isfinite(point.grid.x())) return advance;
+  HeightBound bounds[kMaxHeightBounds];
+  const int n = reader.HeightBoundsAround(point.grid, bounds);
+  for (int k = 0; k < n; ++k) {
+    if (!(point.h > bounds[k].height_m)) continue;
+    const double across = grid_rate > 0 ? bounds[k].reach / grid_rate : kInfinity;
+    const double down = height_rate < 0 ? (point.h - bounds[k].height_m) / -height_rate : kInfinity;
+    advance = std::max(advance, kMargin * std::min(across, down));
+  }
+  return advance;
+}
+
 }  // namespace
 
 std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainReader& reader,
@@ -172,30 +207,33 @@ std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainRead
   LinePoint a = line.Exact(t);
   if (t == 0 && a.above() <= 0) return std::nullopt;  // starts on or below the surface
   LinePoint previous = a;
-  const double reach = reader.block_pixels();
   while (a.t < options.max_distance_m) {
-    const LinePoint b = line.Exact(std::min(a.t + kExactSpacingM, options.max_distance_m));
+    // Its surface read only when the march reaches it.
+    LinePoint b = line.ExactAbove(std::min(a.t + kExactSpacingM, options.max_distance_m));
+    // Off the grid and going further off: nothing more to meet.
+    if (reader.LeavesTheGrid(a.grid, b.grid)) return std::nullopt;
     // How fast the line moves across the grid and down, between a and b.
     const double grid_rate = (b.grid - a.grid).norm() / (b.t - a.t);
     const double height_rate = (b.h - a.h) / (b.t - a.t);
+    bool jumped = false;
     for (;;) {
-      double advance = step;
-      if (reach > 0 && std::isfinite(previous.grid.x())) {
-        // Above every height within `reach` of here: nothing can be met
-        // before the line has moved `reach` across the grid or come down
-        // to that height.
-        const double bound = reader.MaxHeightAround(previous.grid);
-        if (previous.h > bound) {
-          const double across = grid_rate > 0 ? reach / grid_rate : kExactSpacingM;
-          const double down = height_rate < 0 ? (previous.h - bound) / -height_rate : kExactSpacingM;
-          advance = std::max(step, std::min(across, down));
-        }
-      }
+      const double advance = ClearAdvance(reader, previous, grid_rate, height_rate, step);
       const double s = previous.t + advance;
-      const bool last = s >= b.t;
-      const LinePoint p = last ? b : line.Between(a, b, s);
+      if (s > b.t && advance > step) {
+        // Clear of the surface past b: on to an exact point there (a
+        // step's advance stops at b).
+        if (s >= options.max_distance_m) return std::nullopt;
+        a = line.ExactAbove(s);
+        previous = a;
+        jumped = true;
+        break;
+      }
+      // Past a bound (clear), the line is known to be above where it lands.
+      const bool clear = advance > step, last = s >= b.t;
+      if (last && !clear) b.surface = line.SurfaceAt(b);
+      const LinePoint p = last ? b : line.Between(a, b, s, !clear);
       const double f = p.above();
-      if (std::isfinite(f) && f <= 0 && std::isfinite(previous.above()) && previous.above() > 0) {
+      if (f <= 0 && previous.above() > 0) {  // false where either is NaN
         if (const std::optional<double> t_cross = RefineBracket(line, a, b, previous, p, step, options.tolerance_m)) {
           TerrainCrossing crossing;
           crossing.distance_m = *t_cross;
@@ -209,6 +247,7 @@ std::optional<TerrainCrossing> FirstCrossing(const Terrain& terrain, TerrainRead
       if (p.h < lowest) return std::nullopt;
       if (last) break;
     }
+    if (jumped) continue;
     // Climbing above every surface: it is not met any more.
     if (b.h > highest && b.h > a.h) return std::nullopt;
     a = b;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cmath>
 #include <limits>
@@ -13,16 +14,30 @@
 #include <vector>
 
 #include "eocal/geo/input_error.h"
+#include "eocal/io/number.h"
 
 namespace eocal::io {
 namespace {
 
-// The blocks whose highest heights let a line of sight pass over terrain
-// it cannot meet (MaxHeightAround): each block's maximum taken with its
-// eight neighbours', so that every point within kReachPixels of a block
-// (and the four pixels its bilinear height uses) is covered.
+// The surface's upper bounds that let a line of sight pass over terrain it
+// cannot meet (HeightBoundsAround), at two sizes: 16-pixel blocks and the
+// 256-pixel chunks of 16 x 16 blocks. Each block's or chunk's highest
+// height is taken with its eight neighbours', so that every point within
+// its reach (the size less the two pixels a bilinear height uses) is
+// covered. They are computed a chunk at a time, the first time a line of
+// sight passes near it: opening a DEM reads none of its pixels, and a
+// flight over a corner of a large one reads that corner.
 constexpr int kBlockPixels = 16;
-constexpr double kReachPixels = kBlockPixels - 2;
+constexpr int kChunkBlocks = 16;
+constexpr int kChunkPixels = kBlockPixels * kChunkBlocks;
+constexpr double kBlockReach = kBlockPixels - 2;
+constexpr double kChunkReach = kChunkPixels - 2;
+// The largest raster read: 2^36 pixels (262,144 x 262,144), whose table
+// of chunks is then at most a million pointers.
+constexpr double kMaxPixels = 68719476736.0;
+constexpr double kMinCellM = 0.01;
+// The largest block GDAL may read for a pixel (each reader locks 16).
+constexpr double kMaxBlockBytes = 64.0 * (1 << 20);
 constexpr GIntBig kBlockCacheBytes = 256 << 20;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -30,6 +45,18 @@ struct DatasetCloser {
   void operator()(GDALDataset* d) const { GDALClose(d); }
 };
 using DatasetHandle = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+// GDAL's messages held back while it reads: a failure is reported once, as
+// an InputError naming the file and what GDAL said (CPLGetLastErrorMsg).
+struct QuietGdalErrors {
+  QuietGdalErrors() {
+    CPLErrorReset();
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+  }
+  ~QuietGdalErrors() { CPLPopErrorHandler(); }
+  QuietGdalErrors(const QuietGdalErrors&) = delete;
+  QuietGdalErrors& operator=(const QuietGdalErrors&) = delete;
+};
 
 DatasetHandle OpenRaster(const std::string& path) {
   static std::once_flag registered;
@@ -40,11 +67,11 @@ DatasetHandle OpenRaster(const std::string& path) {
     // the user set GDAL_CACHEMAX.
     if (CPLGetConfigOption("GDAL_CACHEMAX", nullptr) == nullptr) GDALSetCacheMax64(kBlockCacheBytes);
   });
-  CPLErrorReset();
-  // Quiet: a failure is reported once, as an InputError naming the file.
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDataset* d = GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
-  CPLPopErrorHandler();
+  GDALDataset* d;
+  {
+    const QuietGdalErrors quiet;
+    d = GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
+  }
   if (d == nullptr) {
     const std::string why = CPLGetLastErrorMsg();
     throw InputError(path + ": GDAL cannot read it as a raster" + (why.empty() ? "" : ": " + why));
@@ -62,10 +89,6 @@ struct DemDescription {
   bool has_no_data = false;
   double no_data = 0;
   double geoid_separation_m = 0;
-  // The highest height (m, as stored) of each kBlockPixels square block
-  // and its eight neighbours, row by row; -inf where all is no-data.
-  int blocks_x = 0, blocks_y = 0;
-  std::vector<float> block_max;
 };
 
 // A pixel of GDAL's native type, as a double.
@@ -87,12 +110,75 @@ PixelReader PixelReaderFor(GDALDataType type) {
   }
 }
 
+// The one open dataset every reader of a raster reads through, so that
+// GDAL's block cache holds one copy of each block (a dataset per reader
+// held one per reader, and two readers' copies of a large raster's working
+// set no longer fitted the cache). GDAL's datasets are not thread-safe:
+// every call into the band is made under the mutex; a block once locked is
+// read without it (it stays in the cache while locked).
+struct SharedRaster {
+  explicit SharedRaster(DatasetHandle opened) : dataset(std::move(opened)), band(dataset->GetRasterBand(1)) {}
+  DatasetHandle dataset;
+  GDALRasterBand* band;
+  std::mutex mutex;
+};
+
+// One chunk's highest heights (m, as stored, rounded up to a float):
+// each of its blocks' own, row by row, and its own; -infinity where all is
+// no-data.
+struct Chunk {
+  std::array<float, kChunkBlocks * kChunkBlocks> block_max;
+  float max;
+};
+
+// The chunks of one raster, each computed by the first reader that needs
+// it and shared by all (a chunk two readers compute at once is computed
+// twice and kept once).
+class ChunkTable {
+ public:
+  ChunkTable(int width, int height)
+      : chunks_x_((width + kChunkPixels - 1) / kChunkPixels),
+        chunks_y_((height + kChunkPixels - 1) / kChunkPixels),
+        table_(static_cast<std::size_t>(chunks_x_) * static_cast<std::size_t>(chunks_y_)) {}
+  int chunks_x() const { return chunks_x_; }
+  int chunks_y() const { return chunks_y_; }
+
+  // The chunk (cx, cy) if computed, else nullptr.
+  const Chunk* Find(int cx, int cy) const {
+    return table_[Index(cx, cy)].load(std::memory_order_acquire);
+  }
+  const Chunk& Keep(int cx, int cy, std::unique_ptr<Chunk> chunk) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::atomic<const Chunk*>& slot = table_[Index(cx, cy)];
+    if (const Chunk* kept = slot.load(std::memory_order_relaxed)) return *kept;
+    slot.store(chunk.get(), std::memory_order_release);
+    owned_.push_back(std::move(chunk));
+    return *owned_.back();
+  }
+
+ private:
+  std::size_t Index(int cx, int cy) const {
+    return static_cast<std::size_t>(cy) * static_cast<std::size_t>(chunks_x_) + static_cast<std::size_t>(cx);
+  }
+  int chunks_x_, chunks_y_;
+  std::vector<std::atomic<const Chunk*>> table_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Chunk>> owned_;
+};
+
+// The float at or above v.
+float RoundedUp(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
 class DemReader final : public geo::TerrainReader {
  public:
-  explicit DemReader(const DemDescription& dem) : dem_(dem), dataset_(OpenRaster(dem.path)) {
-    band_ = dataset_->GetRasterBand(1);
-    band_->GetBlockSize(&block_width_, &block_height_);
-    read_ = PixelReaderFor(band_->GetRasterDataType());
+  DemReader(const DemDescription& dem, ChunkTable& chunks, SharedRaster& raster)
+      : dem_(dem), chunks_(chunks), raster_(raster) {
+    raster_.band->GetBlockSize(&block_width_, &block_height_);
+    read_ = PixelReaderFor(raster_.band->GetRasterDataType());
     if (!dem.geographic_wgs84) {
       OGRSpatialReference wgs84;
       wgs84.SetWellKnownGeogCS("WGS84");
@@ -118,15 +204,34 @@ class DemReader final : public geo::TerrainReader {
     return {g[0] + g[1] * x + g[2] * y - 0.5, g[3] + g[4] * x + g[5] * y - 0.5};
   }
 
-  double MaxHeightAround(const Eigen::Vector2d& grid) override {
-    const double gx = std::floor(grid.x() / kBlockPixels), gy = std::floor(grid.y() / kBlockPixels);
-    if (!(gx >= -1 && gy >= -1 && gx <= dem_.blocks_x && gy <= dem_.blocks_y)) {
-      return -std::numeric_limits<double>::infinity();  // more than a block off the grid: no terrain near
+  int HeightBoundsAround(const Eigen::Vector2d& grid, geo::HeightBound* bounds) override {
+    const double fx = std::floor(grid.x() / kBlockPixels), fy = std::floor(grid.y() / kBlockPixels);
+    const double blocks_x = static_cast<double>(chunks_.chunks_x()) * kChunkBlocks;
+    const double blocks_y = static_cast<double>(chunks_.chunks_y()) * kChunkBlocks;
+    if (!(fx >= -1 && fy >= -1 && fx <= blocks_x && fy <= blocks_y)) {
+      // More than a block off the grid: no terrain within either reach
+      // but the chunk's, which may still hold the grid's edge.
+      bounds[0] = {-std::numeric_limits<double>::infinity(), kBlockReach};
+      const double cx = std::floor(grid.x() / kChunkPixels), cy = std::floor(grid.y() / kChunkPixels);
+      if (!(cx >= -1 && cy >= -1 && cx <= chunks_.chunks_x() && cy <= chunks_.chunks_y())) {
+        bounds[1] = {-std::numeric_limits<double>::infinity(), kChunkReach};
+        return 2;
+      }
+      bounds[1] = {ChunkMaxAround(static_cast<int>(cx), static_cast<int>(cy)) + dem_.geoid_separation_m, kChunkReach};
+      return 2;
     }
-    const int bx = std::clamp(static_cast<int>(gx), 0, dem_.blocks_x - 1), by = std::clamp(static_cast<int>(gy), 0, dem_.blocks_y - 1);
-    return dem_.block_max[static_cast<std::size_t>(by) * dem_.blocks_x + bx] + dem_.geoid_separation_m;
+    const int bx = static_cast<int>(fx), by = static_cast<int>(fy);
+    bounds[0] = {BlockMaxAround(bx, by) + dem_.geoid_separation_m, kBlockReach};
+    bounds[1] = {ChunkMaxAround(FloorDiv(bx, kChunkBlocks), FloorDiv(by, kChunkBlocks)) + dem_.geoid_separation_m,
+                 kChunkReach};
+    return 2;
   }
-  double block_pixels() const override { return kReachPixels; }
+
+  bool LeavesTheGrid(const Eigen::Vector2d& from, const Eigen::Vector2d& to) override {
+    const double right = dem_.width - 1 + kChunkPixels, bottom = dem_.height - 1 + kChunkPixels;
+    return (from.x() < -kChunkPixels && to.x() < from.x()) || (from.x() > right && to.x() > from.x()) ||
+           (from.y() < -kChunkPixels && to.y() < from.y()) || (from.y() > bottom && to.y() > from.y());
+  }
 
   double HeightAt(const Eigen::Vector2d& grid) override {
     const double gx = grid.x(), gy = grid.y();
@@ -148,6 +253,86 @@ class DemReader final : public geo::TerrainReader {
     const void* data = nullptr;
     std::uint64_t used = 0;
   };
+
+  static int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+  // The highest height of the block (bx, by) and its eight neighbours (the
+  // last asked for remembered: a march asks for one many times running).
+  double BlockMaxAround(int bx, int by) {
+    if (bx == last_block_.x && by == last_block_.y) return last_block_.max;
+    float m = -std::numeric_limits<float>::infinity();
+    const Chunk* chunk = nullptr;
+    int chunk_x = INT32_MIN, chunk_y = INT32_MIN;
+    for (int y = by - 1; y <= by + 1; ++y) {
+      for (int x = bx - 1; x <= bx + 1; ++x) {
+        const int cx = FloorDiv(x, kChunkBlocks), cy = FloorDiv(y, kChunkBlocks);
+        if (cx < 0 || cy < 0 || cx >= chunks_.chunks_x() || cy >= chunks_.chunks_y()) continue;
+        if (cx != chunk_x || cy != chunk_y) {
+          chunk = &ChunkAt(cx, cy);
+          chunk_x = cx;
+          chunk_y = cy;
+        }
+        m = std::max(m, chunk->block_max[static_cast<std::size_t>((y - cy * kChunkBlocks) * kChunkBlocks +
+                                                                  (x - cx * kChunkBlocks))]);
+      }
+    }
+    last_block_ = {bx, by, m};
+    return m;
+  }
+
+  // The highest height of the chunk (cx, cy) and its eight neighbours.
+  double ChunkMaxAround(int cx, int cy) {
+    if (cx == last_chunk_.x && cy == last_chunk_.y) return last_chunk_.max;
+    float m = -std::numeric_limits<float>::infinity();
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, chunks_.chunks_y() - 1); ++y) {
+      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, chunks_.chunks_x() - 1); ++x) {
+        m = std::max(m, ChunkAt(x, y).max);
+      }
+    }
+    last_chunk_ = {cx, cy, m};
+    return m;
+  }
+
+  const Chunk& ChunkAt(int cx, int cy) {
+    if (const Chunk* c = chunks_.Find(cx, cy)) return *c;
+    return chunks_.Keep(cx, cy, ReadChunk(cx, cy));
+  }
+
+  // The chunk's pixels through GDAL's block cache, their highest per block.
+  std::unique_ptr<Chunk> ReadChunk(int cx, int cy) {
+    const int x0 = cx * kChunkPixels, y0 = cy * kChunkPixels;
+    const int w = std::min(kChunkPixels, dem_.width - x0), h = std::min(kChunkPixels, dem_.height - y0);
+    scratch_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    CPLErr read;
+    {
+      const std::lock_guard<std::mutex> lock(raster_.mutex);
+      const QuietGdalErrors quiet;
+      read = raster_.band->RasterIO(GF_Read, x0, y0, w, h, scratch_.data(), w, h, GDT_Float64, 0, 0, nullptr);
+    }
+    if (read != CE_None) {
+      throw InputError(dem_.path + ": GDAL failed to read pixels " + std::to_string(x0) + "-" + std::to_string(x0 + w - 1) +
+                       " of rows " + std::to_string(y0) + "-" + std::to_string(y0 + h - 1) + ": " + CPLGetLastErrorMsg());
+    }
+    std::array<double, kChunkBlocks * kChunkBlocks> highest;
+    highest.fill(-std::numeric_limits<double>::infinity());
+    for (int r = 0; r < h; ++r) {
+      double* block_row = &highest[static_cast<std::size_t>(r / kBlockPixels) * kChunkBlocks];
+      const double* row = &scratch_[static_cast<std::size_t>(r) * static_cast<std::size_t>(w)];
+      for (int x = 0; x < w; ++x) {
+        const double v = row[x];
+        if (std::isnan(v) || (dem_.has_no_data && v == dem_.no_data)) continue;
+        double& m = block_row[x / kBlockPixels];
+        m = std::max(m, v);
+      }
+    }
+    auto chunk = std::make_unique<Chunk>();
+    chunk->max = -std::numeric_limits<float>::infinity();
+    for (std::size_t k = 0; k < highest.size(); ++k) {
+      chunk->block_max[k] = std::isfinite(highest[k]) ? RoundedUp(highest[k]) : -std::numeric_limits<float>::infinity();
+      chunk->max = std::max(chunk->max, chunk->block_max[k]);
+    }
+    return chunk;
+  }
 
   double Pixel(int x, int y) {
     const int bx = x / block_width_, by = y / block_height_;
@@ -174,7 +359,12 @@ class DemReader final : public geo::TerrainReader {
     }
     if (oldest->block != nullptr) oldest->block->DropLock();
     *oldest = Cached{};
-    GDALRasterBlock* block = band_->GetLockedBlockRef(bx, by);
+    GDALRasterBlock* block;
+    {
+      const std::lock_guard<std::mutex> lock(raster_.mutex);
+      const QuietGdalErrors quiet;
+      block = raster_.band->GetLockedBlockRef(bx, by);
+    }
     if (block == nullptr) {
       throw InputError(dem_.path + ": GDAL failed to read its block " + std::to_string(bx) + "," + std::to_string(by) +
                        ": " + CPLGetLastErrorMsg());
@@ -184,8 +374,15 @@ class DemReader final : public geo::TerrainReader {
   }
 
   const DemDescription& dem_;
-  DatasetHandle dataset_;
-  GDALRasterBand* band_ = nullptr;
+  ChunkTable& chunks_;
+  std::vector<double> scratch_;
+  SharedRaster& raster_;
+  // The last block's and chunk's bound (MaxAround of a block or chunk).
+  struct LastBound {
+    int x = INT32_MIN, y = INT32_MIN;
+    float max = 0;
+  };
+  LastBound last_block_, last_chunk_;
   int block_width_ = 1, block_height_ = 1;
   PixelReader read_ = nullptr;
   std::unique_ptr<OGRCoordinateTransformation> transform_;
@@ -232,65 +429,45 @@ class Dem final : public geo::Terrain {
     int has_no_data = 0;
     dem_.no_data = band->GetNoDataValue(&has_no_data);
     dem_.has_no_data = has_no_data != 0;
-    // The exact extremes (not GDAL's approximate ones, which could put the
-    // march's start below a peak) and the blocks' maxima, in one pass.
-    ReadBlockMaxima(*band);
-    min_height_m_ += options.geoid_separation_m;
-    max_height_m_ += options.geoid_separation_m;
+    if (static_cast<double>(dem_.width) * static_cast<double>(dem_.height) > kMaxPixels) {
+      throw InputError(path + ": the raster is " + std::to_string(dem_.width) + " x " + std::to_string(dem_.height) +
+                       " pixels, more than the 2^36 eocal reads");
+    }
+    int block_width = 0, block_height = 0;
+    band->GetBlockSize(&block_width, &block_height);
+    // A pixel-interleaved raster's block holds every band's pixels.
+    const char* interleave = dataset->GetMetadataItem("INTERLEAVE", "IMAGE_STRUCTURE");
+    const double bands = interleave != nullptr && std::string(interleave) == "PIXEL" ? dataset->GetRasterCount() : 1;
+    const double block_bytes = static_cast<double>(block_width) * block_height * bands *
+                               GDALGetDataTypeSizeBytes(band->GetRasterDataType());
+    if (!(block_bytes <= kMaxBlockBytes)) {
+      throw InputError(path + ": GDAL reads it in blocks of " + std::to_string(block_width) + " x " +
+                       std::to_string(block_height) + " pixels" +
+                       (bands > 1 ? " of " + FormatDouble(bands) + " interleaved bands" : std::string()) + " (" +
+                       FormatDouble(block_bytes / (1 << 20)) +
+                       " MB), more than the 64 MB eocal holds at a time: rewrite it tiled (gdal_translate -co TILED=YES)");
+    }
+    chunks_ = std::make_unique<ChunkTable>(dem_.width, dem_.height);
+    raster_ = std::make_unique<SharedRaster>(std::move(dataset));
     cell_size_m_ = CellSize(crs_from_pixel);
+    // A line of sight is marched in half-pixel steps: a pixel of less than
+    // a centimetre is a broken geotransform, not a terrain model.
+    if (!(cell_size_m_ >= kMinCellM && std::isfinite(cell_size_m_))) {
+      throw InputError(path + ": its pixels are " + FormatDouble(cell_size_m_) + " m on the ground; eocal reads DEMs with pixels of " +
+                       FormatDouble(kMinCellM) + " m or more");
+    }
   }
 
-  std::unique_ptr<geo::TerrainReader> NewReader() const override { return std::make_unique<DemReader>(dem_); }
-  double min_height_m() const override { return min_height_m_; }
-  double max_height_m() const override { return max_height_m_; }
+  std::unique_ptr<geo::TerrainReader> NewReader() const override {
+    return std::make_unique<DemReader>(dem_, *chunks_, *raster_);
+  }
+  // Not known: the raster is read only where lines of sight pass.
+  double min_height_m() const override { return -std::numeric_limits<double>::infinity(); }
+  double max_height_m() const override { return std::numeric_limits<double>::infinity(); }
   double cell_size_m() const override { return cell_size_m_; }
   double height_sigma_m() const override { return height_sigma_m_; }
 
  private:
-  void ReadBlockMaxima(GDALRasterBand& band) {
-    dem_.blocks_x = (dem_.width + kBlockPixels - 1) / kBlockPixels;
-    dem_.blocks_y = (dem_.height + kBlockPixels - 1) / kBlockPixels;
-    const float lowest = -std::numeric_limits<float>::infinity();
-    std::vector<float> own(static_cast<std::size_t>(dem_.blocks_x) * dem_.blocks_y, lowest);
-    std::vector<double> rows(static_cast<std::size_t>(dem_.width) * kBlockPixels);
-    double min = std::numeric_limits<double>::infinity(), max = -min;
-    for (int by = 0; by < dem_.blocks_y; ++by) {
-      const int y0 = by * kBlockPixels, h = std::min(kBlockPixels, dem_.height - y0);
-      if (band.RasterIO(GF_Read, 0, y0, dem_.width, h, rows.data(), dem_.width, h, GDT_Float64, 0, 0, nullptr) != CE_None) {
-        throw InputError(dem_.path + ": GDAL failed to read rows " + std::to_string(y0) + "-" + std::to_string(y0 + h - 1) +
-                         ": " + CPLGetLastErrorMsg());
-      }
-      for (int r = 0; r < h; ++r) {
-        for (int x = 0; x < dem_.width; ++x) {
-          const double v = rows[static_cast<std::size_t>(r) * dem_.width + x];
-          if (std::isnan(v) || (dem_.has_no_data && v == dem_.no_data)) continue;
-          min = std::min(min, v);
-          max = std::max(max, v);
-          float& m = own[static_cast<std::size_t>(by) * dem_.blocks_x + x / kBlockPixels];
-          m = std::max(m, std::nextafter(static_cast<float>(v), INFINITY));  // rounded up: never below v
-        }
-      }
-    }
-    if (!(min <= max)) throw InputError(dem_.path + ": the raster has no height that is not no-data");
-    min_height_m_ = min;
-    max_height_m_ = max;
-    dem_.block_max.assign(own.size(), lowest);
-    for (int by = 0; by < dem_.blocks_y; ++by) {
-      for (int bx = 0; bx < dem_.blocks_x; ++bx) {
-        float m = lowest;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = bx + dx, y = by + dy;
-            if (x >= 0 && y >= 0 && x < dem_.blocks_x && y < dem_.blocks_y) {
-              m = std::max(m, own[static_cast<std::size_t>(y) * dem_.blocks_x + x]);
-            }
-          }
-        }
-        dem_.block_max[static_cast<std::size_t>(by) * dem_.blocks_x + bx] = m;
-      }
-    }
-  }
-
   // The ground distance of a pixel's smaller side, at the raster's
   // highest latitude for a geographic one (meridians converge).
   double CellSize(const double* crs_from_pixel) const {
@@ -312,7 +489,9 @@ class Dem final : public geo::Terrain {
   }
 
   DemDescription dem_;
-  double min_height_m_ = 0, max_height_m_ = 0, cell_size_m_ = 0, height_sigma_m_ = 0;
+  std::unique_ptr<ChunkTable> chunks_;
+  std::unique_ptr<SharedRaster> raster_;
+  double cell_size_m_ = 0, height_sigma_m_ = 0;
 };
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "eocal/geo/pointing.h"
@@ -119,6 +121,16 @@ TEST(TerrainEndToEnd, PlacesSightingsWithoutARangeOnADemWithin5mm) {
   EXPECT_GT(raised.Number(h2), targets.front().height_m + 40);
   EXPECT_THAT(RunEocal({"geolocate", "--measurements", csv, "--dem", dir / "m.csv", "-o", dir / "t3.csv"}),
               testing::RefusedAsBadInput("GDAL cannot read it as a raster"));
+  // A DEM whose compressed tiles are damaged (the middle fifth of the file
+  // overwritten) opens, and is refused where a line of sight reads it: one
+  // line naming the file, none of GDAL's own messages.
+  std::string bytes = testing::ReadFile(dir / "plane.tif");
+  std::fill(bytes.begin() + static_cast<long>(bytes.size() * 2 / 5), bytes.begin() + static_cast<long>(bytes.size() * 3 / 5),
+            '\xff');
+  const std::string damaged = dir.Write("damaged.tif", bytes);
+  EXPECT_THAT(RunEocal({"geolocate", "--measurements", csv, "--dem", damaged, "-o", dir / "t4.csv"}),
+              testing::RefusedAsBadInput("damaged.tif"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t4.csv"));
 }
 
 TEST(TerrainEndToEnd, LocateCombinesSightingsWithoutARangeWhereTheyMeetTheGround) {

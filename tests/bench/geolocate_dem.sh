@@ -12,6 +12,7 @@ w=${3:-10000}
 n=${4:-1000000}
 order=${5:-track}
 eocal="$build/apps/eocal"
+mkdir -p "$work"
 "$build/tests/bench/make_bench_dem" "$w" "$n" "$work/dem" "$order"
 cat "$work/dem.tif" "$work/dem.csv" > /dev/null
 times=()

@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   const char* options[] = {"TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256", "COMPRESS=DEFLATE", "BIGTIFF=IF_SAFER", nullptr};
   GDALDataset* d = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
       (prefix + ".tif").c_str(), w, w, 1, GDT_Float32, const_cast<char**>(options));
+  if (d == nullptr) {
+    std::fprintf(stderr, "make_bench_dem: GDAL cannot create %s.tif\n", prefix.c_str());
+    return 1;
+  }
   double transform[6] = {kLon0, kStep, 0, kLat0, 0, -kStep};
   d->SetGeoTransform(transform);
   OGRSpatialReference wgs84;

@@ -2,7 +2,7 @@
 # ctest runs each for EOCAL_FUZZ_SECONDS on its committed corpus, after
 # replaying the corpus and any regression inputs (tests/fuzz/regressions/).
 set(EOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in ctest")
-foreach(t measurements control_points calibration noise scenario prior trajectory sightings accuracy klv klv_ts)
+foreach(t measurements control_points calibration noise scenario prior trajectory sightings accuracy klv klv_ts dem)
   add_executable(${t}_fuzz ${t}_fuzz.cc)
   target_link_libraries(${t}_fuzz PRIVATE eocal::io)
   target_compile_options(${t}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

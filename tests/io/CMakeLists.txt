@@ -19,6 +19,7 @@ foreach(t number csv_reader csv_row measurements control_points calibration_file
 endforeach()
 eocal_add_test(NAME io/dem_file_test SOURCES dem_file_test.cc LIBS ${io_test_libs})
 target_include_directories(io_dem_file_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(io_dem_file_test PRIVATE GDAL::GDAL)
 eocal_add_test(NAME io/klv_test SOURCES klv_test.cc LIBS ${io_test_libs})
 target_include_directories(io_klv_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(io_klv_test PRIVATE EOCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include "eocal/io/dem_file.h"
 
 #include <GeographicLib/UTMUPS.hpp>
+#include <gdal.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -73,8 +74,6 @@ TEST(DemTerrain, PutsEveryTargetOnATiltedPlaneWithin5mm) {
   testing::TempDir dir;
   WriteGeoTiff(dir / "plane.tif", grid);
   const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "plane.tif");
-  EXPECT_NEAR(terrain->min_height_m(), 300 - 0.8 * 299, 1e-9);
-  EXPECT_NEAR(terrain->max_height_m(), 300 + 0.5 * 299, 1e-9);
   const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
   const geo::Geolocator geolocator;
   std::mt19937_64 rng(7);
@@ -94,38 +93,41 @@ TEST(DemTerrain, PutsEveryTargetOnATiltedPlaneWithin5mm) {
   }
 }
 
-TEST(DemTerrain, StopsAtARidgeInFrontOfTheTargetItHides) {
-  // Flat ground at 100 m with a wall 500 m high across columns 90-95; the
-  // platform west of it looks at a point east of it, which it hides.
+// Flat ground at 100 m with a wall `wall_m` high across six columns from
+// `wall_col`; the platform, 1200 m up above column `platform_col`, looks at
+// a point on the ground at column `target_col` beyond it, which it hides.
+void ExpectTheWallHidesTheTarget(int width, int wall_col, double wall_m, int platform_col, int target_col) {
   constexpr double lon0 = 10.0, lat0 = 45.05, d = 0.0002;
-  DemGrid grid = GeographicGrid(200, 200, lon0, lat0, d, d);
+  DemGrid grid = GeographicGrid(width, 200, lon0, lat0, d, d);
   for (int row = 0; row < grid.height; ++row) {
     for (int col = 0; col < grid.width; ++col) {
-      grid.heights[static_cast<std::size_t>(row) * grid.width + col] = col >= 90 && col <= 95 ? 600 : 100;
+      grid.heights[static_cast<std::size_t>(row) * grid.width + col] =
+          col >= wall_col && col <= wall_col + 5 ? wall_m : 100;
     }
   }
   testing::TempDir dir;
   WriteGeoTiff(dir / "ridge.tif", grid);
   const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "ridge.tif");
   const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
-  const auto [target_lon, target_lat] = CentreOf(grid, 150, 100);
+  const auto [target_lon, target_lat] = CentreOf(grid, target_col, 100);
   const Eigen::Vector3d hidden = geo::EcefFromGeodetic({target_lat * kRadPerDeg, target_lon * kRadPerDeg, 100});
-  const auto [platform_lon, platform_lat] = CentreOf(grid, 10, 100);
+  const auto [platform_lon, platform_lat] = CentreOf(grid, platform_col, 100);
   const geo::Geodetic platform{platform_lat * kRadPerDeg, platform_lon * kRadPerDeg, 1200};
   const geo::Sighting s = SightingOf(platform, 90, hidden);
   const std::optional<geo::TerrainCrossing> crossing = geo::Geolocator().LocateOnTerrain(s, *terrain, *reader);
   ASSERT_TRUE(crossing);
   const geo::Geodetic met = geo::GeodeticFromEcef(crossing->point_in_ecef_m);
   const Eigen::Vector2d at = reader->GridOf(met.lat_rad * kDegPerRad, met.lon_rad * kDegPerRad);
-  // On the wall's western face (between the pixel centres 89 and 90, where
-  // the bilinear surface rises), above the ground, well short of the target.
-  EXPECT_GT(at.x(), 89);
-  EXPECT_LT(at.x(), 90);
+  // On the wall's western face (between the pixel centres before it and
+  // its first, where the bilinear surface rises), above the ground, well
+  // short of the target.
+  EXPECT_GT(at.x(), wall_col - 1);
+  EXPECT_LT(at.x(), wall_col);
   EXPECT_GT(met.height_m, 100);
-  EXPECT_LT(met.height_m, 600);
+  EXPECT_LT(met.height_m, wall_m);
   // On the surface, to the crossing's accuracy along the line (0.1 mm)
-  // times the face's slope (500 m over a 15.7 m pixel).
-  EXPECT_NEAR(met.height_m, reader->HeightAt(at), 1e-4 * 500 / 15.7);
+  // times the face's slope (over a 15.7 m pixel).
+  EXPECT_NEAR(met.height_m, reader->HeightAt(at), 1e-4 * (wall_m - 100) / 15.7);
   // The first crossing: every point of the line before it, a metre apart, is above the surface.
   const Eigen::Vector3d origin = geo::EcefFromGeodetic(platform);
   for (double t = 1; t < crossing->distance_m - 0.01; t += 1) {
@@ -133,6 +135,18 @@ TEST(DemTerrain, StopsAtARidgeInFrontOfTheTargetItHides) {
     const double surface = reader->HeightAt(reader->GridOf(p.lat_rad * kDegPerRad, p.lon_rad * kDegPerRad));
     ASSERT_FALSE(p.height_m <= surface) << "the line is on or below the terrain " << t << " m out";
   }
+}
+
+// The wall begins a 16-pixel block: the march passes over blocks whose
+// highest point the line is above, not over this one.
+TEST(DemTerrain, StopsAtARidgeInFrontOfTheTargetItHides) {
+  ExpectTheWallHidesTheTarget(200, 96, 600, 10, 160);
+}
+
+// The march passes over 256-pixel chunks whose highest point the line is
+// above: a wall just inside the next chunk is not passed over.
+TEST(DemTerrain, StopsAtARidgeJustInsideTheNextChunk) {
+  ExpectTheWallHidesTheTarget(640, 260, 1000, 200, 400);
 }
 
 TEST(DemTerrain, ProjectedAndGeographicGridsOfOneTerrainGiveTheSameTargets) {
@@ -192,7 +206,7 @@ TEST(DemTerrain, ProjectedAndGeographicGridsOfOneTerrainGiveTheSameTargets) {
     const geo::Sighting s = SightingOf(platform, bearing(rng), geo::EcefFromGeodetic(truth));
     const auto a = geolocator.LocateOnTerrain(s, *in_utm, *utm_reader);
     const auto g = geolocator.LocateOnTerrain(s, *in_degrees, *degree_reader);
-    ASSERT_TRUE(a && g) << "target " << k;
+    ASSERT_TRUE(a && g) << "target " << k << " utm " << bool(a) << " degrees " << bool(g);
     EXPECT_LT((a->point_in_ecef_m - g->point_in_ecef_m).norm(), 0.03) << "target " << k;
     EXPECT_LT((a->point_in_ecef_m - geo::EcefFromGeodetic(truth)).norm(), 0.03) << "target " << k;
   }
@@ -223,6 +237,67 @@ TEST(DemTerrain, ALineThatMeetsNoTerrainHasNoCrossing) {
   const auto met = geo::FirstCrossing(*terrain, *reader, origin, down);
   ASSERT_TRUE(met);
   EXPECT_NEAR(met->distance_m, 900, 1e-3);
+}
+
+// A DEM is read where lines of sight pass, not on opening: a flight over a
+// corner of a large raster reads that corner. Measured by what GDAL's
+// block cache holds (the tiles read): nothing after opening, and after a
+// line of sight across one corner only the tiles near its track.
+TEST(DemTerrain, OpeningReadsNoPixelAndALineOfSightOnlyTheTilesNearItsTrack) {
+  constexpr double lon0 = 10.0, lat0 = 45.05, d = 0.00005;  // 4 m x 5.6 m pixels
+  constexpr int kSize = 2048;                               // 8 x 8 tiles of 256 x 256 doubles
+  DemGrid grid = GeographicGrid(kSize, kSize, lon0, lat0, d, d);
+  for (int row = 0; row < kSize; ++row) {
+    for (int col = 0; col < kSize; ++col) {
+      grid.heights[static_cast<std::size_t>(row) * kSize + col] = 200 + 50 * std::sin(col / 40.0) * std::cos(row / 55.0);
+    }
+  }
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "large.tif", grid);
+  const double raster_bytes = 8.0 * kSize * kSize;
+  const GIntBig before = GDALGetCacheUsed64();
+  const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "large.tif");
+  const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
+  EXPECT_EQ(GDALGetCacheUsed64(), before) << "opening read pixels";
+  // From above pixel (300, 300) to a point on the surface at (450, 300).
+  const auto [lon, lat] = CentreOf(grid, 300, 300);
+  const auto [target_lon, target_lat] = CentreOf(grid, 450, 300);
+  const double target_height = grid.heights[static_cast<std::size_t>(300) * kSize + 450];
+  const geo::Geodetic platform{lat * kRadPerDeg, lon * kRadPerDeg, 1500};
+  const Eigen::Vector3d origin = geo::EcefFromGeodetic(platform);
+  const Eigen::Vector3d target = geo::EcefFromGeodetic({target_lat * kRadPerDeg, target_lon * kRadPerDeg, target_height});
+  const auto met = geo::FirstCrossing(*terrain, *reader, origin, (target - origin).normalized());
+  ASSERT_TRUE(met);
+  EXPECT_LT((met->point_in_ecef_m - target).norm(), 0.05);
+  const double read = static_cast<double>(GDALGetCacheUsed64() - before);
+  EXPECT_GT(read, 0);
+  // The chunks within one of the track's (3 x 3 tiles of 64) and no more.
+  EXPECT_LE(read, 9.0 / 64 * raster_bytes + 1e6) << read / raster_bytes << " of the raster read";
+}
+
+// A line of sight is marched in half-pixel steps: pixels of a nanometre
+// (a broken geotransform) would take forever, and are refused on opening.
+TEST(DemTerrain, RefusesPixelsSmallerThanACentimetre) {
+  DemGrid grid = GeographicGrid(10, 10, 10.0, 45.0, 1e-9, 1e-9);
+  for (double& h : grid.heights) h = 100;
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "tiny.tif", grid);
+  EXPECT_THAT(testing::InputErrorOf([&] { OpenDem(dir / "tiny.tif"); }),
+              ::testing::AllOf(::testing::HasSubstr("tiny.tif"), ::testing::HasSubstr("pixels of 0.01 m or more")));
+}
+
+// A raster of nothing but no-data meets no line of sight.
+TEST(DemTerrain, ARasterOfOnlyNoDataMeetsNoLine) {
+  DemGrid grid = GeographicGrid(50, 50, 10.0, 45.01, 0.0002, 0.0002);
+  for (double& h : grid.heights) h = NAN;
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "empty.tif", grid);
+  const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "empty.tif");
+  const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
+  const auto [lon, lat] = CentreOf(grid, 25, 25);
+  const geo::Geodetic platform{lat * kRadPerDeg, lon * kRadPerDeg, 1000};
+  const geo::EnuFrame here(platform);
+  EXPECT_FALSE(geo::FirstCrossing(*terrain, *reader, geo::EcefFromGeodetic(platform), -here.ecef_from_enu().col(2)));
 }
 
 TEST(DemTerrain, RefusesARasterWithoutGeoreferencingNamingTheFile) {

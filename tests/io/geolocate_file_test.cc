@@ -1,4 +1,6 @@
 #include "eocal/io/geolocate_file.h"
+#include "eocal/io/dem_writer.h"
+#include "eocal/io/dem_file.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -229,7 +231,7 @@ namespace {
 // Rows without a range on flat ground, over several batches (both threads
 // each with its own terrain reader; the ThreadSanitizer build runs this):
 // every target on the ground, in order, the ones looking up counted.
-TEST(GeolocateFile, RowsWithoutARangeMeetTheTerrainOnBothThreadsInOrder) {
+void ExpectRowsWithoutARangeMeetTheGroundOnBothThreadsInOrder(const geo::Terrain& ground) {
   testing::TempDir dir;
   std::string text = "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,gimbal_azimuth_deg,gimbal_pitch_deg,range_m\n";
   constexpr int kRows = 20000;  // over two batches of 8192
@@ -239,7 +241,6 @@ TEST(GeolocateFile, RowsWithoutARangeMeetTheTerrainOnBothThreadsInOrder) {
     text += "44.95,124.58,3155,0,0,0," + std::to_string(k % 360) + "," + std::to_string(pitch) + ",\n";
   }
   const std::string in = dir.Write("m.csv", text);
-  const geo::FlatTerrain ground(155);
   TerrainGeolocation terrain;
   terrain.terrain = &ground;
   const GeolocateFileSummary summary =
@@ -259,6 +260,23 @@ TEST(GeolocateFile, RowsWithoutARangeMeetTheTerrainOnBothThreadsInOrder) {
       EXPECT_NEAR(out.Number(h), 155, 1e-3) << "row " << k;
     }
   }
+}
+
+TEST(GeolocateFile, RowsWithoutARangeMeetTheTerrainOnBothThreadsInOrder) {
+  ExpectRowsWithoutARangeMeetTheGroundOnBothThreadsInOrder(geo::FlatTerrain(155));
+}
+
+// The same ground as a DEM of 4 x 4 chunks, 12 km either side (the
+// shallowest line meets the ground 7.4 km out): both threads' readers
+// compute the chunks' bounds and read blocks through the one shared dataset.
+TEST(GeolocateFile, RowsWithoutARangeMeetADemOnBothThreadsInOrder) {
+  DemGrid grid;
+  grid.width = grid.height = 1024;
+  grid.crs_from_pixel = {124.58 - 512 * 0.0003, 0.0003, 0, 44.95 + 512 * 0.0003, 0, -0.0003};
+  grid.heights.assign(1024 * 1024, 155.0);
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "ground.tif", grid);
+  ExpectRowsWithoutARangeMeetTheGroundOnBothThreadsInOrder(*OpenDem(dir / "ground.tif"));
 }
 
 }  // namespace

@@ -13,6 +13,14 @@
 
 namespace eocal::geo {
 
+/// No point of the surface within `reach` grid units of a point (in
+/// either grid direction) is higher than `height_m`.
+struct HeightBound {
+  double height_m = std::numeric_limits<double>::infinity();
+  double reach = 0;
+};
+inline constexpr int kMaxHeightBounds = 2;
+
 /// Reads one Terrain; used by one thread at a time.
 class TerrainReader {
  public:
@@ -25,16 +33,24 @@ class TerrainReader {
   /// bilinear between the four pixel centres around it; NaN outside the
   /// grid or where a pixel is the raster's no-data value.
   virtual double HeightAt(const Eigen::Vector2d& grid) = 0;
-  /// An upper bound of the surface within `block_pixels()` grid units of
-  /// `grid` in every direction (for the march to pass over what it cannot
-  /// meet); -infinity where there is no surface (outside the grid), and
-  /// +infinity (the default) where nothing is known.
-  virtual double MaxHeightAround(const Eigen::Vector2d& grid) {
+  /// Upper bounds of the surface around `grid`, for the march to pass
+  /// over what it cannot meet: up to kMaxHeightBounds of them written to
+  /// `bounds` (finer first), their number returned; 0 (the default) where
+  /// nothing is known. A bound of -infinity says there is no surface there.
+  virtual int HeightBoundsAround(const Eigen::Vector2d& grid, HeightBound* bounds) {
     (void)grid;
-    return std::numeric_limits<double>::infinity();
+    (void)bounds;
+    return 0;
   }
-  /// The reach of MaxHeightAround (grid units); 0: no bound.
-  virtual double block_pixels() const { return 0; }
+  /// Whether a line whose ground track goes from `from` to `to` (grid
+  /// coordinates) has left the surface for good: `to` is far off the grid
+  /// and further off than `from` on that side. False (the default) where
+  /// the surface has no edge.
+  virtual bool LeavesTheGrid(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    (void)from;
+    (void)to;
+    return false;
+  }
 };
 
 /// A surface of ellipsoidal heights. Thread-safe.
@@ -43,7 +59,8 @@ class Terrain {
   virtual ~Terrain() = default;
   virtual std::unique_ptr<TerrainReader> NewReader() const = 0;
   /// The lowest and highest ellipsoidal height of the surface (m): where a
-  /// line of sight can meet it.
+  /// line of sight can meet it; -infinity and +infinity where they are not
+  /// known (a DEM, which is read only where a line of sight passes).
   virtual double min_height_m() const = 0;
   virtual double max_height_m() const = 0;
   /// The grid's spacing on the ground (m), the smaller of its two: a line

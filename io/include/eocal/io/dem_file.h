@@ -21,15 +21,17 @@ struct DemOptions {
 };
 
 /// Opens `path` as a terrain. Heights are bilinear between pixel centres;
-/// a pixel equal to the band's no-data value (or NaN) is no terrain. Reads
-/// the raster once, on opening, for its lowest and highest height and each
-/// 16-pixel block's highest (which lets a line of sight pass over terrain
-/// it cannot meet); then each reader reads pixels in place in GDAL's block
-/// cache (16 blocks locked per reader; the cache bounded at 256 MB unless
-/// GDAL_CACHEMAX is set): the memory is bounded by the blocks, not by the
-/// raster's size. Throws InputError, naming the file, if GDAL cannot read
-/// it as a raster, it has no georeferencing or coordinate reference system,
-/// or its heights are not in metres.
+/// a pixel equal to the band's no-data value (or NaN) is no terrain.
+/// Opening reads no pixel: the bounds that let a line of sight pass over
+/// terrain it cannot meet (each 16-pixel block's and 256-pixel chunk's
+/// highest height) are computed a chunk at a time where lines of sight
+/// first pass, and shared by every reader. The readers read one dataset
+/// (one copy of each block in GDAL's block cache, bounded at 256 MB unless
+/// GDAL_CACHEMAX is set; 16 blocks locked per reader, read in place): the
+/// memory is bounded by the blocks, not by the raster's size. Throws
+/// InputError, naming the file, if GDAL cannot read it as a raster, it has
+/// no georeferencing or coordinate reference system, its heights are not
+/// in metres, or it has more than 2^36 pixels.
 std::unique_ptr<geo::Terrain> OpenDem(const std::string& path, const DemOptions& options = {});
 
 }  // namespace eocal::io
