@@ -77,10 +77,6 @@ int RunLocate(const LocateOptions& options) {
 
   // A terrain places the sightings without a range (terrain_uncertainty.h).
   const std::unique_ptr<geo::Terrain> terrain = OpenTerrain(options.terrain);
-  if (terrain && noise.IsCorrelated()) {
-    throw InputError(source.path + " gives errors a correlation time: locate does not yet combine sightings placed on "
-                     "terrain with errors correlated in time; give a noise file without correlation_time_s");
-  }
   const std::unique_ptr<geo::TerrainReader> terrain_reader = terrain ? terrain->NewReader() : nullptr;
   const calib::TermCovariance file_covariance = calib::InLayoutOrder(calibration.estimated, calibration.Covariance().value_or(Eigen::MatrixXd()));
   const calib::TargetUncertainty uncertainty(calibration.values, noise, file_covariance.layout,

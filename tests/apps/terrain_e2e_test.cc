@@ -156,6 +156,23 @@ TEST(TerrainEndToEnd, LocateCombinesSightingsWithoutARangeWhereTheyMeetTheGround
                                                         out.Number(out.RequireColumn("lon_deg")) * kRadPerDeg,
                                                         out.Number(out.RequireColumn("height_m"))});
   EXPECT_LT((placed - geo::EcefFromGeodetic(target)).norm(), 5e-3);  // noise-free sightings
+  // With the POS's errors correlated in time (a format 2 noise file, the rows
+  // a second apart): the same target, by the generalised least squares.
+  std::string timed = "time_s,target_id," + std::string(kHeader);
+  std::istringstream lines(rows);
+  std::string line;
+  std::getline(lines, line);  // the header
+  for (int k = 0; std::getline(lines, line); ++k) timed += std::to_string(k) + "," + line + "\n";
+  const std::string timed_csv = dir.Write("timed.csv", timed);
+  ASSERT_THAT(RunEocal({"locate", "--measurements", timed_csv, "--ground-height-m", "250", "--noise",
+                        std::string(EOCAL_SOURCE_DIR) + "/examples/correlated_noise.yaml", "-o", dir / "tc.csv"}),
+              testing::Succeeded());
+  io::CsvReader correlated(dir / "tc.csv");
+  ASSERT_TRUE(correlated.Next());
+  const Eigen::Vector3d again = geo::EcefFromGeodetic({correlated.Number(correlated.RequireColumn("lat_deg")) * kRadPerDeg,
+                                                       correlated.Number(correlated.RequireColumn("lon_deg")) * kRadPerDeg,
+                                                       correlated.Number(correlated.RequireColumn("height_m"))});
+  EXPECT_LT((again - geo::EcefFromGeodetic(target)).norm(), 5e-3);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "eocal/calib/simulate/simulation.h"
@@ -131,9 +132,25 @@ INSTANTIATE_TEST_SUITE_P(NoiseCalibrationAndTerrain, TerrainUncertaintyCoverage,
 // point), a calibration with a covariance. The fused target's error must
 // be as large as its covariance says: mean Mahalanobis^2 3 (sd of the mean
 // of 1000: 0.077; band 4 sd) and CE90 coverage 0.90 +/- 0.03 (sd 0.0095).
-TEST(TerrainUncertainty, ATargetLocatedFromSightingsOnTheTerrainClaimsItsSpread) {
+// 1000 targets, each from 8 sightings of it (2 ranged, 6 placed on a
+// sloped terrain whose height is a metre off), a calibration covariance;
+// with `tau_s` > 0 the POS's errors are first-order Gauss-Markov with that
+// correlation time over sightings `every_s` apart (the solve told so). The
+// target's error against the covariance locate claims: mean Mahalanobis^2
+// 3 (sampling sd sqrt(6 / N), band 4 sd) and CE90 coverage 0.90 +/- 0.03.
+struct LocateOnTerrainStudy {
+  double mean_mahalanobis2 = 0, inside_ce90 = 0;
+};
+LocateOnTerrainStudy StudyLocateOnTerrain(double every_s, double tau_s, std::uint64_t seed) {
   const geo::Geodetic origin{45 * kRadPerDeg, 10 * kRadPerDeg, 300};
-  const geo::SightingNoise noise = testing::ModernNoise();
+  geo::SightingNoise noise = testing::ModernNoise();
+  SightingCorrelation correlation;
+  for (const geo::QuantityInfo& q : geo::kQuantities) {
+    if (q.noisy && (q.group == geo::QuantityGroup::kPosPosition || q.group == geo::QuantityGroup::kPosAttitude)) {
+      noise.correlation_time_s[geo::IndexOf(q.quantity)] = tau_s;
+    }
+  }
+  correlation.correlation_time_s = noise.correlation_time_s;
   const ParameterLayout angles = ParameterLayout::PaperAngles();
   geo::SensorVector claimed = geo::SensorVector::Zero();
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(5, 5);
@@ -144,13 +161,14 @@ TEST(TerrainUncertainty, ATargetLocatedFromSightingsOnTheTerrainClaimsItsSpread)
   const TargetUncertainty uncertainty(claimed, noise, angles, covariance);
   const geo::Geolocator geolocator(claimed);
   constexpr double kDemSigmaM = 1.0;
-  constexpr int kTrials = 1000;
-  std::mt19937_64 rng(1402);
+  constexpr int kTrials = 1000, kSightings = 8;
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> normal;
-  double mahalanobis = 0;
-  int inside_ce90 = 0;
+  LocateOnTerrainStudy study;
   const geo::EnuFrame frame(origin);
+  std::vector<double> times;
+  for (int k = 0; k < kSightings; ++k) times.push_back(k * every_s);
   for (int trial = 0; trial < kTrials; ++trial) {
     const double slope_east = 0.4 * u(rng) - 0.2, slope_north = 0.4 * u(rng) - 0.2, dz = kDemSigmaM * normal(rng);
     const PlaneTerrain truth_terrain(origin, slope_east, slope_north, dz, 0);
@@ -163,35 +181,69 @@ TEST(TerrainUncertainty, ATargetLocatedFromSightingsOnTheTerrainClaimsItsSpread)
     for (int k = 0; k < 5; ++k) draw[k] = normal(rng);
     const geo::SensorVector truth =
         angles.Scatter(angles.Gather(claimed) + covariance.diagonal().cwiseSqrt().cwiseProduct(draw), claimed);
+    const std::vector<geo::NoiseVector> correlated =
+        tau_s > 0 ? DrawCorrelatedErrors(times, noise, rng) : std::vector<geo::NoiseVector>();
     std::vector<geo::Sighting> sightings;
     std::vector<std::optional<TerrainSighting>> placed;
-    for (int k = 0; k < 8; ++k) {
-      const double bearing = 2 * M_PI * (k + u(rng)) / 8, distance = 2500 + 2500 * u(rng);
+    // Without a time (white errors) the sightings are from all around;
+    // with one, from an orbit flown at 60 m/s: at 10 Hz they are nearly one
+    // geometry, so their shared POS error does not average out.
+    const double orbit_bearing = 2 * M_PI * u(rng), orbit_distance = 2500 + 2500 * u(rng), orbit_up = 2000 + 1500 * u(rng);
+    for (int k = 0; k < kSightings; ++k) {
+      const bool orbit = every_s > 0;
+      const double distance = orbit ? orbit_distance : 2500 + 2500 * u(rng);
+      const double bearing = orbit ? orbit_bearing + 60 * times[k] / distance : 2 * M_PI * (k + u(rng)) / kSightings;
       const double pe = e + distance * std::sin(bearing), pn = n + distance * std::cos(bearing);
-      const geo::Sighting pose = testing::PoseAt(frame, pe, pn, slope_east * pe + slope_north * pn + 2000 + 1500 * u(rng),
+      const double up = orbit ? orbit_up : 2000 + 1500 * u(rng);
+      const geo::Sighting pose = testing::PoseAt(frame, pe, pn, slope_east * pe + slope_north * pn + up,
                                                  4 * u(rng) - 2, 4 * u(rng) - 2, 360 * u(rng));
       geo::Sighting s = SightingOf(pose, target, truth);
-      AddNoise(noise, rng, s);
+      AddNoise(noise.WhitePart(), rng, s);
+      if (!correlated.empty()) {
+        for (int q = 0; q < geo::kNumNoisy; ++q) s[geo::kQuantities[q].quantity] += correlated[k][q];
+      }
       if (k < 2) {  // ranged
         sightings.push_back(s);
         placed.emplace_back();
         continue;
       }
       const std::optional<TerrainSighting> on = PlaceOnTerrain(uncertainty, s, geolocator, claimed_terrain, *reader);
-      ASSERT_TRUE(on) << "trial " << trial;
+      EXPECT_TRUE(on) << "trial " << trial;
+      if (!on) return study;
       sightings.push_back(on->at_crossing);
       placed.push_back(on);
     }
-    const std::vector<LocatedTarget> located =
-        LocateTargets(sightings, std::vector<int>(sightings.size(), 0), 1, geolocator, uncertainty, 1, {}, placed);
+    correlation.time_s = tau_s > 0 ? times : std::vector<double>();
+    const std::vector<LocatedTarget> located = LocateTargets(sightings, std::vector<int>(sightings.size(), 0), 1,
+                                                             geolocator, uncertainty, 1, correlation, placed);
     const geo::EnuFrame at(located[0].position);
     const Eigen::Vector3d error = at.EnuFromEcef(target);
     const Eigen::Matrix3d c = located[0].covariance();
-    mahalanobis += error.dot(c.ldlt().solve(error));
-    if (error.head<2>().norm() <= ErrorFiguresOf(c).ce90_m) ++inside_ce90;
+    study.mean_mahalanobis2 += error.dot(c.ldlt().solve(error)) / kTrials;
+    if (error.head<2>().norm() <= ErrorFiguresOf(c).ce90_m) study.inside_ce90 += 1.0 / kTrials;
   }
-  EXPECT_NEAR(mahalanobis / kTrials, 3, 4 * std::sqrt(6.0 / kTrials));
-  EXPECT_NEAR(inside_ce90 / double(kTrials), 0.90, 0.03);
+  return study;
+}
+
+void ExpectHonest(const LocateOnTerrainStudy& study) {
+  std::printf("mean Mahalanobis^2 %.3f, CE90 coverage %.3f\n", study.mean_mahalanobis2, study.inside_ce90);
+  EXPECT_NEAR(study.mean_mahalanobis2, 3, 4 * std::sqrt(6.0 / 1000));
+  EXPECT_NEAR(study.inside_ce90, 0.90, 0.03);
+}
+
+TEST(TerrainUncertainty, ATargetLocatedFromSightingsOnTheTerrainClaimsItsSpread) {
+  ExpectHonest(StudyLocateOnTerrain(0, 0, 1402));
+}
+
+// The POS's errors correlated in time, sightings from an orbit: at 10 Hz
+// the eight share nearly all of theirs, at 0.1 Hz (10 s apart, tau 100 s)
+// most.
+TEST(TerrainUncertainty, WithThePosCorrelatedInTimeATargetOnTheTerrainClaimsItsSpreadAtTenHertz) {
+  ExpectHonest(StudyLocateOnTerrain(0.1, 100, 1403));
+}
+
+TEST(TerrainUncertainty, WithThePosCorrelatedInTimeATargetOnTheTerrainClaimsItsSpreadAtATenthOfAHertz) {
+  ExpectHonest(StudyLocateOnTerrain(10, 100, 1404));
 }
 
 TEST(TerrainUncertainty, TheProjectionRemovesTheLineAndStretchesByTheGrazingAngle) {

@@ -26,8 +26,9 @@ namespace eocal::calib::internal {
 
 /// The filter's matrices with their largest sizes fixed (no heap, and
 /// Eigen's small-product paths): at most 3 rows per observation, every
-/// noisy quantity a state, and up to kMaxFilterColumns data columns.
-inline constexpr int kMaxFilterStates = geo::kNumNoisy;
+/// noisy quantity a state and one more (locate's terrain height error),
+/// and up to kMaxFilterColumns data columns.
+inline constexpr int kMaxFilterStates = geo::kNumNoisy + 1;
 inline constexpr int kMaxFilterColumns = 1 + 64;
 template <int MaxRows, int MaxCols>
 using Bounded = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxRows, MaxCols>;

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <atomic>
 #include <thread>
 
@@ -109,9 +110,17 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
 // columns [p | I | J] give x = (I^T V^-1 I)^-1 I^T V^-1 p, its covariance
 // (I^T V^-1 I)^-1, chi2 = p^T V^-1 p - x^T (I^T V^-1 I) x and the weights
 // A = (I^T V^-1 I)^-1 I^T V^-1 J of the calibration's terms.
+//
+// A sighting placed on the terrain (`terrain[i]`) has its projected noise
+// Jacobian (rank 2 across the line, a 1 mm floor on its covariance) and the
+// terrain's height error as one more state, constant in time (tau
+// infinite: the target's placed sightings meet the terrain at one point),
+// whose effect on it is g_i; 2 degrees of freedom per placed sighting.
 LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std::vector<std::size_t> indices,
                                const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
-                               const SightingCorrelation& correlation) {
+                               const SightingCorrelation& correlation,
+                               const std::vector<std::optional<TerrainSighting>>& terrain) {
+  constexpr double kFloorM2 = 1e-6;  // as Locate's
   LocatedTarget t;
   t.sightings = indices.size();
   const geo::EnuFrame frame(geo::GeodeticFromEcef(geolocator.LocateInEcef(sightings[indices.front()])));
@@ -126,23 +135,32 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
     if (correlation.correlation_time_s[q] > 0) correlated.push_back(q);
   }
   const int c = static_cast<int>(correlated.size());
-  Eigen::VectorXd tau_s(c);
+  auto placed = [&](std::size_t i) { return !terrain.empty() && terrain[i].has_value(); };
+  const bool on_terrain = std::any_of(indices.begin(), indices.end(), placed);
+  const int states = c + (on_terrain ? 1 : 0);
+  Eigen::VectorXd tau_s(states);
   for (int k = 0; k < c; ++k) tau_s[k] = correlation.correlation_time_s[correlated[k]];
-  int terms = 0;
+  if (on_terrain) tau_s[c] = std::numeric_limits<double>::infinity();
+  int terms = 0, components = 0;
   const internal::InnovationSums filtered = internal::FilterInnovations(
-      indices.size(), c, 4 + static_cast<int>(uncertainty.covariance().rows()),
+      indices.size(), states, 4 + static_cast<int>(uncertainty.covariance().rows()),
       tau_s, [&](std::size_t r, internal::FilterRowView& view) {
         const std::size_t i = indices[r];
         const geo::Sighting& s = sightings[i];
-        const TargetUncertainty::Jacobians j =
-            correlation.row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
-                                          : uncertainty.JacobiansInEnu(s, frame, correlation.row_sigma[i]);
+        const geo::NoiseVector own =
+            correlation.row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : correlation.row_sigma[i];
+        Eigen::Vector3d g = Eigen::Vector3d::Zero();
+        const TargetUncertainty::Jacobians j = placed(i) ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
+                                               : correlation.row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
+                                                                               : uncertainty.JacobiansInEnu(s, frame, own);
         terms = static_cast<int>(j.terms.cols());
+        components += placed(i) ? 2 : 3;
         view.m = 3;
         view.time_s = timed ? correlation.time_s[i] : 0.0;
         view.new_knot = r == 0 || view.time_s != (timed ? correlation.time_s[indices[r - 1]] : 0.0);
         view.covariance = internal::SmallMatrix::Zero(3, 3);
-        view.effect.resize(3, c);
+        if (placed(i)) view.covariance.diagonal().setConstant(kFloorM2);
+        view.effect.resize(3, states);
         for (int q = 0, k = 0; q < geo::kNumNoisy; ++q) {
           if (k < c && correlated[k] == q) {
             view.effect.col(k++) = j.noise_scaled.col(q);
@@ -150,6 +168,7 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
             view.covariance.noalias() += j.noise_scaled.col(q) * j.noise_scaled.col(q).transpose();
           }
         }
+        if (on_terrain) view.effect.col(c) = g;
         view.data.resize(3, 4 + j.terms.cols());
         view.data.col(0) = frame.EnuFromEcef(geolocator.LocateInEcef(s));
         view.data.middleCols<3>(1).setIdentity();
@@ -159,7 +178,7 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
   const Eigen::LLT<Eigen::Matrix3d> llt(q.block<3, 3>(1, 1));
   const Eigen::Vector3d x = llt.solve(q.block<3, 1>(1, 0));
   t.chi2 = q(0, 0) - x.dot(q.block<3, 3>(1, 1) * x);
-  t.dof = 3 * (static_cast<int>(indices.size()) - 1);
+  t.dof = components - 3;
   t.p_value = t.dof > 0 ? ChiSquareSurvival(t.chi2, t.dof) : 1.0;
   t.position = geo::GeodeticFromEcef(frame.EcefFromEnu(x));
   const geo::EnuFrame at(t.position);
@@ -190,12 +209,13 @@ std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sight
   auto work = [&] {
     for (int t; (t = next++) < targets;) {
       if (of[t].empty()) continue;
-      if (on_terrain[static_cast<std::size_t>(t)]) {
+      const bool timed = (correlation.correlation_time_s.array() > 0).any();
+      if (on_terrain[static_cast<std::size_t>(t)] && !timed) {
         located[t] = Locate(sightings, of[t], geolocator, uncertainty, terrain, correlation.row_sigma);
         continue;
       }
       located[t] = correlation.empty() ? Locate(sightings, of[t], geolocator, uncertainty, {}, {})
-                                       : LocateCorrelated(sightings, of[t], geolocator, uncertainty, correlation);
+                                       : LocateCorrelated(sightings, of[t], geolocator, uncertainty, correlation, terrain);
     }
   };
   std::vector<std::thread> pool;

@@ -75,7 +75,11 @@ struct SightingCorrelation {
 /// covariance the sandwich H^-1 (sum W_i N_i W_i) H^-1, plus the terrain's
 /// height error, common to its sightings (they meet the terrain at one
 /// point): A_g A_g^T, A_g = H^-1 sum W_i g_i; chi2 over 3 dof per ranged
-/// sighting and 2 per placed one, less 3. Not with `correlation` (refused).
+/// sighting and 2 per placed one, less 3. With correlation times too, the
+/// generalised least squares above over the placed sightings' projected
+/// Jacobians (the floor on their covariance), the terrain's height error
+/// one more state, constant in time, whose effect on a placed sighting is
+/// g_i. Per-row sigmas alone (no correlation time) take the weighted mean.
 std::vector<LocatedTarget> LocateTargets(const std::vector<geo::Sighting>& sightings,
                                          const std::vector<int>& target_of, int targets,
                                          const geo::Geolocator& geolocator, const TargetUncertainty& uncertainty,
