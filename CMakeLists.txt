@@ -19,6 +19,20 @@ option(EOCAL_FUZZ "Build the libFuzzer targets of every reader (clang++; the fuz
 # OFF under the sanitizers, which bring their own allocator.
 option(EOCAL_JEMALLOC "Link the eocal program against jemalloc (libjemalloc-dev)" ON)
 
+# The Python module (python/, `import eocal`): on when pybind11 is found.
+# Debian's interpreter is preferred: its numpy and pytest are the Debian
+# packages the module is built and tested against.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(EOCAL_PYTHON "Build the Python module eocal (python/: pybind11, numpy)" ${pybind11_FOUND})
+if(EOCAL_PYTHON)
+  # The libraries go into the module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Every target of ours compiles warning-clean under these.
 add_library(eocal_warnings INTERFACE)
 target_compile_options(eocal_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -49,6 +63,9 @@ add_subdirectory(io)
 add_subdirectory(calib)
 add_subdirectory(apps)
 add_subdirectory(examples/tools)
+if(EOCAL_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # --- Install: the program, the three libraries, their headers, a CMake package ---
 install(TARGETS eocal_geo eocal_io eocal_calib EXPORT eocalTargets

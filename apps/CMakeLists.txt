@@ -1,6 +1,7 @@
-# The eocal program: one file per sub-command; main only dispatches.
-add_executable(eocal
-  main.cc
+# The eocal program: one file per sub-command; main only dispatches. The
+# commands are a library of their own so that the Python module (python/)
+# calls the same code the program runs.
+add_library(eocal_commands STATIC
   calibrate_command.cc
   calibration_inputs.cc
   compare_command.cc
@@ -25,8 +26,11 @@ add_executable(eocal
   terrain_options.cc
   validate_command.cc
   verdict_output.cc)
-target_link_libraries(eocal PRIVATE
-  eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json eocal_warnings)
+target_include_directories(eocal_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(eocal_commands PUBLIC
+  eocal::geo eocal::io eocal::calib CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE eocal_warnings)
+add_executable(eocal main.cc)
+target_link_libraries(eocal PRIVATE eocal_commands eocal_warnings)
 if(EOCAL_JEMALLOC)
   target_sources(eocal PRIVATE jemalloc_options.cc)
   target_link_libraries(eocal PRIVATE PkgConfig::JEMALLOC)

@@ -99,6 +99,26 @@ echo "-- --estimate-noise: each group's sigma factor from the flight itself (1 w
 "$eocal" calibrate "${correlated[@]}" --noise "$root/examples/correlated_noise.yaml" --estimate-noise \
   -o "$out/correlated_estimated.yaml" | sed -n '/^--estimate-noise/,/^$/p'
 
+if [[ -d "$root/build/python/eocal" ]]; then
+  echo
+  echo "== the same geo-location from Python (docs/python.md): import eocal, numpy arrays in and out =="
+  PYTHONPATH="$root/build/python" /usr/bin/python3 - "$out" <<'PY'
+import sys
+
+import numpy as np
+
+import eocal
+
+out = sys.argv[1]
+m = eocal.read_measurements(f"{out}/paper_flight/measurements.csv")
+targets = eocal.geolocate(m, eocal.read_calibration(f"{out}/calibration.yaml"))
+written = np.genfromtxt(f"{out}/targets.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+same = all(np.array_equal(targets[c], written[c]) for c in ("target_lat_deg", "target_lon_deg", "target_height_m"))
+print(f"{len(m['lat_deg'])} sightings geo-located in Python: "
+      f"{'the same targets as' if same else 'NOT the same targets as'} {out}/targets.csv, to the bit")
+PY
+fi
+
 echo
 echo "outputs: $out/paper_flight/ (simulated flight and truth), $out/calibration.yaml,"
 echo "         $out/validation_L4_L5.json, $out/targets.csv, $out/report.html (open it in a browser);"

@@ -53,3 +53,16 @@ add_test(NAME lint/calib_function_lengths
 # quantity, command and option (tests/docs/docs_cover_the_readers.py).
 add_test(NAME docs/cover_the_readers
   COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/docs_cover_the_readers.py ${PROJECT_SOURCE_DIR})
+
+# The Python module (python/): pytest over tests/python with the built
+# package, and the installed package imported from a clean prefix.
+if(EOCAL_PYTHON)
+  add_test(NAME python/pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python/pytest PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EOCAL_BINARY=$<TARGET_FILE:eocal>;EOCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME install/python_module
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/python_module_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${Python_EXECUTABLE} ${EOCAL_PYTHON_INSTALL_DIR})
+  set_tests_properties(install/python_module PROPERTIES TIMEOUT 300)
+endif()

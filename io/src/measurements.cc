@@ -100,6 +100,12 @@ void AngleSpread::Merge(const AngleSpread& other) {
   rows += other.rows;
 }
 
+double MeasurementReader::FileValue(int k) const {
+  const CsvRow& row = csv_.row();
+  if (kQuantities[k].quantity == geo::Quantity::kRange && TrimBlanks(row.field(column_[k])).empty()) return 0;
+  return row.Number(column_[k]);
+}
+
 bool MeasurementReader::Next(Measurement& m) {
   if (!csv_.Next()) return false;
   Parse(csv_.row(), m, spread_);

@@ -210,7 +210,9 @@ TEST(GeolocateEndToEnd, EachRowsOwnSigmaColumnsReplaceTheNoisesInItsUncertainty)
     const auto r = RunEocal({"geolocate", "--measurements", measurements, "--calibration", kTruth, "--uncertainty",
                              "-o", dir / result});
     ASSERT_THAT(r, testing::Succeeded());
-    if (measurements != kMeasurements) EXPECT_THAT(r.out, HasSubstr("each row's own sigma columns (sigma_*) replace"));
+    if (measurements != kMeasurements) {
+      EXPECT_THAT(r.out, HasSubstr("each row's own sigma columns (sigma_*) replace"));
+    }
   }
   io::CsvReader with(dir / "with.csv"), plain(dir / "plain.csv");
   const int ce = with.RequireColumn("ce90_m"), le = with.RequireColumn("le90_m");

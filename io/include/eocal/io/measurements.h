@@ -127,6 +127,10 @@ class MeasurementReader {
   bool has_time() const { return time_s_.has_value(); }
   /// The file has some of the per-row sigma columns (kRowSigmaColumns).
   bool has_row_sigma() const { return has_row_sigma_; }
+  /// The current row's (after Next) value of quantity `k` (geo::kQuantities
+  /// index) as the file writes it, in its file unit: what the sighting's
+  /// internal value was converted from (0 for an empty range_m).
+  double FileValue(int k) const;
 
   /// The underlying CSV reader: the header and the current row's raw text.
   const CsvReader& csv() const { return csv_; }
