@@ -54,6 +54,7 @@ py::dict ReadMeasurements(const std::string& path) {
     route.push_back(m.route);
     ranged.push_back(m.ranged ? 1 : 0);
   }
+  reader.CheckAnglesLookLikeDegrees();  // as every command that reads the file
   py::dict out;
   for (int k = 0; k < quantities; ++k) {
     out[py::str(std::string(geo::kQuantities[k].column))] = py::array_t<double>(values[k].size(), values[k].data());
@@ -172,6 +173,7 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
   double* out[3] = {lat.mutable_data(), lon.mutable_data(), height.mutable_data()};
   const geo::Geolocator geolocator(terms);
   std::vector<BadValue> bad(static_cast<std::size_t>(std::max(1, threads)));
+  std::vector<io::AngleSpread> spreads(bad.size());
   {
     const py::gil_scoped_release release;
     const int workers = std::max(1, threads);
@@ -179,6 +181,8 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
       const std::size_t begin = n * w / workers, end = n * (w + 1) / workers;
       for (std::size_t i = begin; i < end; ++i) {
         geo::Sighting s;
+        double deg[5];
+        int angle = 0;
         for (int k = 0; k < geo::kNumQuantities; ++k) {
           if (columns.data[k] == nullptr) continue;
           const geo::QuantityInfo& q = geo::kQuantities[k];
@@ -187,9 +191,11 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
             if (bad[w].quantity < 0) bad[w] = {i, k, v};
             break;
           }
+          if (io::IsCheckedAngle(q)) deg[angle++] = v;
           s[q.quantity] = v * q.internal_per_file_unit;
         }
         if (bad[w].quantity >= 0) return;
+        spreads[w].Add(deg);
         const geo::Geodetic t = geolocator.Locate(s);
         out[0][i] = t.lat_rad * geo::kDegPerRad;
         out[1][i] = t.lon_rad * geo::kDegPerRad;
@@ -211,6 +217,10 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
     throw InputError("measurements['" + std::string(q.column) + "'][" + std::to_string(first->row) +
                      "] = " + io::FormatDouble(first->value) + ": " + std::string(q.accepted.outside));
   }
+  // Radians in degree columns are refused, as the program refuses them.
+  io::AngleSpread spread;
+  for (const io::AngleSpread& part : spreads) spread.Merge(part);
+  io::CheckAnglesLookLikeDegrees(spread, "measurements");
   py::dict result;
   result["target_lat_deg"] = lat;
   result["target_lon_deg"] = lon;

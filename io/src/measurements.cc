@@ -22,9 +22,6 @@ using geo::kQuantities;
 using geo::QuantityGroup;
 
 // The five angles the radians check looks at: the attitude's and the gimbal's.
-constexpr bool IsCheckedAngle(const geo::QuantityInfo& q) {
-  return q.group == QuantityGroup::kPosAttitude || q.group == QuantityGroup::kGimbal;
-}
 static_assert(
     [] {
       int n = 0;
@@ -179,17 +176,19 @@ void MeasurementReader::ParseRowSigma(const CsvRow& row, Measurement& m) const {
   }
 }
 
-void MeasurementReader::CheckAnglesLookLikeDegrees() const {
+void MeasurementReader::CheckAnglesLookLikeDegrees() const { io::CheckAnglesLookLikeDegrees(spread_, csv_.path()); }
+
+void CheckAnglesLookLikeDegrees(const AngleSpread& angles, const std::string& source) {
   constexpr double kTwoPi = 2 * std::numbers::pi;
   constexpr std::size_t kMinRows = 10;
-  if (spread_.rows < kMinRows) return;
+  if (angles.rows < kMinRows) return;
   double spread = 0;
   for (int k = 0; k < 5; ++k) {
-    if (spread_.max_abs[k] > kTwoPi + 1e-9) return;  // some angle is plainly degrees
-    spread = std::max(spread, spread_.max[k] - spread_.min[k]);
+    if (angles.max_abs[k] > kTwoPi + 1e-9) return;  // some angle is plainly degrees
+    spread = std::max(spread, angles.max[k] - angles.min[k]);
   }
   if (spread > 1.0) {
-    throw InputError(csv_.path() +
+    throw InputError(source +
                      ": every angle column stays within +/-6.2832 and varies by up to " +
                      FormatDouble(std::round(spread * 1000) / 1000) +
                      ": the values look like radians, but the columns are degrees (*_deg); convert "

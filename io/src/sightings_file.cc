@@ -155,7 +155,11 @@ SightingsSummary WriteSightings(const std::string& trajectory_path, const std::s
       options.accuracy_path.empty() ? std::vector<AccuracyRecord>{} : ReadAccuracyFile(options.accuracy_path);
   for (const RowSigmaColumn& c : kRowSigmaColumns) {
     const std::string header = "," + events.header_text + ",";
-    if (!accuracy.empty() && header.find("," + std::string(c.column) + ",") != std::string::npos) {
+    // Built by append: GCC 12's -Wrestrict misreads "," + std::string(...)
+    // here (its bug 105329).
+    std::string column = ",";
+    column.append(c.column).append(",");
+    if (!accuracy.empty() && header.find(column) != std::string::npos) {
       throw InputError(events_path + ": already has a '" + std::string(c.column) + "' column; --accuracy appends "
                        "it from " + options.accuracy_path + ", so it must not be an events column");
     }

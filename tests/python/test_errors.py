@@ -60,3 +60,14 @@ def test_a_failed_calibration_is_refused_as_the_program_refuses_it(tmp_path):
 def test_input_error_is_a_value_error():
     assert issubclass(eocal.InputError, ValueError)
     assert issubclass(eocal.CalibrationFailed, RuntimeError)
+
+
+def test_a_file_of_radians_in_degree_columns_is_refused_with_the_programs_message(tmp_path):
+    rows = [HEADER.strip()] + [f"44.9,124.5,3000,0.01,0.02,{1.5 + 0.01 * k},{0.3 + 0.1 * k},0.7,4000" for k in range(20)]
+    bad = tmp_path / "radians.csv"
+    bad.write_text("\n".join(rows) + "\n")
+    message = programs_message("geolocate", "--measurements", bad, "-o", tmp_path / "t.csv")
+    assert "look like radians" in message
+    with pytest.raises(eocal.InputError) as raised:
+        eocal.read_measurements(str(bad))
+    assert str(raised.value) == message

@@ -114,3 +114,11 @@ def test_a_missing_column_or_a_short_one_is_named():
     m["yaw_deg"] = m["yaw_deg"][:5]
     with pytest.raises(eocal.InputError, match=r"measurements\['yaw_deg'\]: 5 values, the other columns 10"):
         eocal.geolocate(m)
+
+
+def test_radians_in_degree_columns_are_refused_as_the_program_refuses_them():
+    m = large_flight(100)
+    for c in ["roll_deg", "pitch_deg", "yaw_deg", "gimbal_azimuth_deg", "gimbal_pitch_deg"]:
+        m[c] = np.radians(m[c])
+    with pytest.raises(eocal.InputError, match="measurements: every angle column stays within .* look like radians"):
+        eocal.geolocate(m)

@@ -90,6 +90,18 @@ struct AngleSpread {
   void Merge(const AngleSpread& other);
 };
 
+/// The quantities AngleSpread holds, in kQuantities' order: the attitude's
+/// and the gimbal's angles.
+constexpr bool IsCheckedAngle(const geo::QuantityInfo& q) {
+  return q.group == geo::QuantityGroup::kPosAttitude || q.group == geo::QuantityGroup::kGimbal;
+}
+
+/// Throws InputError, its message starting with `source` (a file's path,
+/// or what else the rows came from), when every angle column stays within
+/// +/-2 pi yet varies by more than a radian's worth over at least 10 rows:
+/// values that look like radians in columns that are degrees.
+void CheckAnglesLookLikeDegrees(const AngleSpread& spread, const std::string& source);
+
 /// Reads a measurements file a row at a time; memory does not grow with it.
 class MeasurementReader {
  public:
