@@ -14,6 +14,21 @@
 namespace eocal::calib {
 namespace {
 
+// Sighting i's Jacobians in `frame`: projected onto the terrain where it
+// is placed there (`height_effect` then set), otherwise the ranged ones,
+// with the row's own sigmas where it has them.
+TargetUncertainty::Jacobians SightingJacobians(const TargetUncertainty& uncertainty, const geo::Sighting& s,
+                                               const geo::EnuFrame& frame, const std::optional<TerrainSighting>* placed,
+                                               const std::vector<geo::NoiseVector>& row_sigma, std::size_t i,
+                                               Eigen::Vector3d& height_effect) {
+  height_effect.setZero();
+  const geo::NoiseVector own = row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : row_sigma[i];
+  if (placed != nullptr && placed->has_value()) {
+    return TerrainJacobiansInEnu(uncertainty, **placed, frame, height_effect, own);
+  }
+  return row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame) : uncertainty.JacobiansInEnu(s, frame, own);
+}
+
 // One target from its sightings `indices` (in file order), their errors
 // independent. Each sighting's geo-located point p_i, in the east-north-up
 // frame F at the first one's (a Cartesian frame: the weighted mean in it is
@@ -52,11 +67,9 @@ LocatedTarget Locate(const std::vector<geo::Sighting>& sightings, const std::vec
     const geo::Sighting& s = sightings[i];
     const Eigen::Vector3d p = frame.EnuFromEcef(geolocator.LocateInEcef(s));
     const bool on_terrain = !terrain.empty() && terrain[i].has_value();
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    const geo::NoiseVector own = row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : row_sigma[i];
-    const TargetUncertainty::Jacobians j = on_terrain ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
-                                           : row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
-                                                               : uncertainty.JacobiansInEnu(s, frame, own);
+    Eigen::Vector3d g;
+    const TargetUncertainty::Jacobians j =
+        SightingJacobians(uncertainty, s, frame, terrain.empty() ? nullptr : &terrain[i], row_sigma, i, g);
     const Eigen::Matrix3d noise = j.noise_scaled * j.noise_scaled.transpose();
     Eigen::Matrix3d w;
     if (on_terrain) {
@@ -147,12 +160,9 @@ LocatedTarget LocateCorrelated(const std::vector<geo::Sighting>& sightings, std:
       tau_s, [&](std::size_t r, internal::FilterRowView& view) {
         const std::size_t i = indices[r];
         const geo::Sighting& s = sightings[i];
-        const geo::NoiseVector own =
-            correlation.row_sigma.empty() ? geo::NoiseVector::Constant(NAN) : correlation.row_sigma[i];
-        Eigen::Vector3d g = Eigen::Vector3d::Zero();
-        const TargetUncertainty::Jacobians j = placed(i) ? TerrainJacobiansInEnu(uncertainty, *terrain[i], frame, g, own)
-                                               : correlation.row_sigma.empty() ? uncertainty.JacobiansInEnu(s, frame)
-                                                                               : uncertainty.JacobiansInEnu(s, frame, own);
+        Eigen::Vector3d g;
+        const TargetUncertainty::Jacobians j = SightingJacobians(
+            uncertainty, s, frame, terrain.empty() ? nullptr : &terrain[i], correlation.row_sigma, i, g);
         terms = static_cast<int>(j.terms.cols());
         components += placed(i) ? 2 : 3;
         view.m = 3;
