@@ -19,19 +19,13 @@
 namespace eocal::io {
 namespace {
 
-// The surface's upper bounds that let a line of sight pass over terrain it
-// cannot meet (HeightBoundsAround), at two sizes: 16-pixel blocks and the
-// 256-pixel chunks of 16 x 16 blocks. Each block's or chunk's highest
-// height is taken with its eight neighbours', so that every point within
-// its reach (the size less the two pixels a bilinear height uses) is
-// covered. They are computed a chunk at a time, the first time a line of
-// sight passes near it: opening a DEM reads none of its pixels, and a
-// flight over a corner of a large one reads that corner.
-constexpr int kBlockPixels = 16;
-constexpr int kChunkBlocks = 16;
-constexpr int kChunkPixels = kBlockPixels * kChunkBlocks;
-constexpr double kBlockReach = kBlockPixels - 2;
-constexpr double kChunkReach = kChunkPixels - 2;
+// The highest heights of the grid's squares of levels 1 to 4 (4, 16, 64
+// and 256 cells on a side, geo/terrain.h), which let a line of sight pass
+// over terrain it cannot meet. They are computed a chunk (a level-4
+// square) at a time, the first time a line of sight passes over it:
+// opening a DEM reads none of its pixels, and a flight over a corner of a
+// large one reads that corner.
+constexpr int kChunkPixels = 256;
 // The largest raster read: 2^36 pixels (262,144 x 262,144), whose table
 // of chunks is then at most a million pointers.
 constexpr double kMaxPixels = 68719476736.0;
@@ -123,12 +117,16 @@ struct SharedRaster {
   std::mutex mutex;
 };
 
-// One chunk's highest heights (m, as stored, rounded up to a float):
-// each of its blocks' own, row by row, and its own; -infinity where all is
-// no-data.
+// One chunk's highest heights (m, as stored, rounded up to a float): of
+// its squares at levels 1 to 3, row by row, and its own; -infinity where
+// all is no-data. A square's covers the pixels on its far edges too (the
+// first column and row of the next square's), on which the bilinear
+// heights inside it also depend.
 struct Chunk {
-  std::array<float, kChunkBlocks * kChunkBlocks> block_max;
-  float max;
+  std::array<float, 64 * 64> level1;
+  std::array<float, 16 * 16> level2;
+  std::array<float, 4 * 4> level3;
+  float level4;
 };
 
 // The chunks of one raster, each computed by the first reader that needs
@@ -179,6 +177,7 @@ class DemReader final : public geo::TerrainReader {
       : dem_(dem), chunks_(chunks), raster_(raster) {
     raster_.band->GetBlockSize(&block_width_, &block_height_);
     read_ = PixelReaderFor(raster_.band->GetRasterDataType());
+    height_at_ = HeightAtFor(raster_.band->GetRasterDataType());
     if (!dem.geographic_wgs84) {
       OGRSpatialReference wgs84;
       wgs84.SetWellKnownGeogCS("WGS84");
@@ -204,27 +203,18 @@ class DemReader final : public geo::TerrainReader {
     return {g[0] + g[1] * x + g[2] * y - 0.5, g[3] + g[4] * x + g[5] * y - 0.5};
   }
 
-  int HeightBoundsAround(const Eigen::Vector2d& grid, geo::HeightBound* bounds) override {
-    const double fx = std::floor(grid.x() / kBlockPixels), fy = std::floor(grid.y() / kBlockPixels);
-    const double blocks_x = static_cast<double>(chunks_.chunks_x()) * kChunkBlocks;
-    const double blocks_y = static_cast<double>(chunks_.chunks_y()) * kChunkBlocks;
-    if (!(fx >= -1 && fy >= -1 && fx <= blocks_x && fy <= blocks_y)) {
-      // More than a block off the grid: no terrain within either reach
-      // but the chunk's, which may still hold the grid's edge.
-      bounds[0] = {-std::numeric_limits<double>::infinity(), kBlockReach};
-      const double cx = std::floor(grid.x() / kChunkPixels), cy = std::floor(grid.y() / kChunkPixels);
-      if (!(cx >= -1 && cy >= -1 && cx <= chunks_.chunks_x() && cy <= chunks_.chunks_y())) {
-        bounds[1] = {-std::numeric_limits<double>::infinity(), kChunkReach};
-        return 2;
-      }
-      bounds[1] = {ChunkMaxAround(static_cast<int>(cx), static_cast<int>(cy)) + dem_.geoid_separation_m, kChunkReach};
-      return 2;
+  int levels() const override { return geo::kMaxTerrainLevel; }
+
+  double LevelMax(int level, std::int64_t i, std::int64_t j) override {
+    const std::int64_t per_chunk = kChunkPixels / geo::TerrainLevelSide(level);
+    const std::int64_t cx = FloorDiv(i, per_chunk), cy = FloorDiv(j, per_chunk);
+    if (cx < 0 || cy < 0 || cx >= chunks_.chunks_x() || cy >= chunks_.chunks_y()) {
+      return -std::numeric_limits<double>::infinity();
     }
-    const int bx = static_cast<int>(fx), by = static_cast<int>(fy);
-    bounds[0] = {BlockMaxAround(bx, by) + dem_.geoid_separation_m, kBlockReach};
-    bounds[1] = {ChunkMaxAround(FloorDiv(bx, kChunkBlocks), FloorDiv(by, kChunkBlocks)) + dem_.geoid_separation_m,
-                 kChunkReach};
-    return 2;
+    const Chunk& chunk = ChunkAt(static_cast<int>(cx), static_cast<int>(cy));
+    const auto k = static_cast<std::size_t>((j - cy * per_chunk) * per_chunk + (i - cx * per_chunk));
+    const float m = level == 1 ? chunk.level1[k] : level == 2 ? chunk.level2[k] : level == 3 ? chunk.level3[k] : chunk.level4;
+    return m + dem_.geoid_separation_m;
   }
 
   bool LeavesTheGrid(const Eigen::Vector2d& from, const Eigen::Vector2d& to) override {
@@ -233,17 +223,7 @@ class DemReader final : public geo::TerrainReader {
            (from.y() < -kChunkPixels && to.y() < from.y()) || (from.y() > bottom && to.y() > from.y());
   }
 
-  double HeightAt(const Eigen::Vector2d& grid) override {
-    const double gx = grid.x(), gy = grid.y();
-    if (!(gx >= 0 && gy >= 0 && gx <= dem_.width - 1 && gy <= dem_.height - 1)) return kNaN;
-    const int x0 = std::min(static_cast<int>(gx), std::max(dem_.width - 2, 0));
-    const int y0 = std::min(static_cast<int>(gy), std::max(dem_.height - 2, 0));
-    const int x1 = std::min(x0 + 1, dem_.width - 1), y1 = std::min(y0 + 1, dem_.height - 1);
-    const double fx = gx - x0, fy = gy - y0;
-    const double h00 = Pixel(x0, y0), h10 = Pixel(x1, y0), h01 = Pixel(x0, y1), h11 = Pixel(x1, y1);
-    const double h = (1 - fy) * ((1 - fx) * h00 + fx * h10) + fy * ((1 - fx) * h01 + fx * h11);
-    return h + dem_.geoid_separation_m;  // NaN when any of the four is no-data
-  }
+  double HeightAt(const Eigen::Vector2d& grid) override { return (this->*height_at_)(grid); }
 
  private:
   // A block of GDAL's own cache, locked while this reader holds it.
@@ -254,43 +234,54 @@ class DemReader final : public geo::TerrainReader {
     std::uint64_t used = 0;
   };
 
-  static int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  static std::int64_t FloorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-  // The highest height of the block (bx, by) and its eight neighbours (the
-  // last asked for remembered: a march asks for one many times running).
-  double BlockMaxAround(int bx, int by) {
-    if (bx == last_block_.x && by == last_block_.y) return last_block_.max;
-    float m = -std::numeric_limits<float>::infinity();
-    const Chunk* chunk = nullptr;
-    int chunk_x = INT32_MIN, chunk_y = INT32_MIN;
-    for (int y = by - 1; y <= by + 1; ++y) {
-      for (int x = bx - 1; x <= bx + 1; ++x) {
-        const int cx = FloorDiv(x, kChunkBlocks), cy = FloorDiv(y, kChunkBlocks);
-        if (cx < 0 || cy < 0 || cx >= chunks_.chunks_x() || cy >= chunks_.chunks_y()) continue;
-        if (cx != chunk_x || cy != chunk_y) {
-          chunk = &ChunkAt(cx, cy);
-          chunk_x = cx;
-          chunk_y = cy;
-        }
-        m = std::max(m, chunk->block_max[static_cast<std::size_t>((y - cy * kChunkBlocks) * kChunkBlocks +
-                                                                  (x - cx * kChunkBlocks))]);
-      }
+  // HeightAt for pixels of type T: the four pixels around the point read
+  // from one block where they share it (all but a block's last row and
+  // column), through its own copies of GDAL's blocks otherwise.
+  template <typename T>
+  double HeightAtOf(const Eigen::Vector2d& grid) {
+    const double gx = grid.x(), gy = grid.y();
+    if (!(gx >= 0 && gy >= 0 && gx <= dem_.width - 1 && gy <= dem_.height - 1)) return kNaN;
+    const int x0 = std::min(static_cast<int>(gx), std::max(dem_.width - 2, 0));
+    const int y0 = std::min(static_cast<int>(gy), std::max(dem_.height - 2, 0));
+    const int x1 = std::min(x0 + 1, dem_.width - 1), y1 = std::min(y0 + 1, dem_.height - 1);
+    const double fx = gx - x0, fy = gy - y0;
+    double h00, h10, h01, h11;
+    const int bx = x0 / block_width_, by = y0 / block_height_;
+    const int col = x0 - bx * block_width_, row = y0 - by * block_height_;
+    if (col + 1 < block_width_ && row + 1 < block_height_) {
+      const T* data = static_cast<const T*>(BlockData(bx, by)) +
+                      static_cast<std::size_t>(row) * static_cast<std::size_t>(block_width_) + static_cast<std::size_t>(col);
+      const std::size_t dx = static_cast<std::size_t>(x1 - x0), dy = static_cast<std::size_t>(y1 - y0) * block_width_;
+      h00 = Valid(static_cast<double>(data[0]));
+      h10 = Valid(static_cast<double>(data[dx]));
+      h01 = Valid(static_cast<double>(data[dy]));
+      h11 = Valid(static_cast<double>(data[dy + dx]));
+    } else {
+      h00 = Pixel(x0, y0), h10 = Pixel(x1, y0), h01 = Pixel(x0, y1), h11 = Pixel(x1, y1);
     }
-    last_block_ = {bx, by, m};
-    return m;
+    const double h = (1 - fy) * ((1 - fx) * h00 + fx * h10) + fy * ((1 - fx) * h01 + fx * h11);
+    return h + dem_.geoid_separation_m;  // NaN when any of the four is no-data
   }
-
-  // The highest height of the chunk (cx, cy) and its eight neighbours.
-  double ChunkMaxAround(int cx, int cy) {
-    if (cx == last_chunk_.x && cy == last_chunk_.y) return last_chunk_.max;
-    float m = -std::numeric_limits<float>::infinity();
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, chunks_.chunks_y() - 1); ++y) {
-      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, chunks_.chunks_x() - 1); ++x) {
-        m = std::max(m, ChunkAt(x, y).max);
-      }
+  using HeightAtFunction = double (DemReader::*)(const Eigen::Vector2d&);
+  static HeightAtFunction HeightAtFor(GDALDataType type) {
+    switch (type) {
+      case GDT_Byte: return &DemReader::HeightAtOf<std::uint8_t>;
+      case GDT_UInt16: return &DemReader::HeightAtOf<std::uint16_t>;
+      case GDT_Int16: return &DemReader::HeightAtOf<std::int16_t>;
+      case GDT_UInt32: return &DemReader::HeightAtOf<std::uint32_t>;
+      case GDT_Int32: return &DemReader::HeightAtOf<std::int32_t>;
+      case GDT_Float32: return &DemReader::HeightAtOf<float>;
+      case GDT_Float64: return &DemReader::HeightAtOf<double>;
+      default: return nullptr;  // refused when the DEM is opened
     }
-    last_chunk_ = {cx, cy, m};
-    return m;
+  }
+  double Valid(double v) const { return dem_.has_no_data && v == dem_.no_data ? kNaN : v; }
+  const void* BlockData(int bx, int by) {
+    const Cached* c = last_;
+    if (c == nullptr || c->bx != bx || c->by != by) c = &Find(bx, by);
+    return c->data;
   }
 
   const Chunk& ChunkAt(int cx, int cy) {
@@ -298,10 +289,11 @@ class DemReader final : public geo::TerrainReader {
     return chunks_.Keep(cx, cy, ReadChunk(cx, cy));
   }
 
-  // The chunk's pixels through GDAL's block cache, their highest per block.
+  // The chunk's pixels (and the first column and row of the next ones')
+  // through GDAL's block cache, their highest per square.
   std::unique_ptr<Chunk> ReadChunk(int cx, int cy) {
     const int x0 = cx * kChunkPixels, y0 = cy * kChunkPixels;
-    const int w = std::min(kChunkPixels, dem_.width - x0), h = std::min(kChunkPixels, dem_.height - y0);
+    const int w = std::min(kChunkPixels + 1, dem_.width - x0), h = std::min(kChunkPixels + 1, dem_.height - y0);
     scratch_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     CPLErr read;
     {
@@ -313,35 +305,51 @@ class DemReader final : public geo::TerrainReader {
       throw InputError(dem_.path + ": GDAL failed to read pixels " + std::to_string(x0) + "-" + std::to_string(x0 + w - 1) +
                        " of rows " + std::to_string(y0) + "-" + std::to_string(y0 + h - 1) + ": " + CPLGetLastErrorMsg());
     }
-    std::array<double, kChunkBlocks * kChunkBlocks> highest;
-    highest.fill(-std::numeric_limits<double>::infinity());
+    constexpr double kNone = -std::numeric_limits<double>::infinity();
+    constexpr int kSquares = 64, kSide = 4;  // level 1
+    // Each row's highest per level-1 square (pixels 4a to 4a + 4), then
+    // each square's over its rows (4b to 4b + 4).
+    std::vector<double>& row_max = highest_;
+    row_max.assign(static_cast<std::size_t>(h) * kSquares, kNone);
     for (int r = 0; r < h; ++r) {
-      double* block_row = &highest[static_cast<std::size_t>(r / kBlockPixels) * kChunkBlocks];
       const double* row = &scratch_[static_cast<std::size_t>(r) * static_cast<std::size_t>(w)];
-      for (int x = 0; x < w; ++x) {
-        const double v = row[x];
-        if (std::isnan(v) || (dem_.has_no_data && v == dem_.no_data)) continue;
-        double& m = block_row[x / kBlockPixels];
-        m = std::max(m, v);
+      double* out = &row_max[static_cast<std::size_t>(r) * kSquares];
+      for (int a = 0; a < kSquares && a * kSide < w; ++a) {
+        double m = kNone;
+        for (int x = a * kSide; x <= std::min(a * kSide + kSide, w - 1); ++x) {
+          const double v = row[x];
+          if (!std::isnan(v) && !(dem_.has_no_data && v == dem_.no_data)) m = std::max(m, v);
+        }
+        out[a] = m;
       }
     }
     auto chunk = std::make_unique<Chunk>();
-    chunk->max = -std::numeric_limits<float>::infinity();
-    for (std::size_t k = 0; k < highest.size(); ++k) {
-      chunk->block_max[k] = std::isfinite(highest[k]) ? RoundedUp(highest[k]) : -std::numeric_limits<float>::infinity();
-      chunk->max = std::max(chunk->max, chunk->block_max[k]);
+    chunk->level2.fill(-std::numeric_limits<float>::infinity());
+    chunk->level3.fill(-std::numeric_limits<float>::infinity());
+    chunk->level4 = -std::numeric_limits<float>::infinity();
+    for (int b = 0; b < kSquares; ++b) {
+      for (int a = 0; a < kSquares; ++a) {
+        double m = kNone;
+        for (int r = b * kSide; r <= std::min(b * kSide + kSide, h - 1); ++r) {
+          m = std::max(m, row_max[static_cast<std::size_t>(r) * kSquares + static_cast<std::size_t>(a)]);
+        }
+        const float f = std::isfinite(m) ? RoundedUp(m) : -std::numeric_limits<float>::infinity();
+        chunk->level1[static_cast<std::size_t>(b) * 64 + static_cast<std::size_t>(a)] = f;
+        float& l2 = chunk->level2[static_cast<std::size_t>(b / 4) * 16 + static_cast<std::size_t>(a / 4)];
+        l2 = std::max(l2, f);
+        float& l3 = chunk->level3[static_cast<std::size_t>(b / 16) * 4 + static_cast<std::size_t>(a / 16)];
+        l3 = std::max(l3, f);
+        chunk->level4 = std::max(chunk->level4, f);
+      }
     }
     return chunk;
   }
 
   double Pixel(int x, int y) {
     const int bx = x / block_width_, by = y / block_height_;
-    const Cached* c = last_;
-    if (c == nullptr || c->bx != bx || c->by != by) c = &Find(bx, by);
     const std::size_t index = static_cast<std::size_t>(y - by * block_height_) * static_cast<std::size_t>(block_width_) +
                               static_cast<std::size_t>(x - bx * block_width_);
-    const double v = read_ != nullptr ? read_(c->data, index) : kNaN;
-    return dem_.has_no_data && v == dem_.no_data ? kNaN : v;
+    return Valid(read_(BlockData(bx, by), index));
   }
 
   // The block (bx, by), from this reader's few, else locked in GDAL's
@@ -375,16 +383,11 @@ class DemReader final : public geo::TerrainReader {
 
   const DemDescription& dem_;
   ChunkTable& chunks_;
-  std::vector<double> scratch_;
+  std::vector<double> scratch_, highest_;
   SharedRaster& raster_;
-  // The last block's and chunk's bound (MaxAround of a block or chunk).
-  struct LastBound {
-    int x = INT32_MIN, y = INT32_MIN;
-    float max = 0;
-  };
-  LastBound last_block_, last_chunk_;
   int block_width_ = 1, block_height_ = 1;
   PixelReader read_ = nullptr;
+  HeightAtFunction height_at_ = nullptr;
   std::unique_ptr<OGRCoordinateTransformation> transform_;
   std::array<Cached, 16> cached_;
   const Cached* last_ = nullptr;
@@ -450,8 +453,8 @@ class Dem final : public geo::Terrain {
     chunks_ = std::make_unique<ChunkTable>(dem_.width, dem_.height);
     raster_ = std::make_unique<SharedRaster>(std::move(dataset));
     cell_size_m_ = CellSize(crs_from_pixel);
-    // A line of sight is marched in half-pixel steps: a pixel of less than
-    // a centimetre is a broken geotransform, not a terrain model.
+    // A line of sight is marched cell by cell near the surface: a pixel of
+    // less than a centimetre is a broken geotransform, not a terrain model.
     if (!(cell_size_m_ >= kMinCellM && std::isfinite(cell_size_m_))) {
       throw InputError(path + ": its pixels are " + FormatDouble(cell_size_m_) + " m on the ground; eocal reads DEMs with pixels of " +
                        FormatDouble(kMinCellM) + " m or more");

@@ -9,7 +9,9 @@
 // passes); in `random` order each is anywhere: the worst case for the
 // DEM's caches.
 //
-//   make_bench_dem W N OUT_PREFIX [track|random]    -> OUT_PREFIX.tif, OUT_PREFIX.csv
+// The tiles are DEFLATE-compressed unless the fifth argument is NONE.
+//
+//   make_bench_dem W N OUT_PREFIX [track|random] [DEFLATE|NONE]    -> OUT_PREFIX.tif, OUT_PREFIX.csv
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
@@ -35,16 +37,17 @@ double Terrain(double lon, double lat) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: make_bench_dem W N OUT_PREFIX [track|random]\n");
+  if (argc < 4 || argc > 6) {
+    std::fprintf(stderr, "usage: make_bench_dem W N OUT_PREFIX [track|random] [DEFLATE|NONE]\n");
     return 2;
   }
-  const bool random_order = argc == 5 && std::string(argv[4]) == "random";
+  const bool random_order = argc >= 5 && std::string(argv[4]) == "random";
+  const std::string compression = "COMPRESS=" + std::string(argc == 6 ? argv[5] : "DEFLATE");
   const int w = std::atoi(argv[1]);
   const long n = std::atol(argv[2]);
   const std::string prefix = argv[3];
   GDALAllRegister();
-  const char* options[] = {"TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256", "COMPRESS=DEFLATE", "BIGTIFF=IF_SAFER", nullptr};
+  const char* options[] = {"TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256", compression.c_str(), "BIGTIFF=IF_SAFER", nullptr};
   GDALDataset* d = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
       (prefix + ".tif").c_str(), w, w, 1, GDT_Float32, const_cast<char**>(options));
   if (d == nullptr) {

@@ -20,8 +20,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (const double lon : {9.999, 10.0, 10.001}) {
         const Eigen::Vector2d grid = reader->GridOf(lat, lon);
         (void)reader->HeightAt(grid);
-        eocal::geo::HeightBound bounds[eocal::geo::kMaxHeightBounds];
-        (void)reader->HeightBoundsAround(grid, bounds);
+        for (int level = 1; level <= reader->levels(); ++level) {
+          const double side = eocal::geo::TerrainLevelSide(level);
+          if (std::abs(grid.x()) < 1e9 && std::abs(grid.y()) < 1e9) {
+            (void)reader->LevelMax(level, static_cast<std::int64_t>(std::floor(grid.x() / side)),
+                                   static_cast<std::int64_t>(std::floor(grid.y() / side)));
+          }
+        }
         (void)eocal::geo::SurfaceNormalEnu(*reader, lat, lon);
       }
     }

@@ -93,6 +93,118 @@ TEST(DemTerrain, PutsEveryTargetOnATiltedPlaneWithin5mm) {
   }
 }
 
+// Where the line's interpolation is off by more than the tolerance at the
+// crossing (knots 100 km apart: decimetres), the crossing is found again
+// on exact points, and stays within 5 mm of the truth.
+TEST(DemTerrain, ACrossingTheInterpolationMissesIsFoundOnExactPoints) {
+  constexpr double lon0 = 10.0, lat0 = 45.05, d = 0.0002;
+  DemGrid grid = GeographicGrid(100, 100, lon0, lat0, d, d);
+  for (int row = 0; row < grid.height; ++row) {
+    for (int col = 0; col < grid.width; ++col) grid.heights[static_cast<std::size_t>(row) * grid.width + col] = 300 + 0.5 * col;
+  }
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "ramp.tif", grid);
+  const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "ramp.tif");
+  const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
+  const auto [lon, lat] = CentreOf(grid, 40, 60);
+  const Eigen::Vector3d target = geo::EcefFromGeodetic({lat * kRadPerDeg, lon * kRadPerDeg, 320});
+  const geo::EnuFrame at_target({lat * kRadPerDeg, lon * kRadPerDeg, 320});
+  const Eigen::Vector3d origin = at_target.EcefFromEnu({-30000, 12000, 9000});
+  geo::TerrainIntersectionOptions far_knots;
+  far_knots.knot_spacing_m = 100e3;
+  for (const geo::TerrainIntersectionOptions& options : {geo::TerrainIntersectionOptions{}, far_knots}) {
+    const auto met = geo::FirstCrossing(*terrain, *reader, origin, (target - origin).normalized(), options);
+    ASSERT_TRUE(met) << "knots " << options.knot_spacing_m << " m apart";
+    EXPECT_LT((met->point_in_ecef_m - target).norm(), 5e-3) << "knots " << options.knot_spacing_m << " m apart";
+  }
+}
+
+// Flat ground at 100 m but for one pixel 200 m high at (100, 100), and a
+// level line of sight through the grid point `through` at `height_m`,
+// along the grid direction `along` (columns, rows), its march starting
+// `back_m` before it. Returns where it meets the terrain, in grid
+// coordinates, and checks that it is on the surface there and above it
+// before (sampled every millimetre over the last 5 m) and how long it is
+// below the surface there (m).
+struct PeakClip {
+  Eigen::Vector2d met;
+  double below_m = 0;
+  double cell_m = 0;
+};
+PeakClip ClipThePeak(const Eigen::Vector2d& through, const Eigen::Vector2d& along, double height_m, double back_m) {
+  constexpr double lon0 = 10.0, lat0 = 45.05, d = 0.0002;
+  DemGrid grid = GeographicGrid(200, 200, lon0, lat0, d, d);
+  for (double& h : grid.heights) h = 100;
+  grid.heights[static_cast<std::size_t>(100) * grid.width + 100] = 200;
+  testing::TempDir dir;
+  WriteGeoTiff(dir / "peak.tif", grid);
+  const std::unique_ptr<geo::Terrain> terrain = OpenDem(dir / "peak.tif");
+  const std::unique_ptr<geo::TerrainReader> reader = terrain->NewReader();
+  const double lon = lon0 + d * (through.x() + 0.5), lat = lat0 - d * (through.y() + 0.5);
+  const geo::EnuFrame here({lat * kRadPerDeg, lon * kRadPerDeg, height_m});
+  // A column east and a row south, on the ground here.
+  const geo::Geodetic east_of = geo::GeodeticFromEcef(here.EcefFromEnu({1, 0, 0}));
+  const geo::Geodetic north_of = geo::GeodeticFromEcef(here.EcefFromEnu({0, 1, 0}));
+  const double metres_per_col = d / (east_of.lon_rad * kDegPerRad - lon);
+  const double metres_per_row = d / (north_of.lat_rad * kDegPerRad - lat);
+  const Eigen::Vector3d origin = here.EcefFromEnu({0, 0, 0});
+  const Eigen::Vector3d direction =
+      (here.EcefFromEnu({along.x() * metres_per_col, -along.y() * metres_per_row, 0}) - origin).normalized();
+  const Eigen::Vector3d from = origin - back_m * direction;
+  const std::optional<geo::TerrainCrossing> crossing = geo::FirstCrossing(*terrain, *reader, from, direction);
+  PeakClip clip;
+  clip.cell_m = terrain->cell_size_m();
+  if (!crossing) {
+    ADD_FAILURE() << "no crossing";
+    return clip;
+  }
+  const geo::Geodetic at = geo::GeodeticFromEcef(crossing->point_in_ecef_m);
+  clip.met = reader->GridOf(at.lat_rad * kDegPerRad, at.lon_rad * kDegPerRad);
+  EXPECT_NEAR(at.height_m, reader->HeightAt(clip.met), 1e-3);
+  for (double t = crossing->distance_m - 5; t < crossing->distance_m + 5; t += 1e-3) {
+    const geo::Geodetic p = geo::GeodeticFromEcef(from + t * direction);
+    const double surface = reader->HeightAt(reader->GridOf(p.lat_rad * kDegPerRad, p.lon_rad * kDegPerRad));
+    if (p.height_m <= surface) clip.below_m += 1e-3;
+    if (t < crossing->distance_m - 1e-3) {
+      EXPECT_GT(p.height_m, surface) << t << " m out";
+      if (p.height_m <= surface) break;
+    }
+  }
+  return clip;
+}
+
+// A line that only clips the corner of the peak (the bilinear surface is
+// above it for a few metres of a 27 m diagonal) meets the peak: each cell
+// it crosses is tested whole, where steps of half a cell would straddle
+// the clip most of the time and meet the ground beyond. Along the grid's
+// diagonal u + v = 0.1 from the peak the surface is 190 m at the cell's
+// edges and at most 190.25 m (at u = v = 0.05): a level line at 190.15 m
+// through that point clips it there. (Its height rises d^2 / 2R either
+// side: 2 mm 150 m away.)
+TEST(DemTerrain, MeetsAPeakItOnlyClipsTheCornerOf) {
+  for (const double back_m : {150.0, 153.5, 158.4, 162.7}) {  // where the march starts its strides
+    const PeakClip clip = ClipThePeak({100.05, 100.05}, {1, -1}, 190.15, back_m);
+    EXPECT_NEAR(clip.met.x() + clip.met.y(), 200.1, 1e-3) << back_m << " m back: met at " << clip.met.transpose();
+    EXPECT_GT(clip.met.x(), 100.01) << back_m << " m back: met at " << clip.met.transpose();
+    EXPECT_LT(clip.met.x(), 100.05) << back_m << " m back: met at " << clip.met.transpose();
+    EXPECT_GT(clip.below_m, 0) << back_m << " m back";
+    EXPECT_LT(clip.below_m, 0.25 * clip.cell_m) << back_m << " m back";
+  }
+}
+
+// Where the line clips the peak's corner off the middle of the cell's
+// chord: from (0, 0.1) to (0.095, 0) from the peak the surface is 190 m,
+// 190.49 m and 190.5 m at the chord's ends and middle, and 190.553 m at
+// 76 % of it. At 190.52 m the line is above the surface at all three,
+// and below it between 58 % and 95 % of the chord: the parabola through
+// the three finds it.
+TEST(DemTerrain, MeetsAPeakWhereItDipsBelowOffTheMiddleOfACell) {
+  const PeakClip clip = ClipThePeak({100.0, 100.1}, {0.095, -0.1}, 190.52, 150);
+  EXPECT_GT(clip.met.x(), 100.0 + 0.5 * 0.095) << "met at " << clip.met.transpose();
+  EXPECT_LT(clip.met.x(), 100.0 + 0.76 * 0.095) << "met at " << clip.met.transpose();
+  EXPECT_GT(clip.below_m, 0);
+}
+
 // Flat ground at 100 m with a wall `wall_m` high across six columns from
 // `wall_col`; the platform, 1200 m up above column `platform_col`, looks at
 // a point on the ground at column `target_col` beyond it, which it hides.
@@ -137,8 +249,9 @@ void ExpectTheWallHidesTheTarget(int width, int wall_col, double wall_m, int pla
   }
 }
 
-// The wall begins a 16-pixel block: the march passes over blocks whose
-// highest point the line is above, not over this one.
+// The wall begins a 16-pixel square (column 96): the march passes over
+// squares whose highest point the line is above, not over the one before
+// it, which holds the wall's first column on its far edge.
 TEST(DemTerrain, StopsAtARidgeInFrontOfTheTargetItHides) {
   ExpectTheWallHidesTheTarget(200, 96, 600, 10, 160);
 }
@@ -275,8 +388,9 @@ TEST(DemTerrain, OpeningReadsNoPixelAndALineOfSightOnlyTheTilesNearItsTrack) {
   EXPECT_LE(read, 9.0 / 64 * raster_bytes + 1e6) << read / raster_bytes << " of the raster read";
 }
 
-// A line of sight is marched in half-pixel steps: pixels of a nanometre
-// (a broken geotransform) would take forever, and are refused on opening.
+// A line of sight is marched cell by cell near the surface: pixels of a
+// nanometre (a broken geotransform) would take forever, and are refused
+// on opening.
 TEST(DemTerrain, RefusesPixelsSmallerThanACentimetre) {
   DemGrid grid = GeographicGrid(10, 10, 10.0, 45.0, 1e-9, 1e-9);
   for (double& h : grid.heights) h = 100;

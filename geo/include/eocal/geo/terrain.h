@@ -8,18 +8,19 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <memory>
 
 namespace eocal::geo {
 
-/// No point of the surface within `reach` grid units of a point (in
-/// either grid direction) is higher than `height_m`.
-struct HeightBound {
-  double height_m = std::numeric_limits<double>::infinity();
-  double reach = 0;
-};
-inline constexpr int kMaxHeightBounds = 2;
+/// The march over a gridded surface passes over squares of its grid the
+/// line cannot meet there, from the surface's highest height in each. A
+/// square of level l is TerrainLevelSide(l) grid units on a side: level 0
+/// is one cell (between four pixel centres), each level four times the
+/// one below, up to level kMaxTerrainLevel (256 cells).
+inline constexpr int kMaxTerrainLevel = 4;
+constexpr int TerrainLevelSide(int level) { return 1 << (2 * level); }
 
 /// Reads one Terrain; used by one thread at a time.
 class TerrainReader {
@@ -33,14 +34,20 @@ class TerrainReader {
   /// bilinear between the four pixel centres around it; NaN outside the
   /// grid or where a pixel is the raster's no-data value.
   virtual double HeightAt(const Eigen::Vector2d& grid) = 0;
-  /// Upper bounds of the surface around `grid`, for the march to pass
-  /// over what it cannot meet: up to kMaxHeightBounds of them written to
-  /// `bounds` (finer first), their number returned; 0 (the default) where
-  /// nothing is known. A bound of -infinity says there is no surface there.
-  virtual int HeightBoundsAround(const Eigen::Vector2d& grid, HeightBound* bounds) {
-    (void)grid;
-    (void)bounds;
-    return 0;
+  /// The levels of squares LevelMax knows, from 1 to this: 0 (the
+  /// default) where the surface has none, and the line is tested cell by
+  /// cell (a surface without a grid is one cell).
+  virtual int levels() const { return 0; }
+  /// The highest height of the surface (m, ellipsoidal) over the square
+  /// (i, j) of `level` (1 to levels()): x from i s to (i + 1) s and y from
+  /// j s to (j + 1) s in grid coordinates (s = TerrainLevelSide(level)),
+  /// every bilinear height there included; -infinity where it has no
+  /// surface (off the grid, or nothing but no-data).
+  virtual double LevelMax(int level, std::int64_t i, std::int64_t j) {
+    (void)level;
+    (void)i;
+    (void)j;
+    return std::numeric_limits<double>::infinity();
   }
   /// Whether a line whose ground track goes from `from` to `to` (grid
   /// coordinates) has left the surface for good: `to` is far off the grid

@@ -1,6 +1,7 @@
 // Where a line of sight first meets the terrain (terrain.h): marched from
-// the gimbal in steps no longer than half a grid cell across the ground,
-// then refined to the crossing.
+// the gimbal in steps no longer than half a grid cell across the ground
+// (passing over what the surface's bounds say it cannot meet), then
+// refined to the crossing.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +25,12 @@ struct TerrainIntersectionOptions {
   double max_distance_m = 200e3;
   /// The crossing's accuracy along the line (m).
   double tolerance_m = 1e-4;
+  /// The spacing (m) of the exact points the line's height and grid
+  /// coordinates are interpolated between (a cubic through four): their
+  /// error is about a micrometre at 4 km, and the crossing is
+  /// checked on an exact point and found again on exact points where the
+  /// interpolation is off by more than the tolerance there.
+  double knot_spacing_m = 4000;
 };
 
 /// The first crossing, from `origin_in_ecef_m` along the unit vector

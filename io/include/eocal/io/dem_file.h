@@ -22,10 +22,10 @@ struct DemOptions {
 
 /// Opens `path` as a terrain. Heights are bilinear between pixel centres;
 /// a pixel equal to the band's no-data value (or NaN) is no terrain.
-/// Opening reads no pixel: the bounds that let a line of sight pass over
-/// terrain it cannot meet (each 16-pixel block's and 256-pixel chunk's
-/// highest height) are computed a chunk at a time where lines of sight
-/// first pass, and shared by every reader. The readers read one dataset
+/// Opening reads no pixel: the highest heights that let a line of sight
+/// pass over terrain it cannot meet (of squares of 4, 16, 64 and 256
+/// pixels, geo/terrain.h) are computed a 256-pixel chunk at a time where
+/// lines of sight first pass, and shared by every reader. The readers read one dataset
 /// (one copy of each block in GDAL's block cache, bounded at 256 MB unless
 /// GDAL_CACHEMAX is set; 16 blocks locked per reader, read in place): the
 /// memory is bounded by the blocks, not by the raster's size. Throws
