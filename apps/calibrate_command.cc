@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "calibration_inputs.h"
+#include "calibration_run.h"
 #include "command.h"
 #include "progress_line.h"
 #include "eocal/calib/pipeline/calibrate.h"
@@ -37,15 +38,6 @@
 namespace eocal::apps {
 namespace {
 
-struct CalibrateCommandOptions : SolveOptions {
-  std::string measurements_path, control_points_path, output_path, geojson_path, targets_path;
-  bool ignore_unknown_targets = false;
-  bool tie_targets = false;
-  bool estimate_noise = false;
-  bool write_failed = false;
-};
-
-
 // The paper's five angles of `values`, in degrees.
 YAML::Node AnglesDeg(const geo::SensorVector& values) {
   YAML::Node node;
@@ -63,24 +55,6 @@ YAML::Node EstimateYaml(const calib::EstimateReport& r, bool with_holdout) {
   if (with_holdout) node["holdout_after"] = StatisticsYaml(r.holdout_after);
   return node;
 }
-
-// The SHA-256 of each input, computed on a thread of its own while the
-// measurements are parsed (reading 10^6 rows is one thread's work; hashing
-// the 250 MB file after it cost 0.35 s more).
-class InputDigests {
- public:
-  explicit InputDigests(const std::vector<std::string>& paths) {
-    for (const std::string& path : paths) {
-      if (!path.empty() && !digests_.count(path)) {
-        digests_.emplace(path, std::async(std::launch::async, [path] { return io::Sha256OfFile(path); }));
-      }
-    }
-  }
-  std::string Of(const std::string& path) const { return digests_.at(path).get(); }
-
- private:
-  std::map<std::string, std::shared_future<std::string>> digests_;
-};
 
 YAML::Node InputYaml(const std::string& path, std::size_t rows, const InputDigests& digests) {
   YAML::Node node;
@@ -572,55 +546,72 @@ std::string NoiseEstimatedTable(const calib::NoiseEstimation& e) {
   return text;
 }
 
-int RunCalibrate(const CalibrateCommandOptions& options) {
+}  // namespace
+
+void CheckCalibrateOptions(const CalibrateCommandOptions& options) {
   if (options.control_points_path.empty() && !options.tie_targets) {
     throw InputError("--control-points is required (or --tie-targets, for a flight of tie targets alone)");
   }
   if (!options.targets_path.empty() && !options.tie_targets) {
     throw InputError("--targets-out writes the tie targets: it needs --tie-targets");
   }
-  std::vector<std::string> inputs = {options.measurements_path};
-  if (!options.control_points_path.empty()) inputs.push_back(options.control_points_path);
-  for (const std::string& path : InputPathsOf(options)) inputs.push_back(path);
-  for (const std::string& output : {options.output_path, options.geojson_path, options.targets_path}) {
-    if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
+}
+
+CalibrationInputOptions InputOptionsFor(const CalibrateCommandOptions& options, const calib::CalibrateOptions& calibrate) {
+  return {.ignore_unknown_targets = options.ignore_unknown_targets,
+          .tie_targets = options.tie_targets,
+          .motion_required_by =
+              geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values),
+          .time_required_by = calibrate.noise.IsCorrelated()
+                                  ? options.noise_path + " gives errors a correlation time (correlation_time_s)"
+                                  : std::string()};
+}
+
+InputDigests::InputDigests(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
+    if (!path.empty() && !digests_.count(path)) {
+      digests_.emplace(path, std::async(std::launch::async, [path] { return io::Sha256OfFile(path); }));
+    }
   }
-  calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
-  const InputDigests digests({options.measurements_path, options.control_points_path, options.noise_path,
-                              options.model_path, options.prior_path});
-  const CalibrationInputs in = ReadCalibrationInputs(
-      options.measurements_path, options.control_points_path,
-      {.ignore_unknown_targets = options.ignore_unknown_targets,
-       .tie_targets = options.tie_targets,
-       .motion_required_by = geo::WhyMotionIsNeeded(geo::TermSetOf(calibrate.sensor.free.terms()), calibrate.sensor.values),
-       .time_required_by = calibrate.noise.IsCorrelated()
-                               ? options.noise_path + " gives errors a correlation time (correlation_time_s)"
-                               : std::string()});
-  std::optional<calib::AutoEstimate> automatic;
-  std::optional<calib::CalibrationResult> solved;
-  std::optional<calib::NoiseEstimation> estimated;
-  const geo::SightingNoise given_noise = calibrate.noise;
+}
+
+void InputDigests::Set(const std::string& name, const std::string& digest) {
+  std::promise<std::string> known;
+  known.set_value(digest);
+  digests_[name] = known.get_future().share();
+}
+
+CalibrationRun SolveCalibration(const CalibrateCommandOptions& options, calib::CalibrateOptions calibrate,
+                                CalibrationInputs in_read, bool show_progress) {
+  CalibrationRun run;
+  run.options = options;
+  run.in = std::move(in_read);
+  run.given_noise = calibrate.noise;
+  const CalibrationInputs& in = run.in;
   try {
     // A big bundle takes seconds: each Levenberg-Marquardt iteration on a
     // terminal's progress line (the file keeps the options without it).
-    ProgressLine progress("calibrate " + options.measurements_path);
+    std::optional<ProgressLine> progress;
+    if (show_progress) progress.emplace("calibrate " + options.measurements_path);
     calib::CalibrateOptions shown = calibrate;
     // Each stage named as it begins (auto's step, a rejection round, the
     // covariance, the model check), each iteration within it.
     auto stage = std::make_shared<std::string>("solve");
-    shown.nonlinear.on_stage = [&progress, stage](const std::string& s) {
-      *stage = s;
-      progress.Status(s);
-    };
-    shown.nonlinear.on_iteration = [&progress, &in, stage](int iteration, double cost) {
-      char text[96];
-      std::snprintf(text, sizeof text, ", iteration %d (cost %.4g), %zu sightings", iteration, cost,
-                    in.problem.observations.size());
-      progress.Status(*stage + text);
-    };
+    if (progress) {
+      shown.nonlinear.on_stage = [&progress, stage](const std::string& s) {
+        *stage = s;
+        progress->Status(s);
+      };
+      shown.nonlinear.on_iteration = [&progress, &in, stage](int iteration, double cost) {
+        char text[96];
+        std::snprintf(text, sizeof text, ", iteration %d (cost %.4g), %zu sightings", iteration, cost,
+                      in.problem.observations.size());
+        progress->Status(*stage + text);
+      };
+    }
     if (EstimateAuto(options)) {
-      automatic = calib::EstimateAutomatically(in.problem, shown);
-      calibrate = automatic->options;
+      run.automatic = calib::EstimateAutomatically(in.problem, shown);
+      calibrate = run.automatic->options;
       calibrate.nonlinear.on_iteration = nullptr;
       calibrate.nonlinear.on_stage = nullptr;
       // The terms chosen with the noise given, then the noise estimated
@@ -630,48 +621,80 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
         chosen.nonlinear.on_iteration = shown.nonlinear.on_iteration;
         chosen.nonlinear.on_stage = shown.nonlinear.on_stage;
         calib::CalibrationWithEstimatedNoise with = calib::CalibrateEstimatingNoise(in.problem, chosen);
-        automatic->result = std::move(with.result);
-        estimated = std::move(with.estimate);
+        run.automatic->result = std::move(with.result);
+        run.estimated = std::move(with.estimate);
         calibrate.noise = with.options.noise;
       }
     } else if (options.estimate_noise) {
       calib::CalibrationWithEstimatedNoise with = calib::CalibrateEstimatingNoise(in.problem, shown);
-      solved = std::move(with.result);
-      estimated = std::move(with.estimate);
+      run.solved = std::move(with.result);
+      run.estimated = std::move(with.estimate);
       calibrate.noise = with.options.noise;
     } else {
-      solved = calib::Calibrate(in.problem, shown);
+      run.solved = calib::Calibrate(in.problem, shown);
     }
   } catch (const calib::CalibrationError& e) {
     // No estimate at all: what in the inputs explains it comes first.
-    const calib::Verdict verdict = calib::FailedCalibration(in.problem, calibrate.sensor.values, e.what(),
-                                                            {.num_threads = calibrate.nonlinear.num_threads});
-    std::cout << VerdictText(verdict, {options.measurements_path, options.control_points_path, CommandLine()});
-    std::cout.flush();
-    throw;
+    run.solve_error = e.what();
+    run.verdict = calib::FailedCalibration(in.problem, calibrate.sensor.values, e.what(),
+                                           {.num_threads = calibrate.nonlinear.num_threads});
+    run.calibrate = calibrate;
+    return run;
   }
-  const calib::CalibrationResult& r = automatic ? automatic->result : *solved;
-  const calib::Verdict verdict =
-      calib::JudgeCalibration(in.problem, r, calibrate, automatic.has_value(),
-                              {.num_threads = calibrate.nonlinear.num_threads});
+  run.calibrate = calibrate;
+  run.verdict = calib::JudgeCalibration(in.problem, *run.result(), calibrate, run.automatic.has_value(),
+                                        {.num_threads = calibrate.nonlinear.num_threads});
+  return run;
+}
+
+CalibrationDocument DocumentOf(const CalibrationRun& run, const AdviceContext& advice, const InputDigests& digests) {
+  const calib::CalibrationResult& r = *run.result();
+  CalibrationDocument doc;
+  doc.file = CalibrationFileOf(run.in, r);
+  doc.file.status = calib::StatusName(run.verdict.status);
+  doc.extra["verdict"] = VerdictYaml(run.verdict, advice);
+  for (const auto& kv : ExtraKeys(run.in, r, run.options, run.calibrate, digests)) doc.extra[kv.first] = kv.second;
+  if (run.automatic) doc.extra["auto_estimate"] = AutoEstimateYaml(*run.automatic);
+  if (run.estimated) doc.extra["noise_estimated"] = NoiseEstimatedYaml(*run.estimated, run.given_noise);
+  return doc;
+}
+
+namespace {
+
+int RunCalibrate(const CalibrateCommandOptions& options) {
+  CheckCalibrateOptions(options);
+  std::vector<std::string> inputs = {options.measurements_path};
+  if (!options.control_points_path.empty()) inputs.push_back(options.control_points_path);
+  for (const std::string& path : InputPathsOf(options)) inputs.push_back(path);
+  for (const std::string& output : {options.output_path, options.geojson_path, options.targets_path}) {
+    if (!output.empty()) io::RefuseOutputOverInput(output, inputs);
+  }
+  calib::CalibrateOptions calibrate = CalibrateOptionsFrom(options);
+  const InputDigests digests({options.measurements_path, options.control_points_path, options.noise_path,
+                              options.model_path, options.prior_path});
+  CalibrationInputs read = ReadCalibrationInputs(options.measurements_path, options.control_points_path,
+                                                 InputOptionsFor(options, calibrate));
+  const CalibrationRun run = SolveCalibration(options, std::move(calibrate), std::move(read), true);
   const AdviceContext advice{options.measurements_path, options.control_points_path, CommandLine()};
-  io::CalibrationFile file = CalibrationFileOf(in, r);
-  file.status = calib::StatusName(verdict.status);
-  YAML::Node extra;
-  extra["verdict"] = VerdictYaml(verdict, advice);
-  for (const auto& kv : ExtraKeys(in, r, options, calibrate, digests)) extra[kv.first] = kv.second;
-  if (automatic) extra["auto_estimate"] = AutoEstimateYaml(*automatic);
-  if (estimated) extra["noise_estimated"] = NoiseEstimatedYaml(*estimated, given_noise);
+  if (!run.solve_error.empty()) {
+    std::cout << VerdictText(run.verdict, advice);
+    std::cout.flush();
+    throw calib::CalibrationError(run.solve_error);
+  }
+  const calib::CalibrationResult& r = *run.result();
+  const CalibrationInputs& in = run.in;
+  const CalibrationDocument doc = DocumentOf(run, advice, digests);
+  const io::CalibrationFile& file = doc.file;
   // A failed calibration or a model failure is written only when asked:
   // a file on disk is a file someone applies.
-  const bool usable = verdict.status < calib::CalibrationStatus::kModelFailure;
+  const bool usable = run.usable();
   const bool write = usable || options.write_failed;
-  if (write) io::WriteCalibrationFile(options.output_path, file, extra);
+  if (write) io::WriteCalibrationFile(options.output_path, file, doc.extra);
   if (write && !options.geojson_path.empty()) WriteMap(options.geojson_path, in, r);
   if (write && !options.targets_path.empty()) io::WriteTargets(options.targets_path, TargetRows(in, r));
-  std::cout << VerdictText(verdict, advice) << "\n";
-  if (automatic) std::cout << AutoEstimateTable(*automatic) << "\n";
-  if (estimated) std::cout << NoiseEstimatedTable(*estimated) << "\n";
+  std::cout << VerdictText(run.verdict, advice) << "\n";
+  if (run.automatic) std::cout << AutoEstimateTable(*run.automatic) << "\n";
+  if (run.estimated) std::cout << NoiseEstimatedTable(*run.estimated) << "\n";
   PrintSummary(in, r, file, options);
   if (!write) {
     std::cout << "\ncalibration NOT written (status " << file.status << "); --write-failed writes it, and geolocate, "
@@ -690,9 +713,9 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   }
   if (!usable) {
     std::cout.flush();
-    std::cerr << "eocal: " << (verdict.status == calib::CalibrationStatus::kFailed ? "calibration failed: "
-                                                                                    : "model failure: ")
-              << verdict.cause() << "\n";
+    std::cerr << "eocal: " << (run.verdict.status == calib::CalibrationStatus::kFailed ? "calibration failed: "
+                                                                                        : "model failure: ")
+              << run.verdict.cause() << "\n";
     return 1;
   }
   return 0;
@@ -700,14 +723,8 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
 
 }  // namespace
 
-Command AddCalibrateCommand(CLI::App& app) {
-  auto options = std::make_shared<CalibrateCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "calibrate",
-      "Estimate the terms of the sensor model (default: the five installation angles, POS yaw,\n"
-      "pitch, roll and gimbal azimuth, pitch) from sightings of surveyed control points: the\n"
-      "paper's linear estimate and a Ceres nonlinear refinement, with std, correlations,\n"
-      "observability warnings, outliers and a check of what the model is missing.");
+void AddCalibrateOptions(CLI::App* sub, CalibrateCommandOptions& options_ref) {
+  CalibrateCommandOptions* options = &options_ref;
   sub->add_option("--measurements", options->measurements_path,
                   "measurements CSV; target_id names the control point of each sighting")
       ->required();
@@ -741,6 +758,17 @@ Command AddCalibrateCommand(CLI::App& app) {
                   "also write a GeoJSON map: the control points and every sighting's target "
                   "before and after correction (kind, row, target_id, route, error_m, set, "
                   "outlier)");
+}
+
+Command AddCalibrateCommand(CLI::App& app) {
+  auto options = std::make_shared<CalibrateCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate",
+      "Estimate the terms of the sensor model (default: the five installation angles, POS yaw,\n"
+      "pitch, roll and gimbal azimuth, pitch) from sightings of surveyed control points: the\n"
+      "paper's linear estimate and a Ceres nonlinear refinement, with std, correlations,\n"
+      "observability warnings, outliers and a check of what the model is missing.");
+  AddCalibrateOptions(sub, *options);
   return {sub, [options] { return RunCalibrate(*options); }};
 }
 

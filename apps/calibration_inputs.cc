@@ -38,32 +38,57 @@ struct SameRow {
   }
 };
 
-// How many rows the file holds, judged from the first ones, with 5 %
-// to spare: reserved, the observations grow without copying.
-std::size_t ExpectedRows(const io::CsvReader& csv, std::size_t rows_so_far) {
-  if (csv.file_size() == 0 || csv.bytes_through_line() == 0) return rows_so_far;
-  const double per_row = static_cast<double>(csv.bytes_through_line()) / static_cast<double>(rows_so_far);
-  return static_cast<std::size_t>(1.05 * static_cast<double>(csv.file_size()) / per_row) + 16;
-}
+// A measurements file's rows.
+class FileRows final : public MeasurementRows {
+ public:
+  explicit FileRows(const std::string& path)
+      : path_(path), reader_(path, {.require_target_id = true, .allow_angle_only = true}) {}
+  const std::string& name() const override { return path_; }
+  bool Next(io::Measurement& m) override { return reader_.Next(m); }
+  bool has_motion() const override { return reader_.has_motion(); }
+  bool has_time() const override { return reader_.has_time(); }
+  bool has_row_sigma() const override { return reader_.has_row_sigma(); }
+  void RequireMotion(const std::string& why) override { io::RequireMotionColumns(reader_, why); }
+  void CheckAnglesLookLikeDegrees() override { reader_.CheckAnglesLookLikeDegrees(); }
+  // How many rows the file holds, judged from the first ones, with 5 %
+  // to spare: reserved, the observations grow without copying.
+  std::size_t ExpectedRows(std::size_t rows_so_far) const override {
+    const io::CsvReader& csv = reader_.csv();
+    if (csv.file_size() == 0 || csv.bytes_through_line() == 0) return rows_so_far;
+    const double per_row = static_cast<double>(csv.bytes_through_line()) / static_cast<double>(rows_so_far);
+    return static_cast<std::size_t>(1.05 * static_cast<double>(csv.file_size()) / per_row) + 16;
+  }
+
+ private:
+  std::string path_;
+  io::MeasurementReader reader_;
+};
 
 }  // namespace
 
 CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
                                         const std::string& control_points_path,
                                         const CalibrationInputOptions& options) {
+  const std::vector<io::ControlPoint> points =
+      control_points_path.empty() ? std::vector<io::ControlPoint>{} : io::ReadControlPoints(control_points_path);
+  FileRows rows(measurements_path);
+  return CalibrationInputsOf(rows, points, control_points_path, options);
+}
+
+CalibrationInputs CalibrationInputsOf(MeasurementRows& reader, const std::vector<io::ControlPoint>& points,
+                                      const std::string& control_points_path,
+                                      const CalibrationInputOptions& options) {
+  const std::string& measurements_path = reader.name();
   CalibrationInputs in;
   in.measurements_path = measurements_path;
   in.control_points_path = control_points_path;
-  const std::vector<io::ControlPoint> points =
-      control_points_path.empty() ? std::vector<io::ControlPoint>{} : io::ReadControlPoints(control_points_path);
   in.control_point_rows = points.size();
   std::unordered_map<std::string, int> index_of;
   for (const io::ControlPoint& p : points) {
     index_of.emplace(p.id, static_cast<int>(in.problem.targets.size()));
     in.problem.targets.push_back({p.id, p.position, p.sigma_m.value_or(0.0)});
   }
-  io::MeasurementReader reader(measurements_path, {.require_target_id = true, .allow_angle_only = true});
-  if (!options.motion_required_by.empty()) io::RequireMotionColumns(reader, options.motion_required_by);
+  if (!options.motion_required_by.empty()) reader.RequireMotion(options.motion_required_by);
   in.problem.has_motion = reader.has_motion();
   io::Measurement m;
   std::map<std::string, std::pair<std::size_t, std::size_t>> unknown;  // id -> (rows, first line)
@@ -73,7 +98,7 @@ CalibrationInputs ReadCalibrationInputs(const std::string& measurements_path,
   while (reader.Next(m)) {
     ++in.measurement_rows;
     if (in.measurement_rows == 256) {
-      const std::size_t expected = ExpectedRows(reader.csv(), in.measurement_rows);
+      const std::size_t expected = reader.ExpectedRows(in.measurement_rows);
       rows.reserve(expected);
       distinct.reserve(expected);  // no rehash of a growing table
     }

@@ -41,6 +41,31 @@ struct CalibrationInputOptions {
   std::string time_required_by;
 };
 
+/// Where the sightings come from: a measurements file, or arrays (the
+/// Python module). Each row as the file's reader gives it.
+class MeasurementRows {
+ public:
+  virtual ~MeasurementRows() = default;
+  /// The name errors cite (the file's path).
+  virtual const std::string& name() const = 0;
+  /// The next row (false at the end); InputError naming it if it is bad.
+  virtual bool Next(io::Measurement& m) = 0;
+  virtual bool has_motion() const = 0;
+  virtual bool has_time() const = 0;
+  virtual bool has_row_sigma() const = 0;
+  /// Refuses the rows when they lack the motion columns, saying `why` they are needed.
+  virtual void RequireMotion(const std::string& why) = 0;
+  /// After the last row: refuses angles that look like radians.
+  virtual void CheckAnglesLookLikeDegrees() = 0;
+  /// How many rows there will be, judged after `rows_so_far` (0: unknown).
+  virtual std::size_t ExpectedRows(std::size_t rows_so_far) const = 0;
+};
+
+/// The same from `rows` and `points` (the control points read).
+CalibrationInputs CalibrationInputsOf(MeasurementRows& rows, const std::vector<io::ControlPoint>& points,
+                                      const std::string& control_points_path,
+                                      const CalibrationInputOptions& options = {});
+
 /// Reads the measurements and control points (none when
 /// `control_points_path` is empty). Every sighting with a
 /// target_id becomes an observation. Refused (InputError): sightings of ids
