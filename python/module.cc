@@ -23,6 +23,7 @@
 #include "eocal/io/control_points.h"
 #include "eocal/io/measurements.h"
 #include "eocal/io/number.h"
+#include "columns.h"
 #include "verdict_output.h"
 
 namespace py = pybind11;
@@ -30,7 +31,6 @@ namespace py = pybind11;
 namespace eocal::python {
 namespace {
 
-using Column = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // ---- Readers ----
 
@@ -98,13 +98,7 @@ py::dict TermValues(const geo::SensorVector& v, const std::vector<geo::Term>* on
 
 // ---- geolocate ----
 
-// The columns of `measurements` a sighting needs, each a float64 array read
-// in place, all of one length.
-struct SightingColumns {
-  std::vector<Column> arrays;  // keeps each alive
-  std::vector<const double*> data;  // per quantity; null: absent (motion)
-  std::size_t rows = 0;
-};
+}  // namespace
 
 SightingColumns ColumnsOf(const py::dict& measurements) {
   SightingColumns c;
@@ -135,18 +129,13 @@ SightingColumns ColumnsOf(const py::dict& measurements) {
   return c;
 }
 
+namespace {
+
 // The first bad value a thread met, as the reader would report it.
 struct BadValue {
   std::size_t row = 0;
   int quantity = -1;
   double value = 0;
-};
-
-// A calibration the program would refuse to use (its verdict), raised as
-// eocal.CalibrationFailed with the program's message.
-class CalibrationFailed : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 void RefuseFailed(const Calibration& calibration, const std::string& accept_status) {
@@ -238,6 +227,7 @@ PYBIND11_MODULE(_eocal, m) {
   // The program's one-line messages, as the exceptions' text.
   py::register_exception<eocal::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<CalibrationFailed>(m, "CalibrationFailed", PyExc_RuntimeError);
+  BindCalibrate(m);
 
   m.def("read_measurements", &ReadMeasurements, py::arg("path"),
         "Every row of a measurements file (docs/formats.md), as the eocal program reads it: a dict of numpy\n"

@@ -1,5 +1,6 @@
 # Type stubs of the eocal module (docs/python.md). Units: degrees, metres, seconds.
-from typing import Dict, List, Mapping, Optional, Union
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -8,7 +9,30 @@ class InputError(ValueError):
     """Bad input: the eocal program's one-line message (file:line:column for a file)."""
 
 class CalibrationFailed(RuntimeError):
-    """A calibration whose verdict is 'failed' or 'model failure', refused where a command would refuse it."""
+    """A calibration whose verdict is 'failed' or 'model failure', refused where a command would refuse it.
+
+    Raised by calibrate with .result, the CalibrationResult (to_yaml writes it anyway)."""
+    result: "CalibrationResult"
+
+class CalibrationResult:
+    """What calibrate found: the estimate, its verdict and the calibration file's document."""
+    @property
+    def status(self) -> str:
+        """calibrated, calibrated with warnings, model failure or failed."""
+    @property
+    def cause(self) -> str:
+        """Why the verdict is what it is."""
+    @property
+    def usable(self) -> bool:
+        """Whether geolocate and the other commands use it without accept_status."""
+    @property
+    def command(self) -> List[str]:
+        """The eocal program's arguments that run the same calibration (add -o FILE)."""
+    @property
+    def document(self) -> Dict[str, Any]:
+        """The calibration file as a dict: parameters_deg, std_deg, correlation, warnings, outliers, verdict, fit, ..."""
+    def to_yaml(self, path: str) -> None:
+        """Writes the calibration file exactly as `eocal calibrate` with `command` and -o path writes it."""
 
 class Calibration:
     """A calibration file (formats 1 and 2), as geolocate reads it."""
@@ -43,3 +67,26 @@ def geolocate(
     accept_status: str = "",
 ) -> Dict[str, npt.NDArray[np.float64]]:
     """Each sighting's target_lat_deg, target_lon_deg (deg) and target_height_m (m), as `eocal geolocate` writes them."""
+
+def calibrate(
+    measurements: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    control_points: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    estimate: Union[None, str, Sequence[str]] = None,
+    method: Optional[str] = None,
+    loss: Optional[str] = None,
+    loss_scale: Optional[float] = None,
+    holdout_routes: Optional[Sequence[str]] = None,
+    noise: Union[None, str, "os.PathLike[str]"] = None,
+    model: Union[None, str, "os.PathLike[str]"] = None,
+    prior: Union[None, str, "os.PathLike[str]"] = None,
+    tie_targets: bool = False,
+    estimate_noise: bool = False,
+    ignore_unknown_targets: bool = False,
+    threads: Optional[int] = None,
+    **options: Any,
+) -> CalibrationResult:
+    """`eocal calibrate` from a file or arrays: the result, its verdict and its file (to_yaml)."""
+
+def write_calibration(calibration: CalibrationResult, path: Union[str, "os.PathLike[str]"]) -> None:
+    """Writes a calibration file atomically, exactly as the program writes it."""

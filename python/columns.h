@@ -1,0 +1,38 @@
+// What the module's functions share: numpy columns of sightings, read in
+// place, and the exception of a calibration the program would refuse.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace eocal::python {
+
+using Column = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+
+/// The columns of `measurements` a sighting needs, each a float64 array
+/// read in place, all of one length.
+struct SightingColumns {
+  std::vector<Column> arrays;       ///< keeps each alive
+  std::vector<const double*> data;  ///< per quantity (geo::kQuantities); null: absent (motion)
+  std::size_t rows = 0;
+};
+
+/// Those of a dict keyed by the measurements file's columns; InputError
+/// naming a column missing, not 1-D, of another length, or motion columns
+/// given in part.
+SightingColumns ColumnsOf(const pybind11::dict& measurements);
+
+/// A calibration the program would refuse to use (its verdict), raised as
+/// eocal.CalibrationFailed with the program's message.
+class CalibrationFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Registers eocal.calibrate's C++ side (calibrate.cc).
+void BindCalibrate(pybind11::module_& m);
+
+}  // namespace eocal::python
