@@ -30,20 +30,10 @@
 #include "eocal/io/trajectory_writer.h"
 #include "eocal/io/truth_file.h"
 #include "eocal/version.h"
+#include "simulate_command.h"
 
 namespace eocal::apps {
 namespace {
-
-struct SimulateOptions {
-  std::string scenario_path, output_dir;
-  std::optional<std::uint64_t> seed;
-  /// Also the raw logs: the POS trajectory and the gimbal and laser events.
-  bool raw = false;
-  std::string trajectory_format = "csv";
-  double trajectory_rate_hz = 50;
-  /// With raw: also the recording an EO system makes, as MISB ST 0601 KLV.
-  bool klv = false;
-};
 
 // The GPS week the simulated KLV packets are dated in (2026-01-04 to -10):
 // a scenario's times are seconds of one week.
@@ -225,6 +215,8 @@ std::vector<std::string> WriteRawLogs(const SimulateOptions& options, const geo:
   return {trajectory_name, "events.csv", "raw_noise.yaml"};
 }
 
+}  // namespace
+
 int RunSimulate(const SimulateOptions& options) {
   const geo::Scenario scenario = io::ReadScenarioFile(options.scenario_path);
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
@@ -350,14 +342,8 @@ int RunSimulate(const SimulateOptions& options) {
   return 0;
 }
 
-}  // namespace
-
-Command AddSimulateCommand(CLI::App& app) {
-  auto options = std::make_shared<SimulateOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "simulate",
-      "Fly a scenario: write the measurements a platform with the scenario's installation\n"
-      "errors would log (with noise), its control points, and the truth.");
+void AddSimulateOptions(CLI::App* sub, SimulateOptions& options_ref) {
+  SimulateOptions* options = &options_ref;
   sub->add_option("scenario", options->scenario_path, "scenario YAML (format eocal-scenario/1)")
       ->required();
   sub->add_option("-o,--output", options->output_dir,
@@ -383,6 +369,15 @@ Command AddSimulateCommand(CLI::App& app) {
                   "records are closer than eocal sightings' default --max-gap-s of 0.1 s)")
       ->check(CLI::Range(20.0, 1000.0))
       ->needs(raw);
+}
+
+Command AddSimulateCommand(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Fly a scenario: write the measurements a platform with the scenario's installation\n"
+      "errors would log (with noise), its control points, and the truth.");
+  AddSimulateOptions(sub, *options);
   return {sub, [options] { return RunSimulate(*options); }};
 }
 

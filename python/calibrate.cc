@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <map>
 #include <optional>
 #include <memory>
 #include <string>
@@ -166,13 +167,14 @@ py::object ToPython(const YAML::Node& node) {
 struct CalibrationResult {
   std::shared_ptr<const apps::CalibrationRun> run;
   std::vector<std::string> command;  // the calibrate command's arguments, without -o
-  std::string measurements_digest;   // of the arrays; empty for a file
+  // The SHA-256 of each input (file or arrays), taken when it was read:
+  // the files may be gone or changed when the document is asked for.
+  std::map<std::string, std::string> digests;
 
   apps::InputDigests Digests() const {
-    apps::InputDigests digests({run->options.measurements_path, run->options.control_points_path,
-                                run->options.noise_path, run->options.model_path, run->options.prior_path});
-    if (!measurements_digest.empty()) digests.Set(kArrays, measurements_digest);
-    return digests;
+    apps::InputDigests known({});
+    for (const auto& [name, digest] : digests) known.Set(name, digest);
+    return known;
   }
   apps::AdviceContext Advice(const std::string& output_path) const {
     std::vector<std::string> args = command;
@@ -208,6 +210,11 @@ CalibrationResult Calibrate(const py::object& measurements, const std::optional<
   calib::CalibrateOptions calibrate = apps::CalibrateOptionsFrom(options);
   CalibrationResult result;
   result.command = command;
+  // Each input file hashed on a thread of its own while it is read, as the program does.
+  std::vector<std::string> files = {options.noise_path, options.model_path, options.prior_path};
+  if (control_points) files.push_back(*control_points);
+  if (!from_arrays) files.push_back(measurements_path);
+  const apps::InputDigests file_digests(files);
   apps::CalibrationInputs in;
   std::optional<ArrayRows> rows;
   std::future<std::string> digest;  // of the arrays, hashed while they are solved from (as a file's is)
@@ -225,7 +232,10 @@ CalibrationResult Calibrate(const py::object& measurements, const std::optional<
     const py::gil_scoped_release release;
     result.run = std::make_shared<apps::CalibrationRun>(
         apps::SolveCalibration(options, std::move(calibrate), std::move(in), false));
-    if (digest.valid()) result.measurements_digest = digest.get();
+    if (digest.valid()) result.digests[kArrays] = digest.get();
+    for (const std::string& file : files) {
+      if (!file.empty()) result.digests[file] = file_digests.Of(file);
+    }
   }
   return result;
 }

@@ -34,5 +34,7 @@ class CalibrationFailed : public std::runtime_error {
 
 /// Registers eocal.calibrate's C++ side (calibrate.cc).
 void BindCalibrate(pybind11::module_& m);
+/// Registers eocal.simulate's C++ side and read_truth (simulate.cc).
+void BindSimulate(pybind11::module_& m);
 
 }  // namespace eocal::python

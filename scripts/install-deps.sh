@@ -20,6 +20,7 @@ packages=(
   libgdal-dev           # terrain rasters (geolocate --dem): GDAL reads and transforms them
   libavformat-dev       # MPEG-2 transport streams' KLV metadata (eocal klv), FFmpeg's demuxer
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
+  python3-matplotlib    # examples/notebook.py (and its test): the held-out errors plotted
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev      # benchmarks in tests/bench/
   gnuplot-nox           # the reports' charts (SVG)

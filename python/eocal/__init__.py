@@ -1,4 +1,4 @@
-"""eocal in Python: the library's readers, geo-location and calibration over numpy arrays.
+"""eocal in Python: the library's readers, simulation, geo-location and calibration over numpy arrays.
 
 Units are the files' (docs/formats.md): degrees for angles, metres, seconds.
 Bad input raises eocal.InputError with the message the eocal program prints
@@ -6,6 +6,8 @@ Bad input raises eocal.InputError with the message the eocal program prints
 raises eocal.CalibrationFailed where a command would refuse it.
 """
 import os
+import pathlib
+import tempfile
 
 from ._eocal import (
     Calibration,
@@ -13,10 +15,12 @@ from ._eocal import (
     CalibrationResult,
     InputError,
     _calibrate,
+    _simulate,
     geolocate,
     read_calibration,
     read_control_points,
     read_measurements,
+    read_truth,
 )
 
 
@@ -75,6 +79,38 @@ def calibrate(measurements, control_points=None, *, estimate=None, method=None, 
     return result
 
 
+def simulate(scenario, seed=None, output=None, **options):
+    """Flies a scenario as `eocal simulate` does: the measurements a platform with its installation errors
+    logs (with noise), its control points, and the truth.
+
+    scenario: a scenario file's path, or the same as a dict (written beside the flight as scenario.yaml).
+    seed: the random seed (default: the scenario's); the same seed gives the same flight.
+    output: the folder the program's files are written to and kept in (default: a temporary one, removed
+        once read).
+    options: any other option of `eocal simulate` (raw=True, klv=True, trajectory_format="sbet", ...).
+
+    Returns a dict: measurements (as read_measurements gives them), control_points (as read_control_points),
+    truth (every term's true value, in its file unit), summary (what the program prints) and folder (output,
+    or None).
+    """
+    args = _arguments(dict(seed=seed, **options))
+    if isinstance(scenario, os.PathLike):
+        scenario = os.fspath(scenario)
+
+    def run(folder):
+        summary = _simulate(scenario, str(folder), args)
+        folder = pathlib.Path(folder)
+        return dict(measurements=read_measurements(str(folder / "measurements.csv")),
+                    control_points=read_control_points(str(folder / "control_points.csv")),
+                    truth=read_truth(str(folder / "truth.yaml")), summary=summary,
+                    folder=None if output is None else str(folder))
+
+    if output is not None:
+        return run(os.fspath(output))
+    with tempfile.TemporaryDirectory() as folder:
+        return run(folder)
+
+
 def write_calibration(calibration, path):
     """Writes a calibration file (atomically): a CalibrationResult's, exactly as the program writes it."""
     if not isinstance(calibration, CalibrationResult):
@@ -92,5 +128,7 @@ __all__ = [
     "read_calibration",
     "read_control_points",
     "read_measurements",
+    "read_truth",
+    "simulate",
     "write_calibration",
 ]

@@ -90,3 +90,14 @@ def calibrate(
 
 def write_calibration(calibration: CalibrationResult, path: Union[str, "os.PathLike[str]"]) -> None:
     """Writes a calibration file atomically, exactly as the program writes it."""
+
+def read_truth(path: str) -> Dict[str, float]:
+    """A truth file: every term's true value, in its file unit."""
+
+def simulate(
+    scenario: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    seed: Optional[int] = None,
+    output: Union[None, str, "os.PathLike[str]"] = None,
+    **options: Any,
+) -> Dict[str, Any]:
+    """`eocal simulate`: measurements, control_points, truth, summary and folder."""
