@@ -5,7 +5,7 @@
 # NO_EXTRAS: no link-time optimisation of the whole library into the module
 # (minutes of serial linking for nothing measurable: the work is in the
 # library, compiled -O2 already).
-pybind11_add_module(_eocal MODULE NO_EXTRAS module.cc calibrate.cc simulate.cc)
+pybind11_add_module(_eocal MODULE NO_EXTRAS module.cc calibrate.cc simulate.cc run.cc)
 target_link_libraries(_eocal PRIVATE eocal_commands eocal::io eocal::calib OpenSSL::Crypto eocal_warnings)
 set(EOCAL_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/eocal)
 set_target_properties(_eocal PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${EOCAL_PYTHON_PACKAGE_DIR})

@@ -36,5 +36,7 @@ class CalibrationFailed : public std::runtime_error {
 void BindCalibrate(pybind11::module_& m);
 /// Registers eocal.simulate's C++ side and read_truth (simulate.cc).
 void BindSimulate(pybind11::module_& m);
+/// Registers eocal.run (run.cc).
+void BindRun(pybind11::module_& m);
 
 }  // namespace eocal::python

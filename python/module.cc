@@ -229,6 +229,7 @@ PYBIND11_MODULE(_eocal, m) {
   py::register_exception<CalibrationFailed>(m, "CalibrationFailed", PyExc_RuntimeError);
   BindCalibrate(m);
   BindSimulate(m);
+  BindRun(m);
 
   m.def("read_measurements", &ReadMeasurements, py::arg("path"),
         "Every row of a measurements file (docs/formats.md), as the eocal program reads it: a dict of numpy\n"

@@ -5,9 +5,12 @@ Bad input raises eocal.InputError with the message the eocal program prints
 (file, line and column for a file); a calibration whose verdict is failed
 raises eocal.CalibrationFailed where a command would refuse it.
 """
+import json
 import os
 import pathlib
 import tempfile
+
+import numpy as np
 
 from ._eocal import (
     Calibration,
@@ -21,6 +24,7 @@ from ._eocal import (
     read_control_points,
     read_measurements,
     read_truth,
+    run,
 )
 
 
@@ -111,6 +115,55 @@ def simulate(scenario, seed=None, output=None, **options):
         return run(folder)
 
 
+def _read_targets(path):
+    """A CSV eocal wrote, as a dict of arrays: numbers as float64 (NaN where empty), text as lists of str."""
+    table = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8", ndmin=1,
+                          missing_values="", filling_values=np.nan)
+    out = {}
+    for name in table.dtype.names:
+        column = table[name]
+        out[name] = column.astype(np.float64) if column.dtype.kind in "fiub" else [str(v) for v in column]
+    return out
+
+
+def locate(measurements, calibration=None, *, noise=None, control_points=None, threads=None, **options):
+    """Each target's position from all its sightings, as `eocal locate` writes it (docs/command_line.md):
+    a dict of arrays keyed by the targets file's columns (target_id, lat_deg, lon_deg, height_m, the
+    sigmas, ce90_m, le90_m, ...; m and deg).
+
+    measurements: a measurements file's path (with target_id); calibration: a calibration file's path or
+    None; noise, control_points: paths; options: any other option of `eocal locate`.
+    """
+    args = ["locate", "--measurements", os.fspath(measurements)]
+    if calibration is not None:
+        args += ["--calibration", os.fspath(calibration)]
+    args += _arguments(dict(noise=noise, control_points=control_points, threads=threads, **options))
+    with tempfile.TemporaryDirectory() as folder:
+        out = os.path.join(folder, "targets.csv")
+        run(args + ["-o", out])
+        return _read_targets(out)
+
+
+def compare(a, b, **options):
+    """Two calibrations of one platform (earlier a, later b), as `eocal compare` judges them: the dict of
+    its --json report (docs/command_line.md, compare)."""
+    with tempfile.TemporaryDirectory() as folder:
+        out = os.path.join(folder, "compare.json")
+        run(["compare", os.fspath(a), os.fspath(b), "--json", out] + _arguments(options))
+        with open(out) as f:
+            return json.load(f)
+
+
+def plan(scenario, **options):
+    """What a planned flight would determine, as `eocal plan` predicts it: the dict of its --json report
+    (docs/command_line.md, plan). scenario: a scenario file's path; options: e.g. estimate=[...], seed=."""
+    with tempfile.TemporaryDirectory() as folder:
+        out = os.path.join(folder, "plan.json")
+        run(["plan", os.fspath(scenario), "--json", out] + _arguments(options))
+        with open(out) as f:
+            return json.load(f)
+
+
 def write_calibration(calibration, path):
     """Writes a calibration file (atomically): a CalibrationResult's, exactly as the program writes it."""
     if not isinstance(calibration, CalibrationResult):
@@ -124,11 +177,15 @@ __all__ = [
     "CalibrationResult",
     "InputError",
     "calibrate",
+    "compare",
     "geolocate",
+    "locate",
+    "plan",
     "read_calibration",
     "read_control_points",
     "read_measurements",
     "read_truth",
+    "run",
     "simulate",
     "write_calibration",
 ]

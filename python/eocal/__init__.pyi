@@ -101,3 +101,23 @@ def simulate(
     **options: Any,
 ) -> Dict[str, Any]:
     """`eocal simulate`: measurements, control_points, truth, summary and folder."""
+
+def run(args: Sequence[str]) -> str:
+    """One of the eocal program's sub-commands, run in this process; returns what it prints."""
+
+def locate(
+    measurements: Union[str, "os.PathLike[str]"],
+    calibration: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    noise: Union[None, str, "os.PathLike[str]"] = None,
+    control_points: Union[None, str, "os.PathLike[str]"] = None,
+    threads: Optional[int] = None,
+    **options: Any,
+) -> Dict[str, Any]:
+    """`eocal locate`: the targets file's columns as arrays."""
+
+def compare(a: Union[str, "os.PathLike[str]"], b: Union[str, "os.PathLike[str]"], **options: Any) -> Dict[str, Any]:
+    """`eocal compare`: its JSON report."""
+
+def plan(scenario: Union[str, "os.PathLike[str]"], **options: Any) -> Dict[str, Any]:
+    """`eocal plan`: its JSON report."""
