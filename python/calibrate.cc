@@ -69,21 +69,8 @@ class ArrayRows final : public apps::MeasurementRows {
     const std::size_t i = row_++;
     m = io::Measurement{};
     double deg[5];
-    int angle = 0;
-    for (int k = 0; k < geo::kNumQuantities; ++k) {
-      if (columns_.data[k] == nullptr) continue;
-      const geo::QuantityInfo& q = geo::kQuantities[k];
-      const double v = columns_.data[k][i];
-      if (q.quantity == geo::Quantity::kRange && std::isnan(v)) {  // no range: an angle-only sighting
-        m.ranged = false;
-        continue;
-      }
-      if (!q.accepted.Holds(v)) {
-        throw InputError("measurements['" + std::string(q.column) + "'][" + std::to_string(i) +
-                         "] = " + io::FormatDouble(v) + ": " + std::string(q.accepted.outside));
-      }
-      if (io::IsCheckedAngle(q)) deg[angle++] = v;
-      m.sighting[q.quantity] = v * q.internal_per_file_unit;
+    if (const int k = SightingOfRow(columns_, i, m.sighting, deg, &m.ranged); k >= 0) {
+      throw InputError(RefusedValue(k, i, columns_.data[k][i]));
     }
     spread_.Add(deg);
     m.target_id = target_id_[i];

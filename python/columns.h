@@ -6,7 +6,10 @@
 #include <pybind11/pybind11.h>
 
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "eocal/geo/sighting.h"
 
 namespace eocal::python {
 
@@ -24,6 +27,16 @@ struct SightingColumns {
 /// naming a column missing, not 1-D, of another length, or motion columns
 /// given in part.
 SightingColumns ColumnsOf(const pybind11::dict& measurements);
+
+/// Row `row` of `columns` as a sighting (internal units), its five checked
+/// angles in degrees into `deg` for the radians check. With `ranged` given,
+/// a NaN range_m is no range (an angle-only sighting: *ranged false).
+/// Returns the first quantity whose value the file format refuses (its
+/// index in geo::kQuantities), -1 when every value is accepted.
+int SightingOfRow(const SightingColumns& columns, std::size_t row, geo::Sighting& s, double* deg, bool* ranged = nullptr);
+/// The message for row `row`'s refused `value` of quantity `quantity`:
+/// "measurements['lat_deg'][7] = 95: latitude outside [-90, 90] degrees".
+std::string RefusedValue(int quantity, std::size_t row, double value);
 
 /// A calibration the program would refuse to use (its verdict), raised as
 /// eocal.CalibrationFailed with the program's message.

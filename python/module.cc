@@ -129,6 +129,29 @@ SightingColumns ColumnsOf(const py::dict& measurements) {
   return c;
 }
 
+int SightingOfRow(const SightingColumns& columns, std::size_t row, geo::Sighting& s, double* deg, bool* ranged) {
+  int angle = 0;
+  for (int k = 0; k < geo::kNumQuantities; ++k) {
+    if (columns.data[k] == nullptr) continue;
+    const geo::QuantityInfo& q = geo::kQuantities[k];
+    const double v = columns.data[k][row];
+    if (ranged != nullptr && q.quantity == geo::Quantity::kRange && std::isnan(v)) {
+      *ranged = false;  // no range: an angle-only sighting
+      continue;
+    }
+    if (!q.accepted.Holds(v)) return k;
+    if (io::IsCheckedAngle(q)) deg[angle++] = v;
+    s[q.quantity] = v * q.internal_per_file_unit;
+  }
+  return -1;
+}
+
+std::string RefusedValue(int quantity, std::size_t row, double value) {
+  const geo::QuantityInfo& q = geo::kQuantities[quantity];
+  return "measurements['" + std::string(q.column) + "'][" + std::to_string(row) + "] = " + io::FormatDouble(value) +
+         ": " + std::string(q.accepted.outside);
+}
+
 namespace {
 
 // The first bad value a thread met, as the reader would report it.
@@ -170,19 +193,10 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
       for (std::size_t i = begin; i < end; ++i) {
         geo::Sighting s;
         double deg[5];
-        int angle = 0;
-        for (int k = 0; k < geo::kNumQuantities; ++k) {
-          if (columns.data[k] == nullptr) continue;
-          const geo::QuantityInfo& q = geo::kQuantities[k];
-          const double v = columns.data[k][i];
-          if (!q.accepted.Holds(v)) {
-            if (bad[w].quantity < 0) bad[w] = {i, k, v};
-            break;
-          }
-          if (io::IsCheckedAngle(q)) deg[angle++] = v;
-          s[q.quantity] = v * q.internal_per_file_unit;
+        if (const int k = SightingOfRow(columns, i, s, deg); k >= 0) {
+          bad[w] = {i, k, columns.data[k][i]};
+          return;
         }
-        if (bad[w].quantity >= 0) return;
         spreads[w].Add(deg);
         const geo::Geodetic t = geolocator.Locate(s);
         out[0][i] = t.lat_rad * geo::kDegPerRad;
@@ -201,9 +215,7 @@ py::dict Geolocate(const py::dict& measurements, const std::optional<Calibration
     if (b.quantity >= 0 && (first == nullptr || b.row < first->row)) first = &b;
   }
   if (first != nullptr) {
-    const geo::QuantityInfo& q = geo::kQuantities[first->quantity];
-    throw InputError("measurements['" + std::string(q.column) + "'][" + std::to_string(first->row) +
-                     "] = " + io::FormatDouble(first->value) + ": " + std::string(q.accepted.outside));
+    throw InputError(RefusedValue(first->quantity, first->row, first->value));
   }
   // Radians in degree columns are refused, as the program refuses them.
   io::AngleSpread spread;
